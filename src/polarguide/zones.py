@@ -19,19 +19,173 @@ ZONE_NAMES = {SAFE: "safe", CAUTION: "caution", DANGER: "danger", CAPSIZE: "caps
 DEFAULT_CAUTION_DEG = 15.0
 DEFAULT_DANGER_DEG = 25.0
 
+DEFAULT_EXPOSURE_H = 3.0
+"""Exposure time of the zone statements: the conventional duration of a stationary sea state
+(the 3-hour sea states of wave statistics such as IACS Rec.34 and of design practice); a bridge
+watch (4 h) is of the same order, and a master changes course or speed within it. [h]"""
+
+DEFAULT_CONFIDENCE = 0.90
+"""One-sided confidence of the Clopper-Pearson upper bound that the zones use. [-]"""
+
+DEFAULT_P_LIMIT = 0.10
+"""A zone applies when the chance of exceeding its angle within the exposure may be this or more
+(its upper confidence bound is at least this). [-]"""
+
 
 @dataclass(frozen=True)
 class Thresholds:
-    """Roll thresholds of the zones. [deg]; capsize risk where p_capsize exceeds ``capsize_p``."""
+    """The zone rule: roll angles, exposure time, probability limit and confidence.
+
+    Attributes
+    ----------
+    caution_deg, danger_deg : float
+        Roll angles of the caution and danger zones. [deg]
+    capsize_p : float
+        Capsize risk where the estimated capsize probability exceeds this. [-]
+    exposure_h : float
+        Exposure time of the probabilities. [h]
+    confidence : float
+        One-sided confidence of the upper bound. [-]
+    p_limit : float
+        Probability limit of the caution and danger zones. [-]
+    """
 
     caution_deg: float = DEFAULT_CAUTION_DEG
     danger_deg: float = DEFAULT_DANGER_DEG
     capsize_p: float = 0.0
+    exposure_h: float = DEFAULT_EXPOSURE_H
+    confidence: float = DEFAULT_CONFIDENCE
+    p_limit: float = DEFAULT_P_LIMIT
 
     def __post_init__(self):
         if not (0 < self.caution_deg < self.danger_deg):
             raise ValueError(f"thresholds must satisfy 0 < caution < danger, got "
                              f"caution={self.caution_deg}, danger={self.danger_deg}")
+        if not 0 < self.confidence < 1:
+            raise ValueError(f"confidence must lie in (0, 1), got {self.confidence}")
+        if not 0 < self.p_limit < 1:
+            raise ValueError(f"p_limit must lie in (0, 1), got {self.p_limit}")
+        if not self.exposure_h > 0:
+            raise ValueError(f"exposure_h must be > 0, got {self.exposure_h}")
+
+
+ZoneRule = Thresholds
+"""The same class under the name the probability zones use."""
+
+
+def clopper_pearson_upper(k, n, confidence=DEFAULT_CONFIDENCE):
+    """One-sided Clopper-Pearson upper confidence bound of a binomial probability.
+
+    ``p_u`` with ``P(X <= k | n, p_u) = 1 - confidence``: the beta quantile
+    ``B(confidence; k + 1, n - k)``, 1 when ``k = n``. With no event it is
+    ``1 - (1 - confidence)^(1/n)``.
+
+    Parameters
+    ----------
+    k : array_like of int
+        Number of realisations with the event. [-]
+    n : array_like of int
+        Number of realisations (0: no data, NaN). [-]
+    confidence : float
+        One-sided confidence level. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Upper bound. [-]
+    """
+    from scipy.stats import beta
+
+    k, n = np.broadcast_arrays(np.asarray(k, float), np.asarray(n, float))
+    out = np.full(k.shape, np.nan)
+    ok = n > 0
+    full = ok & (k >= n)
+    part = ok & ~full
+    out[full] = 1.0
+    out[part] = beta.ppf(confidence, k[part] + 1.0, n[part] - k[part])
+    return out
+
+
+def clopper_pearson_lower(k, n, confidence=DEFAULT_CONFIDENCE):
+    """One-sided Clopper-Pearson lower confidence bound (0 when ``k = 0``). [-]"""
+    from scipy.stats import beta
+
+    k, n = np.broadcast_arrays(np.asarray(k, float), np.asarray(n, float))
+    out = np.full(k.shape, np.nan)
+    ok = n > 0
+    none = ok & (k <= 0)
+    part = ok & ~none
+    out[none] = 0.0
+    out[part] = beta.ppf(1.0 - confidence, k[part], n[part] - k[part] + 1.0)
+    return out
+
+
+def realizations_for_clear_safe(p_limit=DEFAULT_P_LIMIT, confidence=DEFAULT_CONFIDENCE) -> int:
+    """Fewest event-free realisations whose upper bound falls below ``p_limit``. [-]"""
+    return int(np.floor(np.log(1.0 - confidence) / np.log(1.0 - p_limit))) + 1
+
+
+def threshold_index(threshold_axis_deg, angle_deg) -> int:
+    """Index of the largest tabulated threshold at or below an angle (the conservative choice).
+
+    Exceeding a lower angle is at least as likely, so the probability there bounds the wanted
+    one from above. Raises ValueError when the angle lies below every tabulated threshold.
+    """
+    thr = np.asarray(threshold_axis_deg, float)
+    i = np.nonzero(thr <= float(angle_deg) + 1e-9)[0]
+    if i.size == 0:
+        raise ValueError(f"roll angle {angle_deg:g} deg lies below the cube's lowest threshold "
+                         f"{thr.min():g} deg: no probability is tabulated for it")
+    return int(i[-1])
+
+
+def classify_probability(p_upper_caution, p_upper_danger, p_capsize=None,
+                         thresholds: Thresholds = Thresholds()):
+    """Zones from exceedance probabilities within the exposure (THE zone rule of the cube).
+
+    A cell is in the danger zone when the one-sided upper confidence bound of the probability
+    that roll exceeds the danger angle within the exposure is ``p_limit`` or more; caution
+    likewise with the caution angle; capsize risk where the estimated capsize probability
+    exceeds ``capsize_p`` (a capsize seen in a realisation). So a cell is shown safe only when,
+    at the stated confidence, the chance of exceeding the caution angle is below ``p_limit``.
+
+    Parameters
+    ----------
+    p_upper_caution, p_upper_danger : array_like
+        Upper bounds of P(roll > caution / danger angle within the exposure); NaN = no data. [-]
+    p_capsize : array_like, optional
+        Estimated probability of capsize within the exposure. [-]
+    thresholds : Thresholds
+
+    Returns
+    -------
+    numpy.ndarray of int8
+    """
+    pc = np.asarray(p_upper_caution, float)
+    pd = np.broadcast_to(np.asarray(p_upper_danger, float), pc.shape)
+    z = np.full(pc.shape, SAFE, dtype=np.int8)
+    lim = thresholds.p_limit - 1e-12
+    z[pc >= lim] = CAUTION
+    z[pd >= lim] = DANGER
+    missing = np.isnan(pc) | np.isnan(pd)
+    if p_capsize is not None:
+        p = np.broadcast_to(np.asarray(p_capsize, float), pc.shape)
+        z[p > thresholds.capsize_p] = CAPSIZE
+        missing |= np.isnan(p)
+    z[missing] = NO_DATA
+    return z
+
+
+def zone_definition_text(thresholds: Thresholds = Thresholds()) -> str:
+    """The zone rule in words, as the screen, the sheets and the cube's attributes write it."""
+    t = thresholds
+    chance = f"at least a {t.p_limit:.0%} chance ({t.confidence:.0%} confidence)"
+    return (f"danger: roll beyond {t.danger_deg:g} deg within {t.exposure_h:g} h with {chance}; "
+            f"caution: roll beyond {t.caution_deg:g} deg within {t.exposure_h:g} h with {chance}; "
+            f"capsize risk: a capsize in a simulated realisation; safe: neither, i.e. the "
+            f"{t.confidence:.0%} upper confidence bound of the chance of exceeding "
+            f"{t.caution_deg:g} deg within {t.exposure_h:g} h is below {t.p_limit:.0%}; "
+            f"no data: outside the cube, not assessed")
 
 
 def classify(max_roll_deg, p_capsize=None, thresholds: Thresholds = Thresholds()):
