@@ -55,6 +55,9 @@ class Loading:
     free_surface_correction_m: float
     kxx_m: float
     kyy_m: float | None = None
+    max_roll_deg: float | None = None
+    """Roll limit of this loading (e.g. the cargo-securing manual's lashing limit): its default
+    danger angle. [deg]"""
 
 
 @dataclass(frozen=True)
@@ -126,6 +129,7 @@ _LOADING_KEYS = {
     "name": (True, "str"), "draft_m": (False, "pos"), "displacement_t": (False, "pos"),
     "trim_m": (False, "real"), "kg_m": (False, "pos"), "gm_m": (False, "real"),
     "free_surface_correction_m": (False, "nonneg"), "kxx_m": (True, "pos"), "kyy_m": (False, "pos"),
+    "max_roll_deg": (False, "pos"),
 }
 _TOP_KEYS = {"schema_version", "ship", "hull", "appendages", "damping", "loading"}
 
@@ -300,6 +304,9 @@ def load_ship(path_or_name) -> Ship:
             raise ShipFileError(f"roll radius of gyration larger than the breadth "
                                 f"({s['breadth_m']} m)", source=src, field=f"{where}.kxx_m",
                                 value=ld["kxx_m"])
+        if "max_roll_deg" in ld and not 0 < ld["max_roll_deg"] < 90:
+            raise ShipFileError("roll limit must lie in 0..90 deg", source=src,
+                                field=f"{where}.max_roll_deg", value=ld["max_roll_deg"])
         if "gm_m" in ld and ld["gm_m"] <= 0:
             warnings.warn(f"{src}: {where}.gm_m = {ld['gm_m']}: GM <= 0, the ship is unstable "
                           "upright", StabilityWarning, stacklevel=2)
@@ -307,7 +314,7 @@ def load_ship(path_or_name) -> Ship:
             name=ld["name"], draft_m=ld.get("draft_m"), displacement_t=ld.get("displacement_t"),
             trim_m=trim, kg_m=ld.get("kg_m"), gm_m=ld.get("gm_m"),
             free_surface_correction_m=ld.get("free_surface_correction_m", 0.0),
-            kxx_m=ld["kxx_m"], kyy_m=ld.get("kyy_m")))
+            kxx_m=ld["kxx_m"], kyy_m=ld.get("kyy_m"), max_roll_deg=ld.get("max_roll_deg")))
     digest = hashlib.sha256(raw + b"\0" + off_raw).hexdigest()
     return Ship(name=s["name"], lpp_m=s["lpp_m"], breadth_m=s["breadth_m"], depth_m=s["depth_m"],
                 service_speed_kn=s["service_speed_kn"], hull=hull, loadings=tuple(loadings),

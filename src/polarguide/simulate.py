@@ -216,6 +216,36 @@ def irregular_drive(lpp_m: float, breadth_m: float, hs_m, tp_s, speed_m_s, headi
     return zeta_eff, slope
 
 
+def sea_drive(lpp_m: float, breadth_m: float, systems, speed_m_s, seeds, duration_s: float,
+              dt_s: float = DT_S, spectrum: str = "jonswap"):
+    """Effective-wave and slope series of short-crested, multi-system seas for a batch.
+
+    Parameters
+    ----------
+    lpp_m, breadth_m : float
+        Ship length and breadth. [m]
+    systems : sequence of WaveSystem or sequence of sequences of WaveSystem
+        The wave systems (one list for all cases, or one list per case); see
+        :class:`polarguide.seas.WaveSystem`.
+    speed_m_s : array_like
+        Ship speed per case (or one). [m s⁻¹]
+    seeds : sequence
+        One seed per case.
+    duration_s, dt_s : float
+        Record length and step. [s]
+
+    Returns
+    -------
+    zeta_eff, slope : numpy.ndarray, (n_case, n_t)
+        As :func:`irregular_drive`. [m], [rad]
+    """
+    from . import seas
+
+    real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
+                                        spectrum=spectrum)
+    return waves.effective_wave(real, lpp_m), effective_slope(real, lpp_m, breadth_m)
+
+
 def _slope_coefficient(model: LoadingModel, kg_eff_m: float) -> float:
     og_over_d = (kg_eff_m - model.draft_m) / model.draft_m
     return SLOPE_EFFECTIVENESS_INTERCEPT + SLOPE_EFFECTIVENESS_OG * og_over_d
@@ -223,7 +253,7 @@ def _slope_coefficient(model: LoadingModel, kg_eff_m: float) -> float:
 
 def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: float,
                   dt_s: float = DT_S, record=(), parallel: bool = True,
-                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG):
+                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG, warmup_s: float = 0.0):
     """Run a batch of 1.5-DOF irregular-sea cases.
 
     Parameters
@@ -236,6 +266,10 @@ def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: floa
         Loading of each case (index into ``models``).
     zeta_eff, slope : numpy.ndarray
         Driving series per case, shape (n_case, n_t), at ``dt_s``. [m], [rad]
+    initial_roll_deg : float or array_like
+        Initial heel (at rest). [deg]
+    warmup_s : float
+        Time excluded from ``max_roll`` (a capsize in it still counts). [s]
 
     Returns
     -------
@@ -258,8 +292,8 @@ def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: floa
                           mass=get("mass_kg"), kg_eff=kg, capsize_angle=get("capsize_angle_rad"),
                           dt=dt_s, duration=duration_s, table_index=ti, b1=get("b1"),
                           b2=get("b2"), b3=get("b3"), phi_0=np.deg2rad(initial_roll_deg),
-                          s_series=zeta_eff, moment=moment, series_dt=dt_s, record=record,
-                          parallel=parallel)
+                          skip=warmup_s, s_series=zeta_eff, moment=moment, series_dt=dt_s,
+                          record=record, parallel=parallel)
 
 
 def peak_encounter_period(tp_s, speed_m_s, heading_rad):
@@ -322,6 +356,109 @@ def simulate_case(ship_or_path, loading: str, gm_m: float | None, hs_m: float, t
         "encounter_period_s": float(peak_encounter_period(tp_s, u, mu)),
         "gm_m": gm, "damping": p.damping_source,
     }
+
+
+def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
+                        speed_kn: float, *, realizations: int = 10, exposure_h: float = 3.0,
+                        warmup_s: float | None = None, initial_roll_deg: float = 0.0,
+                        seed: int = 1, thresholds_deg=(15.0, 25.0, 40.0),
+                        confidence: float = 0.90, dt_s: float = DT_S,
+                        spectrum: str = "jonswap", record: int = 0):
+    """Roll statistics over an exposure from independent realisations of a (multi-system) sea.
+
+    Parameters
+    ----------
+    ship_or_path : Ship or str
+    loading : str
+    gm_m : float or None
+        GM (None: the loading's). [m]
+    systems : sequence of polarguide.seas.WaveSystem
+        The wave systems, directions relative to the ship (180 = head seas).
+    speed_kn : float
+        Ship speed. [kn]
+    realizations : int
+        Independent realisations. [-]
+    exposure_h : float
+        Exposure time after the warm-up. [h]
+    warmup_s : float, optional
+        Discarded warm-up (default :data:`polarguide.exposure.WARMUP_S`). [s]
+    initial_roll_deg : float
+        Heel at the start, at rest (0: the sea alone starts the roll). [deg]
+    seed : int
+        Base seed; realisation r uses ``[seed, r]``.
+    thresholds_deg : sequence of float
+        Angles of the exceedance probabilities. [deg]
+    confidence : float
+        One-sided confidence of the Clopper-Pearson bounds. [-]
+    record : int
+        Realisations whose roll histories are returned (from the first). [-]
+
+    Returns
+    -------
+    dict
+        ``realizations`` [{max_roll_deg, capsized, time_to_capsize_s}], ``p_exceed``
+        [{threshold_deg, p, p_upper}], ``p_capsize``, ``p_capsize_upper``,
+        ``most_probable_max_deg``, ``exposure_s``, ``warmup_s``, ``confidence``, ``statistic``,
+        ``natural_roll_period_s``, ``gm_m``, ``damping``, and ``time_s``/``roll_deg`` of the
+        recorded realisations.
+    """
+    from . import exposure
+    from .ship import Ship, load_ship
+
+    ship = ship_or_path if isinstance(ship_or_path, Ship) else load_ship(ship_or_path)
+    systems = list(systems)
+    if not systems:
+        raise InputError("at least one wave system is needed", field="systems", value=0)
+    for name, v in (("realizations", realizations), ("exposure_h", exposure_h)):
+        if not (np.isfinite(v) and v > 0):
+            raise InputError("must be a positive number", field=name, value=v)
+    if not np.isfinite(speed_kn) or speed_kn < 0:
+        raise InputError("must be >= 0", field="speed_kn", value=speed_kn)
+    if not (np.isfinite(initial_roll_deg) and abs(initial_roll_deg) < 60):
+        raise InputError("must lie in -60..60", field="initial_roll_deg", value=initial_roll_deg)
+    n = int(realizations)
+    warm = exposure.WARMUP_S if warmup_s is None else float(warmup_s)
+    exposure_s = float(exposure_h) * 3600.0
+    duration = warm + exposure_s
+    model = loading_model(ship, loading)
+    gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
+    u = speed_kn * KNOT
+    p = roll_parameters(ship, model, gm, u)
+    seeds = [[int(seed), r] for r in range(n)]
+    zeta_eff, slope = sea_drive(ship.lpp_m, ship.breadth_m, systems, u, seeds, duration, dt_s,
+                                spectrum)
+    rec = list(range(min(int(record), n)))
+    res = run_irregular([model], [p] * n, np.zeros(n, np.int64), zeta_eff, slope, duration,
+                        dt_s, record=rec, initial_roll_deg=initial_roll_deg, warmup_s=warm)
+    roll_deg = np.rad2deg(res.max_roll)
+    cap_deg = np.rad2deg(p.capsize_angle_rad)
+    st = exposure.summarise(roll_deg, res.capsized, thresholds_deg, confidence, cap_deg)
+    out = {
+        "model": "1.5dof", "realizations": [
+            {"max_roll_deg": float(min(r, cap_deg) if c else r), "capsized": bool(c),
+             "time_to_capsize_s": (float(t) if c else None)}
+            for r, c, t in zip(roll_deg, res.capsized, res.time_to_capsize)],
+        "p_exceed": [{"threshold_deg": float(t), "p": float(st["p"][i]),
+                      "p_upper": float(st["p_upper"][i])}
+                     for i, t in enumerate(thresholds_deg)],
+        "p_capsize": float(st["p_capsize"]), "p_capsize_upper": float(st["p_capsize_upper"]),
+        "most_probable_max_deg": float(st["mpm_deg"]),
+        "exposure_s": exposure_s, "warmup_s": warm, "confidence": float(confidence),
+        "statistic": (f"max_roll_deg of a realisation: largest |roll| within the "
+                      f"{exposure_s / 3600:g} h exposure after a {warm:g} s warm-up that is "
+                      f"discarded; p: fraction of the {n} realisations exceeding the angle "
+                      f"(a capsize exceeds every angle); p_upper: one-sided "
+                      f"{confidence:.0%} Clopper-Pearson upper bound; most probable maximum: "
+                      f"exp(-1) quantile of the realisations' maxima"),
+        "initial_roll_deg": float(initial_roll_deg), "seed": int(seed),
+        "natural_roll_period_s": p.natural_period_s, "gm_m": gm, "damping": p.damping_source,
+        "wave_systems": [{"hs_m": w.hs_m, "tp_s": w.tp_s, "heading_deg": w.heading_deg,
+                          "spreading_s": w.spreading} for w in systems],
+    }
+    if rec:
+        out["time_s"] = res.history_time[0]
+        out["roll_deg"] = np.rad2deg(res.history)
+    return out
 
 
 def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: float,
@@ -437,5 +574,5 @@ def _check_sea(hs_m, tp_s, speed_kn, heading_deg, duration_s):
 
 
 __all__ = ["LoadingModel", "RollParameters", "loading_model", "roll_parameters",
-           "irregular_drive", "run_irregular", "simulate_case", "simulate_regular",
+           "irregular_drive", "sea_drive", "simulate_statistics", "run_irregular", "simulate_case", "simulate_regular",
            "peak_encounter_period", "effective_slope", "simulate_regular_1dof"]

@@ -863,7 +863,8 @@ def _synthesise(real, values):
     of ``values`` may carry extra series (e.g. points along the hull), which come out before time.
     """
     _, cell, *_ = real._active
-    shape = real.amplitude.shape[:-1]  # (..., n_bins)
+    # (..., n_bins); component seas (polarguide.seas) say their own
+    shape = getattr(real, "cell_shape", None) or real.amplitude.shape[:-1]
     n_cell = int(np.prod(shape))
     values = np.asarray(values)
     extra = values.shape[1:]
@@ -927,7 +928,10 @@ def effective_wave(realisation, lpp_m):
     """
     r = realisation
     on, _, ph, k, _, mu = r._active
-    lpp = np.broadcast_to(np.asarray(lpp_m, dtype=float)[..., None, None], on.shape)[on]
+    if hasattr(r, "component_case_values"):  # a short-crested component sea
+        lpp = r.component_case_values(lpp_m)
+    else:
+        lpp = np.broadcast_to(np.asarray(lpp_m, dtype=float)[..., None, None], on.shape)[on]
     return _synthesise(r, _rho_of_x(k * np.abs(np.cos(mu)) * lpp / 2.0) * ph)
 
 
