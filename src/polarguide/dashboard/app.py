@@ -199,6 +199,8 @@ class BridgeDashboard:
                                    css_classes=["pg-header"])
         self.advice = None
         self.pslice = None
+        self.notes = []
+        self.rev = 0
 
         self.widgets = [self.loading, self.gm, self.hs, self.tp, self.wave_dir, self.course,
                         self.speed, self.palette, self.caution, self.danger, self.tolerance,
@@ -370,11 +372,51 @@ class BridgeDashboard:
 
     # ------------------------------------------------------------------------------------
     def update(self):
-        """Recompute the polar, the recommendation and the status from the inputs."""
-        with pn.io.hold():                    # one websocket message for all the changes
-            self._update()
+        """Recompute the polar, the recommendation and the status from the inputs.
+
+        Everything is computed first; then the text panes go to the browser in one message and
+        the polar in a second one, so that the advice and the status never depend on the plot's
+        update succeeding (a text pane is never left showing the previous inputs). Both carry
+        the same revision number (``data-rev`` on the panes, ``rev`` in ``polar-meta``).
+        """
+        self.rev = getattr(self, "rev", 0) + 1
+        try:
+            view = self._compute()
+        except Exception as exc:  # never stale text, never a traceback on the bridge
+            log.exception("dashboard update failed")
+            view = None
+            err = f"the assessment failed ({type(exc).__name__}: {exc}): NOT ASSESSED"
+        with pn.io.hold():                    # message 1: the words
+            if view is None:
+                self.advice = guidance.Advice("no_data", NO_DATA, float("nan"),
+                                              text="NOT ASSESSED: " + err)
+                self.notes = [guidance.Note("error", "update_failed", err)]
+                self.recommendation.object = self._advice_html(self.advice)
+                self.status.object = self._status_html(self.notes, None)
+            else:
+                self.recommendation.object = view["recommendation"]
+                self.status.object = view["status"]
+                self.method.object = view["method"]
+                self.legend.object = self._legend_html(PALETTES[self.palette.value])
+        with pn.io.hold():                    # message 2: the pictures
+            try:
+                if view is not None:
+                    self.polar.set_thresholds(view["thresholds"])
+                    self.polar.update(*view["polar_args"], rev=self.rev)
+                self._update_whatif()
+            except Exception:  # the words above stay right; say the picture is not current
+                log.exception("polar update failed")
+                self.status.object = self._status_html(
+                    list(self.notes) + [guidance.Note(
+                        "error", "polar_failed", "the polar could not be redrawn: it may show "
+                        "earlier inputs; rely on the text")], self.pslice)
 
     def _update(self):
+        """Compatibility name of :meth:`update`."""
+        self.update()
+
+    def _compute(self):
+        """Everything :meth:`update` shows, computed from the inputs without touching the page."""
         i = self.inputs()
         notes = list(self.ship_notes)
         thr = self._current_thresholds(notes)
@@ -396,23 +438,20 @@ class BridgeDashboard:
                      if screen_ok else None)
         if own_ok:
             lo, hi = g.speed_limits()
-            self.advice = guidance.recommend(
+            advice = guidance.recommend(
                 s, i["course_deg"], i["speed_kn"], i["wave_from_deg"], min_speed_kn=lo,
                 max_speed_kn=hi, screening=(None if screening is None else
                                             lambda v, mu: screening(v, mu)))
         else:
-            self.advice = guidance.Advice("no_data", NO_DATA, float("nan"),
-                                          text="NOT ASSESSED: enter the waves' direction, own "
-                                               "course and speed.")
+            advice = guidance.Advice("no_data", NO_DATA, float("nan"),
+                                     text="NOT ASSESSED: enter the waves' direction, own "
+                                          "course and speed.")
+        self.advice = advice
         bands = None
         if screen_ok and self.show_screening.value:
             bands = guidance.circ1228_bands(tw, s.roll_period_s, g.lpp_m, i["hs_m"], tol)
         title = (f"{i['loading']}: GM {i['gm_m']:.2f} m, Hs {i['hs_m']:g} m, Tp {i['tp_s']:g} s"
                  + ("" if s.in_range else "  -  OUTSIDE THE CUBE: NOT ASSESSED"))
-        self.polar.set_thresholds(thr)
-        self.legend.object = self._legend_html(PALETTES[self.palette.value])
-        self.polar.update(s, i["course_deg"], i["speed_kn"], i["wave_from_deg"], self.advice,
-                          bands, title)
         own_flags = []
         if own_ok and screening is not None:
             mu = float(units.wave_heading_from_true(i["course_deg"], i["wave_from_deg"]))
@@ -423,10 +462,11 @@ class BridgeDashboard:
                                        f"own ship inside the Circ.1228 zone: "
                                        f"{guidance.CIRC1228_LABELS[k]}"))
         self.notes = notes
-        self.recommendation.object = self._advice_html(self.advice)
-        self.status.object = self._status_html(notes, s)
-        self.method.object = self._method_html(s, tol, screen_ok)
-        self._update_whatif()
+        return {"recommendation": self._advice_html(advice),
+                "status": self._status_html(notes, s),
+                "method": self._method_html(s, tol, screen_ok), "thresholds": thr,
+                "polar_args": (s, i["course_deg"], i["speed_kn"], i["wave_from_deg"], advice,
+                               bands, title)}
 
     def update_whatif(self):
         """The two-GM comparison and the smallest safe GM at the current course and speed."""
@@ -478,7 +518,8 @@ class BridgeDashboard:
         lines = a.text.split("\n")
         head = f"<div class='{css}' style='font-size:1.1em'><b>{_esc(lines[0])}</b></div>"
         rest = "".join(f"<div>{_esc(x)}</div>" for x in lines[1:])
-        return (f"<div role='status' data-status='{a.status}'>{head}{rest}</div>")
+        return (f"<div role='status' data-status='{a.status}' data-rev='{self.rev}' "
+                f"data-zone='{_esc(ZONE_NAMES[a.zone])}'>{head}{rest}</div>")
 
     def _legend_html(self, pal):
         rows = []
@@ -507,7 +548,9 @@ class BridgeDashboard:
             f"{_esc(', '.join(g.loadings))}</div>")
         level = "error" if any(n.level == "error" for n in notes) else (
             "warning" if any(n.level == "warning" for n in notes) else "ok")
-        return f"<div role='alert' data-level='{level}'>{''.join(parts)}</div>"
+        in_range = s is not None and bool(s.in_range)
+        return (f"<div role='alert' data-level='{level}' data-rev='{getattr(self, 'rev', 0)}' "
+                f"data-in-range='{int(in_range)}'>{''.join(parts)}</div>")
 
     def _method_html(self, s, tol, screen_ok):
         g = self.guide

@@ -33,6 +33,13 @@ OVERLAY = {"day": "#1f4e99", "dusk": "#5b7bb0", "night": "#2e3f5c"}
 OWN = {"day": "#000000", "dusk": "#d0d0d0", "night": "#7a7a7a"}
 OPTION = {"day": "#1b7a1b", "dusk": "#4f9a4f", "night": "#2f5a2f"}
 
+SCREEN_SLOTS = 8
+"""Rows of the Circ.1228 overlay source, always all present: two branches each of TE near TR/2,
+TE near TR and successive high waves, the surf-riding cone, one spare. Unused rows are
+degenerate, invisible triangles. BokehJS rejects a patches source whose number of polygons
+shrinks in the same document patch as other changes (``Out of bounds: 0 <= 0 < 0`` from its
+ragged arrays, seen in chromium on GM below the cube); a fixed row count never shrinks."""
+
 
 def _hatch(z):
     h = HATCH[int(z)]
@@ -96,9 +103,9 @@ class PolarPlot:
         self.compass = ColumnDataSource({"x0": [], "y0": [], "x1": [], "y1": [], "lx": [],
                                          "ly": [], "text": [], "align": []},
                                         name=f"{prefix}-compass")
-        self.screen = ColumnDataSource({"xs": [], "ys": [], "dash": [], "hatch": [],
-                                        "lx": [], "ly": [], "text": []},
-                                       name=f"{prefix}-screening")
+        self.screen = ColumnDataSource(self._screen_data([]), name=f"{prefix}-screening")
+        self.meta = ColumnDataSource({"rev": [0], "in_range": [0], "own_zone": ["no data"]},
+                                     name=f"{prefix}-meta")
         self.own = ColumnDataSource({"x0": [], "y0": [], "x": [], "y": [], "angle": [],
                                      "text": []}, name=f"{prefix}-own")
         self.options = ColumnDataSource({"x": [], "y": [], "xo": [], "yo": [], "text": []},
@@ -125,8 +132,9 @@ class PolarPlot:
         self.cell_text = p.text(x="x", y="y", text="text", text_font_size="9px",
                                 text_font_style="bold", text_align="center",
                                 text_baseline="middle", source=self.labels)
-        self.screen_patches = p.patches(xs="xs", ys="ys", fill_alpha=0.08, line_width=1.6,
-                                        line_dash="dash", hatch_pattern="hatch", hatch_alpha=0.35,
+        self.screen_patches = p.patches(xs="xs", ys="ys", fill_alpha="fill_alpha",
+                                        line_alpha="alpha", line_width=1.6, line_dash="dash",
+                                        hatch_pattern="hatch", hatch_alpha="hatch_alpha",
                                         hatch_scale=10, source=self.screen)
         self.screen_text = p.text(x="lx", y="ly", text="text", text_font_size="10px",
                                   text_align="left", text_baseline="middle", source=self.screen)
@@ -236,7 +244,7 @@ class PolarPlot:
 
     # ------------------------------------------------------------------------------------
     def update(self, pslice, course_deg, speed_kn, wave_from_deg, advice=None, bands=None,
-               title=""):
+               title="", rev=0):
         """Redraw from a :class:`polarguide.guidance.PolarSlice` (one data push per source).
 
         Parameters
@@ -249,6 +257,10 @@ class PolarPlot:
         bands : list of dict, optional
             :func:`polarguide.guidance.circ1228_bands`; None hides the overlay.
         title : str
+        rev : int
+            Revision of the inputs drawn, written last into ``<prefix>-meta`` (with the
+            own-ship zone) so that a browser can tell that the polar and the text panes
+            show the same inputs.
         """
         pal = PALETTES[self.palette]
         self.fig.title.text = title
@@ -283,6 +295,12 @@ class PolarPlot:
                 opts["yo"].append(y0)
                 opts["text"].append(str(n))
         _push(self.options, opts)
+        own_zone = NO_DATA
+        if ok:
+            own_zone = int(pslice.zone_at(
+                speed_kn, float(units.wave_heading_from_true(course_deg, wave_from_deg))))
+        self.meta.data = {"rev": [int(rev)], "in_range": [int(bool(pslice.in_range))],
+                          "own_zone": [ZONE_NAMES[own_zone]]}
 
     def _cell_data(self, s, wave_from_deg, pal):
         """Wedge columns (numeric ones as arrays) and the sparse label columns."""
@@ -377,7 +395,9 @@ class PolarPlot:
         return d
 
     def _screen_data(self, bands):
-        d = {"xs": [], "ys": [], "dash": [], "hatch": [], "lx": [], "ly": [], "text": []}
+        """Overlay rows: one per band drawn, padded to :data:`SCREEN_SLOTS` invisible rows."""
+        d = {"xs": [], "ys": [], "dash": [], "hatch": [], "lx": [], "ly": [], "text": [],
+             "alpha": [], "fill_alpha": [], "hatch_alpha": []}
         R = self.radius
         for b in bands:
             poly = _band_polygon(b["y_lo"], b["y_hi"], R, cone=b["cone"])
@@ -392,6 +412,16 @@ class PolarPlot:
             d["lx"].append(float(np.sqrt(max(R**2 - ymid**2, 0.0))) + 0.02 * R)
             d["ly"].append(float(ymid))
             d["text"].append(st["short"])
+            d["alpha"].append(1.0)
+            d["fill_alpha"].append(0.08)
+            d["hatch_alpha"].append(0.35)
+        for k in d:
+            del d[k][SCREEN_SLOTS:]
+        while len(d["xs"]) < SCREEN_SLOTS:             # invisible, zero-area filler rows
+            for k, v in (("xs", [0.0, 0.0, 0.0]), ("ys", [0.0, 0.0, 0.0]), ("dash", "solid"),
+                         ("hatch", " "), ("lx", 0.0), ("ly", 0.0), ("text", ""),
+                         ("alpha", 0.0), ("fill_alpha", 0.0), ("hatch_alpha", 0.0)):
+                d[k].append(list(v) if isinstance(v, list) else v)
         return d
 
 
