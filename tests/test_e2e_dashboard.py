@@ -168,3 +168,191 @@ def test_corrupt_cube_gives_a_clear_page(page, tmp_path):
     expect(status).to_contain_text("ERROR")
     expect(status).to_contain_text("not a readable netCDF")
     expect(page.get_by_text("Traceback")).to_have_count(0)
+
+
+# ----------------------------------------------------------------------------------------------
+# issue 12: the words never contradict the polar, on the shipped demo cube and a synthetic one
+JS_DOC = "Bokeh.documents[0]"
+JS_META = f"{JS_DOC}.get_model_by_name('polar-meta')"
+JS_STATE = f"""() => {{
+  const doc = {JS_DOC};
+  const cells = doc.get_model_by_name('polar-cells').data;
+  const own = doc.get_model_by_name('polar-own').data;
+  const meta = doc.get_model_by_name('polar-meta').data;
+  const rank = {{'safe': 0, 'caution': 1, 'no data': 2, 'danger': 3, 'capsize risk': 4}};
+  let ownZone = 'no data';
+  if (own.x.length > 0) {{
+    const r = Math.hypot(own.x[0], own.y[0]);
+    const th = Math.atan2(own.y[0], own.x[0]);
+    const eps = 1e-6, tau = 2 * Math.PI;
+    let best = -1;
+    for (let i = 0; i < cells.zone.length; i++) {{
+      if (r < cells.inner[i] - eps || r > cells.outer[i] + eps) continue;
+      const span = ((cells.end[i] - cells.start[i]) % tau + tau) % tau;
+      const off = ((th - cells.start[i]) % tau + tau) % tau;
+      if (!(off <= span + eps || off >= tau - eps)) continue;
+      if (rank[cells.zone[i]] > best) {{ best = rank[cells.zone[i]]; ownZone = cells.zone[i]; }}
+    }}
+  }}
+  const zones = Array.from(cells.zone);
+  return {{rev: meta.rev[0], in_range: meta.in_range[0], meta_zone: meta.own_zone[0],
+           own_zone: ownZone, all_nodata: zones.every(z => z === 'no data'),
+           any_safe: zones.some(z => z === 'safe'), all_safe: zones.every(z => z === 'safe')}};
+}}"""
+
+
+def _pane(page, css):
+    """(data-rev, attributes, text) of a text pane (Panel renders it in a shadow root)."""
+    el = page.locator(f".{css} [data-rev]").first
+    return {"rev": int(el.get_attribute("data-rev")), "zone": el.get_attribute("data-zone"),
+            "status": el.get_attribute("data-status"), "level": el.get_attribute("data-level"),
+            "in_range": el.get_attribute("data-in-range"), "text": el.inner_text()}
+
+
+def _rev(page):
+    return _pane(page, "pg-recommendation")["rev"]
+
+
+def _settled(page, after_rev, errors, timeout_s=20.0):
+    """Wait until the polar and both panes show one revision newer than ``after_rev``."""
+    t0 = time.monotonic()
+    while True:
+        assert errors == [], f"page errors: {errors}"
+        st = page.evaluate(JS_STATE)
+        rec, status = _pane(page, "pg-recommendation"), _pane(page, "pg-status")
+        if st["rev"] > after_rev and st["rev"] == rec["rev"] == status["rev"]:
+            time.sleep(0.3)                      # nothing newer still on its way
+            st2 = page.evaluate(JS_STATE)
+            if st2["rev"] == st["rev"] and _rev(page) == st["rev"]:
+                return st, rec, status
+        if time.monotonic() - t0 > timeout_s:
+            raise AssertionError(f"polar rev {st['rev']}, recommendation rev {rec['rev']}, "
+                                 f"status rev {status['rev']} (after {after_rev}): the page "
+                                 f"never came to agree")
+        time.sleep(0.1)
+
+
+def _agree(page, errors, after_rev):
+    """The advice and the status say what the polar shows; returns the settled state."""
+    st, rec, status = _settled(page, after_rev, errors)
+    assert st["own_zone"] == st["meta_zone"] == rec["zone"], (st, rec["zone"], rec["text"])
+    if not st["in_range"]:
+        assert st["all_nodata"], "outside the cube, yet a cell carries a zone"
+        assert "NOT ASSESSED" in rec["text"] and "safe water" not in rec["text"]
+        assert status["in_range"] == "0" and "outside the cube" in status["text"]
+        assert "Inputs within the cube" not in status["text"]
+    else:
+        assert status["in_range"] == "1"
+    if rec["zone"] == "safe":
+        assert rec["status"] == "no_change" and "No change needed" in rec["text"]
+    else:
+        assert "No change needed" not in rec["text"] and "safe water (" not in rec["text"]
+    if rec["status"] == "no_safe_option":
+        assert not st["any_safe"] or rec["zone"] != "safe"
+    return st, rec, status
+
+
+def _step(page, errors, css, value):
+    before = _rev(page)
+    try:
+        same = float(page.locator(f".{css} input").input_value()) == float(value)
+    except ValueError:
+        same = False
+    _enter(page, css, value)
+    return _agree(page, errors, before - 1 if same else before)   # no change, no new revision
+
+
+def _open(page, url):
+    errors = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.goto(url)
+    page.wait_for_function(JS_READY)
+    page.wait_for_function(f"() => {JS_META} && {JS_META}.data.rev[0] > 0")
+    return errors
+
+
+def _scenario(page, url, guide):
+    """Every input kind of issue 12 against one cube; ``guide`` picks the cube's own values."""
+    from polarguide.zones import SAFE
+
+    errors = _open(page, url)
+    _agree(page, errors, 0)
+    g0, g1 = float(guide.gm_m[0]), float(guide.gm_m[-1])
+    h1 = float(guide.hs_m[-1])
+    t0, t1 = float(guide.tp_s[0]), float(guide.tp_s[-1])
+    gm_mid = float(guide.gm_m[(guide.gm_m.size - 1) // 2])
+    st, rec, _ = _step(page, errors, "pg-gm-input", round(g0 - 0.1, 2))     # GM below
+    assert not st["in_range"] and "GM" in _pane(page, "pg-status")["text"]
+    st, rec, _ = _step(page, errors, "pg-hs-input", h1 + 1.0)               # still outside
+    assert not st["in_range"]
+    st, rec, _ = _step(page, errors, "pg-gm-input", gm_mid)                 # Hs above, GM in
+    assert not st["in_range"] and "Hs" in _pane(page, "pg-status")["text"]
+    st, rec, _ = _step(page, errors, "pg-hs-input", float(guide.hs_m[0]))
+    assert st["in_range"]
+    st, rec, _ = _step(page, errors, "pg-gm-input", round(g1 + 0.3, 2))    # GM above
+    assert not st["in_range"]
+    _step(page, errors, "pg-gm-input", gm_mid)
+    st, rec, _ = _step(page, errors, "pg-tp-input", t1 + 2.0)               # Tp above
+    assert not st["in_range"] and "Tp" in _pane(page, "pg-status")["text"]
+    st, rec, _ = _step(page, errors, "pg-tp-input", max(t0 - 2.0, 1.0))    # Tp below
+    assert not st["in_range"]
+    # an all-safe polar, found in the cube itself
+    pick = next((ld, gm, hs, tp) for ld in guide.loadings for gm in guide.gm_m
+                for hs in guide.hs_m for tp in guide.tp_s
+                if (guide.query(ld, gm, hs, tp).cell_zones() == SAFE).all())
+    _step(page, errors, "pg-gm-input", float(pick[1]))
+    _step(page, errors, "pg-hs-input", float(pick[2]))
+    st, rec, _ = _step(page, errors, "pg-tp-input", float(pick[3]))
+    if pick[0] == guide.loadings[0]:
+        assert st["all_safe"] and rec["zone"] == "safe"
+    # a loading change
+    before = _rev(page)
+    other = guide.loadings[-1] if guide.loadings[-1] != pick[0] else guide.loadings[0]
+    page.locator(".pg-loading-select select").select_option(other)
+    _agree(page, errors, before)
+    # danger everywhere, no safe option (thresholds below every tabulated roll)
+    _step(page, errors, "pg-hs-input", h1)
+    _step(page, errors, "pg-danger-input", 0.9)
+    st, rec, _ = _step(page, errors, "pg-caution-input", 0.5)
+    assert rec["zone"] in ("danger", "capsize risk") and rec["status"] == "no_safe_option"
+    assert not st["any_safe"]
+    _step(page, errors, "pg-caution-input", 15)
+    _step(page, errors, "pg-danger-input", 25)
+    # rapid successive inputs: the page ends on the last one, and agrees with itself
+    before = _rev(page)
+    for v in (round(g0 - 0.2, 2), gm_mid, round(g1 + 0.5, 2), round(g0 - 0.3, 2)):
+        box = page.locator(".pg-gm-input input")
+        box.fill(str(v))
+        box.press("Enter")
+    st, rec, status = _agree(page, errors, before)
+    t_end = time.monotonic() + 10
+    while page.evaluate(JS_STATE)["in_range"] and time.monotonic() < t_end:
+        time.sleep(0.1)
+    st, rec, status = _agree(page, errors, before)
+    assert not st["in_range"] and "NOT ASSESSED" in rec["text"]
+    assert errors == [], f"page errors: {errors}"
+
+
+@pytest.fixture(scope="module")
+def served_demo():
+    from polarguide.cubeio import resolve_cube_path
+
+    try:
+        path = resolve_cube_path("demo")
+    except Exception as exc:  # pragma: no cover - installation without the demo cube
+        pytest.skip(f"the shipped demo cube is not available: {exc}")
+    return _serve(path).url, path
+
+
+def test_demo_cube_text_agrees_with_polar(page, served_demo):
+    from polarguide import guidance
+
+    url, path = served_demo
+    _scenario(page, url, guidance.load_guide(path))
+
+
+def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
+    from polarguide import guidance
+
+    cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
+    _scenario(page, _serve(cube).url, guidance.load_guide(cube))

@@ -106,6 +106,7 @@ class PolarPlot:
         self.screen = ColumnDataSource(self._screen_data([]), name=f"{prefix}-screening")
         self.meta = ColumnDataSource({"rev": [0], "in_range": [0], "own_zone": ["no data"]},
                                      name=f"{prefix}-meta")
+        self.fig.tags = [self.meta]           # in the document without a glyph
         self.own = ColumnDataSource({"x0": [], "y0": [], "x": [], "y": [], "angle": [],
                                      "text": []}, name=f"{prefix}-own")
         self.options = ColumnDataSource({"x": [], "y": [], "xo": [], "yo": [], "text": []},
