@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 
 import polarguide
+from polarguide import cli_check
 from polarguide import criteria as C
 from polarguide.constants import G
 from polarguide.errors import InputError
@@ -360,7 +361,7 @@ def test_nonpositive_gm(demo):
 def test_cli_subparser(demo, capsys):
     parser = argparse.ArgumentParser(prog="polarguide")
     sub = parser.add_subparsers(dest="command")
-    C.add_subparser(sub)
+    cli_check.add_subparser(sub)
     args = parser.parse_args(["check", "demo", "--loading", "full load", "--no-c2", "--json"])
     assert args.func(args) == 0
     out = json.loads(capsys.readouterr().out)

@@ -379,12 +379,12 @@ def build_parser() -> argparse.ArgumentParser:
     ci.add_argument("--json", action="store_true")
     ci.set_defaults(func=cmd_cube_info)
 
-    from . import criteria, gridimport, sheets
+    from . import cli_check, gridimport, sheets
     from .dashboard import server
 
     server.add_subparser(sub)
     sheets.add_subparser(sub)
-    criteria.add_subparser(sub)
+    cli_check.add_subparser(sub)
     s = sub.add_parser("ship", help="ship file tools")
     ssub = s.add_subparsers(dest="ship_command", metavar="SHIPCOMMAND")
     gridimport.add_subparser(ssub)
