@@ -1,23 +1,31 @@
 """Benchmark: the standard cube of the demo ship (data/grids/standard.toml).
 
-2 loadings x 5 GM x 6 Hs x 8 Tp x 13 speeds x 13 headings, 5 realisations of 1800 s at the cube's
-time step. Prints the wall time, cells per second and case-steps per second of the whole cube on
+2 loadings x 5 GM x 6 Hs x 8 Tp x 13 speeds x 13 headings with the grid's own simulation
+settings (issue 10: short-crested seas, 4..22 realisations per cell by adaptive effort, each 1800 s
+of warm-up plus a 1 h exposure, dt 0.5 s). Prints the wall time, cells per second and case-steps per second of the whole cube on
 a 2-worker local cluster, and the efficiency from 1 to 2 workers measured in the same run on a
 slice of the same grid (8 of its 48 sea states), each on a cluster that is already running and
 warmed up, so that cluster start-up (a few seconds, once per build) is not counted as scaling loss.
 Goals on this 2-core machine: whole standard cube in 15 minutes or less, scaling efficiency 0.8
 or more.
 
-Run:  python benchmarks/bench_cube.py [--quick]   (--quick: a smaller slice only, under a minute)
+The realisations actually simulated are read back from the cube's ``n_realizations``, so the
+case-steps per second count only what ran.
+
+Run:  python benchmarks/bench_cube.py [--quick] [--no-scaling]
+(--quick: a smaller slice only; --no-scaling: the standard cube only)
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+import xarray as xr
 from dask.distributed import LocalCluster
 
 from polarguide.cube import build_cube, load_grid
@@ -51,20 +59,18 @@ def timed_on_cluster(n_workers, grid, out):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="a smaller scaling slice only")
+    ap.add_argument("--no-scaling", action="store_true", help="skip the 1- vs 2-worker slice")
     args = ap.parse_args()
+    print(f"load average before: {os.getloadavg()}")
     ship = load_ship("demo")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         sl = tmp / "slice.toml"
         sl.write_text(slice_grid(args.quick))
         g = load_grid(sl, ship)
-        t1 = timed_on_cluster(1, sl, tmp / "w1.nc")
-        t2 = timed_on_cluster(2, sl, tmp / "w2.nc")
-        eff = t1 / (2 * t2)
-        print(f"slice: cells={g.n_cells} cases={g.n_cases} steps/case={g.n_steps} "
-              f"sea_states={g.hs_m.size * g.tp_s.size}")
-        print(f"slice_1_worker_s={t1:.1f} slice_2_workers_s={t2:.1f} "
-              f"scaling_efficiency={eff:.2f} (goal >= 0.8)")
+        eff = float("nan")
+        if not args.no_scaling:
+            eff = _scaling(g, sl, tmp)
         if args.quick:
             return
         std = data_dir() / "grids" / "standard.toml"
@@ -72,10 +78,26 @@ def main():
         t0 = time.perf_counter()
         build_cube("demo", std, tmp / "standard.nc", workers=2, progress=False)
         t = time.perf_counter() - t0
-        print(f"standard: cells={gs.n_cells} cases={gs.n_cases} steps/case={gs.n_steps} "
-              f"(including cluster start-up)")
+        with xr.open_dataset(tmp / "standard.nc") as ds:
+            n_real = int(ds["n_realizations"].sum())
+            hist = np.bincount(ds["n_realizations"].values.ravel())
+        print(f"standard: cells={gs.n_cells} realisations={n_real} "
+              f"(per cell: {dict((int(i), int(c)) for i, c in enumerate(hist) if c)}) "
+              f"steps/realisation={gs.n_steps} (including cluster start-up)")
         print(f"standard_wall_s={t:.1f} (goal <= 900) cells_per_s={gs.n_cells / t:.1f} "
-              f"case_steps_per_s={gs.n_cases * gs.n_steps / t:.3g} scaling_efficiency={eff:.2f}")
+              f"case_steps_per_s={n_real * gs.n_steps / t:.3g} scaling_efficiency={eff:.2f}")
+
+
+def _scaling(g, sl, tmp):
+    """Slice wall time on 1 and on 2 warmed-up workers; returns the efficiency."""
+    t1 = timed_on_cluster(1, sl, tmp / "w1.nc")
+    t2 = timed_on_cluster(2, sl, tmp / "w2.nc")
+    eff = t1 / (2 * t2)
+    print(f"slice: cells={g.n_cells} most_realisations={g.n_cases} steps/realisation="
+          f"{g.n_steps} sea_states={g.hs_m.size * g.tp_s.size}")
+    print(f"slice_1_worker_s={t1:.1f} slice_2_workers_s={t2:.1f} "
+          f"scaling_efficiency={eff:.2f} (goal >= 0.8)")
+    return eff
 
 
 if __name__ == "__main__":

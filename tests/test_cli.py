@@ -41,7 +41,7 @@ def test_hydrostatics_json_contract(capsys):
     (["hydrostatics", "demo", "--loading", "full load", "--heel", "0,abc"], "--heel"),
     (["hydrostatics", "demo", "--loading", "full load", "--wave-length", "262"], "--wave-height"),
     (["simulate", "demo", "--loading", "full load", "--speed-kn", "5", "--heading-deg", "270",
-      "--hs", "5", "--tp", "12"], "heading_deg"),
+      "--hs", "5", "--tp", "12"], "--heading-deg"),
     (["simulate", "demo", "--loading", "full load", "--speed-kn", "5", "--heading-deg", "180"],
      "exactly one"),
     (["simulate", "demo", "--loading", "full load", "--forced-heave", "1"], "AMP_M,OMEGA_RAD_S"),

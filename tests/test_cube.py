@@ -76,11 +76,19 @@ def test_cube_schema_units_and_provenance(tiny_cube, demo):
     assert ds.attrs["ship_sha256"] == demo.sha256
     assert ds.attrs["realizations"] == 2
     roll = ds["max_roll_deg"].values
-    assert np.all(roll >= 0.99) and np.all(roll < 90)
+    # every run starts at rest: the short-crested sea alone rolls the ship, at 0 and 180 deg too
+    assert np.all(roll > 0.01) and np.all(roll < 90)
     p = ds["p_exceed"].values
+    pu = ds["p_exceed_upper"].values
     assert np.all((p >= 0) & (p <= 1))
+    assert np.all(pu >= p) and np.all(pu <= 1)
     # exceedance of a higher threshold is never more likely
     assert np.all(p[..., 1] <= p[..., 0])
+    assert np.all(ds["n_realizations"].values == 2)
+    assert np.all(ds["p_capsize_upper"].values >= ds["p_capsize"].values)
+    for key in ("exposure_s", "confidence", "zone_definition", "warmup_s", "spreading"):
+        assert key in ds.attrs, key
+    assert ds.attrs["exposure_s"] == 200.0 and ds.attrs["warmup_s"] == 100.0
     # natural roll period falls with GM
     tphi = ds["natural_roll_period_s"].values[0]
     assert tphi[1] < tphi[0]
@@ -160,6 +168,69 @@ def test_embedded_demo_cube_is_reproducible_by_its_command(tmp_path):
     build_cube("demo", grid, out, in_process=True, progress=False)
     new = open_cube(out)
     ref = shipped.sel(loading=["full load"], gm_m=[1.5], hs_m=[10.0], tp_s=[13.0])
-    assert np.array_equal(new["max_roll_deg"].values, ref["max_roll_deg"].values)
-    assert np.array_equal(new["p_capsize"].values, ref["p_capsize"].values)
+    for v in ("max_roll_deg", "p_capsize", "p_exceed_upper", "n_realizations"):
+        assert np.array_equal(new[v].values, ref[v].values), v
     assert float(ref["max_roll_deg"].max()) > 15.0     # a sea state with parametric roll
+
+
+def test_grid_new_simulation_keys(tmp_path, demo):
+    base = TINY.read_text().replace("duration_s = 300\n", "").replace("realizations = 2\n", "")
+    p = tmp_path / "g.toml"
+    p.write_text(base.replace("[simulation]", "[simulation]\nexposure_h = 0.5\nwarmup_s = 120\n"
+                              "spreading_s = 25\nrealizations_min = 3\nrealizations_max = 9\n"
+                              "confidence = 0.95"))
+    g = load_grid(p, demo)
+    assert (g.exposure_s, g.warmup_s, g.duration_s) == (1800.0, 120.0, 1920.0)
+    assert g.spreading_s == 25 and g.confidence == 0.95
+    assert g.schedule() == [3, 5, 9] and g.adaptive
+    p.write_text(base.replace("[simulation]", "[simulation]\nlong_crested = true"))
+    g = load_grid(p, demo)
+    assert g.long_crested and g.realizations_min == 4 and g.realizations_max == 22
+    # an older grid: duration_s alone sets the simulated time, the warm-up is a third of it
+    g = load_grid(TINY, demo)
+    assert (g.duration_s, g.warmup_s, g.exposure_s) == (300.0, 100.0, 200.0)
+    assert g.realizations_min == g.realizations_max == 2
+    for extra, key in (("long_crested = true\nspreading_s = 4", "simulation.spreading_s"),
+                       ("realizations = 3\nrealizations_min = 2", "simulation.realizations"),
+                       ("realizations_min = 5\nrealizations_max = 3", "realizations_max"),
+                       ("exposure_h = 1\nduration_s = 100", "simulation.duration_s"),
+                       ("spreading_s = -1", "simulation.spreading_s"),
+                       ("confidence = 1.5", "simulation.confidence")):
+        p.write_text(base.replace("[simulation]", "[simulation]\n" + extra))
+        with pytest.raises(GridFileError, match=key):
+            load_grid(p, demo)
+
+
+def test_adaptive_effort_adds_realisations_only_where_the_verdict_is_unclear(demo):
+    """run_sea_state: cells below the most realisations have a clear verdict at their count;
+    cells at the most were unclear at the round before (recomputed from the stored maxima)."""
+    from polarguide import exposure
+    from polarguide.cube import Grid, _specs, run_sea_state
+
+    # zone angles of 1 and 2 deg make a short run hold both kinds of cell (a regression
+    # of this sea state: some cells exceed both angles in every realisation, some do not)
+    grid = Grid(loadings=("full load",), gm_m=np.array([1.0, 1.5]), hs_m=np.array([10.0]),
+                tp_s=np.array([15.0]), speed_kn=np.array([0.0, 6.0]),
+                heading_deg=np.array([0.0, 90.0, 180.0]), duration_s=900.0, warmup_s=300.0,
+                exposure_s=600.0, realizations_min=3, realizations_max=8, dt_s=0.5,
+                caution_deg=1.0, danger_deg=2.0)
+    _, _, specs = _specs(demo, grid, parallel=False)
+    res = run_sea_state(specs[0])
+    roll = np.rad2deg(res["max_roll_rad"][0])
+    cap = res["capsized"][0]
+    n = np.isfinite(roll).sum(axis=-1)
+    sched = grid.schedule()
+    assert set(np.unique(n)) <= set(sched)
+    assert n.min() < n.max(), "the sea state should hold clear and unclear cells"
+    angles = [grid.caution_deg, grid.danger_deg]
+    assert np.all(np.isnan(res["max_roll_rad"][0][n == sched[0]][:, sched[0]:]))
+    for idx in np.ndindex(n.shape):
+        done = n[idx]
+        k, nn, _ = exposure.exceedance_counts(roll[idx][:done], cap[idx][:done], angles)
+        unclear_now = exposure.verdict_unclear(k, nn).any()
+        if done < sched[-1]:
+            assert not unclear_now, idx
+        prev = sched[sched.index(done) - 1] if done > sched[0] else None
+        if prev is not None:
+            k, nn, _ = exposure.exceedance_counts(roll[idx][:prev], cap[idx][:prev], angles)
+            assert exposure.verdict_unclear(k, nn).any(), idx

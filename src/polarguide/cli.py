@@ -182,9 +182,7 @@ def cmd_simulate(args):
         if args.model not in ("1.5dof",):
             raise InputError("irregular seas run with --model 1.5dof", field="--model",
                              value=args.model)
-        out = S.simulate_case(ship, args.loading, args.gm, _positive(args.hs, "--hs"),
-                              _positive(args.tp, "--tp"), args.speed_kn, args.heading_deg,
-                              duration_s=duration or 1800.0, seed=args.seed)
+        out = _irregular(ship, args, duration)
     elif sea[1]:
         if args.wave_height is None or args.wave_period is None:
             raise InputError("regular waves need both --wave-height and --wave-period",
@@ -221,13 +219,84 @@ def cmd_simulate(args):
     return 0
 
 
+def _irregular(ship, args, duration):
+    """Exposure statistics of an irregular (short-crested, optionally two-system) sea."""
+    from . import exposure
+    from . import simulate as S
+    from .seas import WaveSystem
+    from .zones import DEFAULT_CONFIDENCE, DEFAULT_EXPOSURE_H
+
+    if args.long_crested and args.spreading_s is not None:
+        raise InputError("give --spreading-s or --long-crested, not both", field="--spreading-s",
+                         value=args.spreading_s)
+    spreading = math.inf if args.long_crested else args.spreading_s
+    if spreading is not None and not spreading > 0:
+        raise InputError("must be > 0", field="--spreading-s", value=spreading)
+    swell = [args.swell_hs, args.swell_tp, args.swell_heading_deg]
+    if any(v is not None for v in swell) and any(v is None for v in swell):
+        raise InputError("a second wave system needs --swell-hs, --swell-tp and "
+                         "--swell-heading-deg", field="--swell-hs/--swell-tp/--swell-heading-deg",
+                         value=swell)
+    for flag, v in (("--heading-deg", args.heading_deg), ("--swell-heading-deg",
+                                                         args.swell_heading_deg)):
+        if v is not None and not (math.isfinite(v) and -180 <= v <= 180):
+            raise InputError("must lie in -180..180 (180 = head seas, positive from starboard)",
+                             field=flag, value=v)
+    systems = [WaveSystem(_positive(args.hs, "--hs"), _positive(args.tp, "--tp"),
+                          args.heading_deg, spreading_s=spreading)]
+    if swell[0] is not None:
+        from .seas import DEFAULT_SWELL_SPREADING_S
+
+        systems.append(WaveSystem(_positive(args.swell_hs, "--swell-hs"),
+                                  _positive(args.swell_tp, "--swell-tp"),
+                                  args.swell_heading_deg,
+                                  spreading_s=math.inf if args.long_crested
+                                  else DEFAULT_SWELL_SPREADING_S))
+    if args.exposure_h is not None:
+        exposure_h = _positive(args.exposure_h, "--exposure-h")
+        warmup = exposure.WARMUP_S
+    elif duration:  # --duration alone: the simulated time; warm-up a third of it, at most 1800 s
+        warmup = min(exposure.WARMUP_S, duration / 3.0)
+        exposure_h = (duration - warmup) / 3600.0
+    else:
+        exposure_h, warmup = DEFAULT_EXPOSURE_H, exposure.WARMUP_S
+    n = args.realizations if args.realizations is not None else 10
+    if n < 1:
+        raise InputError("must be >= 1", field="--realizations", value=n)
+    conf = DEFAULT_CONFIDENCE if args.confidence is None else args.confidence
+    if not 0.5 <= conf < 1:
+        raise InputError("must lie in 0.5..1", field="--confidence", value=conf)
+    if not (args.speed_kn >= 0 and math.isfinite(args.speed_kn)):
+        raise InputError("must be >= 0", field="--speed-kn", value=args.speed_kn)
+    phi0 = 0.0 if args.initial_roll_deg is None else args.initial_roll_deg
+    out = S.simulate_statistics(ship, args.loading, args.gm, systems, args.speed_kn,
+                                realizations=n, exposure_h=exposure_h, warmup_s=warmup,
+                                initial_roll_deg=phi0, seed=args.seed,
+                                thresholds_deg=exposure.DEFAULT_THRESHOLDS_DEG,
+                                confidence=conf, record=1)
+    out["max_roll_deg"] = out["most_probable_max_deg"]
+    out["capsized"] = any(r["capsized"] for r in out["realizations"])
+    caps = [r["time_to_capsize_s"] for r in out["realizations"] if r["capsized"]]
+    out["time_to_capsize_s"] = min(caps) if caps else None
+    out["statistic"] = ("max_roll_deg: most probable maximum within the exposure; "
+                        + out["statistic"])
+    from .constants import KNOT
+
+    out["encounter_period_s"] = float(S.peak_encounter_period(
+        args.tp, args.speed_kn * KNOT, math.radians(abs(args.heading_deg))))
+    if "roll_deg" in out:
+        out["roll_deg"] = out["roll_deg"][0]
+    return out
+
+
 def _regular(ship, args, duration):
     from . import simulate as S
 
+    phi0 = {} if args.initial_roll_deg is None else {"initial_roll_deg": args.initial_roll_deg}
     if args.model == "1.5dof":
         return S.simulate_regular(ship, args.loading, args.gm, args.wave_height, args.speed_kn,
                                   args.heading_deg, wave_period_s=args.wave_period,
-                                  duration_s=duration)
+                                  duration_s=duration, **phi0)
     if args.model == "3dof":
         from .roll import threedof
 
@@ -240,7 +309,8 @@ def _regular(ship, args, duration):
     if args.model == "1dof":
         return S.simulate_regular_1dof(ship, args.loading, args.gm, args.wave_height,
                                        args.speed_kn, args.heading_deg,
-                                       wave_period_s=args.wave_period, duration_s=duration)
+                                       wave_period_s=args.wave_period, duration_s=duration,
+                                       **phi0)
     raise InputError("unknown model (1dof, 1.5dof, 3dof)", field="--model", value=args.model)
 
 
@@ -356,6 +426,25 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--wave-period", type=float, help="regular wave period [s]")
     r.add_argument("--forced-heave", metavar="AMP_M,OMEGA_RAD_S",
                    help="calm-water forced heave AMP*cos(OMEGA t), zero speed, free in roll")
+    r.add_argument("--spreading-s", type=float,
+                   help="cos-2s directional spreading parameter of irregular seas (default 10, "
+                        "a wind sea; 25-75 for swell)")
+    r.add_argument("--long-crested", action="store_true",
+                   help="long-crested irregular sea (no spreading)")
+    r.add_argument("--realizations", type=int,
+                   help="independent realisations of an irregular sea (default 10)")
+    r.add_argument("--exposure-h", type=float,
+                   help="exposure time of the statistics, after a 1800 s warm-up (default 1) [h]")
+    r.add_argument("--initial-roll-deg", type=float,
+                   help="initial heel at rest (irregular default 0: the sea alone; regular 5) "
+                        "[deg]")
+    r.add_argument("--confidence", type=float,
+                   help="one-sided confidence of the Clopper-Pearson bounds (default 0.9)")
+    r.add_argument("--swell-hs", type=float, help="second wave system (swell): Hs [m]")
+    r.add_argument("--swell-tp", type=float, help="second wave system: peak period [s]")
+    r.add_argument("--swell-heading-deg", type=float,
+                   help="second wave system: heading, signed -180..180, positive from "
+                        "starboard [deg]")
     r.add_argument("--model", default="1.5dof", choices=["1dof", "1.5dof", "3dof"])
     r.add_argument("--duration", type=float, help="simulated time [s]")
     r.add_argument("--out", help="time series file (.csv or .nc)")

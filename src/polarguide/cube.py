@@ -32,7 +32,16 @@ MODELS = ("1.5dof",)
 
 _GRID_KEYS = {"loadings", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg"}
 _SIM_KEYS = {"model", "duration_s", "realizations", "seed", "thresholds_deg", "dt_s",
-             "spectrum", "gamma", "quantile"}
+             "spectrum", "gamma", "quantile", "spreading_s", "long_crested", "exposure_h",
+             "warmup_s", "confidence", "p_limit", "realizations_min", "realizations_max",
+             "caution_deg", "danger_deg"}
+
+DEFAULT_REALIZATIONS_MIN = 4
+"""Fewest realisations of a cell (adaptive effort). [-]"""
+
+DEFAULT_REALIZATIONS_MAX = 22
+"""Most realisations of a cell: the fewest event-free ones whose 90 % upper bound falls below
+10 % (:func:`polarguide.zones.realizations_for_clear_safe`), so a cell can be shown safe. [-]"""
 
 
 @dataclass(frozen=True)
@@ -54,6 +63,15 @@ class Grid:
     spectrum: str = "jonswap"
     gamma: float = 3.3
     quantile: float = 0.9
+    spreading_s: float = 10.0
+    exposure_s: float = 3600.0
+    warmup_s: float = 600.0
+    confidence: float = 0.9
+    p_limit: float = 0.1
+    realizations_min: int = 5
+    realizations_max: int = 5
+    caution_deg: float = 15.0
+    danger_deg: float = 25.0
     text: str = ""
     source: str = ""
 
@@ -64,11 +82,26 @@ class Grid:
 
     @property
     def n_cases(self) -> int:
-        return self.n_cells * self.realizations
+        """Realisations if every cell took the most. [-]"""
+        return self.n_cells * self.realizations_max
 
     @property
     def n_steps(self) -> int:
         return int(round(self.duration_s / self.dt_s))
+
+    @property
+    def long_crested(self) -> bool:
+        return math.isinf(self.spreading_s)
+
+    @property
+    def adaptive(self) -> bool:
+        return self.realizations_max > self.realizations_min
+
+    def schedule(self) -> list:
+        """Realisation counts of the adaptive rounds, e.g. [4, 9, 22]. [-]"""
+        lo, hi = self.realizations_min, self.realizations_max
+        mid = int(round(math.sqrt(lo * hi)))
+        return sorted({lo, mid, hi}) if hi > lo else [lo]
 
     def digest(self) -> str:
         """SHA-256 of what determines the results (axes and simulation settings)."""
@@ -170,15 +203,76 @@ def load_grid(path_or_name, ship=None) -> Grid:
                                 source=src, field=f"simulation.{key}", value=v)
         return int(v) if integer else float(v)
 
-    duration = num("duration_s", 1800.0, 10.0)
+    from . import exposure as X
+    from .seas import DEFAULT_SPREADING_S
+    from .zones import DEFAULT_EXPOSURE_H
+
     dt = num("dt_s", 0.25, 0.01)
+    # exposure and warm-up: exposure_h sets the exposure (duration = warm-up + exposure); an
+    # older grid's duration_s alone sets the simulated time, its warm-up min(600 s, duration/3)
+    if "exposure_h" in s:
+        exposure_s = num("exposure_h", DEFAULT_EXPOSURE_H, 0.01) * 3600.0
+        warm = num("warmup_s", X.WARMUP_S, 0.0)
+        duration = warm + exposure_s
+        if "duration_s" in s and abs(s["duration_s"] - duration) > 1e-6:
+            raise GridFileError(f"duration_s must equal warmup_s + exposure ({duration:g} s) "
+                                "when exposure_h is given; leave it out", source=src,
+                                field="simulation.duration_s", value=s["duration_s"])
+    else:
+        duration = num("duration_s", X.WARMUP_S + DEFAULT_EXPOSURE_H * 3600.0, 10.0)
+        warm = num("warmup_s", min(X.WARMUP_S, duration / 3.0), 0.0)
+        if warm >= duration:
+            raise GridFileError("warm-up must be shorter than the simulated time", source=src,
+                                field="simulation.warmup_s", value=warm)
+        exposure_s = duration - warm
+    if "long_crested" in s and not isinstance(s["long_crested"], bool):
+        raise GridFileError("must be true or false", source=src,
+                            field="simulation.long_crested", value=s["long_crested"])
+    if s.get("long_crested", False):
+        if "spreading_s" in s:
+            raise GridFileError("give spreading_s or long_crested = true, not both", source=src,
+                                field="simulation.spreading_s", value=s["spreading_s"])
+        spreading = math.inf
+    else:
+        spreading = num("spreading_s", DEFAULT_SPREADING_S, 0.0)
+        if spreading <= 0:
+            raise GridFileError("must be > 0", source=src, field="simulation.spreading_s",
+                                value=spreading)
+    if "realizations" in s:
+        if "realizations_min" in s or "realizations_max" in s:
+            raise GridFileError("give realizations (a fixed number) or realizations_min/max "
+                                "(adaptive), not both", source=src,
+                                field="simulation.realizations", value=s["realizations"])
+        r_min = r_max = num("realizations", 5, 1, integer=True)
+    else:
+        r_min = num("realizations_min", DEFAULT_REALIZATIONS_MIN, 1, integer=True)
+        r_max = num("realizations_max", max(DEFAULT_REALIZATIONS_MAX, r_min), 1, integer=True)
+        if r_max < r_min:
+            raise GridFileError(f"must be >= realizations_min ({r_min})", source=src,
+                                field="simulation.realizations_max", value=r_max)
+    conf = num("confidence", 0.9, 0.0)
+    if not 0.5 <= conf < 1:
+        raise GridFileError("must lie in 0.5..1", source=src, field="simulation.confidence",
+                            value=conf)
+    p_lim = num("p_limit", 0.1, 0.0)
+    if not 0 < p_lim < 1:
+        raise GridFileError("must lie in 0..1", source=src, field="simulation.p_limit",
+                            value=p_lim)
+    caution = num("caution_deg", 15.0, 0.0)
+    danger = num("danger_deg", 25.0, 0.0)
+    if not 0 < caution < danger < 90:
+        raise GridFileError("need 0 < caution_deg < danger_deg < 90", source=src,
+                            field="simulation.danger_deg", value=danger)
     if dt > 1.0:
         raise GridFileError("time step above 1 s is too coarse for roll", source=src,
                             field="simulation.dt_s", value=dt)
-    thr = s.get("thresholds_deg", [15.0, 25.0, 40.0])
+    thr = s.get("thresholds_deg", list(X.DEFAULT_THRESHOLDS_DEG))
     if not isinstance(thr, list) or not thr or not all(
             isinstance(x, (int, float)) and not isinstance(x, bool) and 0 < x < 90 for x in thr):
         raise GridFileError("must be a non-empty list of angles in 0..90", source=src,
+                            field="simulation.thresholds_deg", value=thr)
+    if sorted(set(thr)) != list(thr):
+        raise GridFileError("must be strictly increasing", source=src,
                             field="simulation.thresholds_deg", value=thr)
     spectrum = s.get("spectrum", "jonswap")
     if spectrum not in ("jonswap", "bretschneider"):
@@ -189,10 +283,12 @@ def load_grid(path_or_name, ship=None) -> Grid:
         raise GridFileError("must be below 1", source=src, field="simulation.quantile", value=q)
     return Grid(loadings=tuple(loadings), gm_m=gm, hs_m=hs, tp_s=tp, speed_kn=speed,
                 heading_deg=heading, model=model, duration_s=duration,
-                realizations=num("realizations", 5, 1, integer=True),
+                realizations=r_max,
                 seed=num("seed", 1, 0, integer=True), thresholds_deg=tuple(float(x) for x in thr),
-                dt_s=dt, spectrum=spectrum, gamma=num("gamma", 3.3, 1.0), quantile=q, text=text,
-                source=src)
+                dt_s=dt, spectrum=spectrum, gamma=num("gamma", 3.3, 1.0), quantile=q,
+                spreading_s=spreading, exposure_s=exposure_s, warmup_s=warm, confidence=conf,
+                p_limit=p_lim, realizations_min=r_min, realizations_max=r_max,
+                caution_deg=caution, danger_deg=danger, text=text, source=src)
 
 
 def case_seed(base: int, hs, tp, speed_kn, heading_deg, r: int):
@@ -204,8 +300,23 @@ def case_seed(base: int, hs, tp, speed_kn, heading_deg, r: int):
 # ----------------------------------------------------------------------------------------------
 # one task: one sea state, all loadings, GMs, speeds, headings and realisations
 
+SEA_CHUNK = 192
+"""Sea realisations synthesised at once in a task (bounds memory: 2 series of n_t each). [-]"""
+
+
+def _zone_angles(spec, il):
+    """Angles whose verdict drives the adaptive effort of loading ``il``. [deg]"""
+    danger = spec["danger_deg_by_loading"][il]
+    return np.array([spec["caution_deg"], danger])
+
+
 def run_sea_state(spec: dict) -> dict:
-    """Simulate every case of one (Hs, Tp) and return the maxima (runs on Dask workers).
+    """Simulate every cell of one (Hs, Tp) with adaptive effort (runs on Dask workers).
+
+    Each round adds realisations to the cells whose verdict is still unclear (the confidence
+    interval of the exceedance probability of a zone angle straddles the zone limit) until the
+    grid's most; the first round runs the fewest on every cell. The sea of a (speed, heading,
+    realisation) is synthesised once and shared by every loading and GM that needs it.
 
     Parameters
     ----------
@@ -216,37 +327,70 @@ def run_sea_state(spec: dict) -> dict:
     Returns
     -------
     dict
-        ``max_roll_rad`` and ``capsized`` of shape (n_loading, n_gm, n_speed, n_heading, n_r).
+        ``max_roll_rad`` (NaN where not simulated) and ``capsized`` of shape
+        (n_loading, n_gm, n_speed, n_heading, n_max).
     """
-    from .simulate import irregular_drive, run_irregular
+    from . import exposure
+    from .seas import WaveSystem
+    from .simulate import run_irregular, sea_drive
 
     models, params = spec["models"], spec["params"]
-    speeds, headings, nr = spec["speed_kn"], spec["heading_deg"], spec["realizations"]
-    sp, hd, rr = np.meshgrid(np.arange(speeds.size), np.arange(headings.size), np.arange(nr),
-                             indexing="ij")
-    sp, hd, rr = sp.ravel(), hd.ravel(), rr.ravel()
-    seeds = [case_seed(spec["seed"], spec["hs"], spec["tp"], speeds[i], headings[j], r)
-             for i, j, r in zip(sp, hd, rr)]
+    speeds, headings = spec["speed_kn"], spec["heading_deg"]
+    n_ld, n_gm, n_sp, n_hd = len(models), len(params[0]), speeds.size, headings.size
+    schedule = spec["schedule"]
+    n_max = schedule[-1]
+    roll = np.full((n_ld, n_gm, n_sp, n_hd, n_max), np.nan)
+    cap = np.zeros((n_ld, n_gm, n_sp, n_hd, n_max), bool)
+    need = np.ones((n_ld, n_gm, n_sp, n_hd), bool)
+    n_done = 0
     m = models[0]
-    zeta, slope = irregular_drive(m.lpp_m, m.breadth_m, spec["hs"], spec["tp"],
-                                  speeds[sp] * KNOT, np.deg2rad(headings[hd]), seeds,
-                                  spec["duration_s"], spec["dt_s"], spec["spectrum"],
-                                  spec["gamma"])
-    n_ld, n_gm = len(models), len(params[0])
-    roll = np.empty((n_ld, n_gm, sp.size))
-    cap = np.empty((n_ld, n_gm, sp.size), bool)
-    # one batch per (loading, GM): the sea series are shared, only the per-case numbers change
-    for il in range(n_ld):
-        for ig in range(n_gm):
-            plist = [params[il][ig][i] for i in sp]
-            res = run_irregular([models[il]], plist, np.zeros(sp.size, np.int64), zeta, slope,
-                                spec["duration_s"], spec["dt_s"],
-                                parallel=spec.get("parallel", False))
-            roll[il, ig] = res.max_roll
-            cap[il, ig] = res.capsized
-    shape = (n_ld, n_gm, speeds.size, headings.size, nr)
-    return {"i_hs": spec["i_hs"], "i_tp": spec["i_tp"],
-            "max_roll_rad": roll.reshape(shape), "capsized": cap.reshape(shape)}
+    duration, dt, warm = spec["duration_s"], spec["dt_s"], spec["warmup_s"]
+    for n_to in schedule:
+        # sea cases of this round: (speed, heading, r) wanted by some loading/GM
+        want = need.any(axis=(0, 1))
+        sp, hd = np.nonzero(want)
+        rs = np.arange(n_done, n_to)
+        cases = [(i, j, r) for i, j in zip(sp, hd) for r in rs]
+        for c0 in range(0, len(cases), SEA_CHUNK):
+            chunk = cases[c0:c0 + SEA_CHUNK]
+            seeds = [case_seed(spec["seed"], spec["hs"], spec["tp"], speeds[i], headings[j], r)
+                     for i, j, r in chunk]
+            systems = [[WaveSystem(spec["hs"], spec["tp"], float(headings[j]),
+                                   spreading_s=spec["spreading_s"], gamma=spec["gamma"])]
+                       for i, j, r in chunk]
+            zeta, slope = sea_drive(m.lpp_m, m.breadth_m, systems,
+                                    np.array([speeds[i] for i, j, r in chunk]) * KNOT, seeds,
+                                    duration, dt, spec["spectrum"])
+            ci = np.array([c[0] for c in chunk])
+            cj = np.array([c[1] for c in chunk])
+            cr = np.array([c[2] for c in chunk])
+            for il in range(n_ld):
+                for ig in range(n_gm):
+                    sel = np.nonzero(need[il, ig, ci, cj])[0]
+                    if sel.size == 0:
+                        continue
+                    plist = [params[il][ig][ci[k]] for k in sel]
+                    res = run_irregular([models[il]], plist, np.zeros(sel.size, np.int64),
+                                        zeta[sel], slope[sel], duration, dt,
+                                        parallel=spec.get("parallel", False),
+                                        initial_roll_deg=0.0, warmup_s=warm)
+                    roll[il, ig, ci[sel], cj[sel], cr[sel]] = res.max_roll
+                    cap[il, ig, ci[sel], cj[sel], cr[sel]] = res.capsized
+            del zeta, slope
+        n_done = n_to
+        if n_to == n_max:
+            break
+        # verdicts after this round: more realisations only where a zone angle is unclear
+        for il in range(n_ld):
+            k, n, _ = exposure.exceedance_counts(np.rad2deg(roll[il, ..., :n_done]),
+                                                 cap[il, ..., :n_done],
+                                                 _zone_angles(spec, il))
+            unclear = exposure.verdict_unclear(k, n[..., None], spec["p_limit"],
+                                               spec["confidence"]).any(axis=-1)
+            need[il] = unclear
+        if not need.any():
+            break
+    return {"i_hs": spec["i_hs"], "i_tp": spec["i_tp"], "max_roll_rad": roll, "capsized": cap}
 
 
 def _specs(ship, grid: Grid, parallel: bool):
@@ -255,15 +399,25 @@ def _specs(ship, grid: Grid, parallel: bool):
     models = [loading_model(ship, name) for name in grid.loadings]
     params = [[[roll_parameters(ship, m, gm, v * KNOT) for v in grid.speed_kn]
                for gm in grid.gm_m] for m in models]
+    danger = [danger_angle(ship, name, grid) for name in grid.loadings]
     specs = []
     for i, hs in enumerate(grid.hs_m):
         for j, tp in enumerate(grid.tp_s):
             specs.append({"i_hs": i, "i_tp": j, "hs": float(hs), "tp": float(tp),
                           "models": models, "params": params, "speed_kn": grid.speed_kn,
-                          "heading_deg": grid.heading_deg, "realizations": grid.realizations,
+                          "heading_deg": grid.heading_deg, "schedule": grid.schedule(),
                           "seed": grid.seed, "duration_s": grid.duration_s, "dt_s": grid.dt_s,
-                          "spectrum": grid.spectrum, "gamma": grid.gamma, "parallel": parallel})
+                          "warmup_s": grid.warmup_s, "spreading_s": grid.spreading_s,
+                          "spectrum": grid.spectrum, "gamma": grid.gamma, "parallel": parallel,
+                          "caution_deg": grid.caution_deg, "danger_deg_by_loading": danger,
+                          "p_limit": grid.p_limit, "confidence": grid.confidence})
     return models, params, specs
+
+
+def danger_angle(ship, loading_name: str, grid: Grid) -> float:
+    """Danger angle of a loading: its ``max_roll_deg`` (roll limit) if set, else the grid's. [deg]"""
+    ld = ship.loading(loading_name)
+    return float(ld.max_roll_deg) if ld.max_roll_deg is not None else grid.danger_deg
 
 
 def _part_name(i_hs, i_tp):
@@ -389,11 +543,14 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
     """Statistics over realisations and the cube Dataset with CF attributes and provenance."""
     import xarray as xr
 
+    from . import exposure
     from .simulate import peak_encounter_period
+    from .zones import Thresholds, zone_definition_text
 
     n_ld, n_gm = len(models), grid.gm_m.size
+    n_max = grid.schedule()[-1]
     shape = (n_ld, n_gm, grid.hs_m.size, grid.tp_s.size, grid.speed_kn.size,
-             grid.heading_deg.size, grid.realizations)
+             grid.heading_deg.size, n_max)
     roll = np.empty(shape)
     cap = np.empty(shape, bool)
     for i in range(grid.hs_m.size):
@@ -402,24 +559,52 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
                 roll[:, :, i, j] = np.rad2deg(z["max_roll_rad"])
                 cap[:, :, i, j] = z["capsized"]
     thr = np.array(grid.thresholds_deg)
-    p_exc = (roll[..., None] > thr).mean(axis=-2)
+    cap_deg = np.array([[np.rad2deg(params[il][ig][0].capsize_angle_rad) for ig in range(n_gm)]
+                        for il in range(n_ld)])
+    cap_b = np.broadcast_to(cap_deg[:, :, None, None, None, None], roll.shape[:-1])
+    st = exposure.summarise(roll, cap, thr, grid.confidence, cap_b)
     dims = ("loading", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg")
     te = peak_encounter_period(grid.tp_s[:, None, None], grid.speed_kn[None, :, None] * KNOT,
                                np.deg2rad(grid.heading_deg)[None, None, :])
     tphi = np.array([[params[il][ig][0].natural_period_s for ig in range(n_gm)]
                      for il in range(n_ld)])
+    with np.errstate(invalid="ignore"):
+        capped = np.where(cap, cap_b[..., None], roll)
+        q = np.nanquantile(capped, grid.quantile, axis=-1)
     q_attrs = dict(VARIABLE_ATTRS["max_roll_q90_deg"])
-    q_attrs["long_name"] = (f"maximum roll angle, {grid.quantile:.0%} quantile over "
-                            "realisations")
+    q_attrs["long_name"] = (f"maximum roll angle within the exposure, {grid.quantile:.0%} "
+                            "quantile over realisations")
+    exp_h = grid.exposure_s / 3600.0
+    conf = f"{grid.confidence:.0%}"
+    danger = {name: danger_angle(ship, name, grid) for name in grid.loadings}
     ds = xr.Dataset(
         {
-            "max_roll_deg": (dims, roll.mean(axis=-1), {
-                **VARIABLE_ATTRS["max_roll_deg"], "statistic": "mean over realisations of each "
-                "realisation's maximum |roll|"}),
-            "max_roll_q90_deg": (dims, np.quantile(roll, grid.quantile, axis=-1), {
+            "max_roll_deg": (dims, st["mpm_deg"], {
+                **VARIABLE_ATTRS["max_roll_deg"],
+                "long_name": f"most probable maximum roll angle within {exp_h:g} h",
+                "statistic": f"most probable maximum within the {exp_h:g} h exposure: the "
+                "exp(-1) quantile (the Gumbel mode) of the realisations' maxima |roll| after "
+                f"a {grid.warmup_s:g} s warm-up; capsized realisations at the capsize angle"}),
+            "max_roll_q90_deg": (dims, q, {
                 **q_attrs, "statistic": f"quantile {grid.quantile} over realisations"}),
-            "p_exceed": (dims + ("threshold_deg",), p_exc, VARIABLE_ATTRS["p_exceed"]),
-            "p_capsize": (dims, cap.mean(axis=-1), VARIABLE_ATTRS["p_capsize"]),
+            "p_exceed": (dims + ("threshold_deg",), st["p"], {
+                **VARIABLE_ATTRS["p_exceed"],
+                "long_name": f"probability that roll exceeds the threshold within {exp_h:g} h",
+                "statistic": "fraction of realisations whose maximum |roll| within the exposure "
+                "exceeds the threshold (a capsize exceeds every threshold)"}),
+            "p_exceed_upper": (dims + ("threshold_deg",), st["p_upper"], {
+                "units": "1", "long_name": f"one-sided {conf} upper confidence bound of p_exceed",
+                "method": "Clopper-Pearson (beta quantile), independent realisations"}),
+            "p_capsize": (dims, st["p_capsize"], {
+                **VARIABLE_ATTRS["p_capsize"],
+                "long_name": f"probability of capsize within the run ({grid.warmup_s:g} s "
+                f"warm-up and {exp_h:g} h)"}),
+            "p_capsize_upper": (dims, st["p_capsize_upper"], {
+                "units": "1", "long_name": f"one-sided {conf} upper confidence bound of "
+                "p_capsize", "method": "Clopper-Pearson"}),
+            "n_realizations": (dims, st["n"].astype(np.int16), {
+                "units": "1", "long_name": "independent realisations simulated for the cell "
+                f"(adaptive, {grid.realizations_min}..{grid.realizations_max})"}),
             "encounter_period_s": (("tp_s", "speed_kn", "heading_deg"), te,
                                    VARIABLE_ATTRS["encounter_period_s"]),
             "natural_roll_period_s": (("loading", "gm_m"), tphi,
@@ -435,6 +620,20 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
             "threshold_deg": ("threshold_deg", thr, COORD_ATTRS["threshold_deg"]),
         })
     ds.attrs = provenance(ship, grid)
+    rule = Thresholds(caution_deg=grid.caution_deg, danger_deg=grid.danger_deg,
+                      exposure_h=exp_h, confidence=grid.confidence, p_limit=grid.p_limit)
+    ds.attrs.update({
+        "exposure_s": grid.exposure_s, "warmup_s": grid.warmup_s,
+        "confidence": grid.confidence, "p_limit": grid.p_limit,
+        "caution_deg": grid.caution_deg, "danger_deg": grid.danger_deg,
+        "zone_definition": zone_definition_text(rule),
+        "max_roll_deg_by_loading": json.dumps(danger),
+        "spreading": ("long-crested" if grid.long_crested else
+                      f"cos-2s, s = {grid.spreading_s:g}"),
+        "spreading_s": grid.spreading_s if not grid.long_crested else -1.0,
+        "realizations_min": grid.realizations_min, "realizations_max": grid.realizations_max,
+        "realizations_total": int(st["n"].sum()),
+    })
     return ds
 
 

@@ -21,10 +21,13 @@ import numpy as np
 from .zones import (DEFAULT_CONFIDENCE, DEFAULT_P_LIMIT, clopper_pearson_lower,
                     clopper_pearson_upper)
 
-WARMUP_S = 600.0
-"""Discarded start of every realisation: about four roll-decay time constants 1/(zeta w0) of a
-large ship (zeta 0.03-0.05, w0 0.2-0.3 rad/s give 70-170 s) and time for parametric roll to build
-up from the sea's own excitation. [s]"""
+WARMUP_S = 1800.0
+"""Discarded start of every realisation. Roll decays in a few minutes (1/(zeta w0) is 70-170 s
+for zeta 0.03-0.05, w0 0.2-0.3 rad/s), but parametric roll needs longer to build up from the
+sea's own excitation and, once large, sustains itself for a while: on the demo ship (full load,
+GM 1.0 m, Hs 9 m, Tp 14 s, head seas, cos-2s s = 10; 40 realisations of 1 h, measured) the
+chance of exceeding 25 deg was 18/40 from rest against 30/40 from a 5 deg heel after a 600 s
+warm-up, 30/40 against 32/40 after 1800 s and 34/40 against 32/40 after 3600 s. [s]"""
 
 MPM_QUANTILE = float(np.exp(-1.0))
 """Quantile of the exposure maxima taken as the most probable maximum (Gumbel mode). [-]"""

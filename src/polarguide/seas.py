@@ -43,6 +43,10 @@ DEFAULT_SPREADING_S = 10.0
 s_max as Goda recommends it; methods-reference 12a.1, RECALLED, UNVERIFIED). Frequency
 independent here. [-]"""
 
+DEFAULT_SWELL_SPREADING_S = 25.0
+"""Default cos-2s parameter of a second (swell) system: the low end of the 25-75 that
+methods-reference 12a.1 gives for swell (RECALLED, UNVERIFIED). [-]"""
+
 N_COMPONENTS = 1024
 """Wave components per system and realisation (equal energy, stratified). [-]"""
 

@@ -19,10 +19,12 @@ ZONE_NAMES = {SAFE: "safe", CAUTION: "caution", DANGER: "danger", CAPSIZE: "caps
 DEFAULT_CAUTION_DEG = 15.0
 DEFAULT_DANGER_DEG = 25.0
 
-DEFAULT_EXPOSURE_H = 3.0
-"""Exposure time of the zone statements: the conventional duration of a stationary sea state
-(the 3-hour sea states of wave statistics such as IACS Rec.34 and of design practice); a bridge
-watch (4 h) is of the same order, and a master changes course or speed within it. [h]"""
+DEFAULT_EXPOSURE_H = 1.0
+"""Exposure time of the zone statements: one hour, the exposure of the short-term failure
+rates of the IMO second generation criteria (Level 2 dead ship, MSC.1/Circ.1627: 3600 s,
+RECALLED, UNVERIFIED) and the interval at which a bridge watch re-assesses course, speed and the
+sea. A sea state lasts about 3 h and a watch 4 h: the zones speak of the next hour, and the
+cube's grid file may set ``exposure_h = 3`` where the build time allows (README, "Zones"). [h]"""
 
 DEFAULT_CONFIDENCE = 0.90
 """One-sided confidence of the Clopper-Pearson upper bound that the zones use. [-]"""
