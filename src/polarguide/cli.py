@@ -477,6 +477,11 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("ship", help="ship file tools")
     ssub = s.add_subparsers(dest="ship_command", metavar="SHIPCOMMAND")
     gridimport.add_subparser(ssub)
+    from . import meshimport
+    from .monitor import cli as monitor_cli
+
+    meshimport.add_subparser(ssub)
+    monitor_cli.add_subparser(sub)
     return p
 
 

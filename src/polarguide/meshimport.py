@@ -1,0 +1,388 @@
+"""Import a hull surface mesh (STL, OBJ, PLY, OFF, ... via trimesh) as a ship TOML and offsets CSV.
+
+``polarguide ship import-mesh HULL.stl --name NAME --out DIR [--units m|mm|ft] [--scale S]
+[--axes X,Y,Z] [--lpp M] [--x-ap M] [--deck-z M] [--stations N]``
+
+1. reads the mesh with :mod:`trimesh` (any closed or open triangle mesh: one side or both, with
+   or without deck and transom faces);
+2. converts it to ship axes: ``--axes`` names, for the ship's x (forward), y (to port) and z
+   (up), the signed mesh axis that points that way (default ``x,y,z``; for example
+   ``-x,y,z`` for a mesh whose x runs aft, ``x,-z,y`` for a y-up mesh), then multiplies by the
+   unit factor (``--units``: m 1, mm 0.001, ft 0.3048) and by ``--scale``; the lowest point
+   becomes the baseline, the mesh's y = 0 the centre plane (a mesh of both sides that is not
+   centred on y = 0 is centred), and ``x = 0`` is put at ``--x-ap`` (default: the aft end of the
+   mesh);
+3. cuts the triangles at stations (:func:`polarguide.gridimport.station_positions`: denser
+   towards the ends) and takes the outer envelope of each cut (as ``import-grid`` does):
+   horizontal faces (deck, flat bottom) drop out, both sides merge into one half-section from
+   the keel to the top;
+4. continues the topsides vertically to ``--deck-z`` where the mesh stops below it;
+5. writes ``NAME_offsets.csv`` and ``NAME.toml`` atomically, validated as import-grid does.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import gridimport as GI
+from .errors import InputError, ShipFileError
+from .ship import SCHEMA_VERSION, STATION_OVERHANG_FRACTION, load_ship, read_offsets
+
+__all__ = ["UNITS", "parse_axes", "read_mesh", "mesh_triangles", "cut_mesh_sections",
+           "import_mesh", "add_subparser", "run_cli", "main"]
+
+UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048}
+"""Length unit factors to metres (international foot)."""
+
+DEFAULT_STATIONS = 81
+_AXIS_RE = re.compile(r"^([+-]?)([xyz])$")
+
+
+def parse_axes(text: str) -> tuple[tuple[int, float], ...]:
+    """``"x,y,z"``-style axis mapping -> ((mesh axis index, sign) for ship x, y, z).
+
+    Raises
+    ------
+    polarguide.errors.InputError
+        Not three signed axis letters, or an axis used twice.
+    """
+    parts = [p.strip().lower() for p in str(text).split(",")]
+    out = []
+    for p in parts:
+        m = _AXIS_RE.match(p)
+        if not m:
+            raise InputError("expected three signed mesh axes such as 'x,y,z' or '-x,y,z'",
+                             field="--axes", value=text)
+        out.append(("xyz".index(m.group(2)), -1.0 if m.group(1) == "-" else 1.0))
+    if len(out) != 3 or len({a for a, _ in out}) != 3:
+        raise InputError("expected three different signed mesh axes such as 'x,y,z'",
+                         field="--axes", value=text)
+    return tuple(out)
+
+
+def read_mesh(path):
+    """Vertices (n, 3) and triangles (m, 3) of a mesh file read with trimesh.
+
+    Raises
+    ------
+    polarguide.errors.InputError
+        Missing, unreadable or empty file, or a file trimesh cannot read as a triangle mesh.
+    """
+    import trimesh
+
+    src = str(path)
+    p = Path(path)
+    if not p.exists():
+        raise InputError("mesh file not found", source=src)
+    if p.is_dir():
+        raise InputError("is a folder, not a mesh file", source=src)
+    try:
+        mesh = trimesh.load(str(p), force="mesh", process=False)
+    except Exception as exc:  # trimesh raises many kinds for a bad file
+        raise InputError(f"cannot read the mesh ({type(exc).__name__}: {exc})",
+                         source=src) from None
+    v = np.asarray(getattr(mesh, "vertices", np.empty((0, 3))), float)
+    f = np.asarray(getattr(mesh, "faces", np.empty((0, 3))), int)
+    if v.size == 0 or f.size == 0:
+        raise InputError("the mesh has no triangles", source=src)
+    if not np.isfinite(v).all():
+        raise InputError("the mesh has non-finite vertex coordinates", source=src)
+    return v, f
+
+
+def mesh_triangles(vertices, faces, *, axes="x,y,z", units="m", scale=1.0):
+    """Triangles (m, 3, 3) in metres, ship-axis directions (origin not yet moved)."""
+    if units not in UNITS:
+        raise InputError("must be m, mm or ft", field="--units", value=units)
+    if isinstance(scale, bool) or not isinstance(scale, (int, float)) or \
+            not math.isfinite(scale) or scale <= 0:
+        raise InputError("must be a positive number", field="--scale", value=scale)
+    ax = parse_axes(axes) if isinstance(axes, str) else axes
+    v = np.asarray(vertices, float)
+    w = np.column_stack([s * v[:, a] for a, s in ax]) * UNITS[units] * scale
+    return w[np.asarray(faces, int)]
+
+
+def cut_mesh_sections(tris, stations_x, deck_z_m, tol_m=1e-4, simplify_m=1e-3, top_tol_m=1e-3):
+    """Half-section contours of a triangle mesh in ship axes at the given stations.
+
+    As :func:`polarguide.gridimport.cut_sections`, for triangles instead of grid blocks.
+    """
+    zmin, zmax = float(tris[..., 2].min()), float(tris[..., 2].max())
+    gap_tol = 2.0 * max(tol_m, 1e-3 * (zmax - zmin))
+    out = []
+    for xs in np.asarray(stations_x, float):
+        segs = GI._cut_triangles(tris, float(xs))
+        if len(segs) == 0:
+            continue
+        segs = segs.copy()
+        segs[..., 0] = np.abs(segs[..., 0])       # both sides fold onto the half-breadth
+        env = GI._envelope(segs, tol_m, gap_tol)
+        if env is None:
+            continue
+        y, z = env
+        if simplify_m > 0 and len(y) > 2:
+            idx = GI._simplify(y, z, simplify_m)
+            y, z = y[idx], z[idx]
+        if y[-1] > top_tol_m and z[-1] < deck_z_m - tol_m:
+            y = np.append(y, y[-1])
+            z = np.append(z, deck_z_m)
+        z = np.maximum.accumulate(np.minimum(z, deck_z_m))
+        if len(y) < 2:
+            continue
+        out.append((float(xs), y, z))
+    return out
+
+
+def import_mesh(path, *, name: str, out_dir, units: str = "m", scale: float = 1.0,
+                axes: str = "x,y,z", lpp_m: float | None = None, x_ap_m: float | None = None,
+                deck_z_m: float | None = None, n_stations: int = DEFAULT_STATIONS,
+                service_speed_kn: float | None = None, draft_m: float | None = None,
+                kg_m: float | None = None, kxx_m: float | None = None, trim_m: float = 0.0,
+                loading_name: str = "design", overwrite: bool = False,
+                simplify_m: float | None = None) -> Path:
+    """Turn a hull mesh into ``NAME.toml`` and ``NAME_offsets.csv``.
+
+    Parameters
+    ----------
+    path : path-like
+        Mesh file (STL ASCII or binary, OBJ, PLY, OFF, ...; whatever trimesh reads).
+    name : str
+        Ship name and file stem.
+    out_dir : path-like
+        Output folder (created if missing).
+    units : {"m", "mm", "ft"}
+        Unit of the mesh coordinates.
+    scale : float
+        Further factor on the coordinates (a model-scale mesh: the scale ratio). [-]
+    axes : str
+        Signed mesh axes along ship x (forward), y (to port), z (up): ``"x,y,z"``.
+    lpp_m : float, optional
+        Length between perpendiculars; default the mesh's overall length. [m]
+    x_ap_m : float, optional
+        Position of the AP on the converted mesh's x (after axes, units and scale); default its
+        aft end. [m]
+    deck_z_m : float, optional
+        Deck height above the keel; default the top of the mesh. [m]
+    n_stations : int
+        Stations cut (the nearest ones are moved onto the AP, midship and FP).
+    service_speed_kn, draft_m, kg_m, kxx_m, trim_m, loading_name, overwrite, simplify_m
+        As :func:`polarguide.gridimport.import_grid`.
+
+    Returns
+    -------
+    pathlib.Path
+        The written ship TOML.
+
+    Raises
+    ------
+    polarguide.errors.InputError
+        Bad file or option (naming it and its value), or a result that does not validate.
+    """
+    src = str(path)
+    if not isinstance(name, str) or not GI._NAME_RE.match(name):
+        raise InputError("name must be letters, digits, '.', '_' or '-' (it becomes the file "
+                         "name)", field="--name", value=name)
+    if isinstance(n_stations, bool) or not isinstance(n_stations, int) or \
+            not 5 <= n_stations <= 1000:
+        raise InputError("must be an integer in 5..1000", field="--stations", value=n_stations)
+    v, f = read_mesh(path)
+    tris = mesh_triangles(v, f, axes=axes, units=units, scale=scale)
+    tris[..., 2] -= tris[..., 2].min()
+    ymin, ymax = float(tris[..., 1].min()), float(tris[..., 1].max())
+    if ymin < -1e-6 * (ymax - ymin) and ymax > 1e-6 * (ymax - ymin):
+        tris[..., 1] -= 0.5 * (ymin + ymax)    # both sides: centre on the centre plane
+    x_lo, x_hi = float(tris[..., 0].min()), float(tris[..., 0].max())
+    x_ap = x_lo if x_ap_m is None else GI._finite(x_ap_m, "--x-ap", positive=False)
+    tris[..., 0] -= x_ap
+    x_lo, x_hi = x_lo - x_ap, x_hi - x_ap
+    lpp = (x_hi - x_lo) if lpp_m is None else GI._finite(lpp_m, "--lpp")
+    ztop = float(tris[..., 2].max())
+    if ztop <= 0:
+        raise InputError("the mesh has no height (all z equal): check --axes", source=src,
+                         field="z", value=ztop)
+    if lpp <= 0:
+        raise InputError("the mesh has no length (all x equal): check --axes", source=src,
+                         field="x", value=lpp)
+    lim_lo, lim_hi = -STATION_OVERHANG_FRACTION * lpp, (1 + STATION_OVERHANG_FRACTION) * lpp
+    if x_lo < lim_lo - 1e-6 or x_hi > lim_hi + 1e-6:
+        raise InputError(f"the mesh spans x = {x_lo:.2f}..{x_hi:.2f} m from the AP, beyond "
+                         f"{lim_lo:.2f}..{lim_hi:.2f} m (Lpp {lpp:g} m plus "
+                         f"{STATION_OVERHANG_FRACTION:.0%} overhang): check --lpp, --x-ap, "
+                         "--axes and --units", source=src, field="x",
+                         value=(round(x_lo, 3), round(x_hi, 3)))
+    deck = ztop if deck_z_m is None else GI._finite(deck_z_m, "--deck-z")
+    if deck < ztop - 1e-6 * lpp:
+        raise InputError(f"deck below the top of the mesh ({ztop:.3f} m above the keel)",
+                         field="--deck-z", value=deck)
+    speed = GI._finite(service_speed_kn, "--service-speed-kn", allow_none=True)
+    given = {"--draft": draft_m, "--kg": kg_m, "--kxx": kxx_m}
+    if any(x is not None for x in given.values()):
+        missing = [k for k, x in given.items() if x is None]
+        if missing:
+            raise InputError(f"a loading needs --draft, --kg and --kxx together; missing "
+                             f"{', '.join(missing)}", field=missing[0], value=None)
+        draft_m, kg_m, kxx_m = (GI._finite(x, k) for k, x in given.items())
+        trim_m = GI._finite(trim_m, "--trim", positive=False)
+    with_loading = draft_m is not None
+
+    simp = 1e-5 * lpp if simplify_m is None else GI._finite(simplify_m, "simplify_m",
+                                                             positive=False)
+    stations = cut_mesh_sections(tris, GI.station_positions(x_lo, x_hi, lpp, n_stations), deck,
+                                 tol_m=min(1e-4, 1e-6 * lpp), simplify_m=simp,
+                                 top_tol_m=1e-5 * lpp)
+    if len(stations) < 3:
+        raise InputError("the mesh yields fewer than three stations", source=src)
+    breadth = 2.0 * max(float(s[1].max()) for s in stations)
+    if breadth <= 0:
+        raise InputError("the mesh has no breadth (all y = 0): check --axes", source=src,
+                         field="y", value=0)
+    breadth = math.ceil(breadth * 1e4) / 1e4
+
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the output folder ({exc.strerror})", field="--out",
+                         value=str(out)) from None
+    toml_path = out / f"{name}.toml"
+    csv_name = f"{name}_offsets.csv"
+    if toml_path.exists() and not overwrite:
+        raise InputError("exists already (use --force to replace it)", source=str(toml_path))
+    csv_lines = ["x,y,z"]
+    for xs, y, z in stations:
+        xt = f"{xs:.4f}"
+        csv_lines.extend(f"{xt},{yy:.5f},{zz:.5f}" for yy, zz in zip(y, z))
+    desc = (f"Imported by polarguide ship import-mesh from {Path(src).name}: units {units}, "
+            f"scale {scale:g}, axes {axes}, AP at the mesh's converted x = {x_ap:.3f} m, "
+            f"baseline at its lowest point; {len(stations)} stations cut from the mesh, "
+            f"topsides continued vertically from its top ({ztop:.3f} m) to the deck at "
+            f"{deck:g} m.")
+    t = ["# Ship file written by `polarguide ship import-mesh`; edit the particulars and",
+         "# loadings as needed (see docs/interfaces.md section 2).",
+         f"schema_version = {SCHEMA_VERSION}", "", "[ship]",
+         f"name = {GI._toml_str(name)}", f"description = {GI._toml_str(desc)}",
+         f"lpp_m = {GI._fmt(lpp)}", f"breadth_m = {GI._fmt(breadth)}",
+         f"depth_m = {GI._fmt(deck)}"]
+    t.append(f"service_speed_kn = {GI._fmt(speed)}" if speed is not None else
+             "# service_speed_kn = ...   # required: fill in before use")
+    t += ["", "[hull]", f"offsets = {GI._toml_str(csv_name)}", ""]
+    if with_loading:
+        t += ["[[loading]]", f"name = {GI._toml_str(loading_name)}",
+              f"draft_m = {GI._fmt(draft_m)}", f"trim_m = {GI._fmt(trim_m)}",
+              f"kg_m = {GI._fmt(kg_m)}", f"kxx_m = {GI._fmt(kxx_m)}", ""]
+    else:
+        t += ["# [[loading]]   # at least one is required; for example", '# name = "design"',
+              "# draft_m = ...", "# kg_m = ...", "# kxx_m = ...", ""]
+    tmp = Path(tempfile.mkdtemp(prefix=f".{name}-import-", dir=out))
+    try:
+        (tmp / csv_name).write_text("\n".join(csv_lines) + "\n", encoding="utf-8")
+        (tmp / toml_path.name).write_text("\n".join(t), encoding="utf-8")
+        try:
+            if with_loading and speed is not None:
+                load_ship(tmp / toml_path.name)
+            else:
+                read_offsets(tmp / csv_name, lpp, deck, breadth)
+        except ShipFileError as exc:
+            raise InputError(f"the imported ship does not validate: {exc}", source=src) from None
+        os.replace(tmp / csv_name, out / csv_name)
+        os.replace(tmp / toml_path.name, toml_path)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return toml_path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Add the ``import-mesh`` options to a parser."""
+    parser.add_argument("mesh", metavar="HULL.stl", help="hull mesh (STL, OBJ, PLY, OFF, ...)")
+    parser.add_argument("--name", required=True, help="ship name and file stem")
+    parser.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    parser.add_argument("--units", choices=tuple(UNITS), default="m",
+                        help="unit of the mesh coordinates (default m)")
+    parser.add_argument("--scale", type=float, default=1.0,
+                        help="further factor on the coordinates, e.g. a model scale (default 1)")
+    parser.add_argument("--axes", default="x,y,z",
+                        help="signed mesh axes along ship x (forward), y (port), z (up); "
+                             "default x,y,z; e.g. -x,y,z (x aft) or x,-z,y (y up)")
+    parser.add_argument("--lpp", type=float, default=None, metavar="M",
+                        help="length between perpendiculars (default: the mesh's length)")
+    parser.add_argument("--x-ap", type=float, default=None, metavar="M",
+                        help="AP position on the converted mesh x (default: its aft end)")
+    parser.add_argument("--deck-z", type=float, default=None, metavar="M",
+                        help="deck height above the keel (default: the top of the mesh)")
+    parser.add_argument("--stations", type=int, default=DEFAULT_STATIONS, metavar="N",
+                        help=f"number of stations (default {DEFAULT_STATIONS})")
+    parser.add_argument("--service-speed-kn", type=float, default=None, metavar="V")
+    parser.add_argument("--draft", type=float, default=None, metavar="M",
+                        help="add a [[loading]]: draft at midship (with --kg and --kxx)")
+    parser.add_argument("--trim", type=float, default=0.0, metavar="M")
+    parser.add_argument("--kg", type=float, default=None, metavar="M")
+    parser.add_argument("--kxx", type=float, default=None, metavar="M")
+    parser.add_argument("--loading-name", default="design")
+    parser.add_argument("--force", action="store_true", help="replace an existing NAME.toml")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    return parser
+
+
+def add_subparser(subparsers) -> argparse.ArgumentParser:
+    """Register ``import-mesh`` on the ``ship`` command's subparsers."""
+    p = subparsers.add_parser(
+        "import-mesh", help="turn a hull mesh (STL, OBJ, ...) into a ship TOML and offsets CSV",
+        description="Cut a hull surface mesh at stations and write NAME.toml and "
+                    "NAME_offsets.csv (loadings are added to the TOML after, as import-grid).")
+    add_arguments(p)
+    p.set_defaults(func=run_cli)
+    return p
+
+
+def run_cli(args) -> int:
+    """Run an ``import-mesh`` command from parsed arguments; InputError propagates."""
+    path = import_mesh(args.mesh, name=args.name, out_dir=args.out, units=args.units,
+                       scale=args.scale, axes=args.axes, lpp_m=args.lpp, x_ap_m=args.x_ap,
+                       deck_z_m=args.deck_z, n_stations=args.stations,
+                       service_speed_kn=args.service_speed_kn, draft_m=args.draft, kg_m=args.kg,
+                       kxx_m=args.kxx, trim_m=args.trim, loading_name=args.loading_name,
+                       overwrite=args.force)
+    import tomllib
+
+    doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    csv_path = path.parent / doc["hull"]["offsets"]
+    n_st = len({ln.split(",", 1)[0] for ln in csv_path.read_text().splitlines()[1:]})
+    info = {"toml": str(path), "offsets": str(csv_path), "n_stations": n_st,
+            "lpp_m": doc["ship"]["lpp_m"], "breadth_m": doc["ship"]["breadth_m"],
+            "depth_m": doc["ship"]["depth_m"],
+            "complete": "service_speed_kn" in doc["ship"] and "loading" in doc}
+    if args.json:
+        print(json.dumps(info))
+    else:
+        print(f"wrote {path} and {csv_path.name}: {n_st} stations, Lpp {info['lpp_m']} m, "
+              f"B {info['breadth_m']} m, D {info['depth_m']} m")
+        if not info["complete"]:
+            print("note: add service_speed_kn and at least one [[loading]] before use",
+                  file=sys.stderr)
+    return 0
+
+
+def main(argv=None) -> int:
+    """Stand-alone entry point (``python -m polarguide.meshimport``)."""
+    parser = add_arguments(argparse.ArgumentParser(prog="polarguide ship import-mesh"))
+    args = parser.parse_args(argv)
+    try:
+        return run_cli(args)
+    except InputError as exc:
+        print(f"polarguide ship import-mesh: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
