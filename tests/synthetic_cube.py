@@ -13,14 +13,23 @@ G = 9.80665
 KNOT = 1852 / 3600
 
 
-def synthetic_cube(ship_name="Demo post-Panamax container ship", lpp_m=262.0):
+def synthetic_cube(ship_name="Demo post-Panamax container ship", lpp_m=262.0, *, gm=None,
+                   hs=None, tp=None, layout="max_roll", n_realizations=30,
+                   max_roll_by_loading=None):
+    """The synthetic cube; ``layout="probability"`` gives the layout of issue 10 (exceedance
+    probabilities within an exposure with their Clopper-Pearson upper bounds, ``n_realizations``
+    per cell, ``threshold_deg`` 10..40 deg), ``"max_roll"`` the older one."""
+    from polarguide.zones import clopper_pearson_upper
+
     loading = np.array(["full load", "light load"])
-    gm = np.array([1.0, 1.5, 2.0, 2.5])
-    hs = np.array([3.0, 5.0, 7.0])
-    tp = np.array([9.0, 11.0, 13.0, 15.0])
+    gm = np.array([1.0, 1.5, 2.0, 2.5] if gm is None else gm, float)
+    hs = np.array([3.0, 5.0, 7.0] if hs is None else hs, float)
+    tp = np.array([9.0, 11.0, 13.0, 15.0] if tp is None else tp, float)
     speed = np.arange(0.0, 25.0, 4.0)
     heading = np.arange(0.0, 181.0, 15.0)
-    thr = np.array([15.0, 25.0, 40.0])
+    probability = layout == "probability"
+    thr = (np.array([10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]) if probability
+           else np.array([15.0, 25.0, 40.0]))
     kxx = np.array([16.5, 16.0])
     tphi = 2 * np.pi * kxx[:, None] / np.sqrt(G * gm[None, :])            # (loading, gm)
     w = 2 * np.pi / tp
@@ -34,7 +43,8 @@ def synthetic_cube(ship_name="Demo post-Panamax container ship", lpp_m=262.0):
     roll = (hs[None, None, :, None, None, None] * 6.0
             * tune[:, :, None] * longit[None, None, None, None, None, :]
             / gm[None, :, None, None, None, None] ** 0.5) + 2.0
-    roll = np.broadcast_to(roll, (2, 4, 3, 4, speed.size, heading.size)).copy()
+    roll = np.broadcast_to(roll, (2, gm.size, hs.size, tp.size, speed.size,
+                                  heading.size)).copy()
     p_exc = np.stack([np.clip((roll - t) / 10 + 0.5, 0, 1) for t in thr], axis=-1)
     p_cap = np.where(roll > 45, 0.2, 0.0)
     dims = ("loading", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg")
@@ -60,6 +70,28 @@ def synthetic_cube(ship_name="Demo post-Panamax container ship", lpp_m=262.0):
                "ship_sha256": "0" * 64, "polarguide_version": "test", "model": "synthetic",
                "duration_s": 1800.0, "realizations": 1, "seed": 0, "grid": "synthetic",
                "created": "2026-01-01T00:00:00Z", "Conventions": "CF-1.11"})
+    if probability:
+        n = int(n_realizations)
+        k = np.round(p_exc * n)
+        ds["p_exceed"] = (dims + ("threshold_deg",), k / n,
+                          {"units": "1", "long_name": "probability of exceeding the threshold "
+                           "within the exposure"})
+        ds["p_exceed_upper"] = (dims + ("threshold_deg",), clopper_pearson_upper(k, n, 0.9),
+                                {"units": "1", "long_name": "one-sided 90 % upper confidence "
+                                 "bound of p_exceed"})
+        kc = np.round(p_cap * n)
+        ds["p_capsize"] = (dims, kc / n, VARIABLE_ATTRS["p_capsize"])
+        ds["p_capsize_upper"] = (dims, clopper_pearson_upper(kc, n, 0.9),
+                                 {"units": "1", "long_name": "upper bound of p_capsize"})
+        ds["n_realizations"] = (dims, np.full(roll.shape, n, np.int32),
+                                {"units": "1", "long_name": "realisations per cell"})
+        ds["max_roll_deg"].attrs["statistic"] = "most probable maximum over the exposure"
+        ds.attrs.update({"exposure_s": 10800.0, "confidence": 0.9, "p_limit": 0.1,
+                         "zone_definition": "synthetic", "realizations": n})
+    if max_roll_by_loading is not None:
+        import json
+
+        ds.attrs["max_roll_deg_by_loading"] = json.dumps(max_roll_by_loading)
     return ds
 
 

@@ -183,6 +183,8 @@ def test_bands_match_point_zones():
 # interpolation, cells, zones
 def test_interpolation_linear_in_gm_hs_tp(guide):
     ds = synthetic_cube()
+    guide = g.CubeGuide(ds)
+    guide.interpolation = "linear"            # the comparison rule
     roll = ds["max_roll_deg"].sel(loading="full load")
     s = guide.query("full load", 1.75, 5.0, 11.0)         # midway between GM 1.5 and 2.0
     expect = 0.5 * (roll.sel(gm_m=1.5, hs_m=5.0, tp_s=11.0) + roll.sel(gm_m=2.0, hs_m=5.0,
@@ -382,3 +384,111 @@ def test_load_guide_errors(tmp_path):
     bad.write_bytes(b"this is not netCDF")
     with pytest.raises(CubeFileError, match="not a readable netCDF"):
         g.load_guide(bad)
+
+
+# ----------------------------------------------------------------------------------------------
+# issue 12: interpolation that follows the resonance; probability cubes; Hs below; roll limits
+def _flag_rates(full, reduced, gms, tps):
+    """Of the nodes the full cube puts at caution or worse at GMs/Tps missing from the reduced
+    cube, the fraction the reduced cube's prediction also flags; and of its safe nodes, the
+    fraction falsely raised."""
+    hit = tot = raised = n_safe = 0
+    for ld in full.loadings:
+        for gm in gms:
+            for tp in tps:
+                for hs in full.hs_m:
+                    truth = full.query(ld, gm, hs, tp).node_zones
+                    pred = reduced.query(ld, gm, hs, tp).node_zones
+                    assert not (pred == NO_DATA).any()
+                    bad = truth != SAFE
+                    hit += int((bad & (pred != SAFE)).sum())
+                    tot += int(bad.sum())
+                    raised += int((~bad & (pred != SAFE)).sum())
+                    n_safe += int((~bad).sum())
+    return hit / tot, raised / n_safe
+
+
+@pytest.mark.parametrize("layout", ["max_roll", "probability"])
+def test_tuning_interpolation_follows_the_resonance(layout):
+    full = g.CubeGuide(synthetic_cube(gm=[1.0, 1.25, 1.5, 1.75, 2.0, 2.5],
+                                      tp=[9.0, 10.0, 11.0, 12.0, 13.0, 15.0], layout=layout))
+    reduced = g.CubeGuide(synthetic_cube(layout=layout))          # GM 1, 1.5, 2, 2.5; Tp 9..15
+    gms, tps = (1.25, 1.75, 1.5), (10.0, 12.0, 11.0)              # extra nodes and mixes
+    flagged, raised = _flag_rates(full, reduced, gms, tps)
+    reduced.interpolation = "linear"
+    flagged_lin, _ = _flag_rates(full, reduced, gms, tps)
+    assert flagged >= 0.95, flagged
+    assert raised <= 0.25, raised
+    assert flagged > flagged_lin                   # linear smears the resonance, tuning not
+
+
+def test_tuning_interpolation_exact_at_nodes_and_no_lower_than_neighbours(guide):
+    ds = synthetic_cube()
+    roll = ds["max_roll_deg"].sel(loading="full load")
+    s = guide.query("full load", 1.5, 5.0, 11.0)
+    np.testing.assert_allclose(s.max_roll_deg, roll.sel(gm_m=1.5, hs_m=5.0, tp_s=11.0).values,
+                               rtol=1e-6)
+    s = guide.query("full load", 1.7, 5.0, 12.0)
+    corners = np.max([roll.sel(gm_m=a, hs_m=5.0, tp_s=b).values for a in (1.5, 2.0)
+                      for b in (11.0, 13.0)], axis=0)
+    assert np.all(s.max_roll_deg >= corners - 1e-4)         # the cube is float32
+
+
+def test_tuning_matched_speed_has_the_same_tuning_ratio():
+    gd = g.CubeGuide(synthetic_cube())
+    tp, tr, tpn, trn = 11.0, 30.0, 13.0, 26.0
+    sp, hd = gd.speed_kn, gd.heading_deg
+    # a polar whose value is its own speed: reading it returns the matched speed v'
+    vals = [np.repeat(sp[:, None], hd.size, axis=1)]
+    (v2,) = gd._tuning_matched(vals, tp, tr, tpn, trn)
+    mu = np.broadcast_to(hd[None, :], v2.shape)
+    vv = np.broadcast_to(sp[:, None], v2.shape)
+    ok = np.isfinite(v2)
+    assert ok.sum() > 10
+    te = g.encounter_period_s(tp, vv[ok], mu[ok])
+    te2 = g.encounter_period_s(tpn, v2[ok], mu[ok])
+    np.testing.assert_allclose(te / tr, te2 / trn, rtol=1e-9)
+
+
+def test_probability_cube_uses_the_upper_bounds():
+    from polarguide.zones import classify_probability
+
+    ds = synthetic_cube(layout="probability")
+    gd = g.CubeGuide(ds)
+    assert gd.layout == "probability"
+    thr = gd.thresholds("full load", 15.0, 25.0)
+    assert thr.exposure_h == pytest.approx(3.0) and thr.p_limit == pytest.approx(0.1)
+    s = gd.query("full load", 1.5, 5.0, 11.0, thr)
+    pu = ds["p_exceed_upper"].sel(loading="full load", gm_m=1.5, hs_m=5.0, tp_s=11.0)
+    pu = pu.transpose("speed_kn", "heading_deg", "threshold_deg").values
+    pc = ds["p_capsize"].sel(loading="full load", gm_m=1.5, hs_m=5.0, tp_s=11.0).values
+    expect = classify_probability(pu[..., 1], pu[..., 3], pc, thr)     # 15 and 25 deg
+    np.testing.assert_array_equal(s.node_zones, expect)
+    # 22 deg is not tabulated: the 20 deg probability is used (conservative)
+    s22 = gd.query("full load", 1.5, 5.0, 11.0, Thresholds(15.0, 22.0))
+    np.testing.assert_array_equal(s22.node_zones,
+                                  classify_probability(pu[..., 1], pu[..., 2], pc,
+                                                       Thresholds(15.0, 22.0)))
+    # below the lowest tabulated angle: not assessed, and said
+    s5 = gd.query("full load", 1.5, 5.0, 11.0, Thresholds(5.0, 25.0))
+    assert (s5.node_zones == NO_DATA).all()
+    assert any(n.code == "threshold_below_cube" for n in s5.notes)
+
+
+def test_hs_below_the_cube_is_assessed_at_the_lowest_height(guide):
+    low = guide.query("full load", 1.5, 1.5, 11.0)
+    at = guide.query("full load", 1.5, 3.0, 11.0)
+    assert low.in_range
+    np.testing.assert_array_equal(low.node_zones, at.node_zones)
+    note = [n for n in low.notes if n.code == "hs_below_cube"]
+    assert note and "assessed at 3 m" in note[0].text
+    assert not guide.query("full load", 1.5, 0.0, 11.0).in_range      # no sea is no input
+
+
+def test_loading_roll_limit_is_the_default_danger_angle():
+    gd = g.CubeGuide(synthetic_cube(max_roll_by_loading={"full load": 22.0}))
+    assert gd.thresholds("full load").danger_deg == 22.0
+    assert gd.thresholds("light load").danger_deg == 25.0
+    assert gd.thresholds("full load", danger_deg=30.0).danger_deg == 30.0
+    t = g.thresholds_for_loading(Thresholds(15.0, 25.0), "full load", {"full load": 12.0})
+    assert t.danger_deg == 12.0 and t.caution_deg < 12.0

@@ -4,10 +4,18 @@ No Panel or Bokeh here; the dashboard only draws what these functions return.
 
 What it does
 ------------
-* **Query** a cube (:class:`CubeGuide`) at one loading, GM, Hs and Tp. Values between grid points
-  are interpolated **linearly in GM, in Hs and in Tp** (trilinear, from the 8 surrounding grid
-  points; a grid point with no data makes the result no data). Outside the cube's range nothing
-  is extrapolated: every cell is *no data* and a warning says so.
+* **Query** a cube (:class:`CubeGuide`) at one loading, GM, Hs and Tp. Between grid GMs and Tps
+  the resonance moves (the roll period changes with GM, the encounter period with Tp), so the
+  value at a node is the **worst over the neighbouring grid polars, each read at the same speed
+  and at the speed with the same tuning ratio TE/TR** (exact deep-water encounter period of the
+  Tp wave); linear in Hs; exact at grid points; a grid point with no data makes the result no
+  data (:data:`INTERPOLATION_RULES`; ``benchmarks/bench_interpolation.py`` measures it). Hs below
+  the cube's lowest height is assessed at that height (roll can only be smaller), with a note.
+  Outside the cube's range otherwise nothing is extrapolated: every cell is *no data* and a
+  warning says so.
+* **Zones** (:func:`node_zones`, used by the dashboard, "print this view" and the sheets): cubes
+  with exceedance probabilities by :func:`polarguide.zones.classify_probability` on their upper
+  confidence bounds, older cubes by :func:`polarguide.zones.classify` on the maximum roll.
 * **Cells** of the polar: between neighbouring grid speeds and grid headings. A cell takes the
   **worst zone of its four corners** (conservative: a cell is safe only if every corner is safe;
   a corner without data makes the cell *no data* unless another corner is already danger or
@@ -49,21 +57,32 @@ from .constants import G, KNOT
 from .cubeio import DIMS, open_cube
 from .errors import CubeFileError
 from .zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds,
-                    classify)
+                    classify, classify_probability, threshold_index)
 
 __all__ = [
     "Note", "CubeGuide", "PolarSlice", "load_guide", "worst_zone", "screen_to_math_rad",
     "polar_xy", "sea_description", "encounter_period_s", "circ1228_zones", "circ1228_bands",
     "resonance_line_kn", "CIRC1228_LABELS", "Option", "Advice", "recommend", "GmAdvice",
     "minimum_safe_gm", "check_inputs", "check_ship", "DEFAULT_TOLERANCE",
-    "INTERPOLATION_TEXT",
+    "INTERPOLATION_TEXT", "node_zones", "cell_zones", "INTERPOLATION_RULES",
+    "loading_roll_limits", "thresholds_for_loading", "cube_thresholds",
 ]
 
 DEFAULT_TOLERANCE = 0.10
 """Relative tolerance on "TE nearly equal to TR (or TR/2)" of Circ.1228: a product choice. [-]"""
 
-INTERPOLATION_TEXT = ("between grid points: linear in GM, Hs and Tp; each polar cell shows the "
-                      "worst of its four grid corners (speed x heading); no extrapolation")
+INTERPOLATION_RULES = ("tuning", "linear")
+"""``"tuning"`` (the default): between grid GMs and Tps each neighbouring grid polar is read both
+at the same speed and at the speed where it has the same tuning ratio TE/TR (exact deep-water
+encounter period of the Tp wave over the natural roll period), and the worst of all these is
+taken; linear in Hs. ``"linear"``: linear in GM, Hs and Tp (kept for comparison)."""
+
+INTERPOLATION_TEXT = ("between grid GMs and Tps: the worst of the neighbouring grid polars, each "
+                      "read at the same speed and at the speed with the same tuning ratio TE/TR "
+                      "(the resonance moves with GM and Tp and is not smeared); linear in Hs; "
+                      "Hs below the cube's lowest height is assessed at that height; each polar "
+                      "cell shows the worst of its four grid corners (speed x heading); no "
+                      "extrapolation")
 
 _EPS = 1e-9
 
@@ -89,6 +108,140 @@ def worst_zone(*zones):
     ranks = np.max(np.stack(np.broadcast_arrays(*[_RANK[np.asarray(z, int)] for z in zones])),
                    axis=0)
     return _BY_RANK[ranks].astype(np.int8)
+
+
+def node_zones(max_roll_deg, p_capsize, thresholds: Thresholds = Thresholds(), *,
+               p_upper=None, threshold_deg=None):
+    """THE zone of each grid node, for the dashboard, "print this view" and the sheets alike.
+
+    Cubes with exceedance probabilities (``p_exceed_upper``) are classified by
+    :func:`polarguide.zones.classify_probability` on the upper bounds at the largest tabulated
+    threshold at or below the caution and danger angles (:func:`polarguide.zones.
+    threshold_index`, conservative); older cubes by :func:`polarguide.zones.classify` on their
+    maximum-roll statistic.
+
+    Parameters
+    ----------
+    max_roll_deg : array_like, shape (..., n_speed, n_heading)
+        Maximum-roll statistic; NaN = no data. [deg]
+    p_capsize : array_like, same shape
+        Capsize probability; NaN = no data. [-]
+    thresholds : Thresholds
+    p_upper : array_like, shape (..., n_speed, n_heading, n_threshold), optional
+        Upper confidence bounds of P(roll > threshold within the exposure). [-]
+    threshold_deg : array_like, shape (n_threshold,), optional
+        The cube's threshold axis. [deg]
+
+    Returns
+    -------
+    numpy.ndarray of int8
+        NO_DATA everywhere when an angle lies below the cube's lowest threshold (no probability
+        is tabulated for it, and a higher one would not be conservative).
+    """
+    if p_upper is None:
+        return classify(max_roll_deg, p_capsize, thresholds)
+    pu = np.asarray(p_upper, float)
+    try:
+        ic = threshold_index(threshold_deg, thresholds.caution_deg)
+        idg = threshold_index(threshold_deg, thresholds.danger_deg)
+    except ValueError:
+        return np.full(pu.shape[:-1], NO_DATA, dtype=np.int8)
+    return classify_probability(pu[..., ic], pu[..., idg], p_capsize, thresholds)
+
+
+def cell_zones(node_z):
+    """THE cell rule: a polar cell between neighbouring grid speeds and headings takes the
+    worst zone of its four corners (conservative; no data is never safe).
+
+    Parameters
+    ----------
+    node_z : array_like of int, shape (..., n_speed, n_heading)
+
+    Returns
+    -------
+    numpy.ndarray of int8, shape (..., n_speed - 1, n_heading - 1)
+    """
+    z = np.asarray(node_z)
+    return worst_zone(z[..., :-1, :-1], z[..., 1:, :-1], z[..., :-1, 1:], z[..., 1:, 1:])
+
+
+def cube_thresholds(attrs, caution_deg=None, danger_deg=None) -> Thresholds:
+    """Thresholds with the exposure, confidence and probability limit a cube was built with.
+
+    Parameters
+    ----------
+    attrs : dict
+        Cube attributes (``exposure_s`` [s], ``confidence``, ``p_limit``; absent in old cubes).
+    caution_deg, danger_deg : float, optional
+        Angles (default :mod:`polarguide.zones`'). [deg]
+    """
+    kw = {}
+    if caution_deg is not None:
+        kw["caution_deg"] = float(caution_deg)
+    if danger_deg is not None:
+        kw["danger_deg"] = float(danger_deg)
+    try:
+        if "exposure_s" in attrs:
+            kw["exposure_h"] = float(attrs["exposure_s"]) / 3600.0
+        if "confidence" in attrs:
+            kw["confidence"] = float(attrs["confidence"])
+        if "p_limit" in attrs:
+            kw["p_limit"] = float(attrs["p_limit"])
+        return Thresholds(**kw)
+    except (TypeError, ValueError):
+        return Thresholds(**{k: v for k, v in kw.items() if k.endswith("_deg")})
+
+
+def loading_roll_limits(attrs, ship=None) -> dict:
+    """Roll limit (``max_roll_deg`` of a ship file's ``[[loading]]``) per loading name. [deg]
+
+    From the cube's ``max_roll_deg_by_loading`` attribute (a JSON object), else from the ship
+    (a Ship, a ship file or name; by default the cube's ``ship_path`` if it exists). Loadings
+    without a limit are left out; an unreadable source gives an empty dict.
+    """
+    import json
+
+    raw = attrs.get("max_roll_deg_by_loading")
+    out = {}
+    if raw:
+        try:
+            d = json.loads(raw) if isinstance(raw, str) else dict(raw)
+            out = {str(k): float(v) for k, v in d.items()
+                   if v is not None and np.isfinite(float(v)) and 0 < float(v) < 90}
+        except (TypeError, ValueError):
+            out = {}
+        return out
+    try:
+        from .ship import Ship, load_ship
+
+        if ship is None:
+            path = attrs.get("ship_path")
+            if not path or not Path(str(path)).exists():
+                return {}
+            ship = path
+        if not isinstance(ship, Ship):
+            ship = load_ship(ship)
+        for ld in ship.loadings:
+            lim = getattr(ld, "max_roll_deg", None)
+            if lim is not None:
+                out[ld.name] = float(lim)
+    except Exception:  # a bad ship file must not stop the guidance; check_ship reports it
+        return {}
+    return out
+
+
+def thresholds_for_loading(base: Thresholds, loading, limits) -> Thresholds:
+    """``base`` with the danger angle set to the loading's roll limit, when it has one.
+
+    The caution angle is kept when it stays below the limit, else set to 60 % of it.
+    """
+    from dataclasses import replace
+
+    lim = limits.get(loading) if limits else None
+    if lim is None:
+        return base
+    caution = base.caution_deg if base.caution_deg < lim else round(0.6 * lim, 1)
+    return replace(base, caution_deg=caution, danger_deg=float(lim))
 
 
 @dataclass(frozen=True)
@@ -252,6 +405,10 @@ class PolarSlice:
         False when GM, Hs or Tp (or the loading) lies outside the cube: all cells are no data.
     thresholds : polarguide.zones.Thresholds
     notes : list of Note
+    p_upper : numpy.ndarray, shape (n_speed, n_heading, n_threshold), optional
+        Upper confidence bounds of the exceedance probabilities (cubes that have them). [-]
+    threshold_deg : numpy.ndarray, optional
+        Their threshold axis. [deg]
     """
 
     loading: str
@@ -266,16 +423,18 @@ class PolarSlice:
     in_range: bool
     thresholds: Thresholds = field(default_factory=Thresholds)
     notes: list = field(default_factory=list)
+    p_upper: np.ndarray | None = None
+    threshold_deg: np.ndarray | None = None
 
     @property
     def node_zones(self):
-        """Zone at each grid node, shape (n_speed, n_heading)."""
-        return classify(self.max_roll_deg, self.p_capsize, self.thresholds)
+        """Zone at each grid node, shape (n_speed, n_heading) (:func:`node_zones`)."""
+        return node_zones(self.max_roll_deg, self.p_capsize, self.thresholds,
+                          p_upper=self.p_upper, threshold_deg=self.threshold_deg)
 
     def cell_zones(self):
-        """Zone of each cell (worst of its four corners), shape (n_speed - 1, n_heading - 1)."""
-        z = self.node_zones
-        return worst_zone(z[:-1, :-1], z[1:, :-1], z[:-1, 1:], z[1:, 1:])
+        """Zone of each cell (:func:`cell_zones`), shape (n_speed - 1, n_heading - 1)."""
+        return cell_zones(self.node_zones)
 
     def cell_values(self):
         """Worst maximum roll and capsize fraction of each cell's corners (NaN if all missing).
@@ -359,7 +518,16 @@ class CubeGuide:
         self.p_capsize = np.asarray(ds["p_capsize"].transpose(*DIMS).values, float)
         self.roll_period = np.asarray(
             ds["natural_roll_period_s"].transpose("loading", "gm_m").values, float)
-        self.statistic = ds["max_roll_deg"].attrs.get("long_name", "maximum roll angle")
+        self.statistic = ds["max_roll_deg"].attrs.get(
+            "statistic", ds["max_roll_deg"].attrs.get("long_name", "maximum roll angle"))
+        self.p_upper = None
+        self.threshold_deg = None
+        if "p_exceed_upper" in ds and "threshold_deg" in ds.coords:
+            self.p_upper = np.asarray(
+                ds["p_exceed_upper"].transpose(*DIMS, "threshold_deg").values, float)
+            self.threshold_deg = np.asarray(ds["threshold_deg"].values, float)
+        self.layout = "probability" if self.p_upper is not None else "max_roll"
+        self.interpolation = "tuning"
         a = ds.attrs
         self.attrs = dict(a)
         self.ship_name = str(a.get("ship_name", "unknown ship"))
@@ -367,6 +535,15 @@ class CubeGuide:
         self.service_speed_kn = float(a.get("service_speed_kn", self.speed_kn[-1]))
         self.minimum_speed_kn = float(a.get("minimum_speed_kn", 0.0))
         self.source_path = str(src)
+        self.roll_limits = loading_roll_limits(self.attrs)
+
+    def thresholds(self, loading=None, caution_deg=None, danger_deg=None) -> Thresholds:
+        """The zone rule of this cube: its exposure, confidence and probability limit, the given
+        angles, and by default the loading's roll limit as the danger angle. [deg]"""
+        t = cube_thresholds(self.attrs, caution_deg, danger_deg)
+        if danger_deg is None and loading is not None:
+            t = thresholds_for_loading(t, loading, self.roll_limits)
+        return t
 
     # -- ranges ---------------------------------------------------------------------------
     def ranges(self):
@@ -386,7 +563,7 @@ class CubeGuide:
         return lo, hi
 
     def gm_series(self, loading, gms_m, hs_m, tp_s):
-        """Node values at many GMs for one sea state (linear in GM, Hs and Tp), vectorised.
+        """Node values at many GMs for one sea state (the query's interpolation), vectorised.
 
         Parameters
         ----------
@@ -394,30 +571,93 @@ class CubeGuide:
         gms_m : array_like, shape (n,)
             GMs inside the cube's range. [m]
         hs_m, tp_s : float
-            Sea state inside the cube's range. [m], [s]
+            Sea state inside the cube's range (Hs below it: at the lowest height). [m], [s]
 
         Returns
         -------
         tuple of numpy.ndarray
-            ``(max_roll_deg, p_capsize)``, shape (n, n_speed, n_heading). [deg], [-]
+            ``(max_roll_deg, p_capsize)``, shape (n, n_speed, n_heading), and, for cubes with
+            probabilities, ``p_upper`` of shape (n, n_speed, n_heading, n_threshold) as a third
+            item (None otherwise). [deg], [-], [-]
         """
         li = self.loadings.index(loading)
-        bh, bt = _bracket(self.hs_m, hs_m), _bracket(self.tp_s, tp_s)
+        bh = _bracket(self.hs_m, max(float(hs_m), float(self.hs_m[0])))
+        bt = _bracket(self.tp_s, tp_s)
         if bh is None or bt is None:
             raise ValueError("sea state outside the cube")
-        roll_g = sum(wh * wt * self.max_roll[li, :, ih, it] for ih, wh in bh for it, wt in bt)
-        pcap_g = sum(wh * wt * self.p_capsize[li, :, ih, it] for ih, wh in bh for it, wt in bt)
         gms = np.asarray(gms_m, float)
-        if self.gm_m.size == 1:
-            return (np.repeat(roll_g, gms.size, axis=0), np.repeat(pcap_g, gms.size, axis=0))
-        i = np.clip(np.searchsorted(self.gm_m, gms, side="right") - 1, 0, self.gm_m.size - 2)
-        w = ((gms - self.gm_m[i]) / (self.gm_m[i + 1] - self.gm_m[i]))[:, None, None]
+        out = [self._node_values(li, float(g), bh, float(tp_s), bt) for g in gms]
+        roll = np.stack([o[0] for o in out])
+        pcap = np.stack([o[1] for o in out])
+        pu = None if self.p_upper is None else np.stack([o[2] for o in out])
+        return roll, pcap, pu
 
-        def mix(a):
-            lo, hi = a[i], a[i + 1]
+    def _node_values(self, li, gm_m, bh, tp_s, bt):
+        """Node values at one GM and Tp (brackets ``bh`` in Hs, ``bt`` in Tp given).
+
+        The rule of :data:`INTERPOLATION_RULES`: at grid GMs and Tps the grid values exactly;
+        between them (``"tuning"``) the worst over the neighbouring (GM, Tp) grid polars, each
+        read at the same speed and at the speed of the same tuning ratio TE/TR, each linear in
+        Hs; NaN (no data) propagates.
+        """
+        bg = _bracket(self.gm_m, gm_m)
+        arrays = [self.max_roll, self.p_capsize] + ([self.p_upper] if self.p_upper is not None
+                                                   else [])
+
+        def hs_mix(a, ig, it):
+            return sum(wh * a[li, ig, ih, it] for ih, wh in bh)
+
+        if self.interpolation == "linear" or (len(bg) == 1 and len(bt) == 1):
+            res = [sum(wg * wt * hs_mix(a, ig, it) for ig, wg in bg for it, wt in bt)
+                   for a in arrays]
+            return res + [None] * (3 - len(res))
+        tr = self.roll_period_at(self.loadings[li], gm_m)
+        res = [None] * len(arrays)
+        for ig, _ in bg:
+            for it, _ in bt:
+                vals = [hs_mix(a, ig, it) for a in arrays]
+                v2 = self._tuning_matched(vals, tp_s, tr, float(self.tp_s[it]),
+                                          float(self.roll_period[li, ig]))
+                for k, (a, b) in enumerate(zip(vals, v2)):
+                    m = a if b is None else np.maximum(a, np.where(np.isnan(b), a, b))
+                    res[k] = m if res[k] is None else np.maximum(res[k], m)
+        return res + [None] * (3 - len(res))
+
+    def _tuning_matched(self, vals, tp_s, tr_s, tp_node_s, tr_node_s):
+        """Grid-polar values read where the node has the target's tuning ratio TE/TR.
+
+        For each polar node (speed v, heading mu) of the target (Tp ``tp_s``, roll period
+        ``tr_s``) the speed v' at which the neighbouring grid polar (``tp_node_s``,
+        ``tr_node_s``) has the same signed encounter frequency scaled by the roll periods,
+        ``we' = we * TR / TR'`` (exact deep water, the Tp wave), is found and the grid polar is
+        interpolated there in speed. NaN where no such speed lies in the cube's speed range
+        (e.g. near beam seas, where TE does not depend on speed).
+        """
+        if not (np.isfinite(tr_s) and np.isfinite(tr_node_s) and tp_s > 0):
+            return [None] * len(vals)
+        sp, hd = self.speed_kn, self.heading_deg
+        u = units.kn_to_ms(sp)[:, None]
+        c = np.cos(np.deg2rad(hd))[None, :]
+        w, wn = 2 * np.pi / tp_s, 2 * np.pi / tp_node_s
+        we = w - w**2 * u * c / G                                     # signed, (ns, nh)
+        we_n = we * tr_s / tr_node_s
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u2 = (wn - we_n) * G / (wn**2 * c)
+        v2 = u2 / KNOT
+        ok = (np.abs(c) > 0.05) & np.isfinite(v2) & (v2 >= sp[0] - _EPS) & (v2 <= sp[-1] + _EPS)
+        v2 = np.clip(np.where(ok, v2, sp[0]), sp[0], sp[-1])
+        i = np.clip(np.searchsorted(sp, v2, side="right") - 1, 0, sp.size - 2)
+        f = (v2 - sp[i]) / (sp[i + 1] - sp[i])
+        j = np.broadcast_to(np.arange(hd.size)[None, :], v2.shape)
+        out = []
+        for a in vals:
+            lo, hi = a[i, j], a[i + 1, j]
+            ff = f if a.ndim == 2 else f[..., None]
+            okk = ok if a.ndim == 2 else ok[..., None]
             with np.errstate(invalid="ignore"):
-                return np.where(w <= _EPS, lo, np.where(w >= 1 - _EPS, hi, (1 - w) * lo + w * hi))
-        return mix(roll_g), mix(pcap_g)
+                val = np.where(ff <= _EPS, lo, np.where(ff >= 1 - _EPS, hi, (1 - ff) * lo + ff * hi))
+            out.append(np.where(okk, val, np.nan))
+        return out
 
     def roll_period_at(self, loading, gm_m):
         """Natural roll period, linear in GM (NaN outside the cube). [s]"""
@@ -453,7 +693,7 @@ class CubeGuide:
         """
         notes = []
         shape = (self.speed_kn.size, self.heading_deg.size)
-        corners = None
+        ok = False
         if loading not in self.loadings:
             notes.append(Note("error", "unknown_loading",
                               f"loading {loading!r} is not in the cube (it has "
@@ -464,32 +704,45 @@ class CubeGuide:
             for name, grid, val, unit in (("gm_m", self.gm_m, gm_m, "m"),
                                           ("hs_m", self.hs_m, hs_m, "m"),
                                           ("tp_s", self.tp_s, tp_s, "s")):
+                label = {"gm_m": "GM", "hs_m": "Hs", "tp_s": "Tp"}[name]
+                if (name == "hs_m" and val is not None and np.isfinite(val)
+                        and 0 < val < grid[0]):
+                    notes.append(Note("info", "hs_below_cube",
+                                      f"Hs {val:g} m is below the cube's lowest height "
+                                      f"{grid[0]:g} m: assessed at {grid[0]:g} m (roll can only "
+                                      f"be smaller in a lower sea)"))
+                    val = float(grid[0])
                 b = _bracket(grid, val)
                 if b is None:
-                    label = {"gm_m": "GM", "hs_m": "Hs", "tp_s": "Tp"}[name]
                     what = (f"{label} is missing" if val is None or not np.isfinite(val) else
                             f"{label} {val:g} {unit} is outside the cube")
                     notes.append(Note("warning", f"{name}_out_of_range",
                                       f"{what} (cube: {grid[0]:g}-{grid[-1]:g} {unit}): no zone "
                                       f"is assessed, every cell shows no data"))
                 bs.append(b)
-            if all(b is not None for b in bs):
-                corners = [(li, ig, ih, it, wg * wh * wt)
-                           for ig, wg in bs[0] for ih, wh in bs[1] for it, wt in bs[2]]
-        if corners is None:
+            ok = all(b is not None for b in bs)
+        pu = None
+        if not ok:
             roll = np.full(shape, np.nan)
             pcap = np.full(shape, np.nan)
+            if self.p_upper is not None:
+                pu = np.full(shape + (self.threshold_deg.size,), np.nan)
         else:
-            roll = np.zeros(shape)
-            pcap = np.zeros(shape)
-            for li, ig, ih, it, w in corners:
-                roll += w * self.max_roll[li, ig, ih, it]
-                pcap += w * self.p_capsize[li, ig, ih, it]
+            roll, pcap, pu = self._node_values(li, float(gm_m), bs[1], float(tp_s), bs[2])
+        if self.p_upper is not None:
+            try:
+                threshold_index(self.threshold_deg, thresholds.caution_deg)
+            except ValueError:
+                notes.append(Note("warning", "threshold_below_cube",
+                                  f"caution angle {thresholds.caution_deg:g} deg lies below the "
+                                  f"cube's lowest tabulated roll angle "
+                                  f"{self.threshold_deg.min():g} deg: no zone is assessed"))
         tr = self.roll_period_at(loading, gm_m)
         return PolarSlice(loading=loading, gm_m=_f(gm_m), hs_m=_f(hs_m), tp_s=_f(tp_s),
                           speed_kn=self.speed_kn, heading_deg=self.heading_deg,
                           max_roll_deg=roll, p_capsize=pcap, roll_period_s=tr,
-                          in_range=corners is not None, thresholds=thresholds, notes=notes)
+                          in_range=ok, thresholds=thresholds, notes=notes, p_upper=pu,
+                          threshold_deg=self.threshold_deg)
 
 
 def _f(x):
@@ -969,9 +1222,10 @@ def minimum_safe_gm(guide: CubeGuide, loading, hs_m, tp_s, speed_kn, heading_deg
     if not base.in_range:
         return GmAdvice(None, [], "Smallest safe GM not assessed: " + "; ".join(
             nt.text for nt in base.notes))
-    roll, pcap = guide.gm_series(loading, gms, hs_m, tp_s)
-    nz = classify(roll, pcap, thresholds)                      # (n_gm, n_speed, n_heading)
-    cz = worst_zone(nz[:, :-1, :-1], nz[:, 1:, :-1], nz[:, :-1, 1:], nz[:, 1:, 1:])
+    roll, pcap, pu = guide.gm_series(loading, gms, hs_m, tp_s)
+    nz = node_zones(roll, pcap, thresholds, p_upper=pu,
+                    threshold_deg=guide.threshold_deg)         # (n_gm, n_speed, n_heading)
+    cz = cell_zones(nz)
     safe = _zone_in_cells(cz, guide.speed_kn, guide.heading_deg, speed_kn, heading_deg) == SAFE
     intervals = []
     i = 0
