@@ -208,3 +208,52 @@ def test_shipped_demo_cache_is_current():
 def test_loading_slug():
     assert HD.loading_slug("Full Load") == "full-load"
     assert HD.loading_slug("  light/load 2 ") == "light-load-2"
+
+
+# ---------------------------------------------------------------------------------------------
+# the wave part of the roll damping is counted once
+
+
+def _particulars(**extra):
+    return {"lpp_m": 262.0, "breadth_m": 40.0, "draft_m": 12.0, "cb": 0.6, "cm": 0.97,
+            "gm_m": 1.5, "kxx_m": 15.6, "kg_m": 14.82, "bilge_keel_length_m": 40.0,
+            "bilge_keel_breadth_m": 0.4, **extra}
+
+
+@pytest.mark.parametrize("speed", [0.0, 5.0])
+def test_bem_wave_damping_replaces_ikeda_wave_component(speed):
+    from polarguide import damping as D
+
+    base = D.roll_damping_from_particulars(_particulars(speed_m_s=speed), check=False)
+    vol = 0.6 * 262.0 * 40.0 * 12.0
+    factor = float(D.wave_speed_factor(base.omega0_rad_s, speed, 12.0))
+    bw0 = float(D.b44_from_hat(base.components.wave, vol, 40.0)) / factor  # Ikeda's own B_W0
+    same = D.roll_damping_from_particulars(_particulars(speed_m_s=speed, wave_b44_nms=bw0),
+                                           check=False)
+    assert same.b44_nms == pytest.approx(base.b44_nms, rel=1e-10)
+    assert (same.b1_nms, same.b2_nms2) == pytest.approx((base.b1_nms, base.b2_nms2), rel=1e-8)
+    # a zero radiation damping removes exactly the wave part, once
+    none = D.roll_damping_from_particulars(_particulars(speed_m_s=speed, wave_b44_nms=0.0),
+                                           check=False)
+    drop = base.b44_nms - none.b44_nms
+    assert drop == pytest.approx(float(D.b44_from_hat(base.components.wave, vol, 40.0)),
+                                 rel=1e-10)
+    assert float(none.components.wave) == 0.0
+    with pytest.raises(InputError, match="wave_b44_nms"):
+        D.roll_damping_from_particulars(_particulars(wave_b44_nms=-1.0), check=False)
+
+
+def test_ship_file_damping_is_kept_with_bem():
+    """A ship file with [damping] keeps its b1, b2; the BEM changes only the added inertia."""
+    from polarguide.roll.threedof import build_model
+
+    peer = REPO.parent / "shared" / "peers" / "xdyn-demo" / "demo_fair.toml"
+    if not peer.exists():
+        pytest.skip(f"{peer} not present (needs ../shared beside the clone)")
+    ship = load_ship(peer)
+    rc = HD.cached_coefficients(load_ship("demo"), "full load")
+    m = build_model(ship, "fair", radiation=rc)
+    assert (m.b1, m.b2) == (ship.damping.b1_nms, ship.damping.b2_nms2)
+    assert m.damping_source.startswith("ship file b1/b2/b3")
+    assert m.a44_kg_m2 == pytest.approx(rc.added_mass("roll", "roll", m.roll_omega_rad_s,
+                                                      kg_m=m.kg_m), rel=1e-5)

@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 
 import polarguide
+import polarguide.hydrodynamics
 from polarguide import waves
 from polarguide.errors import InputError
 from polarguide.roll import threedof as T
@@ -102,10 +103,25 @@ def test_model_rest_state_and_masses(ship, gm1):
     assert abs(gm1.table_volume_error) < 1e-3
     assert gm1.x_g_m == pytest.approx(st.lcg_m, abs=0.05)
     assert gm1.gm_m == pytest.approx(1.0)
-    # half-circle strip added masses: same order as the displacement and pitch inertia
+    # BEM added masses (the shipped cache): same order as the displacement and pitch inertia
     assert 0.5 < gm1.a33_kg / gm1.mass_kg < 2.0
     assert 0.5 < gm1.a55_kg_m2 / gm1.i55_kg_m2 < 2.0
-    assert gm1.a44_kg_m2 == pytest.approx(T.ADDED_ROLL_INERTIA_FRACTION * gm1.i44_kg_m2)
+    assert "BEM" in gm1.damping_source
+    # A44 is taken at the natural roll frequency it gives: omega^2 (I44 + A44(omega)) = C44
+    rc = polarguide.hydrodynamics.cached_coefficients(ship, "full load")
+    om = gm1.roll_omega_rad_s
+    assert gm1.a44_kg_m2 == pytest.approx(rc.added_mass("roll", "roll", om, kg_m=gm1.kg_m),
+                                          rel=1e-5)
+    assert 0.05 < gm1.a44_kg_m2 / gm1.i44_kg_m2 < 0.4
+    # heave: A33 and B33 at the heave natural frequency omega^2 (m + A33(omega)) = C33
+    om3 = 2 * math.pi / gm1.heave_period_s
+    assert gm1.a33_kg == pytest.approx(rc.added_mass("heave", "heave", om3), rel=1e-5)
+    assert gm1.b33 == pytest.approx(rc.damping("heave", "heave", om3), rel=1e-4)
+    # without coefficients: the assumed values of the first round
+    old = T.build_model(ship, "full load", 1.0, roll_zeta=ZETA, radiation=None)
+    assert old.a44_kg_m2 == pytest.approx(T.ADDED_ROLL_INERTIA_FRACTION * old.i44_kg_m2)
+    assert old.b33 == pytest.approx(2 * T.HEAVE_DAMPING_RATIO * math.sqrt(
+        old.c33_n_m * (old.mass_kg + old.a33_kg)))
     assert 0 < gm1.capsize_angle_rad <= math.pi / 2
     assert gm1.b1 == pytest.approx(2 * ZETA * math.sqrt(gm1.c44_nm_rad * (gm1.i44_kg_m2
                                                                           + gm1.a44_kg_m2)))
@@ -124,9 +140,13 @@ def test_default_roll_damping_is_the_damping_module(ship):
         cb=st.volume_m3 / (ship.lpp_m * ship.breadth_m * up.draft_m),
         cm=polarguide.hydrostatics.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m,
                                                        up.draft_m),
-        gm_m=st.gm_m, kg_m=st.kg_m, speed_m_s=5.0)
+        gm_m=st.gm_m, kg_m=st.kg_m, speed_m_s=5.0, a44_kgm2=model.a44_kg_m2,
+        wave_b44_nms=polarguide.hydrodynamics.ship_roll_radiation(
+            ship, "full load", model.mass_kg, ship.loading("full load").kxx_m, st.gm_m,
+            st.kg_m).b44_nms)
     assert (model.b1, model.b2, model.b3) == (d.b1_nms, d.b2_nms2, d.b3_nms3)
-    assert model.damping_source == d.source
+    assert model.damping_source.startswith(d.source)
+    assert "wave part from the BEM" in d.source
     assert model.a44_kg_m2 == pytest.approx(d.a44_kgm2)
 
 
@@ -194,9 +214,10 @@ def test_parametric_roll_in_head_seas_near_half_roll_period(ship, gm2):
 
     With this flared hull the mean GM in waves exceeds the calm-water GM (methods-reference
     section 12), and the nonlinear (hardening) GZ bends the tongue: the band with roll lies at
-    Te / T_phi ~ 0.41..0.48 of the in-wave roll period, slightly below 1/2.
+    Te / T_phi ~ 0.41..0.48 of the in-wave roll period, slightly below 1/2. (With the BEM heave
+    and pitch coefficients the band reaches Te 9.45 s, 7.5 m/s; the fast case is 11 m/s.)
     """
-    speeds = np.array([0.0, 4.5, 9.0])
+    speeds = np.array([0.0, 4.5, 11.0])
     cases = [_head_wave(6.0, u) for u in speeds]
     kw = {k: [c[1][k] for c in cases] for k in cases[0][1]}
     res = T.run_3dof(gm2, dt=0.1, duration=1200.0, skip=600.0, ramp=30.0, **kw)

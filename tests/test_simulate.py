@@ -40,7 +40,12 @@ def test_effective_wave_table_is_the_calm_curve_at_zero_amplitude(demo, full):
 
 def test_roll_parameters_period_and_capsize_angle(demo, full):
     p = S.roll_parameters(demo, full, 1.5, 0.0)
-    a44 = D.added_roll_inertia(full.mass_kg, full.kxx_m)
+    # added inertia from the BEM cache at the natural frequency it gives (else the 20 %)
+    from polarguide.hydrodynamics import ship_roll_radiation
+
+    rad = ship_roll_radiation(demo, full.name, full.mass_kg, full.kxx_m, 1.5,
+                              float(full.kg_eff(1.5)) - full.free_surface_correction_m)
+    a44 = D.added_roll_inertia(full.mass_kg, full.kxx_m) if rad is None else rad.a44_kg_m2
     assert_allclose(p.natural_period_s, D.natural_roll_period(full.mass_kg, 1.5, full.kxx_m, a44),
                     rtol=1e-12)
     assert 20 < p.natural_period_s < 30

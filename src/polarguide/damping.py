@@ -13,6 +13,7 @@ bilge-keel regression works in degrees; the conversion is internal).
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -652,7 +653,7 @@ class RollDampingEstimate:
 
 _PARTICULARS_REQUIRED = ("lpp_m", "breadth_m", "draft_m", "cb", "cm", "gm_m", "kxx_m")
 _PARTICULARS_OPTIONAL = ("kg_m", "og_m", "displacement_kg", "displacement_t", "bilge_keel_length_m",
-                         "bilge_keel_breadth_m", "speed_m_s", "a44_kgm2")
+                         "bilge_keel_breadth_m", "speed_m_s", "a44_kgm2", "wave_b44_nms")
 
 
 def roll_damping_from_particulars(particulars: Mapping, phi_a_rad=None, *, fit_amplitudes_rad=None,
@@ -669,7 +670,10 @@ def roll_damping_from_particulars(particulars: Mapping, phi_a_rad=None, *, fit_a
         Keys: ``lpp_m, breadth_m, draft_m, cb, cm, gm_m, kxx_m`` (required); ``kg_m`` or ``og_m``
         (OG positive down = draft - KG; one required); ``displacement_kg`` or ``displacement_t``
         (default ``rho Cb L B d``); ``bilge_keel_length_m``, ``bilge_keel_breadth_m`` (each side,
-        default 0); ``speed_m_s`` (default 0); ``a44_kgm2`` (default estimated).
+        default 0); ``speed_m_s`` (default 0); ``a44_kgm2`` (default estimated);
+        ``wave_b44_nms``: the zero-speed wave (radiation) damping at the natural frequency from a
+        potential-flow code [N m s], which replaces Ikeda's B_W0 (eq. 24) and keeps his speed
+        factor, so the wave part is counted once.
     phi_a_rad : float, optional
         Roll amplitude of ``zeta``; default 10 deg. [rad]
     fit_amplitudes_rad : array_like, optional
@@ -723,6 +727,15 @@ def roll_damping_from_particulars(particulars: Mapping, phi_a_rad=None, *, fit_a
     amps = np.append(np.asarray(fit_amplitudes_rad, dtype=float), float(phi_a_rad))
     comp = ikeda_damping(lpp, b, d, cb, cm, og, amps, omega0, bkb, bkl, speed, check=check,
                          **ikeda_options)
+    if "wave_b44_nms" in p:
+        bw0 = float(p["wave_b44_nms"])
+        if not (np.isfinite(bw0) and bw0 >= 0):
+            raise InputError("must be finite and >= 0", field="wave_b44_nms", value=bw0)
+        factor = wave_speed_factor(omega0, speed, d, form=ikeda_options.get("wave_form", "ikeda"),
+                                   ratio_max=ikeda_options.get("wave_ratio_max"))
+        bw_hat = np.full_like(np.asarray(comp.wave, float), bw0 / b44_from_hat(1.0, vol_ikeda, b)
+                              * float(factor))
+        comp = dataclasses.replace(comp, wave=bw_hat)
     b_eq = b44_from_hat(comp.b44, vol_ikeda, b)
     b1, b2 = fit_damping_coefficients(amps[:-1], b_eq[:-1], omega0)
     at = IkedaDamping(**{f: np.asarray(getattr(comp, f))[..., -1] if np.ndim(getattr(comp, f))
@@ -764,7 +777,7 @@ class ShipRollDamping:
 
 
 def ship_roll_damping(ship, *, mass_kg, kxx_m, draft_m, cb, cm, gm_m, kg_m, speed_m_s=0.0,
-                      phi_a_rad=np.radians(10.0)):
+                      phi_a_rad=np.radians(10.0), a44_kgm2=None, wave_b44_nms=None):
     """Damping of a ship: its file's ``[damping]`` table, else the simplified Ikeda method.
 
     The one place where the roll models and the regulatory checks turn a ship file into roll
@@ -787,12 +800,19 @@ def ship_roll_damping(ship, *, mass_kg, kxx_m, draft_m, cb, cm, gm_m, kg_m, spee
         Ship speed. [m s⁻¹]
     phi_a_rad : float
         Amplitude at which ``zeta`` is quoted. [rad]
+    a44_kgm2 : float, optional
+        Added roll inertia (e.g. from :mod:`polarguide.hydrodynamics`); the assumed
+        :func:`added_roll_inertia` fraction otherwise. [kg m²]
+    wave_b44_nms : float, optional
+        Zero-speed roll radiation damping at the natural frequency (potential flow); replaces
+        Ikeda's wave component (see :func:`roll_damping_from_particulars`). Not used when the
+        ship file gives the damping. [N m s]
 
     Returns
     -------
     ShipRollDamping
     """
-    a44 = float(added_roll_inertia(mass_kg, kxx_m))
+    a44 = float(added_roll_inertia(mass_kg, kxx_m)) if a44_kgm2 is None else float(a44_kgm2)
     inertia = mass_kg * kxx_m ** 2 + a44
     period = float(natural_roll_period(mass_kg, gm_m, kxx_m, a44))
     omega0 = 2.0 * np.pi / period
@@ -812,7 +832,10 @@ def ship_roll_damping(ship, *, mass_kg, kxx_m, draft_m, cb, cm, gm_m, kg_m, spee
         "cm": cm, "gm_m": gm_m, "kxx_m": kxx_m, "kg_m": kg_m, "displacement_kg": mass_kg,
         "a44_kgm2": a44, "speed_m_s": float(speed_m_s),
         "bilge_keel_length_m": 0.0 if app is None else app.bilge_keel_length_m,
-        "bilge_keel_breadth_m": 0.0 if app is None else app.bilge_keel_breadth_m}, phi_a_rad)
+        "bilge_keel_breadth_m": 0.0 if app is None else app.bilge_keel_breadth_m,
+        **({} if wave_b44_nms is None else {"wave_b44_nms": float(wave_b44_nms)})}, phi_a_rad)
+    source = "simplified Ikeda (Kawahara et al. 2009), b1 + b2 fit over 2-40 deg"
+    if wave_b44_nms is not None:
+        source += "; wave part from the BEM radiation damping"
     return ShipRollDamping(float(est.inertia_kgm2), a44, float(est.natural_period_s),
-                           float(est.b1_nms), float(est.b2_nms2), 0.0, float(est.zeta),
-                           "simplified Ikeda (Kawahara et al. 2009), b1 + b2 fit over 2-40 deg")
+                           float(est.b1_nms), float(est.b2_nms2), 0.0, float(est.zeta), source)

@@ -170,16 +170,24 @@ def roll_parameters(ship, model: LoadingModel, gm_m: float, speed_m_s: float = 0
     """Inertia (with added inertia), damping and capsize angle of a loading at a GM and speed.
 
     Damping comes from the ship file's ``[damping]`` (``zeta`` at the natural frequency, or
-    ``b1, b2, b3``), else from the simplified Ikeda method at this speed and GM.
+    ``b1, b2, b3``), else from the simplified Ikeda method at this speed and GM. The added roll
+    inertia and the wave part of Ikeda's damping come from the loading's cached BEM coefficients
+    (:func:`polarguide.hydrodynamics.ship_roll_radiation`, at the natural roll frequency) when
+    they exist, else the assumed 20 % added inertia and Ikeda's B_W are kept.
     """
     from . import damping as D
+    from .hydrodynamics import ship_roll_radiation
 
     if not np.isfinite(gm_m) or gm_m <= 0:
         raise InputError("GM must be positive for a roll simulation", field="gm_m", value=gm_m)
     kg_eff = float(model.kg_eff(gm_m))
+    kg_solid = kg_eff - model.free_surface_correction_m
+    rad = ship_roll_radiation(ship, model.name, model.mass_kg, model.kxx_m, gm_m, kg_solid)
     d = D.ship_roll_damping(ship, mass_kg=model.mass_kg, kxx_m=model.kxx_m,
                             draft_m=model.draft_m, cb=model.cb, cm=model.cm, gm_m=gm_m,
-                            kg_m=kg_eff - model.free_surface_correction_m, speed_m_s=speed_m_s)
+                            kg_m=kg_solid, speed_m_s=speed_m_s,
+                            a44_kgm2=None if rad is None else rad.a44_kg_m2,
+                            wave_b44_nms=None if rad is None else rad.b44_nms)
     avs = model.vanishing_angle_rad(gm_m)
     cap = min(avs, np.deg2rad(HEEL_MAX_DEG)) if np.isfinite(avs) else np.deg2rad(HEEL_MAX_DEG)
     return RollParameters(gm_m=float(gm_m), kg_eff_m=kg_eff, inertia_kg_m2=d.inertia_kgm2,

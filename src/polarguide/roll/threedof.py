@@ -6,7 +6,8 @@ Buoyancy and Froude-Krylov forces (hydrostatic pressure on the instantaneous und
 profile, no Smith effect, as :mod:`polarguide.hydrostatics`) are integrated station by station
 (trapezoid weights) by interpolating a PRECOMPUTED sectional table over heel x local water level x
 station, as the classic US Coast Guard following-sea capsize simulation did. Radiation is reduced
-to constant added masses and linear damping (+ quadratic/cubic in roll); diffraction is neglected.
+to constant added masses and linear damping (+ quadratic/cubic in roll) at one frequency per
+run; diffraction is neglected.
 Surge, sway and yaw are held. Equations (SI)::
 
     (m + A33) z''    = rho g sum_s w_s A_s - m g - b33 z'
@@ -45,8 +46,18 @@ hydrostatics by the interpolation error: 0 when the rest levels lie on table nod
 the volume otherwise with the default 0.5 m level step), so that z = th = phi = 0 is an exact equilibrium
 of the discrete model and a calm-water run does not drift.
 
-Added masses (constant; the high-frequency limit of a half-circle section)
-------------------------------------------------------------------------
+Added masses and radiation damping
+----------------------------------
+By default (``build_model(radiation="auto")``) they come from the loading's BEM coefficients
+cached beside the ship file (:mod:`polarguide.hydrodynamics`, capytaine, zero speed), constant
+during a run: A44 at the natural roll frequency (solved with A44(omega)); A33, B33 and A55, B55
+at the uncoupled heave and pitch natural frequencies, or at the encounter frequency of a regular
+wave (:func:`simulate_3dof`), where linear heave and pitch respond. The heave and pitch damping
+is then the radiation damping alone (no viscous part); the roll radiation damping replaces
+Ikeda's wave component. The couplings A35, B35 are computed but not used (the mass matrix stays
+diagonal, as in the first round and the xdyn comparison). Without a valid cache the assumed
+values below are kept (and ``damping_source`` says which were used):
+
 * ``A33 = C_A33 sum_s w_s rho pi b_s^2 / 8``, ``b_s`` the sectional waterline breadth at rest:
   the 2-D high-frequency added mass of a half-immersed circle of radius R = b/2 heaving at the
   free surface, ``rho pi R^2 / 2`` per unit length (half that of the deeply submerged circle;
@@ -444,9 +455,10 @@ def rest_levels(model: ThreeDofModel) -> np.ndarray:
 def build_model(ship, loading_name: str, gm_m: float | None = None, *,
                 a44_kg_m2: float | None = None, roll_zeta: float | None = None,
                 b1: float | None = None, b2: float | None = None, b3: float | None = None,
-                heave_zeta: float = HEAVE_DAMPING_RATIO, pitch_zeta: float = PITCH_DAMPING_RATIO,
+                heave_zeta: float | None = None, pitch_zeta: float | None = None,
                 speed_m_s: float = 0.0, capsize_angle_rad: float | None = None,
-                tables: SectionTables | None = None) -> ThreeDofModel:
+                tables: SectionTables | None = None, radiation="auto",
+                radiation_omega_rad_s: float | None = None) -> ThreeDofModel:
     """Set up the 3-DOF model of one loading: rest state, masses, stiffnesses, damping.
 
     Parameters
@@ -457,8 +469,8 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
     gm_m : float, optional
         GM to use instead of the loading's (KG moved, free-surface correction kept). [m]
     a44_kg_m2 : float, optional
-        Added roll inertia; :func:`polarguide.damping.added_roll_inertia` (0.20 m kxx^2, the
-        same as the 1.5-DOF model) by default. [kg m2]
+        Added roll inertia; by default the BEM value at the natural roll frequency (see
+        ``radiation``), else :func:`polarguide.damping.added_roll_inertia` (0.20 m kxx^2). [kg m2]
     roll_zeta : float, optional
         Linear roll damping over critical at the calm-water natural frequency. [-]
     b1, b2, b3 : float, optional
@@ -466,8 +478,9 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         Without either: :func:`polarguide.damping.ship_roll_damping` (the ship file's
         ``[damping]``, else the simplified Ikeda method at ``speed_m_s``), as the 1.5-DOF model;
         at GM <= 0 ``DEFAULT_ROLL_DAMPING_RATIO`` (or the file's zeta) applied to |GM|.
-    heave_zeta, pitch_zeta : float
-        Linear heave and pitch damping over critical. [-]
+    heave_zeta, pitch_zeta : float, optional
+        Linear heave and pitch damping over critical [-]; by default the BEM radiation damping
+        (see ``radiation``), else ``HEAVE_DAMPING_RATIO`` / ``PITCH_DAMPING_RATIO``.
     speed_m_s : float
         Ship speed for the forward-speed terms of the Ikeda damping. [m s-1]
     capsize_angle_rad : float, optional
@@ -475,6 +488,18 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         of the calm-water GZ curve by default. [rad]
     tables : SectionTables, optional
         The hull's table; :func:`section_tables` (cached) by default.
+    radiation : {"auto", None} or polarguide.hydrodynamics.RadiationCoefficients
+        Radiation coefficients of the loading: ``"auto"`` reads the cache beside the ship file
+        (:func:`polarguide.hydrodynamics.cached_coefficients`; never runs the BEM), None keeps the
+        assumed values (half-circle strips, 20 % added roll inertia, assumed heave/pitch damping),
+        as do "auto" without a valid cache. With coefficients: A44 and the roll radiation
+        damping at the natural roll frequency (the latter replaces Ikeda's wave part unless the
+        ship file or the caller gives the roll damping); A33, B33 and A55, B55 at
+        ``radiation_omega_rad_s`` or, by default, at the uncoupled heave and pitch natural
+        frequencies (solved with the frequency-dependent added mass).
+    radiation_omega_rad_s : float, optional
+        Frequency of the heave and pitch coefficients, e.g. the encounter frequency of a regular
+        wave (where linear heave and pitch respond). [rad s-1]
 
     Returns
     -------
@@ -508,6 +533,35 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
     i44 = mass * ld.kxx_m ** 2
     kyy = ld.kyy_m if ld.kyy_m is not None else PITCH_GYRADIUS_FRACTION_LPP * ship.lpp_m
     i55 = mass * kyy ** 2
+    rc = _radiation(ship, st.name, radiation)
+    awp = float(up.waterplane_area_m2)
+    gml = up.kb_m + up.bml_m - st.kg_m
+    c33 = rho * G * awp
+    c55 = rho * G * st.volume_m3 * gml
+    c44 = rho * G * st.volume_m3 * st.gm_m
+    rad_b33 = rad_b55 = rad_b44 = None
+    added_source = "half-circle strips, 20 % added roll inertia, assumed heave/pitch damping"
+    if rc is not None:
+        from ..hydrodynamics import roll_radiation
+
+        if c55 <= 0:
+            raise InputError("longitudinal GM is not positive", field="kg_m", value=st.kg_m)
+        if radiation_omega_rad_s is None:
+            om3 = rc.natural_frequency("heave", mass, c33)
+            om5 = rc.natural_frequency("pitch", i55, c55)
+        else:
+            om3 = om5 = float(np.clip(abs(float(radiation_omega_rad_s)), rc.omega[0],
+                                      rc.omega[-1]))
+        a33 = rc.added_mass("heave", "heave", om3)
+        a55 = rc.added_mass("pitch", "pitch", om5)
+        rad_b33 = max(rc.damping("heave", "heave", om3), 0.0)
+        rad_b55 = max(rc.damping("pitch", "pitch", om5), 0.0)
+        rr = roll_radiation(rc, i44, c44, st.kg_m)
+        rad_b44 = rr.b44_nms
+        if a44_kg_m2 is None:
+            a44_kg_m2 = rr.a44_kg_m2
+        added_source = (f"{rr.source.split(' at omega')[0]}: A44, B44 at {rr.omega_rad_s:.3f}, "
+                        f"A33, B33 at {om3:.3f}, A55, B55 at {om5:.3f} rad/s")
     if a44_kg_m2 is None:
         from ..damping import added_roll_inertia
 
@@ -516,11 +570,6 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         a44 = float(a44_kg_m2)
         if not (math.isfinite(a44) and a44 >= 0):
             raise InputError("must be finite and >= 0", field="a44_kg_m2", value=a44_kg_m2)
-    awp = float(up.waterplane_area_m2)
-    gml = up.kb_m + up.bml_m - st.kg_m
-    c33 = rho * G * awp
-    c55 = rho * G * st.volume_m3 * gml
-    c44 = rho * G * st.volume_m3 * st.gm_m
     c35 = rho * G * awp * (up.lcf_m - x_g)
     if c55 <= 0:
         raise InputError("longitudinal GM is not positive", field="kg_m", value=st.kg_m)
@@ -528,12 +577,21 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
     m55 = i55 + a55
     m44 = i44 + a44
     for name, zeta in (("heave_zeta", heave_zeta), ("pitch_zeta", pitch_zeta)):
-        if not (math.isfinite(zeta) and zeta >= 0):
+        if zeta is not None and not (math.isfinite(zeta) and zeta >= 0):
             raise InputError("must be finite and >= 0", field=name, value=zeta)
-    b33 = 2.0 * heave_zeta * math.sqrt(c33 * m33)
-    b55 = 2.0 * pitch_zeta * math.sqrt(c55 * m55)
+    if heave_zeta is None and rad_b33 is not None:
+        b33 = rad_b33
+    else:
+        b33 = 2.0 * (HEAVE_DAMPING_RATIO if heave_zeta is None else heave_zeta) \
+            * math.sqrt(c33 * m33)
+    if pitch_zeta is None and rad_b55 is not None:
+        b55 = rad_b55
+    else:
+        b55 = 2.0 * (PITCH_DAMPING_RATIO if pitch_zeta is None else pitch_zeta) \
+            * math.sqrt(c55 * m55)
     rb1, rb2, rb3, damping_source = _roll_damping(ship, st, roll_zeta, b1, b2, b3, c44, m44,
-                                                  mass, ld.kxx_m, speed_m_s)
+                                                  mass, ld.kxx_m, speed_m_s, a44, rad_b44)
+    damping_source = f"{damping_source}; radiation: {added_source}"
     if capsize_angle_rad is None:
         capsize_angle_rad = _default_capsize_angle(hull, st)
     elif not (0 < capsize_angle_rad <= math.radians(HEEL_MAX_DEG)):
@@ -549,7 +607,22 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         damping_source=damping_source, capsize_angle_rad=float(capsize_angle_rad))
 
 
-def _roll_damping(ship, st, roll_zeta, b1, b2, b3, c44, m44, mass, kxx, speed_m_s):
+def _radiation(ship, loading_name, radiation):
+    """The loading's radiation coefficients per ``build_model(radiation=...)``, or None."""
+    if radiation is None:
+        return None
+    if isinstance(radiation, str):
+        if radiation != "auto":
+            raise InputError("must be 'auto', None or RadiationCoefficients", field="radiation",
+                             value=radiation)
+        from ..hydrodynamics import cached_coefficients
+
+        return cached_coefficients(ship, loading_name)
+    return radiation
+
+
+def _roll_damping(ship, st, roll_zeta, b1, b2, b3, c44, m44, mass, kxx, speed_m_s,
+                  a44=None, wave_b44=None):
     """(b1, b2, b3, source) of the roll damping; see :func:`build_model`."""
     given_b = any(v is not None for v in (b1, b2, b3))
     if roll_zeta is not None and given_b:
@@ -575,7 +648,8 @@ def _roll_damping(ship, st, roll_zeta, b1, b2, b3, c44, m44, mass, kxx, speed_m_
             ship, mass_kg=mass, kxx_m=kxx, draft_m=up.draft_m,
             cb=st.volume_m3 / (ship.lpp_m * ship.breadth_m * up.draft_m),
             cm=midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, up.draft_m),
-            gm_m=st.gm_m, kg_m=st.kg_m, speed_m_s=speed_m_s)
+            gm_m=st.gm_m, kg_m=st.kg_m, speed_m_s=speed_m_s, a44_kgm2=a44,
+            wave_b44_nms=wave_b44)
         if d.source == "ship file zeta":
             # the ship file's zeta at this model's natural frequency and inertia
             return 2.0 * float(ship.damping.zeta) * math.sqrt(c44 * m44), 0.0, 0.0, d.source
@@ -942,8 +1016,9 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
     crest_x0_m : float
         Regular wave crest position at t = 0, from the AP. [m]
     model_kwargs : dict, optional
-        Passed to :func:`build_model` (damping, added inertia, capsize angle); ``speed_m_s``
-        is passed as well unless given here.
+        Passed to :func:`build_model` (damping, added inertia, capsize angle, radiation);
+        ``speed_m_s`` is passed as well unless given here, and in a regular wave
+        ``radiation_omega_rad_s`` = |encounter frequency| (heave and pitch coefficients there).
 
     Returns
     -------
@@ -956,18 +1031,22 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
     """
     from .. import waves
 
-    model = build_model(ship, loading_name, gm_m,
-                        **{"speed_m_s": speed_m_s, **(model_kwargs or {})})
+    mkw = {"speed_m_s": speed_m_s, **(model_kwargs or {})}
     kw = dict(dt=dt_s, duration=duration_s, roll_0=initial_roll_rad, skip=skip_s, ramp=ramp_s)
     te = None
+    rw = None
+    if hs_m is None and wave_height_m > 0:
+        rw = waves.regular_wave(wave_height_m, speed_m_s, heading_rad, length_m=wave_length_m,
+                                period_s=wave_period_s, crest_x0_m=crest_x0_m)
+        # linear heave and pitch respond at the encounter frequency of a regular wave
+        mkw.setdefault("radiation_omega_rad_s", abs(rw.omega_e_signed))
+    model = build_model(ship, loading_name, gm_m, **mkw)
     if hs_m is not None:
         if tp_s is None:
             raise InputError("an irregular sea needs tp_s", field="tp_s")
         real = waves.irregular_sea(hs_m, tp_s, speed_m_s, heading_rad, duration_s, dt_s, seed)
         kw.update(elevation=station_elevation(real, model.tables), elevation_dt=dt_s)
-    elif wave_height_m > 0:
-        rw = waves.regular_wave(wave_height_m, speed_m_s, heading_rad, length_m=wave_length_m,
-                                period_s=wave_period_s, crest_x0_m=crest_x0_m)
+    elif rw is not None:
         kw.update(wave_amplitude=rw.height_m / 2, wave_number_along=rw.k * math.cos(heading_rad),
                   omega_e=rw.omega_e_signed, crest_x0=crest_x0_m)
         te = rw.encounter_period_s
