@@ -47,7 +47,7 @@ ENCOUNTER_BAND_S = (4.0, 30.0)
 """Encounter periods searched in pitch/heave. [s]"""
 PEAK_RATIO_TOL = 0.2
 """Frequency coupling: the pitch peak within this fraction of twice the roll frequency. [-]"""
-MAX_FORCED_SHARE = 0.05
+MAX_FORCED_SHARE = 0.04
 """Most share of the pitch (or heave) variance near the roll frequency itself: more means the
 roll is forced at the encounter frequency (synchronous), not parametric. [-]"""
 ROLL_BAND_S = (8.0, 60.0)
@@ -64,7 +64,7 @@ two doublings): a large roll at half the encounter frequency keeps the alarm on 
 phase coherence of an irregular sea drops. [-]"""
 CUSUM_DRIFT = 0.95
 """Drift (reference value) of the CUSUM, subtracted from the coherence evidence. [-]"""
-CUSUM_THRESHOLD = 2.0
+CUSUM_THRESHOLD = 3.0
 """Decision threshold of the CUSUM. [-]"""
 CUSUM_MAX = 10.0
 """Upper clamp of the CUSUM (so that it can clear in bounded time). [-]"""
