@@ -54,6 +54,10 @@ MIN_ROLL_SD_DEG = 0.3
 """Roll standard deviation below this: flagged 'small roll' (noise may dominate). [deg]"""
 PERIOD_BAND = (4.0, 60.0)
 """Roll periods searched. [s]"""
+UNCERTAINTY_FACTOR = 2.0
+"""Factor on the propagated Welch scatter: calibrated so that about 95 % of the estimates from
+600 s records of a white-noise-driven linear oscillator (T 25 s, damping ratio 0.05) fall
+within two standard uncertainties (without it, 87 %; tests/test_monitor_spectral.py). [-]"""
 COVERAGE_K = 2.0
 """Coverage factor of the disagreement test (about 95 %). [-]"""
 
@@ -181,7 +185,7 @@ def welch_peak(x, fs_hz: float, segment_s: float = SEGMENT_S, band_s=PERIOD_BAND
     df_seg = fs_hz / nper
     w = (ff - fc) * pp / np.sum(pp)
     corr = max(1.0, df_seg / (f[1] - f[0]))
-    var_stat = np.sum(w ** 2) * corr / k_eff
+    var_stat = UNCERTAINTY_FACTOR ** 2 * np.sum(w ** 2) * corr / k_eff
     if not isolated:
         k_eff = -k_eff      # sign carries "not isolated" to the caller
     return f, p, fc, float(math.sqrt(var_stat)), float(f_peak), k_eff
