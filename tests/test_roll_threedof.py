@@ -469,3 +469,27 @@ def test_bad_input_is_reported(ship, gm1):
         T.build_model(ship, "full load", 1.0, roll_zeta=0.03, b1=1e8)
     with pytest.raises(InputError):
         T.build_model(ship, "no such loading")
+
+
+def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
+    """The cube's call pattern (models per loading, per-case RollParameters) gives the same runs as
+    models built at each case's GM with the same inertia and damping."""
+    from polarguide import simulate as S
+
+    lm = S.loading_model(ship, "full load")
+    # heave and pitch coefficients at one frequency, so that they do not move with GM
+    base = T.build_model(ship, "full load", 1.5, radiation_omega_rad_s=0.7)
+    params = [S.roll_parameters(ship, lm, gm, u) for gm, u in ((2.0, 0.0), (1.2, 3.0))]
+    real = waves.irregular_sea_batch([9.0, 9.0], [13.0, 13.0], [0.0, 3.0], [math.pi, math.pi],
+                                     [1, 2], 300.0, 0.25)
+    elev = T.station_elevation(real, base.tables)
+    res = T.run_irregular([base], params, [0, 0], elev, 300.0, 0.25, record=[0, 1])
+    for c, p in enumerate(params):
+        m = T.build_model(ship, "full load", p.gm_m, b1=p.b1, b2=p.b2, b3=p.b3,
+                          a44_kg_m2=p.inertia_kg_m2 - base.i44_kg_m2, radiation_omega_rad_s=0.7)
+        ref = T.run_3dof(m, dt=0.25, duration=300.0, elevation=elev[c], elevation_dt=0.25,
+                         roll_0=math.radians(1.0), capsize_angle=p.capsize_angle_rad, record=[0])
+        np.testing.assert_allclose(res.history[c], ref.history[0], rtol=1e-9, atol=1e-12)
+        assert res.max_roll[c] == pytest.approx(ref.max_roll[0], rel=1e-9)
+    with pytest.raises(InputError, match="table_index"):
+        T.run_irregular([base], params, [0, 1], elev, 300.0, 0.25)

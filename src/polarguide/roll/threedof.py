@@ -949,6 +949,72 @@ def _run(args, record, parallel) -> ThreeDofResult:
 
 
 # ----------------------------------------------------------------------------------------------
+# the cube's call pattern
+
+#: Time step of :func:`run_irregular` by default, the cube's 1.5-DOF step. [s]
+IRREGULAR_DT_S = 0.25
+#: Initial heel of irregular-sea runs, as the 1.5-DOF cube runs. [deg]
+INITIAL_ROLL_IRREGULAR_DEG = 1.0
+
+
+def run_irregular(models, params, table_index, elevation, duration_s: float,
+                  dt_s: float = IRREGULAR_DT_S, record=(), parallel: bool = True,
+                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG) -> ThreeDofResult:
+    """A batch of 3-DOF irregular-sea runs with the call pattern of
+    :func:`polarguide.simulate.run_irregular` (the cube's 1.5-DOF batch).
+
+    Parameters
+    ----------
+    models : sequence of ThreeDofModel
+        One per loading, all of one hull (:func:`build_model`, any GM: each case's GM enters
+        through ``params``).
+    params : sequence of polarguide.simulate.RollParameters
+        One per case (:func:`polarguide.simulate.roll_parameters`): GM (as KG_eff), total roll
+        inertia (dry + added), roll damping b1, b2, b3 and capsize angle.
+    table_index : array_like of int
+        Loading of each case (index into ``models``).
+    elevation : numpy.ndarray
+        Surface elevation at the hull stations, (n_case, n_t, n_stations) at ``dt_s``
+        (:func:`station_elevation` of the realisations). [m]
+    duration_s : float
+        Simulated time. [s]
+    dt_s : float
+        Time step (and sample interval of ``elevation``). [s]
+    record : sequence of int
+        Cases whose histories are returned.
+    parallel : bool
+        numba ``prange`` over cases.
+    initial_roll_deg : float
+        Initial heel. [deg]
+
+    Returns
+    -------
+    ThreeDofResult
+        A :class:`polarguide.roll.common.RollResult` with heave and pitch.
+    """
+    models = [models] if isinstance(models, ThreeDofModel) else list(models)
+    params = list(params)
+    ti = np.asarray(table_index, dtype=np.int64).reshape(-1)
+    if ti.size != len(params):
+        raise InputError(f"{ti.size} loadings for {len(params)} cases", field="table_index",
+                         value=ti.size)
+    if ti.size and (ti.min() < 0 or ti.max() >= len(models)):
+        raise InputError(f"must index the {len(models)} models", field="table_index",
+                         value=int(ti.max()))
+    per_case = [models[i] for i in ti]
+    args = prepare_3dof(per_case, dt=dt_s, duration=duration_s, elevation=elevation,
+                        elevation_dt=dt_s, roll_0=math.radians(initial_roll_deg),
+                        capsize_angle=[min(p.capsize_angle_rad, math.pi) for p in params])
+    p = args["params"]
+    p[:, K.P_KG] = [q.kg_eff_m - m.free_surface_correction_m for q, m in zip(params, per_case)]
+    p[:, K.P_M44] = [q.inertia_kg_m2 for q in params]
+    p[:, K.P_B1] = [q.b1 for q in params]
+    p[:, K.P_B2] = [q.b2 for q in params]
+    p[:, K.P_B3] = [q.b3 for q in params]
+    return _run(args, record, parallel)
+
+
+# ----------------------------------------------------------------------------------------------
 # simple front ends for the CLI
 
 
