@@ -338,3 +338,61 @@ def test_cli_missing_cube(tmp_path, capsys):
     rc = sheets.main([str(tmp_path / "none.nc"), "--out", str(tmp_path / "m.pdf")])
     err = capsys.readouterr().err
     assert rc == 2 and "not found" in err and "Traceback" not in err
+
+
+# ----------------------------------------------------------------------------------------------
+# issue 12, item 3: paper equals screen
+def _dashboard_cell_zones(dash):
+    """The dashboard polar's cell zones as codes, shape (n_speed - 1, n_heading - 1)."""
+    from polarguide.dashboard.polar import ZONE_CODE
+
+    names = list(dash.polar.cells.data["zone"])
+    half = len(names) // 2                       # the right half; the left one mirrors it
+    g = dash.guide
+    return np.array([ZONE_CODE[n] for n in names[:half]]).reshape(
+        g.speed_kn.size - 1, g.heading_deg.size - 1)
+
+
+@pytest.mark.parametrize("layout", ["max_roll", "probability"])
+def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
+    pytest.importorskip("panel")
+    from polarguide import guidance
+    from polarguide.dashboard.app import BridgeDashboard
+
+    ds = synthetic_cube(layout=layout, max_roll_by_loading={"light load": 20.0})
+    path = write_synthetic_cube(tmp_path / "c.nc", layout=layout,
+                                max_roll_by_loading={"light load": 20.0})
+    guide = guidance.load_guide(path)
+    cube = sheets._open(path)[0]
+    checked = 0
+    for ld, gm, hs, tp in (("full load", 1.5, 7.0, 11.0), ("full load", 1.0, 5.0, 15.0),
+                           ("light load", 2.0, 7.0, 13.0), ("light load", 2.5, 3.0, 9.0)):
+        dash = BridgeDashboard(guide, initial={"loading": ld, "gm_m": gm, "hs_m": hs,
+                                               "tp_s": tp, "course_deg": 0.0,
+                                               "wave_from_deg": 0.0, "speed_kn": 8.0})
+        screen = _dashboard_cell_zones(dash)
+        thr = sheets._loading_thresholds(cube, ld, zones.Thresholds())
+        paper = sheets.sheet_cell_zones(cube, ld, gm, hs, tp, thr)
+        np.testing.assert_array_equal(paper, screen, err_msg=f"{ld} {gm} {hs} {tp}")
+        assert dash.thresholds.danger_deg == thr.danger_deg
+        # and the sheet draws each cell in that zone: the zone path holding the cell centre
+        paths, _ = sheets.polar_cells(guide.speed_kn, guide.heading_deg, paper)
+        sp, hd = guide.speed_kn, guide.heading_deg
+        for i in range(sp.size - 1):
+            for j in range(hd.size - 1):
+                r = 0.5 * (sp[i] + sp[i + 1])
+                screen_deg = 180.0 - 0.5 * (hd[j] + hd[j + 1])
+                pt = (np.deg2rad(screen_deg), r)
+                drawn = [z for z, ps in paths.items() if any(p.contains_point(pt) for p in ps)]
+                assert drawn == [int(paper[i, j])], (i, j, drawn, paper[i, j])
+        # "print this view" draws the same cells
+        seen = {}
+        real = sheets.draw_polar
+        monkeypatch.setattr(sheets, "draw_polar", lambda ax, s_, h_, z, **kw: (
+            seen.setdefault("z", np.asarray(z)), real(ax, s_, h_, z, **kw))[-1])
+        dash._print_view_pdf()
+        np.testing.assert_array_equal(seen["z"], screen)
+        monkeypatch.setattr(sheets, "draw_polar", real)
+        checked += int((screen != zones.SAFE).sum())
+    assert checked > 20                      # the comparison saw zones other than safe
+    assert ds.attrs.get("max_roll_deg_by_loading")

@@ -19,8 +19,11 @@ following seas, clockwise. The angles printed are the angle of the waves off the
 MSC.1/Circ.1228), which is ``180 - mu`` for the cube's wave heading ``mu``. The cube holds
 ``mu = 0..180`` only (the hull is symmetric); the right half of each diagram is drawn from it
 and the left half is its mirror image. Radius: ship speed through the water [kn]. Each cell is
-the nearest computed (speed, heading) point of the cube: the sheets never interpolate, so the
-GMs and sea states printed are exactly those computed.
+a cell between neighbouring computed speeds and headings, with the worst zone of its four
+computed corners: the cell rule of the dashboard and of "print this view"
+(:func:`polarguide.guidance.node_zones` and :func:`polarguide.guidance.cell_zones`, so paper
+equals screen). The sheets never interpolate in GM, Hs or Tp: the GMs and sea states printed
+are exactly those computed.
 
 Zones, thresholds, colours and hatches come from :mod:`polarguide.zones` (the dashboard uses the
 same module). Colour is never the only cue: every zone has its hatch pattern; ``monochrome=True``
@@ -333,14 +336,48 @@ def _attr(ds, key, fmt="{}", missing="not recorded"):
         return str(v)
 
 
+_GUIDES: dict = {}
+
+
+def _guide(ds):
+    """The dashboard's reader of this cube (kept while the dataset lives)."""
+    from .guidance import CubeGuide
+
+    key = id(ds)
+    hit = _GUIDES.get(key)
+    if hit is None or hit[0] is not ds:
+        if len(_GUIDES) > 8:
+            _GUIDES.clear()
+        hit = _GUIDES[key] = (ds, CubeGuide(ds))
+    return hit[1]
+
+
+def sheet_cell_zones(ds, loading, gm, hs, tp, thresholds):
+    """Zones of the cells of one printed polar, the dashboard's cell rule at a computed point.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The cube.
+    loading : str
+    gm, hs, tp : float
+        Computed GM [m], Hs [m] and Tp [s] of the cube.
+    thresholds : polarguide.zones.Thresholds
+
+    Returns
+    -------
+    numpy.ndarray of int8, shape (n_speed - 1, n_heading - 1)
+        Cell (i, j) lies between speeds i, i + 1 and headings j, j + 1 of the cube.
+    """
+    return _guide(ds).query(loading, gm, hs, tp, thresholds).cell_zones()
+
+
 def _sheet_data(ds, loading, gm, hs, tp, thresholds):
-    """(speed [kn], heading [deg], zone (speed x heading), max roll (speed x heading) [deg])."""
-    pt = dict(loading=loading, gm_m=gm, hs_m=hs, tp_s=tp)
-    roll = ds["max_roll_deg"].sel(pt).transpose("speed_kn", "heading_deg").values
-    pcap = ds["p_capsize"].sel(pt).transpose("speed_kn", "heading_deg").values
-    z = zones.classify(roll, pcap, thresholds)
-    return (np.asarray(ds["speed_kn"].values, float), np.asarray(ds["heading_deg"].values, float),
-            z, roll)
+    """(speed [kn], heading [deg], cell zones (speed - 1 x heading - 1), max roll at the
+    computed nodes (speed x heading) [deg])."""
+    s = _guide(ds).query(loading, gm, hs, tp, thresholds)
+    return (np.asarray(s.speed_kn, float), np.asarray(s.heading_deg, float), s.cell_zones(),
+            s.max_roll_deg)
 
 
 def _natural_period(ds, loading, gm):
@@ -424,7 +461,9 @@ def polar_cells(speed_kn, heading_deg, zone):
     heading_deg : array_like
         Cube wave headings in 0..180, increasing (0 = following, 180 = head seas). [deg]
     zone : array_like of int
-        Zone per (speed, heading), from :func:`polarguide.zones.classify`.
+        Zone per cell between neighbouring speeds and headings, shape
+        (n_speed - 1, n_heading - 1), from :func:`polarguide.guidance.cell_zones`; or, shape
+        (n_speed, n_heading), one zone per computed point drawn around it (older use).
 
     Returns
     -------
@@ -439,16 +478,20 @@ def polar_cells(speed_kn, heading_deg, zone):
     sp = np.asarray(speed_kn, float)
     hd = np.asarray(heading_deg, float)
     zone = np.asarray(zone)
-    r_e = _edges(sp, lo=0.0, single_half_width=max(1.0, 0.1 * abs(sp[0])))
-    h_e = _edges(hd, lo=0.0, hi=180.0, single_half_width=7.5)
+    if zone.shape == (sp.size - 1, hd.size - 1):          # cells between computed points
+        r_e, h_e = sp, np.clip(hd, 0.0, 180.0)
+    else:
+        r_e = _edges(sp, lo=0.0, single_half_width=max(1.0, 0.1 * abs(sp[0])))
+        h_e = _edges(hd, lo=0.0, hi=180.0, single_half_width=7.5)
+    n_r, n_h = zone.shape
     out = {}
-    for j in range(hd.size):
+    for j in range(n_h):
         if h_e[j + 1] <= h_e[j]:
             continue
         # runs of equal zones along the radius become one sector: fewer, larger paths
         runs, i0 = [], 0
-        for i in range(1, sp.size + 1):
-            if i == sp.size or zone[i, j] != zone[i0, j]:
+        for i in range(1, n_r + 1):
+            if i == n_r or zone[i, j] != zone[i0, j]:
                 runs.append((int(zone[i0, j]), r_e[i0], r_e[i]))
                 i0 = i
         for a0, a1 in screen_intervals(h_e[j], h_e[j + 1]):
@@ -618,7 +661,17 @@ def _hline(fig, y, color):
     return Line2D([0.06, 0.94], [y, y], transform=fig.transFigure, color=color, linewidth=0.5)
 
 
-def _legend(fig, thresholds, monochrome, y_top):
+def zone_rule_text(thresholds, probability):
+    """The zone rule in words: the probability rule of :mod:`polarguide.zones` for cubes with
+    exceedance probabilities, else the maximum-roll thresholds (as on the dashboard)."""
+    if probability:
+        return "Zone rule: " + zones.zone_definition_text(thresholds) + "."
+    return (f"Zone rule: caution from {thresholds.caution_deg:g} deg, danger from "
+            f"{thresholds.danger_deg:g} deg of the cube's maximum-roll statistic; capsize risk "
+            f"where a realisation capsized; no data: not assessed.")
+
+
+def _legend(fig, thresholds, monochrome, y_top, probability=False):
     from matplotlib.patches import Patch
 
     pal = _palette(monochrome)
@@ -632,6 +685,7 @@ def _legend(fig, thresholds, monochrome, y_top):
     leg = fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, y_top), ncol=2,
                      fontsize=7, frameon=False, handlelength=2.6, handleheight=1.6,
                      columnspacing=1.5)
+
     for t in leg.get_texts():
         if hasattr(t, "set_fontfeatures"):
             t.set_fontfeatures(["-liga"])
@@ -641,6 +695,7 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
                      part, n_parts, sheet_no):
     pal = _palette(monochrome)
     fig.patch.set_facecolor(pal.background)
+    thresholds = _loading_thresholds(ds, loading, thresholds, info)
     tr = _natural_period(ds, loading, gm)
     title = f"Sheet {sheet_no}: {loading}, GM {gm:.2f} m"
     if n_parts > 1:
@@ -656,8 +711,10 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
            "ahead), 90° = beam seas, 180° down = following seas; the left half mirrors the "
            "right (symmetric hull). Radius: ship speed through the water [kn], rings at the computed "
            "speeds, labelled on the left half. "
-           "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell shows "
-           "the nearest computed speed and heading (no interpolation).")
+           "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell lies "
+           "between neighbouring computed speeds and headings and shows the worst zone of its "
+           "four corners, as the bridge dashboard does (no interpolation in GM, Hs or Tp). "
+           + zone_rule_text(thresholds, "p_exceed_upper" in ds))
     key_lines = textwrap.wrap(key, 150)
     for k, line in enumerate(key_lines):
         _text(fig, 0.06, 0.913 - 0.0115 * k, line, fontsize=6.5, color=pal.foreground)
@@ -682,7 +739,7 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
             draw_polar(ax, sp, hd, z, monochrome=monochrome)
             _text(fig, cx, cy + dh / 2 + 0.024, f"Hs {hs:g} m, Tp {tp:g} s", ha="center",
                   va="bottom", fontsize=7.5, weight="bold", color=pal.foreground)
-    _legend(fig, thresholds, monochrome, bottom - 0.002)
+    _legend(fig, thresholds, monochrome, bottom - 0.002, probability="p_exceed_upper" in ds)
 
 
 def _sheet_list(sel):
@@ -769,7 +826,7 @@ def _cover_sections(ds, sel, thresholds, info):
         "- Real seas differ from the idealised ones: they are short-crested, may hold swell "
         "and wind sea from different directions, and Hs and Tp estimated on board are "
         "uncertain. Between two sea states, read both polars and follow the more severe.",
-        "- Zone boundaries are approximate: the cells show the nearest computed speed and "
+        "- Zone boundaries are approximate: each cell shows the worst of its four computed speed and "
         "heading, and the statistics come from a limited number of simulated realisations. "
         "Keep a margin from caution and danger cells.",
         "- Not modelled: wind, cargo shift, green water, water on deck, flooding, "
@@ -884,6 +941,20 @@ def _draw_index(fig, ds, sel, thresholds, info, rows, page, n_pages, first_sheet
     _footer(fig, ds, info, page, n_pages, pal)
 
 
+def _loading_thresholds(ds, loading, thresholds, info=None):
+    """The thresholds of one loading's sheets: the cube's exposure, confidence and probability
+    limit, and (unless the danger angle was given) the loading's roll limit as danger angle."""
+    from dataclasses import replace
+
+    from .guidance import cube_thresholds, thresholds_for_loading
+
+    c = cube_thresholds(ds.attrs, thresholds.caution_deg, thresholds.danger_deg)
+    t = replace(thresholds, exposure_h=c.exposure_h, confidence=c.confidence, p_limit=c.p_limit)
+    if info is None or info.get("loading_limits", True):
+        t = thresholds_for_loading(t, loading, _guide(ds).roll_limits)
+    return t
+
+
 def _sheet_stats(ds, sel, loading, gm, thresholds):
     worst, n, nd = -np.inf, 0, 0
     for hs in sel.hs_m:
@@ -972,7 +1043,8 @@ def _atomic(out_path, write, suffix):
 
 
 def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=None, tp=None,
-                monochrome=False, thresholds=zones.Thresholds(), date=None) -> ManualResult:
+                monochrome=False, thresholds=zones.Thresholds(), date=None,
+                loading_limits=True) -> ManualResult:
     """Write the polar sheets of a cube as a multi-page A4 vector PDF.
 
     Parameters
@@ -998,6 +1070,10 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
     date : str, datetime.date or None
         Date printed on the pages (ISO ``YYYY-MM-DD``); None: the cube's creation date. The
         wall clock is never used, so the same cube gives the same bytes.
+    loading_limits : bool
+        A loading with a roll limit (``max_roll_deg`` in the ship file, the cube's
+        ``max_roll_deg_by_loading``) takes it as its danger angle (the default); False: the
+        ``thresholds``' danger angle for every loading.
 
     Returns
     -------
@@ -1023,8 +1099,10 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
     for k, (ld, gm, *_rest) in enumerate(plan):
         first_page.setdefault((ld, gm), 2 + n_index + k)
     n_parts = len(_parts(sel))
+    info["loading_limits"] = bool(loading_limits)
     rows = [(ld, gm, first_page[(ld, gm)], n_parts,
-             *_sheet_stats(ds, sel, ld, gm, thresholds)) for ld, gm in _sheet_list(sel)]
+             *_sheet_stats(ds, sel, ld, gm, _loading_thresholds(ds, ld, thresholds, info)))
+            for ld, gm in _sheet_list(sel)]
     meta = {"Title": f"Parametric roll polar sheets: {info['ship']}",
             "Subject": "Parametric roll guidance to the master (supporting tool only, "
                        "MSC.1/Circ.1228)",
@@ -1056,7 +1134,7 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
 
 
 def sheet_figures(cube, loading, gm, *, hs=None, tp=None, sea_states=None, monochrome=False,
-                  thresholds=zones.Thresholds(), date=None):
+                  thresholds=zones.Thresholds(), date=None, loading_limits=True):
     """The page figures of one sheet (one per part), without cover and index.
 
     Parameters
@@ -1079,6 +1157,7 @@ def sheet_figures(cube, loading, gm, *, hs=None, tp=None, sea_states=None, monoc
     thresholds = _check_thresholds(thresholds)
     sel = select(ds, [loading], [gm], **_selection_args(hs, tp, sea_states))
     info = _info(ds, path, date, monochrome)
+    info["loading_limits"] = bool(loading_limits)
     _, plan = _plan(sel)
     figs = []
     for ld, g, hss, tps, part, nparts, _ in plan:
@@ -1092,7 +1171,7 @@ def sheet_figures(cube, loading, gm, *, hs=None, tp=None, sea_states=None, monoc
 
 def make_sheet_png(cube, loading, gm, out_png, *, hs=None, tp=None, sea_states=None,
                    monochrome=False, thresholds=zones.Thresholds(), date=None,
-                   dpi=150) -> list[Path]:
+                   dpi=150, loading_limits=True) -> list[Path]:
     """Export one sheet (one loading and GM) as PNG.
 
     Parameters
@@ -1122,6 +1201,7 @@ def make_sheet_png(cube, loading, gm, out_png, *, hs=None, tp=None, sea_states=N
     out = Path(out_png)
     with matplotlib.rc_context(RC_PARAMS):
         figs = sheet_figures(cube, loading, gm, hs=hs, tp=tp, sea_states=sea_states,
+                             loading_limits=loading_limits,
                              monochrome=monochrome, thresholds=thresholds, date=date)
         written = []
         for k, fig in enumerate(figs, start=1):
@@ -1196,8 +1276,9 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--caution-deg", type=float, default=zones.DEFAULT_CAUTION_DEG,
                    help="maximum roll where the caution zone starts [deg] (default "
                         f"{zones.DEFAULT_CAUTION_DEG:g}, as the dashboard)")
-    p.add_argument("--danger-deg", type=float, default=zones.DEFAULT_DANGER_DEG,
-                   help="maximum roll where the danger zone starts [deg] (default "
+    p.add_argument("--danger-deg", type=float, default=None,
+                   help="roll where the danger zone starts [deg] (default: the loading's roll "
+                        f"limit max_roll_deg when the ship file gives one, else "
                         f"{zones.DEFAULT_DANGER_DEG:g}, as the dashboard)")
     p.add_argument("--date", help="date printed, YYYY-MM-DD (default: the cube's creation "
                    "date)")
@@ -1221,7 +1302,10 @@ def run_cli(args: argparse.Namespace) -> int:
         raise SheetsInputError("give --out MANUAL.pdf and/or --png SHEET.png",
                                field="--out", value=None)
     try:
-        thresholds = zones.Thresholds(caution_deg=args.caution_deg, danger_deg=args.danger_deg)
+        limits = args.danger_deg is None
+        thresholds = zones.Thresholds(caution_deg=args.caution_deg,
+                                      danger_deg=(zones.DEFAULT_DANGER_DEG if limits
+                                                  else args.danger_deg))
     except ValueError as exc:
         raise SheetsInputError(str(exc), field="--caution-deg/--danger-deg",
                                value=[args.caution_deg, args.danger_deg]) from None
@@ -1241,7 +1325,8 @@ def run_cli(args: argparse.Namespace) -> int:
                           sea_states=list(sel.pairs) if sel.pairs is not None else None,
                           hs=None if sel.pairs is not None else list(sel.hs_m),
                           tp=None if sel.pairs is not None else list(sel.tp_s),
-                          monochrome=args.monochrome, thresholds=thresholds, date=args.date)
+                          monochrome=args.monochrome, thresholds=thresholds, date=args.date,
+                          loading_limits=limits)
         report.update(out=str(res.path), pages=res.pages, bytes=res.bytes,
                       index=[{"loading": ld, "gm_m": gm, "page": pg} for ld, gm, pg in res.sheets])
     if args.png:
@@ -1258,7 +1343,7 @@ def run_cli(args: argparse.Namespace) -> int:
                     hs=None if sel.pairs is not None else list(sel.hs_m),
                     tp=None if sel.pairs is not None else list(sel.tp_s),
                     monochrome=args.monochrome, thresholds=thresholds, date=args.date,
-                    dpi=args.png_dpi)
+                    dpi=args.png_dpi, loading_limits=limits)
         report["png"] = [str(p) for p in pngs]
     if args.json:
         print(json.dumps(report))
@@ -1331,9 +1416,12 @@ def view_pdf(pslice, *, ship_name: str, lines=(), thresholds=None, monochrome=Fa
             _text(fig, 0.06, 0.925, "OUTSIDE THE CUBE: NOT ASSESSED", fontsize=10,
                   weight="bold", color=pal.foreground)
         ax = fig.add_axes([0.12, 0.36, 0.76, 0.54], projection="polar")
-        draw_polar(ax, pslice.speed_kn, pslice.heading_deg, pslice.node_zones,
+        draw_polar(ax, pslice.speed_kn, pslice.heading_deg, pslice.cell_zones(),
                    monochrome=monochrome, fontsize=8)
-        _legend(fig, thr, monochrome, 0.34)
+        _legend(fig, thr, monochrome, 0.34, probability=pslice.p_upper is not None)
+        rule = zone_rule_text(thr, pslice.p_upper is not None)
+        for k, line in enumerate(textwrap.wrap(rule, 150)[:3]):
+            _text(fig, 0.06, 0.262 - 0.012 * k, line, fontsize=7, color=pal.foreground)
         y = 0.22
         for line in list(lines)[:12]:
             _text(fig, 0.06, y, str(line)[:140], fontsize=8, color=pal.foreground)

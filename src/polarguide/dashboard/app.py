@@ -8,6 +8,7 @@ recommendations; :mod:`polarguide.dashboard.polar` draws. Each browser session g
 from __future__ import annotations
 
 import asyncio
+import dataclasses
 import html
 import importlib
 import logging
@@ -24,7 +25,7 @@ from bokeh.plotting import figure
 from .. import guidance, units
 from ..errors import InputError
 from ..zones import (CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
-                     Thresholds, legend_entries)
+                     legend_entries)
 from .polar import PolarPlot
 
 log = logging.getLogger(__name__)
@@ -104,8 +105,11 @@ class BridgeDashboard:
     ship : polarguide.ship.Ship, str or path, optional
         The ship the bridge expects; a cube built for another ship (or another version of the
         ship file) raises a warning in ``pg-status``. By default the cube's ``ship_path``.
-    thresholds : polarguide.zones.Thresholds
-        Initial zone thresholds (caution, danger [deg]); editable on screen.
+    thresholds : polarguide.zones.Thresholds, optional
+        Initial zone thresholds (caution, danger [deg]); editable on screen. By default the
+        cube's rule (exposure, confidence, probability limit) with the loading's roll limit
+        (``max_roll_deg`` of the ship file) as danger angle; a loading change resets the
+        danger angle to the new loading's limit.
     tolerance : float
         Initial Circ.1228 tolerance on TE/(k TR). [-]
     palette : {"day", "dusk", "night"}
@@ -122,15 +126,20 @@ class BridgeDashboard:
         The latest recommendation.
     """
 
-    def __init__(self, guide, *, ship=None, thresholds=Thresholds(), tolerance=None,
+    def __init__(self, guide, *, ship=None, thresholds=None, tolerance=None,
                  palette="day", initial=None):
         self.guide = guide
         self.ship = ship
         self.ship_notes = _ship_notes(guide, ship)
-        self.thresholds = thresholds
         tol = guidance.DEFAULT_TOLERANCE if tolerance is None else tolerance
         ini = self._defaults()
         ini.update(initial or {})
+        if not guide.roll_limits and ship is not None:
+            guide.roll_limits = guidance.loading_roll_limits({}, ship) or guide.roll_limits
+        if thresholds is None:
+            thresholds = guide.thresholds(ini["loading"])
+        self.thresholds = thresholds
+        self._muted = False
         W = 170
         self.loading = pn.widgets.Select(label="Loading condition", options=guide.loadings,
                                          value=ini["loading"], width=2 * W + 10,
@@ -321,8 +330,7 @@ class BridgeDashboard:
     def _current_thresholds(self, notes):
         c, d = _num(self.caution.value), _num(self.danger.value)
         try:
-            self.thresholds = Thresholds(caution_deg=c, danger_deg=d,
-                                         capsize_p=self.thresholds.capsize_p)
+            self.thresholds = dataclasses.replace(self.thresholds, caution_deg=c, danger_deg=d)
         except (ValueError, TypeError):
             notes.append(guidance.Note(
                 "warning", "bad_thresholds",
@@ -341,7 +349,23 @@ class BridgeDashboard:
         return t / 100.0
 
     def _on_change(self, event=None):
+        if self._muted:
+            return
+        if event is not None and getattr(event, "obj", None) is self.loading:
+            self._loading_defaults(event.new)
         self.update()
+
+    def _loading_defaults(self, loading):
+        """A new loading brings its own danger angle (its roll limit, or the default)."""
+        t = self.guide.thresholds(loading)
+        c = _num(self.caution.value)
+        self._muted = True
+        try:
+            self.danger.value = t.danger_deg
+            if not (np.isfinite(c) and c < t.danger_deg):
+                self.caution.value = t.caution_deg
+        finally:
+            self._muted = False
 
     def _on_whatif_change(self, event=None):
         self.update_whatif()
@@ -552,6 +576,18 @@ class BridgeDashboard:
         return (f"<div role='alert' data-level='{level}' data-rev='{getattr(self, 'rev', 0)}' "
                 f"data-in-range='{int(in_range)}'>{''.join(parts)}</div>")
 
+    def _zone_rule(self, t):
+        """The zone rule in words, as the sheets print it."""
+        from ..sheets import zone_rule_text
+
+        lim = self.guide.roll_limits.get(self.loading.value)
+        extra = (f" Roll limit of this loading (ship file): {lim:g} deg, the default danger "
+                 f"angle." if lim is not None else "")
+        if self.guide.layout == "probability":
+            return zone_rule_text(t, True) + extra
+        return (f"Zones: caution from {t.caution_deg:g}° and danger from {t.danger_deg:g}° of "
+                f"{self.guide.statistic}; capsize risk where a realisation capsized." + extra)
+
     def _method_html(self, s, tol, screen_ok):
         g = self.guide
         tr = (f"{s.roll_period_s:.1f} s" if np.isfinite(s.roll_period_s) else "not available")
@@ -562,8 +598,7 @@ class BridgeDashboard:
                f"Hs > 0.04 L), surf-riding; TW taken as Tp; exact deep-water TE; TR = {tr}."
                if screen_ok else "Circ.1228 screening: not drawn (sea state missing).")
         return ("<div style='font-size:0.85em'>"
-                f"<div>Zones: caution from {t.caution_deg:g}° and danger from {t.danger_deg:g}° "
-                f"of {_esc(g.statistic)}; capsize risk where a realisation capsized.</div>"
+                f"<div class='pg-zone-rule'>{_esc(self._zone_rule(t))}</div>"
                 f"<div>Interpolation: {_esc(guidance.INTERPOLATION_TEXT)}.</div>"
                 f"<div>{_esc(scr)}</div>"
                 "<div>Polar: speed on the radius, heading relative to the waves around, head "
