@@ -54,7 +54,7 @@ def websocket_origins(address, port, extra=()):
 
 
 def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, threaded=False,
-          allow_websocket_origin=(), ship=None, **kwargs):
+          allow_websocket_origin=(), ship=None, monitor=None, **kwargs):
     """Serve the bridge dashboard with Panel.
 
     Parameters
@@ -93,7 +93,9 @@ def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, 
         os.environ["BOKEH_RESOURCES"] = "server"
 
     def factory():
-        return create_app(cube, ship=ship)
+        from .monitor_pane import attach  # --monitor: live strip and alarm (monitor_pane.py)
+
+        return attach(create_app(cube, ship=ship), monitor)
 
     # warm up once (imports, cube cache, ship check) so that the first session is quick
     factory()
@@ -132,6 +134,9 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--ship", default=None,
                    help="ship file or name the bridge expects (warns if the cube is for another)")
     p.add_argument("--show", action="store_true", help="open a browser")
+    p.add_argument("--monitor", metavar="SOURCE", default=None,
+                   help="motion sensors for the live strip and the parametric-roll alarm: a CSV "
+                        "log (replayed at real time), udp://HOST:PORT or serial:///dev/ttyX")
     p.set_defaults(func=run_cli)
     return p
 
@@ -151,9 +156,15 @@ def run_cli(args) -> int:
     url_host = "127.0.0.1" if args.address in ("0.0.0.0", "", "::") else args.address
     print(f"polarguide serve: http://{url_host}:{args.port}/{APP_PATH} (Ctrl-C to stop)",
           file=sys.stderr)
+    hub = None
+    if getattr(args, "monitor", None):
+        from ..ship import load_ship
+        from .monitor_pane import MonitorHub
+
+        hub = MonitorHub(args.monitor, ship=load_ship(args.ship or "demo")).start()
     try:
         serve(args.cube, port=args.port, address=args.address, show=args.show,
-              allow_websocket_origin=args.allow_websocket_origin, ship=args.ship)
+              allow_websocket_origin=args.allow_websocket_origin, ship=args.ship, monitor=hub)
     except KeyboardInterrupt:
         return 0
     except OSError as exc:
