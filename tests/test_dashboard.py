@@ -50,7 +50,7 @@ def dash(_dash):
     for w, v in ((d.loading, "full load"), (d.gm, 1.2), (d.hs, 7.0), (d.tp, 11.0),
                  (d.wave_dir, 0.0), (d.course, 180.0), (d.speed, 6.0), (d.caution, 15.0),
                  (d.danger, 25.0), (d.tolerance, 10.0), (d.show_screening, True),
-                 (d.palette, "day"), (d.gm_a, 1.2), (d.gm_b, 1.5)):
+                 (d.palette, "day"), (d.gm_a, 1.2), (d.gm_b, 1.5), (d.period_kind, "tp")):
         w.value = v
     d.update()
     return d
@@ -273,3 +273,66 @@ def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
     assert re.search(r"^Pages:\s+1$", info, re.M)
     images = subprocess.run(["pdfimages", "-list", str(p)], capture_output=True, text=True).stdout
     assert len(images.strip().splitlines()) <= 2          # header lines only: no raster images
+
+
+# ----------------------------------------------------------------------------------------------
+# issue 12: which wave period; stale text; Hs below the cube
+def test_period_kind_is_converted_explicitly(dash):
+    from polarguide import waves
+
+    rz, r1 = (float(v) for v in waves.spectral_period_ratios("jonswap", 3.3))
+    dash.tp.value = 9.0
+    assert dash.pslice.tp_s == pytest.approx(9.0)                 # a forecast Tp: as entered
+    assert dash.inputs()["tw_s"] == pytest.approx(9.0 * rz)       # Circ.1228 uses Tz
+    dash.period_kind.value = "tz"                                 # observed from the bridge
+    assert dash.pslice.tp_s == pytest.approx(9.0 / rz)
+    assert dash.inputs()["tw_s"] == pytest.approx(9.0)
+    status = _text(dash.status)
+    assert "observed mean period Tz 9.0 s" in status and f"{9.0 / rz:.1f} s" in status
+    assert "TW is the mean period an observer times" in _text(dash.method)
+    # the screening bands are those of TW = 9 s, not of the peak period
+    tr = dash.pslice.roll_period_s
+    want = guidance.circ1228_bands(9.0, tr, dash.guide.lpp_m, 7.0, 0.10)
+    assert dash.polar.screen.data["ys"] == dash.polar._screen_data(want)["ys"]
+    other = guidance.circ1228_bands(9.0 / rz, tr, dash.guide.lpp_m, 7.0, 0.10)
+    assert dash.polar.screen.data["ys"] != dash.polar._screen_data(other)["ys"]
+    dash.period_kind.value = "t1"
+    assert dash.pslice.tp_s == pytest.approx(9.0 / r1)
+    dash.period_kind.value = "tp"
+
+
+def test_text_and_polar_carry_one_revision(dash):
+    for gm in (0.5, 1.2, 9.0):
+        dash.gm.value = gm
+        rev = dash.rev
+        assert f"data-rev='{rev}'" in str(dash.recommendation.object)
+        assert f"data-rev='{rev}'" in str(dash.status.object)
+        assert dash.polar.meta.data["rev"] == [rev]
+    assert "NOT ASSESSED" in _text(dash.recommendation)
+    assert dash.polar.meta.data["in_range"] == [0]
+
+
+def test_text_is_right_when_the_polar_fails(dash, monkeypatch):
+    dash.gm.value = 1.2
+    def boom(*a, **k):
+        raise RuntimeError("drawing failed")
+    monkeypatch.setattr(dash.polar, "update", boom)
+    dash.gm.value = 0.5                                           # outside the cube
+    assert "NOT ASSESSED" in _text(dash.recommendation)
+    assert "polar could not be redrawn" in _text(dash.status)
+
+
+def test_screening_source_never_changes_length(dash):
+    from polarguide.dashboard.polar import SCREEN_SLOTS
+
+    for gm, show in ((1.2, True), (0.5, True), (1.2, False), (2.0, True)):
+        dash.show_screening.value = show
+        dash.gm.value = gm
+        assert {len(v) for v in dash.polar.screen.data.values()} == {SCREEN_SLOTS}
+
+
+def test_hs_below_cube_is_assessed_and_said(dash):
+    dash.hs.value = 2.0                                           # cube starts at 3 m
+    assert dash.pslice.in_range
+    assert "below the cube's lowest height" in _text(dash.status)
+    assert "NOT ASSESSED" not in _text(dash.recommendation)

@@ -148,8 +148,13 @@ class BridgeDashboard:
                                         width=W, css_classes=["pg-gm-input"])
         self.hs = pn.widgets.FloatInput(label="Hs [m]", value=ini["hs_m"], step=0.5, width=W,
                                         css_classes=["pg-hs-input"])
-        self.tp = pn.widgets.FloatInput(label="Tp [s]", value=ini["tp_s"], step=0.5, width=W,
-                                        css_classes=["pg-tp-input"])
+        self.tp = pn.widgets.FloatInput(label="Wave period [s] (kind below)",
+                                        value=ini.get("period_s", ini["tp_s"]), step=0.5,
+                                        width=W, css_classes=["pg-tp-input"])
+        self.period_kind = pn.widgets.Select(
+            label="The wave period is", options={v: k for k, v in guidance.PERIOD_KINDS.items()},
+            value=ini.get("period_kind", "tp"), width=2 * W + 10,
+            css_classes=["pg-period-kind"])
         self.wave_dir = pn.widgets.FloatInput(label="Waves from, true [deg]",
                                               value=ini["wave_from_deg"], step=5, width=W,
                                               css_classes=["pg-wave-dir-input"])
@@ -211,12 +216,13 @@ class BridgeDashboard:
         self.notes = []
         self.rev = 0
 
-        self.widgets = [self.loading, self.gm, self.hs, self.tp, self.wave_dir, self.course,
+        self.widgets = [self.loading, self.gm, self.hs, self.tp, self.period_kind,
+                        self.wave_dir, self.course,
                         self.speed, self.palette, self.caution, self.danger, self.tolerance,
                         self.show_screening, self.gm_a, self.gm_b, self.history_button]
         inputs = pn.Column(
             self.loading, pn.Row(self.gm, self.hs), pn.Row(self.tp, self.wave_dir),
-            pn.Row(self.course, self.speed), self.palette,
+            self.period_kind, pn.Row(self.course, self.speed), self.palette,
             pn.Row(self.caution, self.danger), pn.Row(self.tolerance, self.show_screening),
             self.print_view, width=2 * W + 30)
         bridge = pn.Row(
@@ -236,8 +242,9 @@ class BridgeDashboard:
 
         for w in self.widgets + [self.tabs]:
             w.stylesheets = [WIDGET_CSS]
-        for w in (self.loading, self.gm, self.hs, self.tp, self.wave_dir, self.course,
-                  self.speed, self.caution, self.danger, self.tolerance, self.show_screening):
+        for w in (self.loading, self.gm, self.hs, self.tp, self.period_kind, self.wave_dir,
+                  self.course, self.speed, self.caution, self.danger, self.tolerance,
+                  self.show_screening):
             w.param.watch(self._on_change, "value")
         for w in (self.gm_a, self.gm_b):
             w.param.watch(self._on_whatif_change, "value")
@@ -320,10 +327,23 @@ class BridgeDashboard:
         self.apply_palette(self.palette.value)
 
     # ------------------------------------------------------------------------------------
+    def wave_period(self):
+        """The entered period converted explicitly (:func:`polarguide.guidance.wave_period`)."""
+        a = self.guide.attrs
+        try:
+            gamma = float(a.get("gamma", 3.3))
+        except (TypeError, ValueError):
+            gamma = 3.3
+        return guidance.wave_period(_num(self.tp.value), self.period_kind.value or "tp",
+                                    str(a.get("spectrum", "jonswap")), gamma)
+
     def inputs(self):
-        """Current inputs as floats (NaN when empty)."""
+        """Current inputs as floats (NaN when empty); ``tp_s`` is the peak period the entered
+        period converts to, ``tw_s`` the Circ.1228 wave period."""
+        wp = self.wave_period()
         return {"loading": self.loading.value, "gm_m": _num(self.gm.value),
-                "hs_m": _num(self.hs.value), "tp_s": _num(self.tp.value),
+                "hs_m": _num(self.hs.value), "tp_s": wp.tp_s, "tw_s": wp.tw_s,
+                "period_s": wp.entered_s, "period_kind": wp.kind, "period_text": wp.text,
                 "wave_from_deg": _num(self.wave_dir.value), "course_deg": _num(self.course.value),
                 "speed_kn": _num(self.speed.value)}
 
@@ -455,7 +475,10 @@ class BridgeDashboard:
             notes.append(guidance.Note("warning", "own_ship_missing",
                                        "enter the waves' direction, own course and speed: own "
                                        "ship is not assessed"))
-        tw = i["tp_s"]
+        if i["period_kind"] != "tp" and np.isfinite(i["tp_s"]):
+            notes.append(guidance.Note("info", "period_converted",
+                                       "wave period: " + i["period_text"]))
+        tw = i["tw_s"]
         screen_ok = np.isfinite(tw) and tw > 0 and np.isfinite(i["hs_m"]) and np.isfinite(g.lpp_m)
         screening = (partial(guidance.circ1228_zones, tw, roll_period_s=s.roll_period_s,
                              lpp_m=g.lpp_m, hs_m=i["hs_m"], tolerance=tol)
@@ -474,7 +497,7 @@ class BridgeDashboard:
         bands = None
         if screen_ok and self.show_screening.value:
             bands = guidance.circ1228_bands(tw, s.roll_period_s, g.lpp_m, i["hs_m"], tol)
-        title = (f"{i['loading']}: GM {i['gm_m']:.2f} m, Hs {i['hs_m']:g} m, Tp {i['tp_s']:g} s"
+        title = (f"{i['loading']}: GM {i['gm_m']:.2f} m, Hs {i['hs_m']:g} m, Tp {i['tp_s']:.3g} s"
                  + ("" if s.in_range else "  -  OUTSIDE THE CUBE: NOT ASSESSED"))
         own_flags = []
         if own_ok and screening is not None:
@@ -595,7 +618,9 @@ class BridgeDashboard:
         scr = (f"Circ.1228 screening (outlined, never coloured as danger): TE near TR/2 and "
                f"near TR within ±{100 * tol:g} % (tolerance: a product choice, IMO gives none), "
                f"successive high waves 1.8 <= TE/TW <= 3.0 (only when wave length > 0.8 L and "
-               f"Hs > 0.04 L), surf-riding; TW taken as Tp; exact deep-water TE; TR = {tr}."
+               f"Hs > 0.04 L), surf-riding; TW is the mean period an observer times, Tz "
+               f"({self.inputs()['period_text']}); the cube is read at Tp; exact deep-water "
+               f"TE; TR = {tr}."
                if screen_ok else "Circ.1228 screening: not drawn (sea state missing).")
         return ("<div style='font-size:0.85em'>"
                 f"<div class='pg-zone-rule'>{_esc(self._zone_rule(t))}</div>"
