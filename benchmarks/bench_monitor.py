@@ -44,7 +44,11 @@ def gm_check_figures(ship, seeds):
             r = r.with_noise(rng, roll_offset_deg=float(rng.uniform(-0.5, 0.5)))
             e = P.roll_period(r.t_s, r.roll_rad, pitch_rad=r.pitch_rad, heave_m=r.heave_m)
             g = P.gm_check(e, sd)
+            # the same record against a GM entered 20 % too high: should warn
+            import dataclasses
+            wrong = P.gm_check(e, dataclasses.replace(sd, gm_m=1.2 * sd.gm_m))
             rows.append(dict(cond=c, tn=sd.natural_period_s, gm=sd.gm_m, t=e.period_s,
+                             wrong_warned=wrong.disagree,
                              tsd=e.period_sd_s, gm_model=g.gm_model_m, gm_model_sd=g.gm_model_sd_m,
                              gm_imo=g.gm_imo_m, usable=not e.quality, disagree=g.disagree))
     use = [r for r in rows if r["usable"]]
@@ -60,7 +64,8 @@ def gm_check_figures(ship, seeds):
                    gm_model_error_abs_p90_pct=100 * float(np.percentile(np.abs(err_g), 90)),
                    gm_imo_error_median_pct=100 * float(np.median(err_i)),
                    within_2sigma=float(np.mean(np.abs(z) <= 2.0)),
-                   false_gm_warnings=int(sum(r["disagree"] for r in use)))
+                   false_gm_warnings=int(sum(r["disagree"] for r in use)),
+                   wrong_gm_warned=float(np.mean([r["wrong_warned"] for r in use])))
         per = {}
         for r in rows:
             k = f"{r['cond'][0]} GM {r['gm']:.2f} Hs {r['cond'][2]} Tp {r['cond'][3]} mu {r['cond'][5]}"
@@ -111,7 +116,8 @@ def main(argv=None) -> int:
         print(f"  GM (ship model) error median {g['gm_model_error_median_pct']:+.2f} %, |error| "
               f"90th pct {g['gm_model_error_abs_p90_pct']:.2f} %; GM (IMO relation) error median "
               f"{g['gm_imo_error_median_pct']:+.1f} %; false 'check GM' warnings "
-              f"{g['false_gm_warnings']}")
+              f"{g['false_gm_warnings']}; a GM entered 20 % too high warned in "
+              f"{100 * g['wrong_gm_warned']:.0f} % of the usable estimates")
         for k, v in g["usable_by_condition"].items():
             print(f"    {k}: {v} usable")
     for m in p["missed"]:

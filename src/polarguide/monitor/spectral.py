@@ -50,8 +50,11 @@ SEGMENT_S = 200.0
 """Welch segment length (about 7 periods of a 28 s roll). [s]"""
 MIN_RECORD_PERIODS = 6.0
 """Fewer roll periods than this in the record: the estimate is flagged 'short record'."""
-MIN_ROLL_SD_DEG = 0.3
-"""Roll standard deviation below this: flagged 'small roll' (noise may dominate). [deg]"""
+MIN_ROLL_SD_DEG = 0.05
+"""Roll standard deviation below this: flagged 'small roll' (sensor noise dominates). [deg]"""
+MIN_PEAK_PROMINENCE = 10.0
+"""The natural roll peak must stand this many times above the median spectral ordinate of the
+searched band, else it is flagged 'weak peak' (a noise peak could be taken for it). [-]"""
 PERIOD_BAND = (4.0, 60.0)
 """Roll periods searched. [s]"""
 UNCERTAINTY_FACTOR = 2.0
@@ -244,7 +247,8 @@ def roll_period(t_s, roll_rad, *, window_s: float = DEFAULT_WINDOW_S, fs_hz: flo
     -------
     PeriodEstimate
         NaN period when the record holds no usable roll; ``quality`` flags: ``no data``,
-        ``no peak``, ``no clear natural roll peak``, ``short record``, ``small roll``, ``parametric (roll at twice the
+        ``no peak``, ``no clear natural roll peak``, ``short record``, ``small roll``,
+        ``weak peak``, ``parametric (roll at twice the
         encounter period)``, ``forced roll dominates``.
     """
     t = np.asarray(t_s, float)
@@ -277,6 +281,12 @@ def roll_period(t_s, roll_rad, *, window_s: float = DEFAULT_WINDOW_S, fs_hz: flo
         quality.append("short record")
     if sd_deg < MIN_ROLL_SD_DEG:
         quality.append("small roll")
+    lo, hi = 1.0 / PERIOD_BAND[1], 1.0 / PERIOD_BAND[0]
+    band = (f >= lo) & (f <= hi)
+    j = int(np.argmin(np.abs(f - fc)))
+    med = float(np.median(p[band])) if band.any() else 0.0
+    if med > 0 and p[j] < MIN_PEAK_PROMINENCE * med:
+        quality.append("weak peak")
     if np.isfinite(fe):
         if abs(fe / fc - 2.0) < 0.3:
             quality.append("parametric (roll at twice the encounter period)")
