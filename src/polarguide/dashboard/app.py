@@ -35,6 +35,9 @@ DEFAULT_CUBE = "demo"
 
 HISTORY_DURATION_S = 600.0
 HISTORY_SEED = 1
+LIVE_BUDGET_S = 90.0
+"""Time budget of "assess this sea now" (own ship first, then the options). [s]"""
+LIVE_MAX_OPTIONS = 4
 
 _LEVEL_WORD = {"error": "ERROR", "warning": "WARNING", "info": "NOTE"}
 _ZONE_CSS = {SAFE: "pg-zone-safe", CAUTION: "pg-zone-caution", DANGER: "pg-zone-danger",
@@ -183,6 +186,20 @@ class BridgeDashboard:
         gb = min(float(guide.gm_m[-1]), round(ini["gm_m"] + 0.3, 2))
         self.gm_b = pn.widgets.FloatInput(label="What-if GM B [m]", value=gb, step=0.05,
                                           width=W, css_classes=["pg-gm-b-input"])
+        self.swell_hs = pn.widgets.FloatInput(label="Swell Hs [m] (optional)", value=None,
+                                              step=0.5, width=W, css_classes=["pg-swell-hs-input"])
+        self.swell_tp = pn.widgets.FloatInput(label="Swell Tp [s]", value=None, step=0.5,
+                                              width=W, css_classes=["pg-swell-tp-input"])
+        self.swell_dir = pn.widgets.FloatInput(label="Swell from, true [deg]", value=None,
+                                               step=5, width=W, css_classes=["pg-swell-dir-input"])
+        self.assess_button = pn.widgets.Button(
+            label=f"Assess this sea now (live simulation, up to {LIVE_BUDGET_S:g} s)",
+            width=2 * W + 10, css_classes=["pg-assess-now"])
+        self.live_result = pn.pane.HTML(
+            "Live assessment: enter a second wave system (swell) if there is one, then press "
+            "'Assess this sea now'. The polar is read from the cube, which holds one system.",
+            css_classes=["pg-live-result"], sizing_mode="stretch_width")
+        self.live = None
         self.history_button = pn.widgets.Button(label="Roll time history (one realisation)",
                                                 width=2 * W + 10,
                                                 css_classes=["pg-history-button"])
@@ -224,12 +241,14 @@ class BridgeDashboard:
             self.loading, pn.Row(self.gm, self.hs), pn.Row(self.tp, self.wave_dir),
             self.period_kind, pn.Row(self.course, self.speed), self.palette,
             pn.Row(self.caution, self.danger), pn.Row(self.tolerance, self.show_screening),
-            self.print_view, width=2 * W + 30)
+            self.print_view, pn.Row(self.swell_hs, self.swell_tp), self.swell_dir,
+            self.assess_button, width=2 * W + 30)
         bridge = pn.Row(
             inputs,
             pn.Column(_plot(self.polar.fig, "pg-polar"), self.legend,
                       width=660),
-            pn.Column(self.recommendation, self.status, self.method, min_width=320,
+            pn.Column(self.recommendation, self.status, self.live_result, self.method,
+                      min_width=320,
                       sizing_mode="stretch_width"),
             sizing_mode="stretch_width")
         self.office = pn.Column(pn.Row(self.gm_a, self.gm_b), self.min_gm_text,
@@ -250,6 +269,11 @@ class BridgeDashboard:
             w.param.watch(self._on_whatif_change, "value")
         self.palette.param.watch(self._on_palette, "value")
         self.history_button.on_click(self._on_history)
+        self.assess_button.on_click(self._on_assess)
+        for w in (self.swell_hs, self.swell_tp, self.swell_dir):
+            w.stylesheets = [WIDGET_CSS]
+            w.param.watch(self._on_change, "value")
+        self.assess_button.stylesheets = [WIDGET_CSS]
         self.apply_palette(palette)
         self.update()
 
@@ -508,7 +532,25 @@ class BridgeDashboard:
             notes.append(guidance.Note("warning", f"circ1228_{k}",
                                        f"own ship inside the Circ.1228 zone: "
                                        f"{guidance.CIRC1228_LABELS[k]}"))
+        swell = self.swell_inputs()
+        if swell is not None:
+            notes.append(guidance.Note(
+                "warning", "second_system",
+                f"a second wave system is entered ({swell[0]:g} m, {swell[1]:g} s from "
+                f"{guidance._deg(swell[2])} true): the polar and the advice are for the first "
+                f"system alone (the cube holds one); press 'Assess this sea now' for the "
+                f"combined sea"))
+        elif any(np.isfinite(_num(w.value)) for w in (self.swell_hs, self.swell_tp,
+                                                       self.swell_dir)):
+            notes.append(guidance.Note("warning", "second_system_incomplete",
+                                       "second wave system incomplete: give its Hs, Tp and "
+                                       "direction (all three), or clear them"))
         self.notes = notes
+        if self.live is not None and self.live.signature != self.live_signature():
+            self.live_result.object = (
+                "<div data-live='stale'><b>LIVE ASSESSMENT OUT OF DATE:</b> the inputs changed "
+                "since it was made; press 'Assess this sea now' again.</div>")
+            self.live = None
         return {"recommendation": self._advice_html(advice),
                 "status": self._status_html(notes, s),
                 "method": self._method_html(s, tol, screen_ok), "thresholds": thr,
@@ -632,6 +674,94 @@ class BridgeDashboard:
                 "changes.</div></div>")
 
     # ------------------------------------------------------------------------------------
+    def swell_inputs(self):
+        """The second system ``(hs_m, tp_s, from_deg)`` when all three are given, else None."""
+        v = tuple(_num(w.value) for w in (self.swell_hs, self.swell_tp, self.swell_dir))
+        if all(np.isfinite(x) for x in v) and v[0] > 0 and v[1] > 0:
+            return v
+        return None
+
+    def live_signature(self):
+        """The inputs a live assessment depends on."""
+        i = self.inputs()
+        t = self.thresholds
+        return (i["loading"], i["gm_m"], i["hs_m"], i["tp_s"], i["wave_from_deg"],
+                i["course_deg"], i["speed_kn"], self.swell_inputs(), t.caution_deg,
+                t.danger_deg)
+
+    def live_assessment(self, budget_s=LIVE_BUDGET_S, simulate=None, realizations=None):
+        """"Assess this sea now": a live simulation at the own course and speed and at the
+        recommended alternatives (:func:`polarguide.live.assess_now`); never raises."""
+        from .. import live
+
+        i = self.inputs()
+        sig = self.live_signature()
+        ship = self.ship_reference()
+        need = ("gm_m", "hs_m", "tp_s", "wave_from_deg", "course_deg", "speed_kn")
+        if ship is None:
+            return live.LiveResult(ok=False, signature=sig, message=(
+                "Live assessment not available: the cube names no ship file."))
+        if not all(np.isfinite(i[k]) for k in need) or i["hs_m"] <= 0:
+            return live.LiveResult(ok=False, signature=sig, message=(
+                "Live assessment: enter GM, Hs, wave period, waves' direction, course and "
+                "speed first."))
+        points = [("own ship", i["course_deg"], i["speed_kn"])]
+        for n, o in enumerate((self.advice.options if self.advice else [])[:LIVE_MAX_OPTIONS],
+                              1):
+            points.append((f"option {n}", o.course_deg, o.speed_kn))
+        systems = [(i["hs_m"], i["tp_s"], i["wave_from_deg"])]
+        if self.swell_inputs() is not None:
+            systems.append(self.swell_inputs())
+        try:
+            return live.assess_now(
+                ship, i["loading"], i["gm_m"], systems, points, self.thresholds,
+                realizations=realizations or live.DEFAULT_REALIZATIONS,
+                spreading_s=live.cube_spreading_s(self.guide.attrs), budget_s=budget_s,
+                signature=sig, simulate=simulate)
+        except Exception as exc:  # the bridge must never see a traceback
+            log.exception("live assessment failed")
+            return live.LiveResult(ok=False, signature=sig, message=(
+                f"Live assessment failed ({type(exc).__name__}: {exc})"))
+
+    def show_live(self, res):
+        """Put a live assessment on screen (a table in words; colour never alone)."""
+        from .. import live
+
+        if res.signature != self.live_signature():
+            self.live = None
+            self.live_result.object = ("<div data-live='stale'><b>LIVE ASSESSMENT DISCARDED:"
+                                       "</b> the inputs changed while it ran; press again.</div>")
+            return
+        self.live = res
+        if not res.ok:
+            self.live_result.object = f"<div data-live='error'>{_esc(res.message)}</div>"
+            return
+        rows = "".join(
+            f"<tr><td>{_esc(lb)}</td><td>{guidance._deg(c)}</td><td>{v:.1f} kn</td>"
+            f"<td class='{_ZONE_CSS.get(live.ZONE_CODES.get(z, NO_DATA), '')}'><b>{_esc(z)}"
+            f"</b></td><td>{_esc(t)}</td></tr>" for lb, c, v, z, t in live.result_rows(res))
+        self.live_result.object = (
+            f"<div data-live='done' data-zone='{_esc(ZONE_NAMES[live.worst(res)])}'>"
+            f"<div><b>{_esc(res.message)}</b></div><div>sea: {_esc(res.systems_text)}; "
+            f"zone rule of the cube: {_esc(self._zone_rule(self.thresholds))}</div>"
+            f"<table style='font-size:0.9em'><tr><th>point</th><th>course</th><th>speed</th>"
+            f"<th>zone (live)</th><th>statistics</th></tr>{rows}</table></div>")
+
+    async def _on_assess(self, event=None):
+        self.assess_button.disabled = True
+        self.live_result.object = (f"<div data-live='running'>LIVE ASSESSMENT running: "
+                                   f"simulating the sea now (up to {LIVE_BUDGET_S:g} s)...</div>")
+        try:
+            loop = asyncio.get_running_loop()
+            res = await loop.run_in_executor(None, self.live_assessment)
+            doc = pn.state.curdoc
+            if doc is not None and doc.session_context is not None:
+                doc.add_next_tick_callback(partial(self.show_live, res))
+            else:
+                self.show_live(res)
+        finally:
+            self.assess_button.disabled = False
+
     def ship_reference(self):
         """The ship file for the time history: the cube's ``ship_path``, else ``ship_key``."""
         a = self.guide.attrs

@@ -1,0 +1,243 @@
+"""Live assessment of the sea as it is: a swell plus a wind sea, simulated now (issue 12, item 5).
+
+The cube holds one wave system per sea state. Accident reports of container losses name a long
+swell under a modest wind sea, so the bridge can enter a second system and ask for an
+assessment *now*: :func:`assess_now` runs :func:`polarguide.simulate.simulate_statistics` (the
+cube's 1.5-DOF model, its exposure, its spreading and its confidence bounds) at the current
+course and speed and at the recommended alternatives, and classifies each point with the cube's
+zone rule (:func:`polarguide.zones.classify_probability` on the upper confidence bounds).
+
+Every result says that it is a live simulation, how many realisations of how long, when it was
+made and for which inputs; the dashboard marks it out of date as soon as any input changes.
+Points run one after the other within a time budget; points the budget leaves out are reported
+as not assessed, never as safe.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+from . import units
+from .errors import InputError
+from .zones import NO_DATA, ZONE_NAMES, Thresholds, classify_probability
+
+__all__ = ["LivePoint", "LiveResult", "assess_now", "signed_wave_heading_deg",
+           "DEFAULT_REALIZATIONS", "DEFAULT_BUDGET_S", "cube_spreading_s"]
+
+DEFAULT_REALIZATIONS = 22
+"""Realisations per point: the fewest with which a point without any exceedance can be shown
+safe at 90 % confidence and a 10 % limit (:func:`polarguide.zones.realizations_for_clear_safe`),
+the cube's largest adaptive effort. [-]"""
+
+DEFAULT_BUDGET_S = 90.0
+"""Wall-clock budget of one assessment on the bridge computer; points beyond it are reported
+not assessed. [s]"""
+
+
+def signed_wave_heading_deg(course_deg, wave_from_deg):
+    """Wave heading relative to the ship, signed: 180 = head seas, 0 = following, positive
+    when the waves come from the starboard side (the convention of
+    :class:`polarguide.seas.WaveSystem`). [deg]"""
+    rel = float(units.relative_wave_bearing(course_deg, wave_from_deg))   # 0 ahead, 90 stbd
+    return 180.0 - rel if rel <= 180.0 else -(rel - 180.0)
+
+
+def cube_spreading_s(attrs):
+    """The cube's wave spreading: its ``spreading_s`` (-1 or absent in a long-crested cube:
+    ``math.inf``). [-]"""
+    try:
+        s = float(attrs.get("spreading_s", -1.0))
+    except (TypeError, ValueError):
+        return math.inf
+    return s if s > 0 else math.inf
+
+
+@dataclass
+class LivePoint:
+    """One assessed course and speed.
+
+    Attributes
+    ----------
+    label : str
+        ``"own ship"`` or ``"option N"``.
+    course_deg, speed_kn : float
+        True course [deg] and speed [kn].
+    zone : int
+        Zone by the cube's rule; NO_DATA when not assessed.
+    p_upper_caution, p_upper_danger : float
+        Upper confidence bounds of P(roll > caution / danger angle within the exposure). [-]
+    most_probable_max_deg : float
+        Most probable maximum roll in the exposure. [deg]
+    capsizes : int
+        Realisations that capsized. [-]
+    elapsed_s : float
+        Wall time of this point. [s]
+    note : str
+    """
+
+    label: str
+    course_deg: float
+    speed_kn: float
+    zone: int = NO_DATA
+    p_upper_caution: float = float("nan")
+    p_upper_danger: float = float("nan")
+    most_probable_max_deg: float = float("nan")
+    capsizes: int = 0
+    elapsed_s: float = 0.0
+    note: str = ""
+
+
+@dataclass
+class LiveResult:
+    """An assessment: its points, its effort and its inputs.
+
+    Attributes
+    ----------
+    points : list of LivePoint
+    realizations : int
+    exposure_h : float
+        [h]
+    elapsed_s : float
+        Wall time of the whole assessment. [s]
+    budget_s : float
+        [s]
+    signature : tuple
+        The inputs it was made for (the dashboard compares it with the current ones).
+    systems_text : str
+        The wave systems in words.
+    ok : bool
+    message : str
+    """
+
+    points: list = field(default_factory=list)
+    realizations: int = 0
+    exposure_h: float = 0.0
+    elapsed_s: float = 0.0
+    budget_s: float = DEFAULT_BUDGET_S
+    signature: tuple = ()
+    systems_text: str = ""
+    ok: bool = True
+    message: str = ""
+    angles_deg: tuple = ()
+
+
+def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds, *,
+               realizations=DEFAULT_REALIZATIONS, exposure_h=None, spreading_s=math.inf,
+               budget_s=DEFAULT_BUDGET_S, seed=1, signature=(), simulate=None,
+               clock=time.perf_counter) -> LiveResult:
+    """Simulate the sea now at several courses and speeds and classify each by the zone rule.
+
+    Parameters
+    ----------
+    ship : polarguide.ship.Ship or str
+        The ship (file or shipped name).
+    loading : str
+    gm_m : float
+        GM. [m]
+    systems_true : sequence of (float, float, float)
+        ``(hs_m, tp_s, from_deg)``: significant height [m], peak period [s] and the true
+        direction the waves come from [deg] of each system (wind sea, swell).
+    points : sequence of (str, float, float)
+        ``(label, course_deg, speed_kn)``; the first is the own ship, assessed first.
+    thresholds : Thresholds
+        Angles, exposure, confidence and probability limit of the zone rule.
+    realizations : int
+        Realisations per point. [-]
+    exposure_h : float, optional
+        Exposure; default ``thresholds.exposure_h``. [h]
+    spreading_s : float
+        cos-2s spreading of every system (``math.inf``: long-crested), as the cube. [-]
+    budget_s : float
+        Points are started only while the elapsed time is below this. [s]
+    seed : int
+        Base seed of the realisations.
+    signature : tuple
+        Stored in the result.
+    simulate : callable, optional
+        Stand-in for :func:`polarguide.simulate.simulate_statistics` (tests).
+    clock : callable
+        Time source. [s]
+
+    Returns
+    -------
+    LiveResult
+        Never raises for bad sea input: ``ok`` False with the message naming the field.
+    """
+    from .seas import WaveSystem
+
+    t0 = clock()
+    exp_h = float(thresholds.exposure_h if exposure_h is None else exposure_h)
+    res = LiveResult(realizations=int(realizations), exposure_h=exp_h, budget_s=float(budget_s),
+                     signature=tuple(signature))
+    res.systems_text = "; ".join(
+        f"Hs {h:g} m, Tp {t:g} s from {units.wrap360(d):03.0f}° true" for h, t, d in systems_true)
+    if simulate is None:
+        try:
+            from .simulate import simulate_statistics as simulate
+        except ImportError as exc:
+            res.ok = False
+            res.message = f"live assessment not available: {exc}"
+            return res
+    angles = (float(thresholds.caution_deg), float(thresholds.danger_deg))
+    res.angles_deg = angles
+    for label, course, speed in points:
+        p = LivePoint(label, float(course), float(speed))
+        res.points.append(p)
+        if clock() - t0 >= budget_s:
+            p.note = f"not assessed: the {budget_s:g} s budget was used up"
+            continue
+        t1 = clock()
+        try:
+            systems = [WaveSystem(float(h), float(t), signed_wave_heading_deg(course, d),
+                                  spreading_s=spreading_s) for h, t, d in systems_true]
+            out = simulate(ship, loading, gm_m, systems, float(speed), realizations=int(
+                realizations), exposure_h=exp_h, seed=seed, thresholds_deg=angles,
+                confidence=thresholds.confidence)
+        except InputError as exc:
+            res.ok = False
+            res.message = f"live assessment: {exc}"
+            p.note = "not assessed: " + str(exc)
+            break
+        pe = {float(e["threshold_deg"]): float(e["p_upper"]) for e in out["p_exceed"]}
+        p.p_upper_caution, p.p_upper_danger = pe[angles[0]], pe[angles[1]]
+        p.most_probable_max_deg = float(out.get("most_probable_max_deg", float("nan")))
+        p.capsizes = int(sum(bool(r.get("capsized")) for r in out.get("realizations", [])))
+        p.zone = int(classify_probability(p.p_upper_caution, p.p_upper_danger,
+                                          float(out["p_capsize"]), thresholds))
+        p.elapsed_s = clock() - t1
+    res.elapsed_s = clock() - t0
+    done = sum(1 for p in res.points if p.zone != NO_DATA)
+    if res.ok:
+        res.message = (f"LIVE ASSESSMENT (simulated now, not from the cube): {done} of "
+                       f"{len(res.points)} points, {res.realizations} realisations of "
+                       f"{exp_h:g} h each, in {res.elapsed_s:.0f} s (budget {budget_s:g} s)")
+    return res
+
+
+def result_rows(res: LiveResult):
+    """(label, course, speed, zone name, texts) rows for a table. Zone words, never colour
+    alone; not-assessed points say so."""
+    rows = []
+    for p in res.points:
+        if p.zone == NO_DATA:
+            rows.append((p.label, p.course_deg, p.speed_kn, "NOT ASSESSED", p.note))
+            continue
+        c, d = res.angles_deg
+        txt = (f"chance of roll > {c:g}° at most {p.p_upper_caution:.0%}, > {d:g}° at most "
+               f"{p.p_upper_danger:.0%} ({res.exposure_h:g} h, upper bounds), most probable "
+               f"max {p.most_probable_max_deg:.1f}°"
+               + (f", {p.capsizes} capsized" if p.capsizes else "")
+               + f" ({p.elapsed_s:.0f} s)")
+        rows.append((p.label, p.course_deg, p.speed_kn, ZONE_NAMES[p.zone].upper(), txt))
+    return rows
+
+
+ZONE_CODES = {name.upper(): z for z, name in ZONE_NAMES.items()}
+
+
+def worst(res: LiveResult) -> int:
+    """Zone of the own-ship point (NO_DATA when not assessed)."""
+    return res.points[0].zone if res.points else NO_DATA
+
