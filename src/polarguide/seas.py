@@ -209,20 +209,26 @@ class ComponentSea:
         return waves.encounter_frequency_signed(self.omega, self.speed_m_s[self.case], self.mu)
 
     @cached_property
+    def _bins(self):
+        we = self.omega_e_signed
+        b = np.rint(np.abs(we) / self.d_omega_e).astype(np.int64)
+        return we, b, b < self.n_fft // 2  # below Nyquist
+
+    @cached_property
     def _active(self):
         """(case per component, flat (case, bin) cell, a e^{-i s eps}, k, s, mu) of the kept ones."""
-        we = self.omega_e_signed
+        we, b, keep = self._bins
         s = np.where(we < 0, -1.0, 1.0)
-        b = np.rint(np.abs(we) / self.d_omega_e).astype(np.int64)
-        keep = b < self.n_fft // 2  # below Nyquist
         c = self.case[keep]
         cell = c * self.n_bins + b[keep]
         ph = self.amplitude[keep] * np.exp(-1j * s[keep] * self.phase[keep])
         return c, cell, ph, self.k[keep], s[keep], self.mu[keep]
 
-    @property
+    @cached_property
     def n_bins(self):
-        return self.n_fft // 2
+        """Encounter bins up to the highest occupied one (at most n_fft/2)."""
+        _, b, keep = self._bins
+        return int(b[keep].max()) + 1 if keep.any() else 1
 
     @property
     def cell_shape(self):
@@ -276,36 +282,38 @@ def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spec
         raise InputError("must be finite and >= 0", field="speed_m_s", value=speed_m_s)
     n_t, n_fft = waves._fft_length(duration_s, dt_s)
     m = int(n_components)
-    parts = {key: [] for key in ("case", "omega", "amplitude", "phase", "mu", "system")}
-    # quantile tables are shared by cases with the same system (the cube's cases)
-    cache: dict = {}
+    u_axis = np.linspace(0, 1, 20001)
+    draws = []  # (case, system index, system, u_w, u_d, eps), in seed order
     for i, (seed, syst) in enumerate(zip(seeds, systems)):
         rng = np.random.default_rng(seed)
         for j, w in enumerate(syst):
             u_w = (np.arange(m) + rng.uniform(size=m)) / m
             u_d = (rng.permutation(m) + rng.uniform(size=m)) / m
             eps = rng.uniform(0.0, 2 * np.pi, m)
-            key_w = (w.hs_m, w.tp_s, w.gamma, spectrum)
-            # stratified draws are monotone in u: tabulate the inverse CDF once per system
-            if key_w not in cache:
-                cache[key_w] = _frequency_quantiles(1.0, w.tp_s, w.gamma, spectrum,
-                                                    np.linspace(0, 1, 20001))
-            om = np.interp(u_w, np.linspace(0, 1, 20001), cache[key_w])
-            key_d = ("d", w.spreading)
-            if key_d not in cache:
-                cache[key_d] = _direction_quantiles(w.spreading, np.linspace(0, 1, 20001))
-            th = np.interp(u_d, np.linspace(0, 1, 20001), cache[key_d])
-            parts["case"].append(np.full(m, i))
-            parts["omega"].append(om)
-            parts["amplitude"].append(np.full(m, np.sqrt(2.0 * (w.hs_m / 4.0) ** 2 / m)))
-            parts["phase"].append(eps)
-            parts["mu"].append(np.deg2rad(w.heading_deg) + th)
-            parts["system"].append(np.full(m, j))
-    arr = {k_: (np.concatenate(v) if v else np.zeros(0)) for k_, v in parts.items()}
-    omega = arr["omega"]
-    return ComponentSea(case=arr["case"].astype(np.int64), omega=omega, k=omega**2 / G,
-                        amplitude=arr["amplitude"], phase=arr["phase"], mu=arr["mu"],
-                        system=arr["system"].astype(np.int64), n_case=n, dt_s=float(dt_s),
+            draws.append((i, j, w, u_w, u_d, eps))
+    # stratified draws map through the inverse CDFs, tabulated once per distinct system and
+    # looked up in one call per table (the cube's cases share their system)
+    omega = np.empty(len(draws) * m)
+    theta = np.empty(len(draws) * m)
+    groups: dict = {}
+    for d, (_, _, w, *_rest) in enumerate(draws):
+        groups.setdefault((w.tp_s, w.gamma, w.spreading), []).append(d)
+    for (tp, gam, spread), members in groups.items():
+        rows = (np.asarray(members)[:, None] * m + np.arange(m)).ravel()
+        omega[rows] = np.interp(np.concatenate([draws[d][3] for d in members]), u_axis,
+                                _frequency_quantiles(1.0, tp, gam, spectrum, u_axis))
+        theta[rows] = np.interp(np.concatenate([draws[d][4] for d in members]), u_axis,
+                                _direction_quantiles(spread, u_axis))
+    n_d = len(draws)
+    case = np.repeat(np.array([d[0] for d in draws], np.int64), m)
+    system = np.repeat(np.array([d[1] for d in draws], np.int64), m)
+    amp = np.repeat(np.array([np.sqrt(2.0 * (d[2].hs_m / 4.0) ** 2 / m) for d in draws]), m)
+    heading = np.repeat(np.array([np.deg2rad(d[2].heading_deg) for d in draws]), m)
+    eps = np.concatenate([d[5] for d in draws]) if n_d else np.zeros(0)
+    if not n_d:
+        omega, theta = np.zeros(0), np.zeros(0)
+    return ComponentSea(case=case, omega=omega, k=omega**2 / G, amplitude=amp, phase=eps,
+                        mu=heading + theta, system=system, n_case=n, dt_s=float(dt_s),
                         n_t=n_t, n_fft=n_fft, speed_m_s=speed)
 
 
