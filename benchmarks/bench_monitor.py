@@ -10,9 +10,10 @@ Prints the figures quoted in the README (section "On board: the ship's motion se
 * GM check: the roll period and GM estimated from simulated rolling against the model's own
   natural period and GM, with the fraction of estimates within their stated 2-sigma band.
 
-The detector's thresholds were set on sea seeds 0-3; this script uses seeds from 100 on
-(``--seeds N``: N realisations per condition for the parametric set, 2N for the false-alarm
-sets).
+The detector's thresholds were set on sea seeds 0-3 (all sets) and 100-119 (the synchronous
+set's false alarms); this script measures on seeds from 300 on, which were not looked at while
+tuning (``--seeds N``: N realisations per condition for the parametric set, 2N for the
+false-alarm sets; ``--first-seed``).
 
     python benchmarks/bench_monitor.py [--seeds 10] [--json]
 """
@@ -79,6 +80,7 @@ def gm_check_figures(ship, seeds):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=10, help="realisations per parametric condition")
+    ap.add_argument("--first-seed", type=int, default=300, help="first sea seed (default 300)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     from polarguide.monitor import evaluate as E
@@ -87,9 +89,10 @@ def main(argv=None) -> int:
     ship = load_ship("demo")
     t0 = time.perf_counter()
     n = args.seeds
-    res = E.measure(ship, seeds_parametric=range(100, 100 + n),
-                    seeds_false=range(100, 100 + 2 * n), seed=1)
-    res["gm_check"] = gm_check_figures(ship, range(100, 100 + n))
+    s0 = args.first_seed
+    res = E.measure(ship, seeds_parametric=range(s0, s0 + n),
+                    seeds_false=range(s0, s0 + 2 * n), seed=1)
+    res["gm_check"] = gm_check_figures(ship, range(s0, s0 + n))
     res["wall_time_s"] = time.perf_counter() - t0
     if args.json:
         print(json.dumps(res, default=str))

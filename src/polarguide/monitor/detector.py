@@ -18,8 +18,17 @@ shows the more prominent encounter peak), resampled at ``FS_HZ``, give
    follows pitch with a fixed lag; roll at its natural frequency excited at random, or
    synchronous roll at the encounter frequency, gives a small coherence.
 
-The evidence ``s_k = coherence + AMP_WEIGHT * clip(log2(amp_deg / MIN_AMP_DEG), 0, 2)`` when
-``half_share >= MIN_HALF_SHARE`` and ``amp_deg >= MIN_AMP_DEG`` (else 0) feeds a one-sided CUSUM ``g_k = max(0, g_{k-1} + s_k - CUSUM_DRIFT)``;
+The roll's dominant frequency ``f_r`` sets the bands (``f_e = 2 f_r``); further features are
+``coupling`` (share of the pitch variance within ``f_e (1 +/- HALF_BAND)``), ``forced_share``
+(share of the pitch variance near ``f_r`` itself: synchronous roll) and ``peak_ratio`` (pitch
+peak frequency over ``f_e``). When the gates hold (``half_share >= MIN_HALF_SHARE``, ``amp_deg >=
+MIN_AMP_DEG``, ``coupling >= MIN_COUPLING``, ``|peak_ratio - 1| <= PEAK_RATIO_TOL``,
+``forced_share <= MAX_FORCED_SHARE``) the evidence is
+
+    s_k = coupling + coherence + AMP_WEIGHT * clip(log2(amp_deg / MIN_AMP_DEG), 0, 2)
+          - PEAK_RATIO_PENALTY * |peak_ratio - 1|
+
+(else 0). It feeds a one-sided CUSUM ``g_k = max(0, g_{k-1} + s_k - CUSUM_DRIFT)``;
 the alarm rises when ``g_k > CUSUM_THRESHOLD``. It clears itself when ``g_k`` has been 0 for
 ``CLEAR_S``; acknowledging silences it (state ``acknowledged``) until it clears, and a new
 onset after clearing alarms again.
@@ -45,8 +54,10 @@ HALF_BAND = 0.25
 """Relative half-width of the bands about f_e/2 (roll) and f_e (phi^2, pitch). [-]"""
 ENCOUNTER_BAND_S = (4.0, 30.0)
 """Encounter periods searched in pitch/heave. [s]"""
-PEAK_RATIO_TOL = 0.2
+PEAK_RATIO_TOL = 0.25
 """Frequency coupling: the pitch peak within this fraction of twice the roll frequency. [-]"""
+PEAK_RATIO_PENALTY = 4.0
+"""Evidence taken off per unit of mistuning ``|f_pitch / (2 f_roll) - 1|``. [-]"""
 MAX_FORCED_SHARE = 0.04
 """Most share of the pitch (or heave) variance near the roll frequency itself: more means the
 roll is forced at the encounter frequency (synchronous), not parametric. [-]"""
@@ -100,7 +111,9 @@ class Features:
             (self.forced_share <= MAX_FORCED_SHARE)
         size = AMP_WEIGHT * np.clip(np.log2(np.maximum(self.amp_deg, 1e-9) / MIN_AMP_DEG),
                                     0.0, 2.0)
-        s = np.nan_to_num(self.coupling) + np.nan_to_num(self.coherence) + size
+        mis = np.abs(np.nan_to_num(self.peak_ratio, nan=1.0) - 1.0)
+        s = np.nan_to_num(self.coupling) + np.nan_to_num(self.coherence) + size - \
+            PEAK_RATIO_PENALTY * mis
         return np.where(ok, s, 0.0)
 
 
