@@ -493,3 +493,53 @@ def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
         assert res.max_roll[c] == pytest.approx(ref.max_roll[0], rel=1e-9)
     with pytest.raises(InputError, match="table_index"):
         T.run_irregular([base], params, [0, 1], elev, 300.0, 0.25)
+
+
+# ---------------------------------------------------------------------------------------------
+# Smith correction of the heave force and pitch moment
+
+
+def test_smith_factor_of_a_box_and_its_heave_force(box_ship_dir):
+    """Wall-sided box: kappa = exp(-k T) exactly, and the heave force on a regular wave is the
+    linear Froude-Krylov force rho g B exp(-k T) a int_0^L cos(k x - w t) dx (closed form)."""
+    from polarguide.roll.reference3dof import loads
+    from polarguide.ship import load_ship
+
+    from conftest import box_offsets
+
+    (box_ship_dir / "box.csv").write_text(box_offsets(n=201))
+    model = T.build_model(load_ship(box_ship_dir / "box.toml"), "even", roll_zeta=0.05)
+    k = 2 * math.pi / 150.0
+    np.testing.assert_allclose(model.smith_factors(k)[1:-1], math.exp(-k * 6.0), rtol=1e-12)
+    a, we, t = 0.5, 0.7, 3.0
+    args = T.prepare_3dof(model, dt=0.1, duration=1.0, wave_amplitude=a, wave_number_along=-k,
+                          omega_e=we, smith=True)
+    f3, m5, _ = loads(args, 0, t, 0.0, 0.0, 0.0)
+    # zeta = a cos(-k x - we t) along x in [0, L]
+    from polarguide.constants import G
+
+    exact = (1025.0 * G * 20.0 * math.exp(-k * 6.0) * a
+             * (math.sin(-k * 100.0 - we * t) - math.sin(-we * t)) / -k)
+    assert f3 == pytest.approx(exact, rel=1e-4)  # trapezoid stations, h = 0.5 m
+    plain = T.prepare_3dof(model, dt=0.1, duration=1.0, wave_amplitude=a, wave_number_along=-k,
+                           omega_e=we)
+    f3_plain, _, _ = loads(plain, 0, t, 0.0, 0.0, 0.0)
+    assert f3_plain == pytest.approx(exact / math.exp(-k * 6.0), rel=1e-4)
+    with pytest.raises(InputError, match="wave_number"):
+        T.prepare_3dof(model, dt=0.1, duration=1.0, elevation=np.zeros((11, model.tables.x_m.size)),
+                       smith=True)
+
+
+def test_smith_numba_equals_scipy_and_reduces_heave_and_pitch(gm2):
+    rw, kw = _head_wave(8.0, 3.0)
+    run = dict(dt=0.1, duration=300.0, **kw)
+    plain = T.run_3dof(gm2, **run)
+    smith = T.run_3dof(gm2, smith=True, **run)
+    from polarguide.roll.reference3dof import run_3dof_reference
+
+    ref = run_3dof_reference(gm2, smith=True, **run)
+    assert smith.max_roll[0] == pytest.approx(ref.max_roll[0], rel=1e-4)
+    assert smith.max_heave[0] == pytest.approx(ref.max_heave[0], rel=1e-4)
+    # kappa 0.75-0.99 along the demo hull at lambda = Lpp: less heave and pitch
+    assert smith.max_heave[0] < 0.95 * plain.max_heave[0]
+    assert smith.max_pitch[0] < 0.95 * plain.max_pitch[0]

@@ -417,7 +417,8 @@ def band_edges(te, amp, level=BAND_DEG):
 def project_runs(ship, rc, case, duration_s):
     """1.5-DOF (cached BEM added inertia), 3-DOF with BEM coefficients, 3-DOF with the old
     assumed values (half-circle strips, 20 % added roll inertia, 20 % heave/pitch damping), and
-    a DIAGNOSTIC 3-DOF with the Smith effect approximated per station (:func:`smith_diagnostic`)."""
+    the 3-DOF with the BEM coefficients and the Smith correction of its heave force and pitch
+    moment (``run_3dof(smith=True)``)."""
     from polarguide.roll.threedof import simulate_3dof
     from polarguide.simulate import simulate_regular
 
@@ -433,14 +434,16 @@ def project_runs(ship, rc, case, duration_s):
     out["pg15_max_deg"] = math.degrees(float(r15["max_roll_rad"])) if "max_roll_rad" in r15 \
         else float(r15.get("max_roll_deg", float("nan")))
     out["pg15_steady_deg"] = steady_amplitude(t, roll) if t.size else float("nan")
-    for tag, kw in (("pg3", {"radiation": None if case.get("old") else rc}),
-                    ("pg3old", {"radiation": None})):
+    rad = None if case.get("old") else rc
+    for tag, kw, smith in (("pg3", {"radiation": rad}, False),
+                           ("pg3old", {"radiation": None}, False),
+                           ("pg3smith", {"radiation": rad}, True)):
         r3 = simulate_3dof(ship, LOADING, wave_height_m=case["H_m"], wave_length_m=case["length_m"],
                            speed_m_s=case["U_m_s"], heading_rad=math.radians(case["heading_deg"]),
                            duration_s=duration_s, dt_s=0.1,
-                           initial_roll_rad=math.radians(INITIAL_ROLL_DEG), model_kwargs=kw)
+                           initial_roll_rad=math.radians(INITIAL_ROLL_DEG), model_kwargs=kw,
+                           smith=smith)
         _store(out, tag, r3)
-    _store(out, "pg3smith", smith_diagnostic(ship, rc, case, duration_s))
     return out
 
 
@@ -450,44 +453,6 @@ def _store(out, tag, r3):
     out[f"{tag}_heave_range_m"] = float(np.ptp(r3["heave_m"][len(r3["heave_m"]) // 2:]))
     out[f"{tag}_pitch_range_deg"] = math.degrees(float(np.ptp(
         r3["pitch_rad"][len(r3["pitch_rad"]) // 2:])))
-
-
-def smith_depths(model) -> np.ndarray:
-    """Depth below the rest waterline of each station's immersed-area centroid. [m]"""
-    from polarguide.hydrostatics import sectional_table
-    from polarguide.roll.threedof import rest_levels
-
-    h0 = rest_levels(model)
-    tab = sectional_table(model.tables.hull, [0.0], h0)
-    n = model.tables.x_m.size
-    area = tab[np.arange(n), 0, np.arange(n), 0]
-    s_w = tab[np.arange(n), 0, np.arange(n), 2]
-    zc = np.where(area > 0, s_w / np.where(area > 0, area, 1.0), 0.0)
-    return np.where(area > 0, h0 - zc, 0.0)
-
-
-def smith_diagnostic(ship, rc, case, duration_s, dt_s=0.1):
-    """DIAGNOSTIC 3-DOF run: the regular wave at each station reduced by exp(-k d_s), d_s the depth
-    of the station's immersed-area centroid (the incident pressure there), given to the model as
-    an elevation series. Not a model: it also lowers the waterline excursion at the flare."""
-    from polarguide import waves
-    from polarguide.roll.threedof import build_model, run_3dof
-
-    mu = math.radians(case["heading_deg"])
-    rw = waves.regular_wave(case["H_m"], case["U_m_s"], mu, length_m=case["length_m"])
-    m = build_model(ship, LOADING, speed_m_s=case["U_m_s"],
-                    radiation=None if case.get("old") else rc,
-                    radiation_omega_rad_s=abs(rw.omega_e_signed))
-    fac = np.exp(-rw.k * smith_depths(m))
-    t = dt_s * np.arange(int(round(duration_s / dt_s)) + 2)
-    kx = rw.k * math.cos(mu)
-    eta = 0.5 * rw.height_m * fac[None, :] * np.cos(kx * m.tables.x_m[None, :]
-                                                     - rw.omega_e_signed * t[:, None])
-    res = run_3dof(m, dt=dt_s, duration=duration_s, elevation=eta, elevation_dt=dt_s,
-                   roll_0=math.radians(INITIAL_ROLL_DEG), record=[0])
-    return {"time_s": res.history_time[0], "roll_rad": res.history[0],
-            "heave_m": res.heave_history[0], "pitch_rad": res.pitch_history[0],
-            "max_roll_rad": float(res.max_roll[0])}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -544,22 +509,22 @@ def write_outputs(rows, info, a):
     for r in rows:
         groups.setdefault((r["kind"], r["H_m"]), []).append(r)
     lines = ["# polarguide against xdyn: regular waves of length Lpp on the demo ship (GM 1.50 m)",
-             "", f"Runs of {a.duration:g} s, dt {a.dt:g} s, initial roll {INITIAL_ROLL_DEG:g} deg on "
-             "both sides; steady = mean |roll| peak over the last quarter. pg15 = 1.5-DOF, "
-             "pg3 = 3-DOF with the BEM coefficients, pg3old = 3-DOF with the assumed values of the "
-             "first round, Smith diag. = 3-DOF with the wave at each station times exp(-k d), d the depth "
-             "of the section's centroid (a diagnostic of the Smith effect, not a model). xdyn used the pg3 masses, added masses and damping of each case (the "
-             "pg3old ones in the 'first-round' tables). Heave and pitch: ranges over the second "
-             "half of the run.", ""]
+             "", f"Runs of {a.duration:g} s, xdyn dt {a.dt:g} s (project 0.1 s), initial roll "
+             f"{INITIAL_ROLL_DEG:g} deg on both sides; steady = mean |roll| peak over the last "
+             "quarter. 1.5-DOF; 3-DOF = with the BEM coefficients; 3-DOF old = with the assumed "
+             "values of the first round; 3-DOF+Smith = the 3-DOF with the Smith correction of its "
+             "heave force and pitch moment (run_3dof(smith=True)). xdyn used the 3-DOF's masses, "
+             "added masses and damping of each case (the old ones in the 'first-round' tables). "
+             "Heave and pitch: ranges over the second half of the run.", ""]
     cols = [("Te_s", "Te [s]"), ("U_m_s", "U [m/s]"), ("xdyn_max_deg", "xdyn max"),
             ("xdyn_steady_deg", "xdyn steady"), ("pg15_steady_deg", "1.5-DOF steady"),
             ("pg3_steady_deg", "3-DOF steady"), ("pg3old_steady_deg", "3-DOF old steady"),
-            ("pg3smith_steady_deg", "3-DOF Smith-diag. steady"),
+            ("pg3smith_steady_deg", "3-DOF+Smith steady"),
             ("xdyn_heave_range_m", "xdyn heave [m]"), ("pg3_heave_range_m", "3-DOF heave [m]"),
             ("xdyn_pitch_range_deg", "xdyn pitch [deg]"),
             ("pg3_pitch_range_deg", "3-DOF pitch [deg]"),
-            ("pg3smith_heave_range_m", "Smith-diag. heave [m]"),
-            ("pg3smith_pitch_range_deg", "Smith-diag. pitch [deg]")]
+            ("pg3smith_heave_range_m", "3-DOF+Smith heave [m]"),
+            ("pg3smith_pitch_range_deg", "3-DOF+Smith pitch [deg]")]
     for (kind, h), rs in groups.items():
         title = {"head": "head seas", "fol": "following seas",
                  "head_old": "head seas, first-round assumed coefficients (the peer's set-up)",
@@ -602,7 +567,7 @@ def plot(rows):
                               ("pg15_steady_deg", "1.5-DOF", "C0--s"),
                               ("pg3_steady_deg", "3-DOF (BEM)", "C1-^"),
                               ("pg3old_steady_deg", "3-DOF (old)", "C2:v"),
-                              ("pg3smith_steady_deg", "3-DOF Smith diag.", "C3-.x")):
+                              ("pg3smith_steady_deg", "3-DOF+Smith", "C3-.x")):
             if all(key in r for r in rs):
                 ax.plot(te, [r[key] for r in rs], sty, label=lab, ms=4)
         ax.axhline(BAND_DEG, color="0.6", lw=0.8)

@@ -189,22 +189,41 @@ def _sums(table, x_st, w_st, h0, zeta, z, th, phi, cphi, x_g, kg, inv_heel_step,
 @njit(**_JIT)
 def _accel(table, x_st, w_st, h0, zeta, z, zd, th, thd, phi, phid, x_g, kg, fsc, rho_g,
            weight, inv_m33, inv_m55, inv_m44, b33, b55, b1, b2, b3, inv_heel_step, lev_first,
-           inv_lev_step):
-    """Accelerations (z'', th'', phi'') of the state at one stage."""
+           inv_lev_step, d3, d5):
+    """Accelerations (z'', th'', phi'') of the state at one stage.
+
+    ``d3, d5``: the Smith correction sums ``sum c_s zeta_s`` [m2] and
+    ``sum c_s zeta_s (x_s - x_G)`` [m3] (0 without it), taken off the heave force and pitch
+    moment.
+    """
     cphi = math.cos(phi)
     sphi = math.sin(phi)
     sa, sax, sxi, sw = _sums(table, x_st, w_st, h0, zeta, z, th, phi, cphi, x_g, kg,
                              inv_heel_step, lev_first, inv_lev_step)
-    f3 = rho_g * sa - weight - b33 * zd
-    m5 = rho_g * (sax - th * (sw - kg * cphi * sa)) - b55 * thd
+    f3 = rho_g * (sa - d3) - weight - b33 * zd
+    m5 = rho_g * (sax - d5 - th * (sw - kg * cphi * sa)) - b55 * thd
     m4 = (-rho_g * (sxi - kg * sphi * sa) + weight * fsc * sphi
           - (b1 + b2 * abs(phid) + b3 * phid * phid) * phid)
     return f3 * inv_m33, m5 * inv_m55, m4 * inv_m44
 
 
+@njit(inline="always", **_JIT)
+def _smith_sums(smith, c, zeta, x_st, x_g):
+    """(sum c_s zeta_s, sum c_s zeta_s (x_s - x_G)) of case c; zeros without coefficients."""
+    if smith.shape[0] == 0:
+        return 0.0, 0.0
+    d3 = 0.0
+    d5 = 0.0
+    for s in range(zeta.shape[0]):
+        q = smith[c, s] * zeta[s]
+        d3 += q
+        d5 += q * (x_st[s] - x_g)
+    return d3, d5
+
+
 @njit(**_JIT)
 def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params, n_steps,
-              elevation, history, history_row, maxima, capsized, time_capsize):
+              elevation, history, history_row, maxima, capsized, time_capsize, smith):
     p = params[c]
     n_st = x_st.shape[0]
     inv_heel_step = 1.0 / heel_step
@@ -281,6 +300,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         t_end = (n + 1) * step
         # stage 1
         _fill_zeta(zeta, t, c, amp, we, ca, sa, t_ramp, elevation, inv_sdt)
+        d3, d5 = _smith_sums(smith, c, zeta, x_st, x_g)
         if forced:
             z1 = f_amp * math.cos(f_om * t)
             zd1 = -f_amp * f_om * math.sin(f_om * t)
@@ -289,11 +309,12 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
             zd1 = zd
         a1z, a1t, a1p = _accel(table, x_st, w_st, h0, zeta, z1, zd1, th, thd, phi, phid, x_g,
                                kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
         if pitch_fixed:
             a1t = 0.0
         # stage 2 (mid)
         _fill_zeta(zeta, t_mid, c, amp, we, ca, sa, t_ramp, elevation, inv_sdt)
+        d3, d5 = _smith_sums(smith, c, zeta, x_st, x_g)
         if forced:
             z2 = f_amp * math.cos(f_om * t_mid)
             zd2 = -f_amp * f_om * math.sin(f_om * t_mid)
@@ -306,7 +327,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         phid2 = phid + half * a1p
         a2z, a2t, a2p = _accel(table, x_st, w_st, h0, zeta, z2, zd2, th2, thd2, phi2, phid2,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
         if pitch_fixed:
             a2t = 0.0
         # stage 3 (mid, same surface)
@@ -322,11 +343,12 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         phid3 = phid + half * a2p
         a3z, a3t, a3p = _accel(table, x_st, w_st, h0, zeta, z3, zd3, th3, thd3, phi3, phid3,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
         if pitch_fixed:
             a3t = 0.0
         # stage 4 (end)
         _fill_zeta(zeta, t_end, c, amp, we, ca, sa, t_ramp, elevation, inv_sdt)
+        d3, d5 = _smith_sums(smith, c, zeta, x_st, x_g)
         if forced:
             z4 = f_amp * math.cos(f_om * t_end)
             zd4 = -f_amp * f_om * math.sin(f_om * t_end)
@@ -339,7 +361,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         phid4 = phid + step * a3p
         a4z, a4t, a4p = _accel(table, x_st, w_st, h0, zeta, z4, zd4, th4, thd4, phi4, phid4,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
         if pitch_fixed:
             a4t = 0.0
         # update
@@ -392,7 +414,8 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
 
 @njit(parallel=True, **_JIT)
 def run_3dof_parallel(table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params,
-                      n_steps, elevation, history, history_row, maxima, capsized, time_capsize):
+                      n_steps, elevation, history, history_row, maxima, capsized, time_capsize,
+                      smith):
     """Batched 3-DOF heave-pitch-roll, ``prange`` over cases.
 
     Parameters
@@ -422,16 +445,19 @@ def run_3dof_parallel(table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, 
         Out.
     time_capsize : float64[n_case]
         Out: time |roll| crossed ``P_CAPSIZE`` (linear between steps), NaN if not. [s]
+    smith : float64[n_case, n_st]
+        Smith-correction coefficients ``c_s = w_s (1 - kappa_s) b_s`` [m2 per m of elevation];
+        float64[0, n_st] for none.
     """
     for c in prange(params.shape[0]):
         _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params, n_steps,
-                  elevation, history, history_row, maxima, capsized, time_capsize)
+                  elevation, history, history_row, maxima, capsized, time_capsize, smith)
 
 
 @njit(**_JIT)
 def run_3dof_serial(table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params, n_steps,
-                    elevation, history, history_row, maxima, capsized, time_capsize):
+                    elevation, history, history_row, maxima, capsized, time_capsize, smith):
     """Same as :func:`run_3dof_parallel`, one thread."""
     for c in range(params.shape[0]):
         _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params, n_steps,
-                  elevation, history, history_row, maxima, capsized, time_capsize)
+                  elevation, history, history_row, maxima, capsized, time_capsize, smith)

@@ -64,8 +64,15 @@ def loads(args, c, t, z, th, phi):
     sec = sections_at(tables, phi, lev)
     area, s_xi, s_w = sec[:, 0], sec[:, 1], sec[:, 2]
     sa = np.dot(w, area)
-    f3 = rho_g * sa - weight
-    m5 = rho_g * (np.dot(w, area * (x - x_g)) - th * (np.dot(w, s_w) - kg * np.cos(phi) * sa))
+    smith = args.get("smith")
+    d3 = d5 = 0.0
+    if smith is not None and smith.shape[0] > 0:
+        q = smith[c] * _surface(args, c, t)
+        d3 = float(np.sum(q))
+        d5 = float(np.sum(q * (x - x_g)))
+    f3 = rho_g * (sa - d3) - weight
+    m5 = rho_g * (np.dot(w, area * (x - x_g)) - d5
+                  - th * (np.dot(w, s_w) - kg * np.cos(phi) * sa))
     m4 = (-rho_g * (np.dot(w, s_xi) - kg * np.sin(phi) * sa)
           + weight * p[K.P_FSC] * np.sin(phi))
     return f3, m5, m4

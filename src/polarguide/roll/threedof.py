@@ -18,6 +18,15 @@ Surge, sway and yaw are held. Equations (SI)::
     lev_s(t) = h0_s + zeta(x_s, t) - z + (x_G - x_s) th - KG (1 - cos phi)
     h0_s     = T0 + (x_ref - x_s) tan(trim0)
 
+Smith correction (``run_3dof(smith=True)``, off by default): the incident-wave pressure decays
+with depth, ``rho g a e^(k z)``, so the linear Froude-Krylov heave force of a section is
+``rho g a kappa_s b_s`` with ``kappa_s`` the mean of ``exp(-k d(y))`` over its rest waterline
+breadth ``b_s`` (``d(y)``: depth of the hull bottom under y; ``exp(-k T)`` for a box). The
+hydrostatic-profile force above over-counts ``rho g sum_s w_s (1 - kappa_s) b_s zeta_s``, which
+is taken off the heave force (and its moment about G off the pitch moment). The roll moment is
+left on the instantaneous wave profile: the waterline geometry at the flare drives the GM
+variation.
+
 Signs and axes (interfaces section 1): x forward from the AP, z up from the keel.
 
 * ``z`` heave: vertical displacement of G from its rest position, **up positive**. [m]
@@ -347,6 +356,26 @@ class ThreeDofModel:
     b3: float
     damping_source: str
     capsize_angle_rad: float
+    waterline_breadth_m: np.ndarray | None = None
+    bottom_depth_m: np.ndarray | None = None
+
+    def smith_factors(self, wave_number_rad_m: float) -> np.ndarray:
+        """Smith factor of every station, kappa_s = mean over the rest waterline breadth of
+        exp(-k d(y)), d(y) the depth of the hull bottom under the point y. [-]
+
+        The linear Froude-Krylov heave force of a section in a wave ``a cos(...)`` is
+        ``rho g a kappa_s b_s`` (the pressure ``rho g a e^(k z)`` on the hull, projected on the
+        waterplane); a wall-sided box section has ``kappa = exp(-k T)``.
+        """
+        if self.bottom_depth_m is None:
+            raise InputError("the model has no bottom profiles", field="smith")
+        return np.mean(np.exp(-abs(float(wave_number_rad_m)) * self.bottom_depth_m), axis=1)
+
+    def smith_coefficients(self, wave_number_rad_m: float) -> np.ndarray:
+        """``c_s = w_s (1 - kappa_s) b_s`` of the Smith correction of the heave force and pitch
+        moment (see :func:`run_3dof`). [m]"""
+        return (self.tables.weights_m * (1.0 - self.smith_factors(wave_number_rad_m))
+                * self.waterline_breadth_m)
 
     @property
     def heave_period_s(self) -> float:
@@ -597,7 +626,9 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
     elif not (0 < capsize_angle_rad <= math.radians(HEEL_MAX_DEG)):
         raise InputError("must be in (0, pi]", field="capsize_angle_rad",
                          value=capsize_angle_rad)
+    wl_b, depth = _bottom_profiles(hull, h0)
     return ThreeDofModel(
+        waterline_breadth_m=wl_b, bottom_depth_m=depth,
         tables=tables, loading=st.name, rho_kg_m3=rho, mass_kg=mass, volume_m3=st.volume_m3,
         table_volume_error=vol_tab / st.volume_m3 - 1.0, x_g_m=x_g, kg_m=st.kg_m,
         free_surface_correction_m=st.free_surface_correction_m, level0_m=level0,
@@ -605,6 +636,49 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         i44_kg_m2=i44, a44_kg_m2=a44, i55_kg_m2=i55, a55_kg_m2=a55, a33_kg=a33, c33_n_m=c33,
         c44_nm_rad=c44, c55_nm_rad=c55, c35_n=c35, b33=b33, b55=b55, b1=rb1, b2=rb2, b3=rb3,
         damping_source=damping_source, capsize_angle_rad=float(capsize_angle_rad))
+
+
+#: Points across the waterline half-breadth of the Smith factors.
+_N_SMITH_Y = 32
+
+
+def _bottom_profiles(hull, levels):
+    """Rest waterline breadth [m] and the depth of the hull bottom below the waterline at
+    ``_N_SMITH_Y`` points across the half-breadth (midpoints) of every station [m]."""
+    n = hull.n_stations
+    breadth = np.zeros(n)
+    depth = np.zeros((n, _N_SMITH_Y))
+    for s in range(n):
+        y = np.asarray(hull.half_y[s], float)
+        z = np.asarray(hull.half_z[s], float)
+        if y[0] > 0.0:
+            y = np.concatenate([[0.0], y])
+            z = np.concatenate([[z[0]], z])
+        lev = float(levels[s])
+        if z[0] >= lev:
+            continue
+        k = np.flatnonzero(z >= lev)
+        if k.size:
+            j = int(k[0])
+            t = (lev - z[j - 1]) / (z[j] - z[j - 1])
+            y = np.concatenate([y[:j], [y[j - 1] + t * (y[j] - y[j - 1])]])
+            z = np.concatenate([z[:j], [lev]])
+        half = float(y[-1])
+        if half <= 0.0:
+            continue
+        breadth[s] = 2.0 * half
+        # the bottom under a point y: the contour where its half-breadth first reaches y
+        yr = np.maximum.accumulate(y)
+        yq = (np.arange(_N_SMITH_Y) + 0.5) / _N_SMITH_Y * half
+        j = np.clip(np.searchsorted(yr, yq, side="left"), 1, yr.size - 1)
+        span = np.maximum(yr[j] - yr[j - 1], 1e-12)
+        t = np.clip((yq - yr[j - 1]) / span, 0.0, 1.0)
+        zb = z[j - 1] + t * (z[j] - z[j - 1])
+        zb = np.where(yq <= yr[0], z[0], zb)
+        depth[s] = lev - zb
+    breadth.setflags(write=False)
+    depth.setflags(write=False)
+    return breadth, depth
 
 
 def _radiation(ship, loading_name, radiation):
@@ -729,7 +803,7 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
                  forced_heave_amplitude=None, forced_heave_omega=None, pitch_fixed=False,
                  heave_0=0.0, heave_rate_0=0.0, pitch_0=0.0, pitch_rate_0=0.0,
                  roll_0=DEFAULT_INITIAL_ROLL_RAD, roll_rate_0=0.0, skip=0.0,
-                 capsize_angle=None) -> dict:
+                 capsize_angle=None, smith=False, wave_number=None) -> dict:
     """Checked flat arrays for the 3-DOF kernel (shared with the scipy reference).
 
     Arguments as :func:`run_3dof`. Returns a dict with ``tables``, ``params``
@@ -761,6 +835,9 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
                    forced_heave_omega=forced_heave_omega)
     if capsize_angle is not None:
         per["capsize_angle"] = capsize_angle
+    per["smith"] = np.asarray(smith, float)
+    if wave_number is not None:
+        per["wave_number"] = wave_number
     n_case = case_count(**per)
     if len(models) not in (1, n_case):
         if n_case == 1:
@@ -848,8 +925,22 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
         p[:, K.P_SERIES_DT] = sdt
     else:
         p[:, K.P_SERIES_DT] = 1.0
+    use_smith = per_case("smith", np.asarray(smith, float), n_case) != 0
+    if np.any(use_smith):
+        if wave_number is None:
+            if elev.shape[0] > 0:
+                raise InputError("a Smith correction on an elevation series needs wave_number "
+                                 "(a representative wave number)", field="wave_number")
+            kk = np.abs(p[:, K.P_WAVE_KX])
+        else:
+            kk = per_case("wave_number", wave_number, n_case, nonnegative=True)
+        smith_c = np.zeros((n_case, tables.x_m.size))
+        for c in np.flatnonzero(use_smith):
+            smith_c[c] = models[c].smith_coefficients(kk[c])
+    else:
+        smith_c = np.zeros((0, tables.x_m.size))
     return {"n_case": n_case, "tables": tables, "params": np.ascontiguousarray(p),
-            "n_steps": n_steps, "elevation": elev}
+            "n_steps": n_steps, "elevation": elev, "smith": smith_c}
 
 
 def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: ArrayLike = 0.0,
@@ -862,7 +953,8 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
              pitch_rate_0: ArrayLike = 0.0, roll_0: ArrayLike = DEFAULT_INITIAL_ROLL_RAD,
              roll_rate_0: ArrayLike = 0.0, skip: ArrayLike = 0.0,
              capsize_angle: ArrayLike | None = None, record=(),
-             parallel: bool = True) -> ThreeDofResult:
+             parallel: bool = True, smith: ArrayLike = False,
+             wave_number: ArrayLike | None = None) -> ThreeDofResult:
     """Simulate a batch of 3-DOF heave-pitch-roll cases with fixed-step RK4 (numba).
 
     Per-case arguments are scalars or 1-D arrays over cases and broadcast together. The surface
@@ -909,6 +1001,16 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
         Cases whose histories are returned.
     parallel : bool
         numba ``prange`` over cases (True) or one thread (False); identical results.
+    smith : array_like of bool
+        Correct the heave force and pitch moment for the decay of the incident-wave pressure
+        with depth (the Smith effect), linearly: ``- rho g sum_s w_s (1 - kappa_s) b_s zeta_s``
+        (and its moment about G), with ``kappa_s`` from :meth:`ThreeDofModel.smith_factors`.
+        The roll moment keeps the hydrostatic pressure on the instantaneous wave profile (the
+        waterline geometry at the flare is what drives parametric roll). Off by default.
+    wave_number : array_like, optional
+        Wave number of the Smith factors; ``|wave_number_along|`` by default (head and
+        following seas); required with an elevation series (then one representative value,
+        e.g. at the peak period: an approximation). [rad m-1]
 
     Returns
     -------
@@ -921,7 +1023,8 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
                         forced_heave_omega=forced_heave_omega, pitch_fixed=pitch_fixed,
                         heave_0=heave_0, heave_rate_0=heave_rate_0, pitch_0=pitch_0,
                         pitch_rate_0=pitch_rate_0, roll_0=roll_0, roll_rate_0=roll_rate_0,
-                        skip=skip, capsize_angle=capsize_angle)
+                        skip=skip, capsize_angle=capsize_angle, smith=smith,
+                        wave_number=wave_number)
     return _run(args, record, parallel)
 
 
@@ -939,7 +1042,7 @@ def _run(args, record, parallel) -> ThreeDofResult:
     kernel = K.run_3dof_parallel if parallel else K.run_3dof_serial
     kernel(t.table, t.x_m, t.weights_m, t.x_ref_m, t.heel_step_rad, t.level_first_m,
            t.level_step_m, params, n_steps, args["elevation"], history, rows, maxima, capsized,
-           t_cap)
+           t_cap, args["smith"])
     time = params[rec, K.P_DT][:, None] * np.arange(n_max + 1)[None, :]
     return ThreeDofResult(max_roll=maxima[:, K.MAX_ROLL], capsized=capsized,
                           time_to_capsize=t_cap, record=rec, history=history[:, 2],
@@ -1048,8 +1151,8 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
                   tp_s: float | None = None, seed: int = 1, speed_m_s: float = 0.0,
                   heading_rad: float = math.pi, duration_s: float = 1200.0, dt_s: float = 0.1,
                   initial_roll_rad: float = DEFAULT_INITIAL_ROLL_RAD, skip_s: float = 0.0,
-                  ramp_s: float = 0.0, crest_x0_m: float = 0.0, model_kwargs: dict | None = None
-                  ) -> dict:
+                  ramp_s: float = 0.0, crest_x0_m: float = 0.0, model_kwargs: dict | None = None,
+                  smith: bool = False) -> dict:
     """One 3-DOF run in a regular wave, an irregular sea or calm water.
 
     Parameters
@@ -1085,6 +1188,9 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         Passed to :func:`build_model` (damping, added inertia, capsize angle, radiation);
         ``speed_m_s`` is passed as well unless given here, and in a regular wave
         ``radiation_omega_rad_s`` = |encounter frequency| (heave and pitch coefficients there).
+    smith : bool
+        Smith correction of the heave force and pitch moment (:func:`run_3dof`); in an irregular
+        sea at the wave number of the peak period.
 
     Returns
     -------
@@ -1112,13 +1218,16 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
             raise InputError("an irregular sea needs tp_s", field="tp_s")
         real = waves.irregular_sea(hs_m, tp_s, speed_m_s, heading_rad, duration_s, dt_s, seed)
         kw.update(elevation=station_elevation(real, model.tables), elevation_dt=dt_s)
+        if smith:
+            kw.update(wave_number=(2 * math.pi / tp_s) ** 2 / G)
     elif rw is not None:
         kw.update(wave_amplitude=rw.height_m / 2, wave_number_along=rw.k * math.cos(heading_rad),
                   omega_e=rw.omega_e_signed, crest_x0=crest_x0_m)
         te = rw.encounter_period_s
-    res = run_3dof(model, record=[0], **kw)
+    res = run_3dof(model, record=[0], smith=smith, **kw)
     out = _series_dict(res, model)
     out["encounter_period_s"] = te
+    out["smith"] = bool(smith)
     return out
 
 
