@@ -356,3 +356,41 @@ def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
 
     cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
     _scenario(page, _serve(cube).url, guidance.load_guide(cube))
+
+
+@pytest.mark.slow
+def test_demo_swell_and_live_assessment(page, served_demo):
+    """Second wave system and 'assess this sea now' in the browser, the real simulation."""
+    url, _ = served_demo
+    errors = _open(page, url)
+    for css, v in (("pg-gm-input", 1.0), ("pg-hs-input", 6.0), ("pg-tp-input", 14.0),
+                   ("pg-course-input", 180.0), ("pg-speed-input", 3.0)):
+        _step(page, errors, css, v)
+    for css, v in (("pg-swell-hs-input", 2.5), ("pg-swell-tp-input", 16.0)):
+        _enter(page, css, v)
+    st, rec, status = _step(page, errors, "pg-swell-dir-input", 20.0)
+    assert "second wave system" in status["text"] and "first system alone" in status["text"]
+    t0 = time.monotonic()
+    page.locator(".pg-assess-now button").click()
+    page.locator(".pg-live-result [data-live='done']").wait_for(timeout=150_000)
+    took = time.monotonic() - t0
+    live = page.locator(".pg-live-result [data-live='done']").inner_text()
+    assert "LIVE ASSESSMENT (simulated now, not from the cube)" in live
+    assert "own ship" in live and "option 1" in live
+    assert took < 120.0, took
+    before = _rev(page)
+    _enter(page, "pg-speed-input", 4.0)
+    _agree(page, errors, before)
+    expect(page.locator(".pg-live-result")).to_contain_text("OUT OF DATE")
+    assert errors == []
+
+
+def test_period_kind_in_the_browser(page, served):
+    errors = _open(page, served)
+    _step(page, errors, "pg-tp-input", 9.0)
+    before = _rev(page)
+    page.locator(".pg-period-kind select").select_option(label=(
+        "Tz: mean (zero-crossing) period, observed from the bridge"))
+    st, rec, status = _agree(page, errors, before)
+    assert "observed mean period Tz 9.0 s" in status["text"]
+    expect(page.locator(".pg-polar")).to_be_visible()
