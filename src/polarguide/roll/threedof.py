@@ -1062,7 +1062,8 @@ INITIAL_ROLL_IRREGULAR_DEG = 1.0
 
 def run_irregular(models, params, table_index, elevation, duration_s: float,
                   dt_s: float = IRREGULAR_DT_S, record=(), parallel: bool = True,
-                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG) -> ThreeDofResult:
+                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG, smith: ArrayLike = False,
+                  wave_number: ArrayLike | None = None) -> ThreeDofResult:
     """A batch of 3-DOF irregular-sea runs with the call pattern of
     :func:`polarguide.simulate.run_irregular` (the cube's 1.5-DOF batch).
 
@@ -1089,6 +1090,9 @@ def run_irregular(models, params, table_index, elevation, duration_s: float,
         numba ``prange`` over cases.
     initial_roll_deg : float
         Initial heel. [deg]
+    smith, wave_number : optional
+        Smith correction of the heave force and pitch moment at one representative wave number
+        per case (e.g. at the peak period), as :func:`run_3dof`.
 
     Returns
     -------
@@ -1107,7 +1111,8 @@ def run_irregular(models, params, table_index, elevation, duration_s: float,
     per_case = [models[i] for i in ti]
     args = prepare_3dof(per_case, dt=dt_s, duration=duration_s, elevation=elevation,
                         elevation_dt=dt_s, roll_0=math.radians(initial_roll_deg),
-                        capsize_angle=[min(p.capsize_angle_rad, math.pi) for p in params])
+                        capsize_angle=[min(p.capsize_angle_rad, math.pi) for p in params],
+                        smith=smith, wave_number=wave_number)
     p = args["params"]
     p[:, K.P_KG] = [q.kg_eff_m - m.free_surface_correction_m for q, m in zip(params, per_case)]
     p[:, K.P_M44] = [q.inertia_kg_m2 for q in params]
