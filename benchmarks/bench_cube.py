@@ -10,7 +10,9 @@ Goals on this 2-core machine: whole standard cube in 15 minutes or less, scaling
 or more.
 
 The realisations actually simulated are read back from the cube's ``n_realizations``, so the
-case-steps per second count only what ran.
+case-steps per second count only what ran. The workers' CPU seconds (the cube's
+``build_cpu_time_s``) are printed too: on a machine shared with other jobs the wall time grows
+but they do not, and half of them estimates the wall time on an idle 2-core machine.
 
 Run:  python benchmarks/bench_cube.py [--quick] [--no-scaling]
 (--quick: a smaller slice only; --no-scaling: the standard cube only)
@@ -81,11 +83,16 @@ def main():
         with xr.open_dataset(tmp / "standard.nc") as ds:
             n_real = int(ds["n_realizations"].sum())
             hist = np.bincount(ds["n_realizations"].values.ravel())
+            cpu = float(ds.attrs["build_cpu_time_s"])
         print(f"standard: cells={gs.n_cells} realisations={n_real} "
               f"(per cell: {dict((int(i), int(c)) for i, c in enumerate(hist) if c)}) "
               f"steps/realisation={gs.n_steps} (including cluster start-up)")
         print(f"standard_wall_s={t:.1f} (goal <= 900) cells_per_s={gs.n_cells / t:.1f} "
               f"case_steps_per_s={n_real * gs.n_steps / t:.3g} scaling_efficiency={eff:.2f}")
+        # the workers' own CPU seconds do not grow when other jobs share the machine: on an
+        # otherwise idle 2-core machine the build takes about cpu / 2 (plus start-up)
+        print(f"standard_worker_cpu_s={cpu:.1f} idle_2core_estimate_s={cpu / 2:.1f} "
+              f"(load average after: {os.getloadavg()})")
 
 
 def _scaling(g, sl, tmp):

@@ -334,6 +334,7 @@ def run_sea_state(spec: dict) -> dict:
     from .seas import WaveSystem
     from .simulate import run_irregular, sea_drive
 
+    cpu0 = time.process_time()
     models, params = spec["models"], spec["params"]
     speeds, headings = spec["speed_kn"], spec["heading_deg"]
     n_ld, n_gm, n_sp, n_hd = len(models), len(params[0]), speeds.size, headings.size
@@ -390,7 +391,8 @@ def run_sea_state(spec: dict) -> dict:
             need[il] = unclear
         if not need.any():
             break
-    return {"i_hs": spec["i_hs"], "i_tp": spec["i_tp"], "max_roll_rad": roll, "capsized": cap}
+    return {"i_hs": spec["i_hs"], "i_tp": spec["i_tp"], "max_roll_rad": roll, "capsized": cap,
+            "cpu_s": time.process_time() - cpu0}
 
 
 def _specs(ship, grid: Grid, parallel: bool):
@@ -428,7 +430,8 @@ def _save_part(folder: Path, res: dict):
     path = folder / _part_name(res["i_hs"], res["i_tp"])
     tmp = folder / (path.name + ".part")
     with open(tmp, "wb") as f:
-        np.savez(f, max_roll_rad=res["max_roll_rad"], capsized=res["capsized"])
+        np.savez(f, max_roll_rad=res["max_roll_rad"], capsized=res["capsized"],
+                 cpu_s=res.get("cpu_s", np.nan))
     os.replace(tmp, path)
 
 
@@ -553,11 +556,13 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
              grid.heading_deg.size, n_max)
     roll = np.empty(shape)
     cap = np.empty(shape, bool)
+    cpu = 0.0
     for i in range(grid.hs_m.size):
         for j in range(grid.tp_s.size):
             with np.load(parts / _part_name(i, j)) as z:
                 roll[:, :, i, j] = np.rad2deg(z["max_roll_rad"])
                 cap[:, :, i, j] = z["capsized"]
+                cpu += float(z["cpu_s"]) if "cpu_s" in z.files else math.nan
     thr = np.array(grid.thresholds_deg)
     cap_deg = np.array([[np.rad2deg(params[il][ig][0].capsize_angle_rad) for ig in range(n_gm)]
                         for il in range(n_ld)])
@@ -633,6 +638,7 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
         "spreading_s": grid.spreading_s if not grid.long_crested else -1.0,
         "realizations_min": grid.realizations_min, "realizations_max": grid.realizations_max,
         "realizations_total": int(st["n"].sum()),
+        "build_cpu_time_s": round(cpu, 3),
     })
     return ds
 
