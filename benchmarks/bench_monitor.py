@@ -7,6 +7,8 @@ Prints the figures quoted in the README (section "On board: the ship's motion se
   parametric-roll episodes detected before roll passes half the danger angle (goal >= 90 %), the
   lead times, and false alarms per 24 h of simulated sailing in synchronous beam-sea roll and in
   seas without resonance (goal <= 1);
+* the same detector on the 3-DOF model's records (its own dynamic pitch and heave) as a
+  cross-check of the quasi-static pitch synthesised for the 1.5-DOF records;
 * GM check: the roll period and GM estimated from simulated rolling against the model's own
   natural period and GM, with the fraction of estimates within their stated 2-sigma band.
 
@@ -93,6 +95,7 @@ def main(argv=None) -> int:
     res = E.measure(ship, seeds_parametric=range(s0, s0 + n),
                     seeds_false=range(s0, s0 + 2 * n), seed=1)
     res["gm_check"] = gm_check_figures(ship, range(s0, s0 + n))
+    res["threedof"] = E.measure_threedof(ship, seeds=range(s0, s0 + max(2, n // 2)), seed=3)
     res["wall_time_s"] = time.perf_counter() - t0
     if args.json:
         print(json.dumps(res, default=str))
@@ -110,6 +113,12 @@ def main(argv=None) -> int:
         print(f"{name.replace('_', '-')} seas: {s['hours']:.0f} h simulated (max roll "
               f"{s['max_roll_deg']:.1f} deg), {s['false_alarms']} false alarms = "
               f"{s['per_24h']:.2f} per 24 h (goal <= 1)")
+    t3 = res["threedof"]
+    print(f"3-DOF cross-check (dynamic pitch and heave, head seas): {t3['detected']}/"
+          f"{t3['episodes']} episodes detected before 12.5 deg (+{t3['excluded_short_history']} "
+          f"within the first window), median lead {t3['lead_half_median_s']:.0f} s; "
+          f"{t3['non_resonant_false_alarms']} false alarms in {t3['non_resonant_hours']:.0f} h "
+          "of non-resonant head and following seas")
     g = res["gm_check"]
     print(f"GM check on simulated rolling (600 s records): {g['usable']}/{g['records']} usable")
     if g["usable"]:

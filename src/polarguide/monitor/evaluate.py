@@ -186,3 +186,53 @@ def measure(ship, *, seeds_parametric, seeds_false, danger_deg: float = 25.0, se
                      "per_24h": n_fa / (secs / 86400.0) if secs else float("nan"),
                      "max_roll_deg": mx}
     return out
+
+
+THREEDOF_PARAMETRIC = [
+    ("full load", gm, hs, tp, sp, 180.0)
+    for gm in (1.0, 1.25) for hs in (8.0, 10.0, 12.0) for tp in (12.0, 13.0)
+    for sp in (0.0, 4.0)
+]
+"""Head seas for the cross-check with the 3-DOF model's own (dynamic) pitch and heave."""
+
+THREEDOF_NON_RESONANT = [
+    ("full load", 1.5, 5.0, 10.0, 18.0, 180.0), ("full load", 1.5, 6.0, 11.0, 21.0, 180.0),
+    ("light load", None, 5.0, 9.0, 18.0, 180.0), ("full load", 1.5, 5.0, 9.0, 10.0, 0.0),
+]
+"""Head and following seas without resonance, 3-DOF."""
+
+
+def measure_threedof(ship, *, seeds, danger_deg: float = 25.0, seed: int = 0,
+                     parametric=None, non_resonant=None):
+    """The detector on 3-DOF records (dynamic heave and pitch; head and following seas only)."""
+    from . import synthetic as Y
+
+    rng = np.random.default_rng(seed)
+
+    def records(conds):
+        for ld, gm, hs, tp, sp, hd in conds:
+            for sd in seeds:
+                r = Y.threedof_record(ship, ld, gm, speed_kn=sp, heading_deg=hd, hs_m=hs,
+                                      tp_s=tp, seed=sd, duration_s=RECORD_S, warmup_s=60.0)
+                yield noisy([r], rng)[0]
+
+    eps, short = [], 0
+    for r in records(parametric or THREEDOF_PARAMETRIC):
+        s = score_episode(r, danger_deg)
+        if s is None:
+            continue
+        if s["t_half_s"] < D.WINDOW_S + 60.0:
+            short += 1
+            continue
+        eps.append(s)
+    det = [e for e in eps if e["detected"]]
+    n_fa, secs = 0, 0.0
+    for r in records(non_resonant or THREEDOF_NON_RESONANT):
+        k, s = count_false_alarms(r)
+        n_fa += k
+        secs += s
+    lh = [e["lead_half_s"] for e in det]
+    return {"episodes": len(eps), "detected": len(det), "excluded_short_history": short,
+            "detection_fraction": len(det) / len(eps) if eps else float("nan"),
+            "lead_half_median_s": float(np.median(lh)) if lh else float("nan"),
+            "non_resonant_hours": secs / 3600.0, "non_resonant_false_alarms": n_fa}
