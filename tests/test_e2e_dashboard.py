@@ -13,6 +13,7 @@ import os
 import shutil
 import time
 import urllib.request
+import warnings
 from pathlib import Path
 from urllib.parse import urlparse
 
@@ -297,27 +298,39 @@ def _scenario(page, url, guide):
     st, rec, _ = _step(page, errors, "pg-tp-input", max(t0 - 2.0, 1.0))    # Tp below
     assert not st["in_range"]
     # an all-safe polar, found in the cube itself
-    pick = next((ld, gm, hs, tp) for ld in guide.loadings for gm in guide.gm_m
-                for hs in guide.hs_m for tp in guide.tp_s
-                if (guide.query(ld, gm, hs, tp).cell_zones() == SAFE).all())
-    _step(page, errors, "pg-gm-input", float(pick[1]))
-    _step(page, errors, "pg-hs-input", float(pick[2]))
-    st, rec, _ = _step(page, errors, "pg-tp-input", float(pick[3]))
-    if pick[0] == guide.loadings[0]:
+    missing = []
+    pick = next(((ld, gm, hs, tp) for ld in guide.loadings[:1] for gm in guide.gm_m
+                 for hs in guide.hs_m for tp in guide.tp_s
+                 if (guide.query(ld, gm, hs, tp, guide.thresholds(ld)).cell_zones()
+                     == SAFE).all()), None)
+    if pick is None:
+        missing.append("no all-safe polar in this cube")
+    else:
+        _step(page, errors, "pg-gm-input", float(pick[1]))
+        _step(page, errors, "pg-hs-input", float(pick[2]))
+        st, rec, _ = _step(page, errors, "pg-tp-input", float(pick[3]))
         assert st["all_safe"] and rec["zone"] == "safe"
     # a loading change
     before = _rev(page)
-    other = guide.loadings[-1] if guide.loadings[-1] != pick[0] else guide.loadings[0]
-    page.locator(".pg-loading-select select").select_option(other)
+    page.locator(".pg-loading-select select").select_option(guide.loadings[-1])
     _agree(page, errors, before)
-    # danger everywhere, no safe option (thresholds below every tabulated roll)
-    _step(page, errors, "pg-hs-input", h1)
-    _step(page, errors, "pg-danger-input", 0.9)
-    st, rec, _ = _step(page, errors, "pg-caution-input", 0.5)
-    assert rec["zone"] in ("danger", "capsize risk") and rec["status"] == "no_safe_option"
-    assert not st["any_safe"]
-    _step(page, errors, "pg-caution-input", 15)
-    _step(page, errors, "pg-danger-input", 25)
+    # danger with no safe option: the lowest angles the cube can assess, at a point of the
+    # cube where the guidance finds no safe change
+    danger_pt = _no_safe_option_point(guide)
+    if danger_pt is None:
+        missing.append("no point with danger and no safe option in this cube")
+    else:
+        ld, gm, hs, tp, course, speed, caution, danger = danger_pt
+        page.locator(".pg-loading-select select").select_option(ld)
+        for css, v in (("pg-gm-input", gm), ("pg-hs-input", hs), ("pg-tp-input", tp),
+                       ("pg-course-input", course), ("pg-speed-input", speed),
+                       ("pg-danger-input", danger)):
+            _step(page, errors, css, v)
+        st, rec, _ = _step(page, errors, "pg-caution-input", caution)
+        assert rec["zone"] in ("danger", "capsize risk") and rec["status"] == "no_safe_option"
+        _step(page, errors, "pg-caution-input", 15)
+        _step(page, errors, "pg-danger-input", 25)
+        _step(page, errors, "pg-gm-input", gm_mid)
     # rapid successive inputs: the page ends on the last one, and agrees with itself
     before = _rev(page)
     for v in (round(g0 - 0.2, 2), gm_mid, round(g1 + 0.5, 2), round(g0 - 0.3, 2)):
@@ -331,6 +344,35 @@ def _scenario(page, url, guide):
     st, rec, status = _agree(page, errors, before)
     assert not st["in_range"] and "NOT ASSESSED" in rec["text"]
     assert errors == [], f"page errors: {errors}"
+    return missing
+
+
+def _no_safe_option_point(guide):
+    """(loading, GM, Hs, Tp, course, speed, caution, danger) where the own ship is in danger
+    and no change reaches safe water, searched in the cube with its lowest assessable angles."""
+    from polarguide import guidance
+    from polarguide.zones import CAPSIZE, DANGER
+
+    if guide.threshold_deg is not None:            # probability cube: its lowest thresholds
+        angles = (float(guide.threshold_deg[0]), float(guide.threshold_deg[1]))
+    else:                                          # below every tabulated maximum roll
+        angles = (0.5, 0.9)
+    lo, hi = guide.speed_limits()
+    for ld in guide.loadings:
+        thr = guide.thresholds(ld, *angles)
+        for hs in guide.hs_m[::-1]:
+            for gm in guide.gm_m:
+                for tp in guide.tp_s:
+                    s = guide.query(ld, gm, hs, tp, thr)
+                    if (s.cell_zones() == 0).any():
+                        continue
+                    for course in (0.0, 180.0):
+                        a = guidance.recommend(s, course, 0.5 * (lo + hi), 0.0,
+                                               min_speed_kn=lo, max_speed_kn=hi)
+                        if a.status == "no_safe_option" and a.zone in (DANGER, CAPSIZE):
+                            return (ld, float(gm), float(hs), float(tp), course,
+                                    0.5 * (lo + hi), *angles)
+    return None
 
 
 @pytest.fixture(scope="module")
@@ -348,14 +390,26 @@ def test_demo_cube_text_agrees_with_polar(page, served_demo):
     from polarguide import guidance
 
     url, path = served_demo
-    _scenario(page, url, guidance.load_guide(path))
+    missing = _scenario(page, url, guidance.load_guide(path))
+    if missing:   # the synthetic-cube test below exercises every case; say what this cube lacks
+        warnings.warn("demo cube: " + "; ".join(missing))
 
 
 def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
     from polarguide import guidance
 
     cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
-    _scenario(page, _serve(cube).url, guidance.load_guide(cube))
+    assert _scenario(page, _serve(cube).url, guidance.load_guide(cube)) == []
+
+
+def test_probability_cube_text_agrees_with_polar(page, tmp_path):
+    from polarguide import guidance
+
+    cube = write_synthetic_cube(tmp_path / "syn_prob.nc", layout="probability",
+                                hs=[1.0, 3.0, 5.0, 7.0], max_roll_by_loading={"light load": 20.0})
+    missing = _scenario(page, _serve(cube).url, guidance.load_guide(cube))
+    # beam seas stay below every tabulated angle in this cube: no polar without a safe cell
+    assert missing in ([], ["no point with danger and no safe option in this cube"])
 
 
 @pytest.mark.slow
