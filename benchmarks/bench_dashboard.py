@@ -10,7 +10,11 @@ The cube is ``--cube CUBE.nc`` if given, else two synthetic cubes with the real 
 test cube (7 speeds x 13 headings) and the same data interpolated to a bridge-size grid
 (25 speeds x 37 headings, 1 kn x 5 deg).
 
-Run:  python benchmarks/bench_dashboard.py [--cube CUBE.nc] [--no-browser]
+3. With ``--live``: "assess this sea now" on the demo cube (a caution point with recommended
+   changes, a 2.5 m / 16 s swell beside the wind sea): the live 1.5-DOF simulation of own ship
+   and options, 22 realisations of the exposure each. Goal: within the 90 s budget.
+
+Run:  python benchmarks/bench_dashboard.py [--cube CUBE.nc] [--no-browser] [--live]
 """
 
 from __future__ import annotations
@@ -135,10 +139,31 @@ def bench_browser(cube, label, loads=3):
     return max(ready_s)
 
 
+def bench_live(runs=2):
+    """Wall time of 'assess this sea now' on the demo cube (the first run includes JIT)."""
+    from polarguide.dashboard.app import LIVE_BUDGET_S, build_dashboard
+    from polarguide.zones import ZONE_NAMES
+
+    dash = build_dashboard("demo", initial={"gm_m": 1.0, "hs_m": 6.0, "tp_s": 14.0,
+                                            "course_deg": 180.0, "wave_from_deg": 0.0,
+                                            "speed_kn": 3.0})
+    dash.swell_hs.value, dash.swell_tp.value, dash.swell_dir.value = 2.5, 16.0, 20.0
+    took = []
+    for _ in range(runs):
+        t = time.perf_counter()
+        res = dash.live_assessment()
+        took.append(time.perf_counter() - t)
+    print(f"[live] {len(res.points)} points x {res.realizations} realisations of "
+          f"{res.exposure_h:g} h: {', '.join(f'{x:.1f}' for x in took)} s (first, then warm; "
+          f"budget {LIVE_BUDGET_S:g} s); own ship {ZONE_NAMES[res.points[0].zone]} (live)")
+    return max(took) <= LIVE_BUDGET_S
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cube", help="a cube file (default: synthetic cubes)")
     ap.add_argument("--no-browser", action="store_true")
+    ap.add_argument("--live", action="store_true", help="also time 'assess this sea now'")
     args = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         cubes = {Path(args.cube).name: Path(args.cube)} if args.cube else make_cubes(tmp)
@@ -149,6 +174,8 @@ def main(argv=None):
             label, path = list(cubes.items())[-1]
             r = bench_browser(path, label)
             ok &= r is None or r <= GOAL_READY_S
+        if args.live:
+            ok &= bench_live()
     print("all goals met" if ok else "GOAL MISSED")
     return 0 if ok else 1
 
