@@ -72,6 +72,20 @@ def test_bad_source_is_input_error():
 
     with pytest.raises(InputError):
         MonitorHub("tcp://x:1")
+    with pytest.raises(InputError, match="not found"):
+        MonitorHub("no-such-log.csv")
+
+
+@pytest.mark.parametrize("source,word", [("tcp://x:1", "SOURCE"), ("missing.csv", "not found")])
+def test_serve_bad_monitor_source_exits_2(tmp_path, source, word):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "polarguide", "serve", "--port", "0",
+                        "--monitor", source], capture_output=True, text=True, timeout=120,
+                       cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    assert word in r.stderr and "Traceback" not in r.stderr
 
 
 CHROMIUM = Path("/usr/bin/chromium")

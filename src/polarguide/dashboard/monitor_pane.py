@@ -14,6 +14,7 @@ from __future__ import annotations
 import html
 import logging
 import threading
+from pathlib import Path
 
 import numpy as np
 
@@ -41,7 +42,11 @@ class MonitorHub:
         from ..monitor import spectral as P
         from ..monitor.sources import parse_source
 
-        parse_source(source)                   # bad SOURCE: InputError before serving
+        kind, where, _ = parse_source(source)  # bad SOURCE: InputError before serving
+        if kind == "csv" and not Path(where).is_file():
+            from ..errors import InputError
+
+            raise InputError("motion log not found", source=str(where), field="--monitor")
         sd = None
         if ship is not None:
             loading = loading or ship.loadings[0].name
