@@ -121,6 +121,9 @@ class MotionMonitor:
             t, r, p, h = self._arrays(self.period_window_s)
             self.period = P.roll_period(t, r, window_s=self.period_window_s, pitch_rad=p,
                                         heave_m=h)
+            if self.logic.active and np.isfinite(self.period.period_s):
+                # roll in parametric resonance is not at the calm-water natural period
+                self.period.quality.append("parametric-roll alarm")
             self.gm = P.gm_check(self.period, self.ship_data) if self.ship_data else None
 
     def _status(self, s: Sample | None) -> dict:
@@ -134,9 +137,11 @@ class MotionMonitor:
             "roll_period_s": _r(pe.period_s if pe else None, 2),
             "roll_period_sd_s": _r(pe.period_sd_s if pe else None, 2),
             "roll_period_quality": list(pe.quality) if pe else ["no data"],
-            "gm_from_period_m": _r(gm.gm_model_m if gm else None, 3),
-            "gm_from_period_sd_m": _r(gm.gm_model_sd_m if gm else None, 3),
-            "gm_imo_m": _r(gm.gm_imo_m if gm else None, 3),
+            # GM from the period only when the period is judged to be the natural one
+            "gm_from_period_m": _r(gm.gm_model_m if gm and not gm.quality else None, 3),
+            "gm_from_period_sd_m": _r(gm.gm_model_sd_m if gm and not gm.quality else None, 3),
+            "gm_imo_m": _r(gm.gm_imo_m if gm and not gm.quality else None, 3),
+            "gm_from_period_unjudged_m": _r(gm.gm_model_m if gm else None, 3),
             "gm_entered_m": _r(self.ship_data.gm_m if self.ship_data else None, 3),
             "gm_warning": bool(gm.disagree) if gm else False,
             "gm_message": gm.message if gm else None,
@@ -193,10 +198,12 @@ def run_monitor(source: str, *, ship=None, loading=None, gm_m=None, replay="fast
         else:
             pt = row["roll_period_s"]
             gm = row["gm_from_period_m"]
+            q = row["roll_period_quality"]
             out.write(f"t {row['t_s']:9.1f} s  roll {row['roll_deg']:6.1f}  pitch "
                       f"{row['pitch_deg']:5.1f} deg  T_roll "
                       f"{'-' if pt is None else f'{pt:.1f}'} s  GM(T) "
-                      f"{'-' if gm is None else f'{gm:.2f}'} m  "
+                      f"{'-' if gm is None else f'{gm:.2f}'} m"
+                      f"{' (' + q[0] + ')' if q else ''}  "
                       f"{'PARAMETRIC ROLL ALARM' if row['alarm'] else 'no alarm'}\n")
         out.flush()
     return monitor
