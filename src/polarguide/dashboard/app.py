@@ -542,9 +542,14 @@ class BridgeDashboard:
                 f"combined sea"))
         elif any(np.isfinite(_num(w.value)) for w in (self.swell_hs, self.swell_tp,
                                                        self.swell_dir)):
-            notes.append(guidance.Note("warning", "second_system_incomplete",
-                                       "second wave system incomplete: give its Hs, Tp and "
-                                       "direction (all three), or clear them"))
+            bad = [f"{name} {_num(w.value):g}" for name, w in (("swell Hs", self.swell_hs),
+                                                               ("swell Tp", self.swell_tp))
+                   if np.isfinite(_num(w.value)) and _num(w.value) <= 0]
+            notes.append(guidance.Note(
+                "warning", "second_system_incomplete",
+                ("second wave system not used: " + ", ".join(bad) + " must be > 0") if bad else
+                "second wave system incomplete: give its Hs, Tp and direction (all three), or "
+                "clear them"))
         self.notes = notes
         if self.live is not None and self.live.signature != self.live_signature():
             self.live_result.object = (
