@@ -471,8 +471,10 @@ def test_probability_cube_uses_the_upper_bounds():
                                                        Thresholds(15.0, 22.0)))
     # below the lowest tabulated angle: not assessed, and said
     s5 = gd.query("full load", 1.5, 5.0, 11.0, Thresholds(5.0, 25.0))
-    assert (s5.node_zones == NO_DATA).all()
+    assert (s5.node_zones == NO_DATA).all() and not s5.in_range
     assert any(n.code == "threshold_below_cube" for n in s5.notes)
+    a = g.recommend(s5, 0.0, 12.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
+    assert a.status == "no_data" and "lowest tabulated roll angle 10 deg" in a.text
 
 
 def test_hs_below_the_cube_is_assessed_at_the_lowest_height(guide):

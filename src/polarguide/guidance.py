@@ -403,7 +403,8 @@ class PolarSlice:
     roll_period_s : float
         Natural roll period, linear in GM; NaN outside the GM range. [s]
     in_range : bool
-        False when GM, Hs or Tp (or the loading) lies outside the cube: all cells are no data.
+        False when GM, Hs or Tp (or the loading) lies outside the cube, or the caution angle
+        below the cube's lowest tabulated threshold: all cells are no data.
     thresholds : polarguide.zones.Thresholds
     notes : list of Note
     p_upper : numpy.ndarray, shape (n_speed, n_heading, n_threshold), optional
@@ -734,6 +735,7 @@ class CubeGuide:
             try:
                 threshold_index(self.threshold_deg, thresholds.caution_deg)
             except ValueError:
+                ok = False                    # outside the cube's threshold range
                 notes.append(Note("warning", "threshold_below_cube",
                                   f"caution angle {thresholds.caution_deg:g} deg lies below the "
                                   f"cube's lowest tabulated roll angle "
@@ -1170,9 +1172,10 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
     r0 = float(pslice.value_at(speed_kn, mu0))
     here = f"{_deg(course_deg)} at {speed_kn:.1f} kn ({sea_description(course_deg, wave_from_deg)})"
     if not pslice.in_range:
+        why = "; ".join(n.text for n in pslice.notes if n.level in ("warning", "error"))
         return Advice("no_data", NO_DATA, float("nan"), text=(
-            f"NOT ASSESSED: GM or sea state outside the cube, so no zone is known and no advice "
-            f"can be given. Own ship {here}."))
+            f"NOT ASSESSED: {why or 'GM or sea state outside the cube'}, so no zone is known "
+            f"and no advice can be given. Own ship {here}."))
     if z0 == SAFE:
         near = ""
         if not bool(_safe_box(pslice, course_deg, speed_kn, wave_from_deg, course_margin_deg,

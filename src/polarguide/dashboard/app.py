@@ -494,6 +494,7 @@ class BridgeDashboard:
         self.pslice = s
         notes += guidance.check_inputs(g, i["loading"], i["gm_m"], i["hs_m"], i["tp_s"],
                                        i["speed_kn"] if np.isfinite(i["speed_kn"]) else None)
+        notes += [n for n in s.notes if n.code == "threshold_below_cube"]
         own_ok = all(np.isfinite(i[k]) for k in ("wave_from_deg", "course_deg", "speed_kn"))
         if not own_ok:
             notes.append(guidance.Note("warning", "own_ship_missing",
