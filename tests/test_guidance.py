@@ -494,3 +494,16 @@ def test_loading_roll_limit_is_the_default_danger_angle():
     assert gd.thresholds("full load", danger_deg=30.0).danger_deg == 30.0
     t = g.thresholds_for_loading(Thresholds(15.0, 25.0), "full load", {"full load": 12.0})
     assert t.danger_deg == 12.0 and t.caution_deg < 12.0
+
+
+def test_probability_cube_advice_speaks_in_chances():
+    gd = g.CubeGuide(synthetic_cube(layout="probability"))
+    thr = gd.thresholds("full load")
+    s = gd.query("full load", 1.2, 7.0, 11.0, thr)
+    a = g.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
+    assert a.zone != SAFE and "chance of roll > 15° within 3 h at most" in a.text
+    pu = s.p_upper_at(6.0, 0.0, 15.0)
+    assert f"{100 * pu:.3g} %" in a.text.split("\n")[0]
+    assert 0.1 <= pu <= 1.0
+    safe = [o for o in a.options]
+    assert safe and all(s.p_upper_at(o.speed_kn, o.heading_deg, 15.0) < 0.1 for o in safe)

@@ -485,6 +485,42 @@ class PolarSlice:
         return np.where(sin & hin, out, np.nan)
 
 
+    def p_upper_at(self, speed_kn, heading_deg, angle_deg):
+        """Worst upper confidence bound of P(roll > angle within the exposure) over the corners
+        of the cell(s) holding a point, at the largest tabulated threshold <= the angle; NaN
+        for cubes without probabilities or no data. [-]"""
+        if self.p_upper is None:
+            return float("nan")
+        try:
+            k = threshold_index(self.threshold_deg, angle_deg)
+        except ValueError:
+            return float("nan")
+        a = self.p_upper[..., k]
+        v, mu = float(speed_kn), float(heading_deg)
+        s0, s1, sin = _cell_index_ranges(self.speed_kn, v)
+        h0, h1, hin = _cell_index_ranges(self.heading_deg, mu)
+        if not (bool(sin) and bool(hin)):
+            return float("nan")
+        block = a[int(s0):int(s1) + 2, int(h0):int(h1) + 2]
+        return float(np.max(block)) if not np.isnan(block).any() else float("nan")
+
+
+def _state_txt(pslice, speed_kn, heading_deg):
+    """What the cube says at a point, in words: the maximum roll statistic, and for
+    probability cubes the chance of exceeding the caution angle (upper bound)."""
+    r = float(pslice.value_at(speed_kn, heading_deg))
+    if pslice.p_upper is None:
+        return _roll_txt(r)
+    t = pslice.thresholds
+    p = pslice.p_upper_at(speed_kn, heading_deg, t.caution_deg)
+    if not np.isfinite(p):
+        return "no data"
+    mpm = "" if not np.isfinite(r) else f", most probable max roll {r:.1f}°"
+    return (f"chance of roll > {t.caution_deg:g}° within {t.exposure_h:g} h at most "
+            f"{100 * p:.3g} % "
+            f"({t.confidence:.0%} confidence){mpm}")
+
+
 class CubeGuide:
     """A cube held as numpy arrays for fast queries at any GM, Hs and Tp.
 
@@ -1182,9 +1218,14 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
                               speed_margin_kn, min_speed_kn, max_speed_kn)):
             near = (f" Close to a zone that is not safe: within {course_margin_deg:g}° of course "
                     f"or {speed_margin_kn:g} kn of speed; keep watch.")
+        if pslice.p_upper is None:
+            why = (f"{_roll_txt(r0)}, below the caution threshold of "
+                   f"{pslice.thresholds.caution_deg:g}°")
+        else:
+            why = (f"{_state_txt(pslice, speed_kn, mu0)}; safe means below "
+                   f"{100 * pslice.thresholds.p_limit:g} %")
         return Advice("no_change", z0, r0, text=(
-            f"No change needed: own ship {here} is in safe water ({_roll_txt(r0)}, below the "
-            f"caution threshold of {pslice.thresholds.caution_deg:g}°).{near}"))
+            f"No change needed: own ship {here} is in safe water ({why}).{near}"))
 
     def scr(v, mu):
         if screening is None:
@@ -1208,7 +1249,7 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
             options.append(Option(kind, c, float(speed_kn), d, mu, roll,
                                   2 * speed_kn * math.sin(math.radians(d) / 2), scr(speed_kn, mu),
                                   f"alter course {d:.0f}° to {kind}, to {_deg(c)} (keep "
-                                  f"{speed_kn:.1f} kn): {_roll_txt(roll)}"))
+                                  f"{speed_kn:.1f} kn): {_state_txt(pslice, speed_kn, mu)}"))
         else:
             missing.append(f"no safe course at {speed_kn:.1f} kn turning to {kind}")
     # speed changes on the same course
@@ -1230,7 +1271,7 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
             options.append(Option(kind, float(units.wrap360(course_deg)), v, abs(v - speed_kn),
                                   mu0, roll, abs(v - speed_kn), scr(v, mu0),
                                   f"{verb} speed to {v:.1f} kn (keep course {_deg(course_deg)}):"
-                                  f" {_roll_txt(roll)}"))
+                                  f" {_state_txt(pslice, v, mu0)}"))
         else:
             rng = (f"down to the minimum (steerage) speed {min_speed_kn:g} kn" if kind == "slower"
                    else f"up to the service speed {max_speed_kn:g} kn")
@@ -1239,7 +1280,7 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
     if z0 == NO_DATA:
         head = (f"NOT ASSESSED: own ship {here} lies outside the cube's speed or heading range. ")
     else:
-        head = (f"{ZONE_NAMES[z0].upper()}: own ship {here}, {_roll_txt(r0)} "
+        head = (f"{ZONE_NAMES[z0].upper()}: own ship {here}, {_state_txt(pslice, speed_kn, mu0)} "
                 f"(caution from {pslice.thresholds.caution_deg:g}°, danger from "
                 f"{pslice.thresholds.danger_deg:g}°). ")
     lines = []
