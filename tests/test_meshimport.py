@@ -69,21 +69,26 @@ def _cli(*args):
                           capture_output=True, text=True, timeout=120)
 
 
-def test_cli_writes_files_and_bad_input_exits_2(tmp_path):
+def test_cli_writes_files_and_bad_input_exits_2(tmp_path, capsys):
+    from polarguide.cli import main
+
     v, f = V.wigley_mesh(nx=41, nz=21)
     p = tmp_path / "hull.stl"
     V.write_stl(p, v, f)
     r = _cli(str(p), "--name", "wig", "--out", str(tmp_path), "--lpp", "100", "--json")
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "wig.toml").exists() and (tmp_path / "wig_offsets.csv").exists()
-    for args, word in [((str(tmp_path / "none.stl"),), "not found"),
-                       ((str(p), "--units", "inch"), "--units"),
-                       ((str(p), "--axes", "x,q,z"), "--axes"),
-                       ((str(p), "--scale", "-1"), "--scale")]:
-        r = _cli(*args, "--name", "x", "--out", str(tmp_path / "o"))
-        assert r.returncode == 2, (args, r.stderr)
-        assert word in r.stderr and "Traceback" not in r.stderr
     bad = tmp_path / "bad.stl"
     bad.write_text("solid nothing\nthis is not a facet\nendsolid\n")
-    r = _cli(str(bad), "--name", "x", "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and "bad.stl" in r.stderr and "Traceback" not in r.stderr
+    for args, word in [((str(tmp_path / "none.stl"),), "not found"),
+                       ((str(p), "--axes", "x,q,z"), "--axes"),
+                       ((str(p), "--scale", "-1"), "--scale"),
+                       ((str(bad),), "bad.stl")]:
+        capsys.readouterr()
+        assert main(["ship", "import-mesh", *args, "--name", "x",
+                     "--out", str(tmp_path / "o")]) == 2, args
+        err = capsys.readouterr().err
+        assert word in err and "Traceback" not in err, (args, err)
+    with pytest.raises(SystemExit) as e:          # argparse: an unknown unit
+        main(["ship", "import-mesh", str(p), "--units", "inch", "--name", "x", "--out", "o"])
+    assert e.value.code == 2

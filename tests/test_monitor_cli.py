@@ -63,9 +63,11 @@ def test_monitor_text_output_without_ship(parametric_log):
     (("log.csv", "--ship", "demo"), "--ship"),
     (("log.csv", "--ship", "demo", "--loading", "nope"), "nope"),
 ])
-def test_monitor_bad_input_exits_2(tmp_path, args, word):
+def test_monitor_bad_input_exits_2(tmp_path, monkeypatch, capsys, args, word):
+    from polarguide.cli import main
+
     (tmp_path / "log.csv").write_text("t_s,roll_deg,pitch_deg\n0,0,0\n")
-    r = subprocess.run([sys.executable, "-m", "polarguide", "monitor", *args],
-                       capture_output=True, text=True, timeout=120, cwd=tmp_path)
-    assert r.returncode == 2, r.stderr
-    assert word in r.stderr and "Traceback" not in r.stderr
+    monkeypatch.chdir(tmp_path)
+    assert main(["monitor", *args]) == 2
+    err = capsys.readouterr().err
+    assert word in err and "Traceback" not in err

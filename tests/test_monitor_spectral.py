@@ -56,6 +56,20 @@ def test_gm_relations_invert_the_forward_formulas():
     assert P.gm_from_period_model(t2, mass * kxx ** 2 + a44, mass) == pytest.approx(gm, rel=1e-12)
 
 
+def test_ship_roll_data_uses_the_roll_models_inertia():
+    """The GM check's natural-period model is the one the roll simulations use."""
+    from polarguide import simulate as S
+    from polarguide.ship import load_ship
+
+    ship = load_ship("demo")
+    sd = P.ShipRollData.from_ship(ship, "full load", 2.0)
+    p = S.roll_parameters(ship, S.loading_model(ship, "full load"), 2.0, 0.0)
+    assert sd.inertia_kgm2 == pytest.approx(p.inertia_kg_m2, rel=1e-9)
+    assert sd.natural_period_s == pytest.approx(p.natural_period_s, rel=1e-9)
+    assert P.gm_from_period_model(sd.natural_period_s, sd.inertia_kgm2, sd.mass_kg) == \
+        pytest.approx(2.0, rel=1e-9)
+
+
 def test_gm_check_flags_disagreement_only_beyond_uncertainty():
     sd = P.ShipRollData("x", gm_m=1.5, mass_kg=7.5e7, inertia_kgm2=1.2 * 7.5e7 * 15.6 ** 2,
                         breadth_m=40.0, draft_m=12.0, lwl_m=255.0, natural_period_s=28.0)

@@ -152,7 +152,7 @@ def measure(ship, *, seeds_parametric, seeds_false, danger_deg: float = 25.0, se
     rng = np.random.default_rng(seed)
     out = {}
     eps, short = [], 0
-    for c in parametric or PARAMETRIC_CONDITIONS:
+    for c in (parametric or PARAMETRIC_CONDITIONS) if len(seeds_parametric) else ():
         for r in noisy(Y.irregular_records(ship, *c, seeds_parametric, RECORD_S), rng):
             s = score_episode(r, danger_deg)
             if s is None:

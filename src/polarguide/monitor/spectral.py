@@ -348,19 +348,33 @@ class ShipRollData:
 
     @classmethod
     def from_ship(cls, ship, loading: str, gm_m: float | None = None) -> "ShipRollData":
-        """From a ship file's loading (added inertia and GM as the roll models use them)."""
+        """From a ship file's loading: upright hydrostatics, ``kxx`` and the added roll inertia
+        the roll models use (:func:`polarguide.simulate.roll_parameters`): the loading's cached
+        BEM value when there is one, else :func:`polarguide.damping.added_roll_inertia`."""
+        from .. import damping
         from .. import hydrostatics as H
-        from .. import simulate as S
         from ..zones import DEFAULT_DANGER_DEG
 
-        model = S.loading_model(ship, loading)
-        gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
-        p = S.roll_parameters(ship, model, gm, 0.0)
+        st = H.resolve_loading(ship, loading, gm_m)
         ld = ship.loading(loading)
+        mass = st.volume_m3 * ship.density_t_m3 * 1e3
+        gm = float(st.gm_m)
+        rad = None
+        try:
+            from ..hydrodynamics import ship_roll_radiation
+
+            rad = ship_roll_radiation(ship, loading, mass, ld.kxx_m, gm, st.kg_m)
+        except ImportError:          # pragma: no cover - older installs without the module
+            pass
+        a44 = float(rad.a44_kg_m2) if rad is not None else \
+            float(damping.added_roll_inertia(mass, ld.kxx_m))
+        draft = float(st.upright.draft_m)
+        hb = ship.hull.half_breadth_at(draft)
+        lwl = float(np.ptp(ship.hull.x[hb > 0])) if np.any(hb > 0) else ship.lpp_m
         danger = getattr(ld, "max_roll_deg", None) or DEFAULT_DANGER_DEG
-        return cls(name=loading, gm_m=gm, mass_kg=model.mass_kg, inertia_kgm2=p.inertia_kg_m2,
-                   breadth_m=ship.breadth_m, draft_m=model.draft_m,
-                   lwl_m=model.waterline_length_m, natural_period_s=p.natural_period_s,
+        return cls(name=loading, gm_m=gm, mass_kg=mass, inertia_kgm2=mass * ld.kxx_m ** 2 + a44,
+                   breadth_m=ship.breadth_m, draft_m=draft, lwl_m=lwl,
+                   natural_period_s=float(damping.natural_roll_period(mass, gm, ld.kxx_m, a44)),
                    danger_deg=float(danger))
 
 
