@@ -66,7 +66,7 @@ __all__ = [
     "minimum_safe_gm", "check_inputs", "check_ship", "DEFAULT_TOLERANCE",
     "INTERPOLATION_TEXT", "node_zones", "cell_zones", "INTERPOLATION_RULES",
     "loading_roll_limits", "thresholds_for_loading", "cube_thresholds", "PERIOD_KINDS",
-    "WavePeriod", "wave_period",
+    "WavePeriod", "wave_period", "legend_entries",
 ]
 
 DEFAULT_TOLERANCE = 0.10
@@ -164,6 +164,28 @@ def cell_zones(node_z):
     """
     z = np.asarray(node_z)
     return worst_zone(z[..., :-1, :-1], z[..., 1:, :-1], z[..., :-1, 1:], z[..., 1:, 1:])
+
+
+def legend_entries(thresholds: Thresholds = Thresholds(), probability=False):
+    """(zone, text) for the legends of the screen and the sheets: the words of
+    :func:`polarguide.zones.legend_entries` for maximum-roll cubes, the probability rule's
+    for cubes with exceedance probabilities."""
+    from . import zones
+
+    if not probability:
+        return zones.legend_entries(thresholds)
+    t = thresholds
+    lim = f"{100 * t.p_limit:g} %"
+    within = f"within {t.exposure_h:g} h"
+    return [
+        (SAFE, f"chance of roll > {t.caution_deg:g} deg {within} below {lim} "
+               f"({t.confidence:.0%} confidence)"),
+        (CAUTION, f"caution: chance of roll > {t.caution_deg:g} deg {within} may be {lim} or "
+                  f"more"),
+        (DANGER, f"danger: chance of roll > {t.danger_deg:g} deg {within} may be {lim} or more"),
+        (CAPSIZE, "capsize risk: capsize in a simulated realisation"),
+        (NO_DATA, "no data (outside the cube): not assessed"),
+    ]
 
 
 def cube_thresholds(attrs, caution_deg=None, danger_deg=None) -> Thresholds:

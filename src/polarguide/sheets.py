@@ -661,6 +661,12 @@ def _hline(fig, y, color):
     return Line2D([0.06, 0.94], [y, y], transform=fig.transFigure, color=color, linewidth=0.5)
 
 
+def _legend_entries(thresholds, probability):
+    from .guidance import legend_entries
+
+    return legend_entries(thresholds, probability)
+
+
 def zone_rule_text(thresholds, probability):
     """The zone rule in words: the probability rule of :mod:`polarguide.zones` for cubes with
     exceedance probabilities, else the maximum-roll thresholds (as on the dashboard)."""
@@ -676,7 +682,9 @@ def _legend(fig, thresholds, monochrome, y_top, probability=False):
 
     pal = _palette(monochrome)
     handles, labels = [], []
-    for z, text in zones.legend_entries(thresholds):
+    from .guidance import legend_entries
+
+    for z, text in legend_entries(thresholds, probability):
         p = Patch(facecolor=pal.zone[z], edgecolor=pal.grid, linewidth=0.4,
                   hatch=_hatch(z))
         _set_hatchcolor(p, _hatch_color(monochrome))
@@ -818,7 +826,7 @@ def _cover_sections(ds, sel, thresholds, info):
         f"For every loading, GM, sea state, ship speed and wave direction in the tables the "
         f"ship's roll was simulated in {waves} with {model_words} ({runs}). "
         f"Each cell shows the zone of the statistic '{stat}' and of capsizing. Zones: "
-        f"{'; '.join(t for _, t in zones.legend_entries(thresholds))}.")
+        f"{'; '.join(t for _, t in _legend_entries(thresholds, 'p_exceed_upper' in ds))}.")
     limits = "\n".join([
         "- Only the loadings and GMs listed were computed. Use the sheet of the actual, "
         "free-surface corrected GM; if it lies between two sheets, read both and follow the "

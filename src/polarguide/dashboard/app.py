@@ -24,8 +24,7 @@ from bokeh.plotting import figure
 
 from .. import guidance, units
 from ..errors import InputError
-from ..zones import (CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
-                     legend_entries)
+from ..zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
 from .polar import PolarPlot
 
 log = logging.getLogger(__name__)
@@ -618,7 +617,8 @@ class BridgeDashboard:
 
     def _legend_html(self, pal):
         rows = []
-        for z, text in legend_entries(self.thresholds):
+        for z, text in guidance.legend_entries(self.thresholds,
+                                               self.guide.layout == "probability"):
             rows.append(
                 f"<span style='display:inline-block;margin:1px 8px 1px 0'>"
                 f"<span style='display:inline-block;width:1.6em;text-align:center;"
