@@ -311,9 +311,12 @@ def _scenario(page, url, guide):
         st, rec, _ = _step(page, errors, "pg-tp-input", float(pick[3]))
         assert st["all_safe"] and rec["zone"] == "safe"
     # a loading change
-    before = _rev(page)
-    page.locator(".pg-loading-select select").select_option(guide.loadings[-1])
-    _agree(page, errors, before)
+    if len(guide.loadings) > 1:
+        before = _rev(page)
+        page.locator(".pg-loading-select select").select_option(guide.loadings[-1])
+        _agree(page, errors, before)
+    else:
+        missing.append("one loading only: no loading change")
     # danger with no safe option: the lowest angles the cube can assess, at a point of the
     # cube where the guidance finds no safe change
     danger_pt = _no_safe_option_point(guide)
@@ -321,7 +324,10 @@ def _scenario(page, url, guide):
         missing.append("no point with danger and no safe option in this cube")
     else:
         ld, gm, hs, tp, course, speed, caution, danger = danger_pt
-        page.locator(".pg-loading-select select").select_option(ld)
+        if ld != page.locator(".pg-loading-select select").input_value():
+            before = _rev(page)
+            page.locator(".pg-loading-select select").select_option(ld)
+            _agree(page, errors, before)
         for css, v in (("pg-gm-input", gm), ("pg-hs-input", hs), ("pg-tp-input", tp),
                        ("pg-course-input", course), ("pg-speed-input", speed),
                        ("pg-danger-input", danger)):
