@@ -336,3 +336,15 @@ def test_hs_below_cube_is_assessed_and_said(dash):
     assert dash.pslice.in_range
     assert "below the cube's lowest height" in _text(dash.status)
     assert "NOT ASSESSED" not in _text(dash.recommendation)
+
+
+def test_probability_cube_hover_shows_the_bound(tmp_path):
+    from polarguide.dashboard.polar import ZONE_CODE
+    from polarguide.zones import SAFE
+
+    d = build_dashboard(write_synthetic_cube(tmp_path / "p.nc", layout="probability"))
+    pexc, zone = d.polar.cells.data["pexc"], d.polar.cells.data["zone"]
+    assert len(pexc) == len(zone)
+    for p, z in zip(pexc, zone):
+        v = float(p.rstrip(" %")) / 100
+        assert (v < 0.1) == (ZONE_CODE[z] == SAFE), (p, z)

@@ -95,7 +95,7 @@ class PolarPlot:
 
         empty_cells = {k: [] for k in (
             "inner", "outer", "start", "end", "color", "hatch", "zone", "speed",
-            "heading", "course", "roll", "pcap", "te")}
+            "heading", "course", "roll", "pcap", "te", "pexc")}
         self.cells = ColumnDataSource(empty_cells, name=f"{prefix}-cells")
         self.labels = ColumnDataSource({"x": [], "y": [], "text": []}, name=f"{prefix}-labels")
         self.rings = ColumnDataSource({"r": [], "lx": [], "ly": [], "text": []},
@@ -165,7 +165,7 @@ class PolarPlot:
         p.add_tools(HoverTool(renderers=[self.wedges], tooltips=[
             ("zone", "@zone"), ("speed", "@speed kn"), ("wave heading", "@heading"),
             ("true course", "@course"), ("max roll", "@roll"), ("p capsize", "@pcap"),
-            ("TE (Tp wave)", "@te")]))
+            ("P(roll > caution), upper bound", "@pexc"), ("TE (Tp wave)", "@te")]))
 
         self.legend_renderers = {}
         if legend:
@@ -344,10 +344,23 @@ class PolarPlot:
         rtxt = ["no data" if not np.isfinite(v) else f"{v:.1f} deg" for v in roll.ravel()]
         ptxt = ["no data" if not np.isfinite(v) else f"{v:.2f}" for v in pcap.ravel()]
         ttxt = ["-" if not np.isfinite(v) else f"{v:.1f} s" for v in te]
+        pexc = ["-"] * z.size                  # probability cubes: the caution bound per cell
+        if s.p_upper is not None:
+            try:
+                from ..zones import threshold_index
+
+                k = threshold_index(s.threshold_deg, s.thresholds.caution_deg)
+                a = s.p_upper[..., k]
+                st = np.stack([a[:-1, :-1], a[1:, :-1], a[:-1, 1:], a[1:, 1:]]).max(axis=0)
+                pexc = ["no data" if not np.isfinite(v) else f"{100 * v:.3g} %"
+                        for v in st.ravel()]
+            except ValueError:
+                pexc = ["no data"] * z.size
         cells = {"inner": np.concatenate([inner, inner]), "outer": np.concatenate([outer, outer]),
                  "start": start, "end": end, "color": color * 2, "hatch": hatch * 2,
                  "zone": zone_col * 2, "speed": speed * 2, "heading": heading * 2,
-                 "course": course, "roll": rtxt * 2, "pcap": ptxt * 2, "te": ttxt * 2}
+                 "course": course, "roll": rtxt * 2, "pcap": ptxt * 2, "te": ttxt * 2,
+                 "pexc": pexc * 2}
         # letters where they fit: on a lattice spaced at least LABEL_PX apart on screen
         ppk = self.size / (2 * self.radius * self.pad)               # pixels per knot
         radial_px = (outer - inner) * ppk
