@@ -454,3 +454,20 @@ def test_period_kind_in_the_browser(page, served):
     st, rec, status = _agree(page, errors, before)
     assert "observed mean period Tz 9.0 s" in status["text"]
     expect(page.locator(".pg-polar")).to_be_visible()
+
+
+def test_office_tab_updates_without_page_errors(page, served):
+    errors = _open(page, served)
+    page.get_by_text("Loading office what-if").click()
+    page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('whatif-a-cells') && "
+                           "Bokeh.documents[0].get_model_by_name('whatif-a-cells').data.zone"
+                           ".length > 0")
+    for v in (0.5, 1.2, 9.0, 2.0):
+        _enter(page, "pg-gm-a-input", v)
+        want = "no data" if v in (0.5, 9.0) else None
+        page.wait_for_function(
+            "(w) => { const z = Array.from(Bokeh.documents[0].get_model_by_name("
+            "'whatif-a-cells').data.zone); return w === null ? z.some(q => q !== 'no data') "
+            ": z.every(q => q === w); }", arg=want)
+        assert errors == [], errors
+    expect(page.locator(".pg-whatif-a")).to_contain_text("GM 2.00 m")
