@@ -62,6 +62,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="a smaller scaling slice only")
     ap.add_argument("--no-scaling", action="store_true", help="skip the 1- vs 2-worker slice")
+    ap.add_argument("--tp-subset", help="build the standard grid at these Tp only (e.g. 9,13) "
+                    "and scale the CPU seconds to all its sea states: an estimate, said so")
     args = ap.parse_args()
     print(f"load average before: {os.getloadavg()}")
     ship = load_ship("demo")
@@ -76,6 +78,13 @@ def main():
         if args.quick:
             return
         std = data_dir() / "grids" / "standard.toml"
+        n_full = load_grid(std, ship).hs_m.size * load_grid(std, ship).tp_s.size
+        if args.tp_subset:
+            text = std.read_text()
+            start = text.index("tp_s = [")
+            stop = text.index("]", start) + 1
+            std = tmp / "standard_subset.toml"
+            std.write_text(text[:start] + f"tp_s = [{args.tp_subset}]" + text[stop:])
         gs = load_grid(std, ship)
         t0 = time.perf_counter()
         build_cube("demo", std, tmp / "standard.nc", workers=2, progress=False)
@@ -93,6 +102,12 @@ def main():
         # otherwise idle 2-core machine the build takes about cpu / 2 (plus start-up)
         print(f"standard_worker_cpu_s={cpu:.1f} idle_2core_estimate_s={cpu / 2:.1f} "
               f"(load average after: {os.getloadavg()})")
+        n_sea = gs.hs_m.size * gs.tp_s.size
+        if n_sea != n_full:
+            f = n_full / n_sea
+            print(f"ESTIMATE from {n_sea} of the {n_full} sea states (Tp {args.tp_subset} s, "
+                  f"every Hs): whole standard grid worker_cpu_s={cpu * f:.0f} "
+                  f"idle_2core_wall_s={cpu * f / 2:.0f} (goal <= 900)")
 
 
 def _scaling(g, sl, tmp):
