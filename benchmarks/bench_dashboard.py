@@ -144,9 +144,12 @@ def bench_live(runs=2):
     from polarguide.dashboard.app import LIVE_BUDGET_S, build_dashboard
     from polarguide.zones import ZONE_NAMES
 
-    dash = build_dashboard("demo", initial={"gm_m": 1.0, "hs_m": 6.0, "tp_s": 14.0,
-                                            "course_deg": 180.0, "wave_from_deg": 0.0,
-                                            "speed_kn": 3.0})
+    from cube_points import point_with_options
+
+    from polarguide import guidance
+
+    ini = point_with_options(guidance.load_guide("demo")) or {}
+    dash = build_dashboard("demo", initial=ini)
     dash.swell_hs.value, dash.swell_tp.value, dash.swell_dir.value = 2.5, 16.0, 20.0
     took = []
     for _ in range(runs):

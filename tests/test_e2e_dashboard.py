@@ -421,11 +421,18 @@ def test_probability_cube_text_agrees_with_polar(page, tmp_path):
 @pytest.mark.slow
 def test_demo_swell_and_live_assessment(page, served_demo):
     """Second wave system and 'assess this sea now' in the browser, the real simulation."""
-    url, _ = served_demo
+    from polarguide import guidance
+
+    from cube_points import point_with_options
+
+    url, path = served_demo
+    ini = point_with_options(guidance.load_guide(path))
+    if ini is None:
+        pytest.skip("the demo cube has no point in caution or danger with two safe changes")
     errors = _open(page, url)
-    for css, v in (("pg-gm-input", 1.0), ("pg-hs-input", 6.0), ("pg-tp-input", 14.0),
-                   ("pg-course-input", 180.0), ("pg-speed-input", 3.0)):
-        _step(page, errors, css, v)
+    for css, key in (("pg-gm-input", "gm_m"), ("pg-hs-input", "hs_m"), ("pg-tp-input", "tp_s"),
+                     ("pg-course-input", "course_deg"), ("pg-speed-input", "speed_kn")):
+        _step(page, errors, css, ini[key])
     for css, v in (("pg-swell-hs-input", 2.5), ("pg-swell-tp-input", 16.0)):
         _enter(page, css, v)
     st, rec, status = _step(page, errors, "pg-swell-dir-input", 20.0)

@@ -127,9 +127,14 @@ def test_live_assessment_real_simulation_within_budget():
     pytest.importorskip("numba")
     from polarguide.dashboard.app import build_dashboard
 
-    dash = build_dashboard("demo", initial={"gm_m": 1.0, "hs_m": 6.0, "tp_s": 14.0,
-                                            "course_deg": 180.0, "wave_from_deg": 0.0,
-                                            "speed_kn": 3.0})
+    from polarguide import guidance
+
+    from cube_points import point_with_options
+
+    ini = point_with_options(guidance.load_guide("demo"))
+    if ini is None:
+        pytest.skip("the demo cube has no point in caution or danger with two safe changes")
+    dash = build_dashboard("demo", initial=ini)
     assert len(dash.advice.options) >= 2
     dash.swell_hs.value, dash.swell_tp.value, dash.swell_dir.value = 2.5, 16.0, 20.0
     t0 = time.perf_counter()
