@@ -288,6 +288,8 @@ def _scenario(page, url, guide):
     assert not st["in_range"]
     st, rec, _ = _step(page, errors, "pg-gm-input", gm_mid)                 # Hs above, GM in
     assert not st["in_range"] and "Hs" in _pane(page, "pg-status")["text"]
+    st, rec, status = _step(page, errors, "pg-hs-input", float(guide.hs_m[0]) / 2)
+    assert st["in_range"] and "below the cube's lowest height" in status["text"]   # assessed
     st, rec, _ = _step(page, errors, "pg-hs-input", float(guide.hs_m[0]))
     assert st["in_range"]
     st, rec, _ = _step(page, errors, "pg-gm-input", round(g1 + 0.3, 2))    # GM above
