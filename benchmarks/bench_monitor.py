@@ -12,9 +12,9 @@ Prints the figures quoted in the README (section "On board: the ship's motion se
 * GM check: the roll period and GM estimated from simulated rolling against the model's own
   natural period and GM, with the fraction of estimates within their stated 2-sigma band.
 
-The detector's thresholds were set on sea seeds 0-3 (all sets) and 100-119 (the synchronous
-set's false alarms); this script measures on seeds from 300 on, which were not looked at while
-tuning (``--seeds N``: N realisations per condition for the parametric set, 2N for the
+The detector's thresholds were set on sea seeds 0-3 (all sets), 100-119 and 400-439 (the
+synchronous set's false alarms); this script measures on seeds from 500 on, which were not
+looked at while tuning (``--seeds N``: N realisations per condition for the parametric set, 2N for the
 false-alarm sets; ``--first-seed``).
 
     python benchmarks/bench_monitor.py [--seeds 10] [--json]
@@ -82,7 +82,7 @@ def gm_check_figures(ship, seeds):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=10, help="realisations per parametric condition")
-    ap.add_argument("--first-seed", type=int, default=300, help="first sea seed (default 300)")
+    ap.add_argument("--first-seed", type=int, default=500, help="first sea seed (default 500)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     from polarguide.monitor import evaluate as E

@@ -77,15 +77,13 @@ def test_bad_source_is_input_error():
 
 
 @pytest.mark.parametrize("source,word", [("tcp://x:1", "SOURCE"), ("missing.csv", "not found")])
-def test_serve_bad_monitor_source_exits_2(tmp_path, source, word):
-    import subprocess
-    import sys
+def test_serve_bad_monitor_source_exits_2(tmp_path, monkeypatch, capsys, source, word):
+    from polarguide.cli import main
 
-    r = subprocess.run([sys.executable, "-m", "polarguide", "serve", "--port", "0",
-                        "--monitor", source], capture_output=True, text=True, timeout=120,
-                       cwd=tmp_path)
-    assert r.returncode == 2, r.stderr
-    assert word in r.stderr and "Traceback" not in r.stderr
+    monkeypatch.chdir(tmp_path)
+    assert main(["serve", "--port", "0", "--monitor", source]) == 2   # before any serving
+    err = capsys.readouterr().err
+    assert word in err and "Traceback" not in err
 
 
 CHROMIUM = Path("/usr/bin/chromium")

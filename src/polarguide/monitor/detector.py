@@ -67,7 +67,7 @@ MIN_COUPLING = 0.4
 """Least share of the pitch (or heave) variance near twice the roll frequency. [-]"""
 MIN_HALF_SHARE = 0.5
 """Least share of the roll variance in the half-encounter-frequency band. [-]"""
-MIN_AMP_DEG = 1.5
+MIN_AMP_DEG = 2.0
 """Least amplitude of the band-limited roll at the end of the window. [deg]"""
 AMP_WEIGHT = 0.5
 """Evidence added per doubling of the half-frequency roll amplitude above MIN_AMP_DEG (at most
@@ -75,7 +75,7 @@ two doublings): a large roll at half the encounter frequency keeps the alarm on 
 phase coherence of an irregular sea drops. [-]"""
 CUSUM_DRIFT = 0.95
 """Drift (reference value) of the CUSUM, subtracted from the coherence evidence. [-]"""
-CUSUM_THRESHOLD = 3.0
+CUSUM_THRESHOLD = 5.0
 """Decision threshold of the CUSUM. [-]"""
 CUSUM_MAX = 10.0
 """Upper clamp of the CUSUM (so that it can clear in bounded time). [-]"""
