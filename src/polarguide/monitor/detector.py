@@ -130,11 +130,10 @@ def _smooth(p: np.ndarray, width: int) -> np.ndarray:
     """Running mean over ``width`` bins along the last axis (spectral smoothing)."""
     if width <= 1:
         return p
-    k = np.ones(width) / width
     c = np.cumsum(np.pad(p, [(0, 0)] * (p.ndim - 1) + [(width // 2, width - 1 - width // 2)],
                          mode="edge"), axis=-1)
     c = np.concatenate([np.zeros(c.shape[:-1] + (1,)), c], axis=-1)
-    return (c[..., width:] - c[..., :-width]) / width if k.size else p
+    return (c[..., width:] - c[..., :-width]) / width
 
 
 def window_features(roll: np.ndarray, pitch: np.ndarray, fs_hz: float = FS_HZ) -> Features:

@@ -256,7 +256,6 @@ class NmeaDecoder:
     def _values(self, msg):
         import pynmea2
 
-        kind = getattr(msg, "sentence_type", None)
         if isinstance(msg, pynmea2.types.talker.XDR):
             got = False
             for i in range(msg.num_transducers):
@@ -293,7 +292,6 @@ class NmeaDecoder:
             self._pitch = pitch if d[2].upper() == "M" else -pitch
             self._roll = roll if d[4].upper() == "T" else -roll
             return self._complete()
-        del kind
         self.stats.ignored += 1
         return None
 
