@@ -193,7 +193,7 @@ def speed_for_te(te_s: float, length_m: float, heading_deg: float) -> float:
 def cases(ship, sets):
     lpp = ship.lpp_m
     out = []
-    scan = {"head": [12.95, 12.5, 12.0, 11.5, 11.0, 10.5, 10.0, 9.5, 9.0],
+    scan = {"head": [12.95, 12.5, 12.25, 12.0, 11.5, 11.0, 10.5, 10.0, 9.75, 9.5, 9.25, 9.0],
             "fol": [13.5, 14.0, 14.5, 15.0, 16.0, 17.0]}
     for name in sets:
         old = name.endswith("old")  # the first round's assumed coefficients (the peer's runs)
@@ -202,6 +202,8 @@ def cases(ship, sets):
         height = 8.0 if name.endswith("8") else round(lpp / 60, 3)
         mu = 180.0 if kind == "head" else 0.0
         for te in scan[kind]:
+            if te in (12.25, 9.75, 9.25) and height != 8.0:
+                continue  # finer Te only where the H 8 m band edges are
             u = speed_for_te(te, lpp, mu)
             if u < -1e-9:
                 continue
@@ -461,7 +463,7 @@ def _store(out, tag, r3):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--cases", default="head8,fol8,head44,fol44")
+    ap.add_argument("--cases", default="head8,head8old,fol8,head44,fol44")
     ap.add_argument("--duration", type=float, default=900.0)
     ap.add_argument("--dt", type=float, default=0.2)
     ap.add_argument("--project-only", action="store_true",
