@@ -51,8 +51,17 @@ def test_pane_shows_alarm_and_acknowledges(tmp_path):
     pane._acknowledge()
     assert "acknowledged" in pane.alarm_text.object and pane.ack.disabled
     assert len(pane.src.data["t"]) > 100
-    page = attach(pn.Column("polar"), hub)
-    assert "pg-monitor" in str(page) or page is not None
+    # the GM check follows the GM typed into the page's entry (found by its CSS hook)
+    gm_in = pn.widgets.FloatInput(value=2.75, css_classes=["pg-gm-input"])
+    page = attach(pn.Column(pn.Row(gm_in), "polar"), hub)
+    strip = page.objects[0]
+    readouts = [o for o in strip.select(pn.pane.HTML) if "roll period" in str(o.object)]
+    assert readouts and "entered 2.75 m" in readouts[0].object
+    gm_in.value = 1.25
+    pane2 = MonitorPane(hub, gm_widget=gm_in)
+    assert "entered 1.25 m" in pane2.readout.object
+    plain = pn.Column("polar")
+    assert attach(plain, None) is plain          # without --monitor the page is unchanged
 
 
 def test_no_alarm_for_synchronous_roll(tmp_path):

@@ -5,7 +5,8 @@ One :class:`MonitorHub` per server reads the SOURCE in a background thread into 
 that polls it once a second and draws only what the monitor returns: the last five minutes of
 roll and pitch, the measured roll period and the GM it implies beside the GM entered, and the
 parametric-roll alarm (top priority: a red banner above everything, with an acknowledge
-button; it clears itself when the condition is gone). CSS hooks: ``pg-monitor`` (the strip),
+button; it clears itself when the condition is gone). The GM check is made against the GM typed
+into the page's GM entry (``pg-gm-input``) when there is one, else the loading's. CSS hooks: ``pg-monitor`` (the strip),
 ``pg-alarm`` (the alarm banner), ``pg-alarm-ack`` (its button).
 """
 
@@ -87,12 +88,13 @@ class MonitorHub:
 class MonitorPane:
     """One session's view of a :class:`MonitorHub`."""
 
-    def __init__(self, hub: MonitorHub, *, poll_ms: int = 1000):
+    def __init__(self, hub: MonitorHub, *, poll_ms: int = 1000, gm_widget=None):
         import panel as pn
         from bokeh.models import ColumnDataSource, Range1d
         from bokeh.plotting import figure
 
         self.hub = hub
+        self.gm_widget = gm_widget      # the page's GM entry (pg-gm-input), if any
         self.src = ColumnDataSource({"t": [], "roll": [], "pitch": []})
         fig = figure(height=170, sizing_mode="stretch_width", toolbar_location=None,
                      x_axis_label="time [s]", y_axis_label="angle [deg]")
@@ -141,6 +143,7 @@ class MonitorPane:
             self.src.data = {"t": tt[::step] - tt[-1], "roll": rr[::step], "pitch": pp[::step]}
             lim = max(10.0, 1.15 * float(np.nanmax(np.abs(rr))) if rr.size else 10.0)
             self.fig.y_range.start, self.fig.y_range.end = -lim, lim
+        st = self._with_entered_gm(st)
         self.readout.object = self._readout(st)
         active = bool(st.get("alarm"))
         self.alarm.visible = active
@@ -153,6 +156,27 @@ class MonitorPane:
                 "Change course or speed (see the polar)."
                 + (f" Since t = {since:.0f} s." if since is not None else "")
                 + (" (acknowledged)" if acked else ""))
+
+    def _with_entered_gm(self, st: dict) -> dict:
+        """The status with the GM check redone against the GM typed into the page, if any."""
+        from ..monitor import spectral as P
+
+        w, sd = self.gm_widget, self.hub.monitor.ship_data
+        pe = self.hub.monitor.period
+        try:
+            gm = float(w.value) if w is not None and w.value is not None else None
+        except (TypeError, ValueError):
+            gm = None
+        if gm is None or not gm > 0 or sd is None:
+            return st
+        st = dict(st, gm_entered_m=round(gm, 3))
+        if pe is None:
+            return st
+        import dataclasses
+
+        chk = P.gm_check(pe, dataclasses.replace(sd, gm_m=gm))
+        st.update(gm_warning=bool(chk.disagree), gm_message=chk.message)
+        return st
 
     def _readout(self, st) -> str:
         def f(v, fmt):
@@ -191,8 +215,16 @@ def attach(view, hub: MonitorHub | None):
         return view
     import panel as pn
 
+    gm_widget = None
+    try:   # the page's GM entry, found by its CSS hook (the dashboard itself is not changed)
+        for w in view.select(pn.widgets.Widget):
+            if "pg-gm-input" in (w.css_classes or []):
+                gm_widget = w
+                break
+    except Exception:
+        gm_widget = None
     try:
-        pane = MonitorPane(hub)
+        pane = MonitorPane(hub, gm_widget=gm_widget)
     except Exception:  # the polar keeps working without the strip
         log.exception("motion strip failed")
         return view
