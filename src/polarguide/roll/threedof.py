@@ -1157,7 +1157,7 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
                   heading_rad: float = math.pi, duration_s: float = 1200.0, dt_s: float = 0.1,
                   initial_roll_rad: float = DEFAULT_INITIAL_ROLL_RAD, skip_s: float = 0.0,
                   ramp_s: float = 0.0, crest_x0_m: float = 0.0, model_kwargs: dict | None = None,
-                  smith: bool = False) -> dict:
+                  smith: bool = True) -> dict:
     """One 3-DOF run in a regular wave, an irregular sea or calm water.
 
     Parameters
@@ -1194,8 +1194,10 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         ``speed_m_s`` is passed as well unless given here, and in a regular wave
         ``radiation_omega_rad_s`` = |encounter frequency| (heave and pitch coefficients there).
     smith : bool
-        Smith correction of the heave force and pitch moment (:func:`run_3dof`); in an irregular
-        sea at the wave number of the peak period.
+        Smith correction of the heave force and pitch moment (:func:`run_3dof`), on by default
+        here (the front end of ``polarguide simulate --model 3dof``: with it the 3-DOF finds
+        xdyn's parametric-roll band, README "Validation against xdyn"); in an irregular sea at
+        the wave number of the peak period.
 
     Returns
     -------
