@@ -98,12 +98,16 @@ def test_serve_bad_monitor_source_exits_2(tmp_path, monkeypatch, capsys, source,
 CHROMIUM = Path("/usr/bin/chromium")
 
 
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args):
+    # the pytest-playwright session (shared with the other browser tests) in Debian chromium
+    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
+            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
+
+
 @pytest.mark.e2e
 @pytest.mark.skipif(not CHROMIUM.exists(), reason=f"{CHROMIUM} not present")
-def test_strip_and_alarm_in_chromium(tmp_path):
-    pytest.importorskip("playwright")
-    from playwright.sync_api import sync_playwright
-
+def test_strip_and_alarm_in_chromium(tmp_path, page):
     from polarguide.dashboard import serve
 
     import sys
@@ -118,25 +122,19 @@ def test_strip_and_alarm_in_chromium(tmp_path):
     server = serve(cube, port=0, address="127.0.0.1", threaded=True, monitor=hub)
     errors = []
     try:
-        with sync_playwright() as p:
-            b = p.chromium.launch(executable_path=str(CHROMIUM),
-                                  args=["--no-sandbox", "--disable-gpu",
-                                        "--disable-dev-shm-usage"])
-            page = b.new_page()
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(server.url, wait_until="load", timeout=60000)
-            page.wait_for_selector(".pg-monitor", timeout=60000)
-            page.wait_for_selector(".pg-alarm", state="visible", timeout=30000)
-            page.locator(".pg-alarm").get_by_text("PARAMETRIC ROLL ONSET").first.wait_for(
-                timeout=20000)
-            page.wait_for_selector(".pg-polar", timeout=30000)
-            page.locator(".pg-alarm-ack button").first.click()
-            page.locator(".pg-alarm").get_by_text("(acknowledged)").first.wait_for(
-                timeout=20000)
-            page.locator(".pg-monitor").get_by_text("roll period").first.wait_for(
-                timeout=20000)
-            page.screenshot(path=str(tmp_path / "monitor.png"))
-            b.close()
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(server.url, wait_until="load", timeout=60000)
+        page.wait_for_selector(".pg-monitor", timeout=60000)
+        page.wait_for_selector(".pg-alarm", state="visible", timeout=30000)
+        page.locator(".pg-alarm").get_by_text("PARAMETRIC ROLL ONSET").first.wait_for(
+            timeout=20000)
+        page.wait_for_selector(".pg-polar", timeout=30000)
+        page.locator(".pg-alarm-ack button").first.click()
+        page.locator(".pg-alarm").get_by_text("(acknowledged)").first.wait_for(
+            timeout=20000)
+        page.locator(".pg-monitor").get_by_text("roll period").first.wait_for(
+            timeout=20000)
+        page.screenshot(path=str(tmp_path / "monitor.png"))
     finally:
         pn.state.kill_all_servers()
         hub.stop()
