@@ -590,7 +590,39 @@ def import_grid(files, lpp_m: float, *, name: str, out_dir, x_aft: bool = False,
         raise InputError("the grid has no breadth (all y = 0)", source=src, field="y", value=0)
     breadth = math.ceil(breadth * 1e4) / 1e4
 
-    # the files
+    direction = "positive aft" if x_aft else "positive forward"
+    origin = "midship" if x_origin == "midship" else "the AP"
+    desc = (f"Imported by polarguide ship import-grid from the structured surface grid "
+            f"{', '.join(f'{f.parent.name}/{f.name}' if f.parent.name else f.name for f in files)}"
+            f": scale {sc:g} m, grid x {direction} with its origin at {origin}, baseline at the "
+            f"lowest grid point ({-zmin:.3f} m below the grid's z = 0); {len(stations)} stations "
+            f"cut from the surface, topsides continued vertically from the top of the grid "
+            f"({ztop:.3f} m above the keel) to the deck at {deck:g} m.")
+    return write_ship_files(out_dir, name, stations, tool="import-grid", description=desc,
+                            lpp_m=lpp, breadth_m=breadth, deck_m=deck, service_speed_kn=speed,
+                            loading=(dict(name=loading_name, draft_m=draft_m, trim_m=trim_m,
+                                          kg_m=kg_m, kxx_m=kxx_m) if with_loading else None),
+                            overwrite=overwrite, source=src)
+
+
+
+def write_ship_files(out_dir, name: str, stations, *, tool: str, description: str, lpp_m: float,
+                     breadth_m: float, deck_m: float, service_speed_kn: float | None,
+                     loading: dict | None, overwrite: bool, source: str) -> Path:
+    """Write a ship TOML and its offsets CSV atomically (shared by the hull importers).
+
+    Parameters
+    ----------
+    out_dir : path-like
+        Folder for ``NAME.toml`` and ``NAME_offsets.csv``.
+    stations : sequence of (x, y, z)
+        Station position [m] and its half-breadth and height points [m].
+    tool : str
+        The command that wrote the files (named in the file's header).
+    loading : dict or None
+        ``name``, ``draft_m``, ``trim_m``, ``kg_m``, ``kxx_m`` of one loading, or None for a
+        commented template.
+    """
     out = Path(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -601,56 +633,43 @@ def import_grid(files, lpp_m: float, *, name: str, out_dir, x_aft: bool = False,
     csv_name = f"{name}_offsets.csv"
     if toml_path.exists() and not overwrite:
         raise InputError("exists already (use --force to replace it)", source=str(toml_path))
-
     csv_lines = ["x,y,z"]
     for xs, y, z in stations:
         xt = f"{xs:.4f}"
         csv_lines.extend(f"{xt},{yy:.5f},{zz:.5f}" for yy, zz in zip(y, z))
-    direction = "positive aft" if x_aft else "positive forward"
-    origin = "midship" if x_origin == "midship" else "the AP"
-    desc = (f"Imported by polarguide ship import-grid from the structured surface grid "
-            f"{', '.join(f'{f.parent.name}/{f.name}' if f.parent.name else f.name for f in files)}"
-            f": scale {sc:g} m, grid x {direction} with its origin at {origin}, baseline at the "
-            f"lowest grid point ({-zmin:.3f} m below the grid's z = 0); {len(stations)} stations "
-            f"cut from the surface, topsides continued vertically from the top of the grid "
-            f"({ztop:.3f} m above the keel) to the deck at {deck:g} m.")
-    t = ["# Ship file written by `polarguide ship import-grid`; edit the particulars and",
+    t = [f"# Ship file written by `polarguide ship {tool}`; edit the particulars and",
          "# loadings as needed (see docs/interfaces.md section 2).",
          f"schema_version = {SCHEMA_VERSION}", "", "[ship]",
-         f"name = {_toml_str(name)}",
-         f"description = {_toml_str(desc)}",
-         f"lpp_m = {_fmt(lpp)}",
-         f"breadth_m = {_fmt(breadth)}",
-         f"depth_m = {_fmt(deck)}"]
-    if speed is not None:
-        t.append(f"service_speed_kn = {_fmt(speed)}")
-    else:
-        t.append("# service_speed_kn = ...   # required: fill in before use")
+         f"name = {_toml_str(name)}", f"description = {_toml_str(description)}",
+         f"lpp_m = {_fmt(lpp_m)}", f"breadth_m = {_fmt(breadth_m)}", f"depth_m = {_fmt(deck_m)}"]
+    t.append(f"service_speed_kn = {_fmt(service_speed_kn)}" if service_speed_kn is not None
+             else "# service_speed_kn = ...   # required: fill in before use")
     t += ["", "[hull]", f"offsets = {_toml_str(csv_name)}", ""]
-    if with_loading:
-        t += ["[[loading]]", f"name = {_toml_str(loading_name)}", f"draft_m = {_fmt(draft_m)}",
-              f"trim_m = {_fmt(trim_m)}", f"kg_m = {_fmt(kg_m)}", f"kxx_m = {_fmt(kxx_m)}", ""]
+    if loading is not None:
+        ld = loading
+        t += ["[[loading]]", f"name = {_toml_str(ld['name'])}", f"draft_m = {_fmt(ld['draft_m'])}",
+              f"trim_m = {_fmt(ld['trim_m'])}", f"kg_m = {_fmt(ld['kg_m'])}",
+              f"kxx_m = {_fmt(ld['kxx_m'])}", ""]
     else:
         t += ["# [[loading]]   # at least one is required; for example", '# name = "design"',
               "# draft_m = ...", "# kg_m = ...", "# kxx_m = ...", ""]
-
     tmp = Path(tempfile.mkdtemp(prefix=f".{name}-import-", dir=out))
     try:
         (tmp / csv_name).write_text("\n".join(csv_lines) + "\n", encoding="utf-8")
         (tmp / toml_path.name).write_text("\n".join(t), encoding="utf-8")
         try:
-            if with_loading and speed is not None:
+            if loading is not None and service_speed_kn is not None:
                 load_ship(tmp / toml_path.name)
             else:
-                read_offsets(tmp / csv_name, lpp, deck, breadth)
+                read_offsets(tmp / csv_name, lpp_m, deck_m, breadth_m)
         except ShipFileError as exc:
-            raise InputError(f"the imported ship does not validate: {exc}", source=src) from None
+            raise InputError(f"the imported ship does not validate: {exc}",
+                             source=source) from None
         os.replace(tmp / csv_name, out / csv_name)
         os.replace(tmp / toml_path.name, toml_path)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return toml_path
-
 
 # ----------------------------------------------------------------------------------------------
 # command line

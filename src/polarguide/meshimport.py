@@ -25,18 +25,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import re
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from . import gridimport as GI
-from .errors import InputError, ShipFileError
-from .ship import SCHEMA_VERSION, STATION_OVERHANG_FRACTION, load_ship, read_offsets
+from .errors import InputError
+from .ship import STATION_OVERHANG_FRACTION
 
 __all__ = ["UNITS", "parse_axes", "read_mesh", "mesh_triangles", "cut_mesh_sections",
            "import_mesh", "add_subparser", "run_cli", "main"]
@@ -249,57 +246,17 @@ def import_mesh(path, *, name: str, out_dir, units: str = "m", scale: float = 1.
                          field="y", value=0)
     breadth = math.ceil(breadth * 1e4) / 1e4
 
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the output folder ({exc.strerror})", field="--out",
-                         value=str(out)) from None
-    toml_path = out / f"{name}.toml"
-    csv_name = f"{name}_offsets.csv"
-    if toml_path.exists() and not overwrite:
-        raise InputError("exists already (use --force to replace it)", source=str(toml_path))
-    csv_lines = ["x,y,z"]
-    for xs, y, z in stations:
-        xt = f"{xs:.4f}"
-        csv_lines.extend(f"{xt},{yy:.5f},{zz:.5f}" for yy, zz in zip(y, z))
     desc = (f"Imported by polarguide ship import-mesh from {Path(src).name}: units {units}, "
             f"scale {scale:g}, axes {axes}, AP at the mesh's converted x = {x_ap:.3f} m, "
             f"baseline at its lowest point; {len(stations)} stations cut from the mesh, "
             f"topsides continued vertically from its top ({ztop:.3f} m) to the deck at "
             f"{deck:g} m.")
-    t = ["# Ship file written by `polarguide ship import-mesh`; edit the particulars and",
-         "# loadings as needed (see docs/interfaces.md section 2).",
-         f"schema_version = {SCHEMA_VERSION}", "", "[ship]",
-         f"name = {GI._toml_str(name)}", f"description = {GI._toml_str(desc)}",
-         f"lpp_m = {GI._fmt(lpp)}", f"breadth_m = {GI._fmt(breadth)}",
-         f"depth_m = {GI._fmt(deck)}"]
-    t.append(f"service_speed_kn = {GI._fmt(speed)}" if speed is not None else
-             "# service_speed_kn = ...   # required: fill in before use")
-    t += ["", "[hull]", f"offsets = {GI._toml_str(csv_name)}", ""]
-    if with_loading:
-        t += ["[[loading]]", f"name = {GI._toml_str(loading_name)}",
-              f"draft_m = {GI._fmt(draft_m)}", f"trim_m = {GI._fmt(trim_m)}",
-              f"kg_m = {GI._fmt(kg_m)}", f"kxx_m = {GI._fmt(kxx_m)}", ""]
-    else:
-        t += ["# [[loading]]   # at least one is required; for example", '# name = "design"',
-              "# draft_m = ...", "# kg_m = ...", "# kxx_m = ...", ""]
-    tmp = Path(tempfile.mkdtemp(prefix=f".{name}-import-", dir=out))
-    try:
-        (tmp / csv_name).write_text("\n".join(csv_lines) + "\n", encoding="utf-8")
-        (tmp / toml_path.name).write_text("\n".join(t), encoding="utf-8")
-        try:
-            if with_loading and speed is not None:
-                load_ship(tmp / toml_path.name)
-            else:
-                read_offsets(tmp / csv_name, lpp, deck, breadth)
-        except ShipFileError as exc:
-            raise InputError(f"the imported ship does not validate: {exc}", source=src) from None
-        os.replace(tmp / csv_name, out / csv_name)
-        os.replace(tmp / toml_path.name, toml_path)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    return toml_path
+    return GI.write_ship_files(out_dir, name, stations, tool="import-mesh", description=desc,
+                               lpp_m=lpp, breadth_m=breadth, deck_m=deck,
+                               service_speed_kn=speed,
+                               loading=(dict(name=loading_name, draft_m=draft_m, trim_m=trim_m,
+                                             kg_m=kg_m, kxx_m=kxx_m) if with_loading else None),
+                               overwrite=overwrite, source=src)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:

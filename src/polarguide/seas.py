@@ -28,7 +28,7 @@ The objects returned quack like :class:`polarguide.waves.SeaRealisation` for the
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -158,7 +158,7 @@ def _direction_quantiles(s, u):
 
 
 @dataclass(frozen=True)
-class ComponentSea:
+class ComponentSea(waves.EncounterGrid):
     """A batch of realisations of (short-crested, possibly multi-system) seas as flat components.
 
     Attributes
@@ -191,17 +191,7 @@ class ComponentSea:
     n_t: int
     n_fft: int
     speed_m_s: np.ndarray
-    dropped_variance_m2: np.ndarray = field(default=None)
 
-    @property
-    def time_s(self):
-        """Sample times. [s]"""
-        return np.arange(self.n_t) * self.dt_s
-
-    @property
-    def d_omega_e(self):
-        """Encounter-frequency bin width. [rad s⁻¹]"""
-        return 2.0 * np.pi / (self.n_fft * self.dt_s)
 
     @property
     def omega_e_signed(self):

@@ -527,8 +527,23 @@ def effective_wave_std(lpp_m, hs_m, tp_s=None, *, tz_s=None, spectrum="jonswap",
 
 # ------------------------------------------------------------------------------------------------
 # irregular seas
+class EncounterGrid:
+    """Time and encounter-frequency axes of a sea synthesised on an FFT grid (``dt_s``, ``n_t``,
+    ``n_fft`` attributes of the subclass)."""
+
+    @property
+    def time_s(self):
+        """Sample times. [s]"""
+        return np.arange(self.n_t) * self.dt_s
+
+    @property
+    def d_omega_e(self):
+        """Encounter-frequency spacing ``2 pi / (n_fft dt)``. [rad s⁻¹]"""
+        return 2.0 * np.pi / (self.n_fft * self.dt_s)
+
+
 @dataclass(frozen=True)
-class SeaRealisation:
+class SeaRealisation(EncounterGrid):
     """One realisation (or a batch) of a long-crested irregular sea on an encounter-frequency grid.
 
     Arrays with a leading batch shape ``...`` (``()`` for a single realisation, ``(n_case,)`` for a
@@ -583,16 +598,6 @@ class SeaRealisation:
     n_fft: int
     spectrum: str
     gamma: float
-
-    @property
-    def time_s(self):
-        """Sample times. [s]"""
-        return np.arange(self.n_t) * self.dt_s
-
-    @property
-    def d_omega_e(self):
-        """Encounter-frequency spacing ``2 pi / (n_fft dt)``. [rad s⁻¹]"""
-        return 2.0 * np.pi / (self.n_fft * self.dt_s)
 
     @cached_property
     def _active(self):
