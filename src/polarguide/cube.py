@@ -371,8 +371,11 @@ def run_sea_state(spec: dict) -> dict:
                     if sel.size == 0:
                         continue
                     plist = [params[il][ig][ci[k]] for k in sel]
+                    # every sea of the chunk wanted: no copy of the series
+                    whole = sel.size == len(chunk)
                     res = run_irregular([models[il]], plist, np.zeros(sel.size, np.int64),
-                                        zeta[sel], slope[sel], duration, dt,
+                                        zeta if whole else zeta[sel],
+                                        slope if whole else slope[sel], duration, dt,
                                         parallel=spec.get("parallel", False),
                                         initial_roll_deg=0.0, warmup_s=warm)
                     roll[il, ig, ci[sel], cj[sel], cr[sel]] = res.max_roll
@@ -567,15 +570,12 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
     cap_deg = np.array([[np.rad2deg(params[il][ig][0].capsize_angle_rad) for ig in range(n_gm)]
                         for il in range(n_ld)])
     cap_b = np.broadcast_to(cap_deg[:, :, None, None, None, None], roll.shape[:-1])
-    st = exposure.summarise(roll, cap, thr, grid.confidence, cap_b)
+    st = exposure.summarise(roll, cap, thr, grid.confidence, cap_b, quantile=grid.quantile)
     dims = ("loading", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg")
     te = peak_encounter_period(grid.tp_s[:, None, None], grid.speed_kn[None, :, None] * KNOT,
                                np.deg2rad(grid.heading_deg)[None, None, :])
     tphi = np.array([[params[il][ig][0].natural_period_s for ig in range(n_gm)]
                      for il in range(n_ld)])
-    with np.errstate(invalid="ignore"):
-        capped = np.where(cap, cap_b[..., None], roll)
-        q = np.nanquantile(capped, grid.quantile, axis=-1)
     q_attrs = dict(VARIABLE_ATTRS["max_roll_q90_deg"])
     q_attrs["long_name"] = (f"maximum roll angle within the exposure, {grid.quantile:.0%} "
                             "quantile over realisations")
@@ -590,7 +590,7 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
                 "statistic": f"most probable maximum within the {exp_h:g} h exposure: the "
                 "exp(-1) quantile (the Gumbel mode) of the realisations' maxima |roll| after "
                 f"a {grid.warmup_s:g} s warm-up; capsized realisations at the capsize angle"}),
-            "max_roll_q90_deg": (dims, q, {
+            "max_roll_q90_deg": (dims, st["q_deg"], {
                 **q_attrs, "statistic": f"quantile {grid.quantile} over realisations"}),
             "p_exceed": (dims + ("threshold_deg",), st["p"], {
                 **VARIABLE_ATTRS["p_exceed"],

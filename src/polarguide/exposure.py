@@ -78,7 +78,7 @@ def most_probable_maximum(max_roll_deg, axis=-1):
 
 
 def summarise(max_roll_deg, capsized, thresholds_deg=DEFAULT_THRESHOLDS_DEG,
-              confidence=DEFAULT_CONFIDENCE, capsize_angle_deg=90.0):
+              confidence=DEFAULT_CONFIDENCE, capsize_angle_deg=90.0, quantile=None):
     """Probabilities within the exposure, their bounds and the most probable maximum.
 
     Parameters
@@ -91,13 +91,16 @@ def summarise(max_roll_deg, capsized, thresholds_deg=DEFAULT_THRESHOLDS_DEG,
     confidence : float
         One-sided confidence of the bounds. [-]
     capsize_angle_deg : float or array_like
-        Value given to capsized realisations in the most probable maximum. [deg]
+        Value given to capsized realisations in the most probable maximum (and the quantile);
+        a scalar or one per cell (the shape before the realisation axis). [deg]
+    quantile : float, optional
+        Also return this quantile of the maxima as ``q_deg``. [-]
 
     Returns
     -------
     dict of numpy.ndarray
         ``n``, ``k`` (..., n_thr), ``p``, ``p_upper``, ``p_lower`` (..., n_thr),
-        ``n_capsize``, ``p_capsize``, ``p_capsize_upper``, ``mpm_deg``.
+        ``n_capsize``, ``p_capsize``, ``p_capsize_upper``, ``mpm_deg`` (and ``q_deg``).
     """
     roll = np.asarray(max_roll_deg, float)
     cap = np.asarray(capsized, bool)
@@ -107,13 +110,15 @@ def summarise(max_roll_deg, capsized, thresholds_deg=DEFAULT_THRESHOLDS_DEG,
         p = np.where(nn > 0, k / np.maximum(nn, 1), np.nan)
         pc = np.where(n > 0, nc / np.maximum(n, 1), np.nan)
     capped = np.where(cap & np.isfinite(roll),
-                      np.broadcast_to(np.asarray(capsize_angle_deg, float)[..., None]
-                                      if np.ndim(capsize_angle_deg) else capsize_angle_deg,
-                                      roll.shape), roll)
-    return {"n": n, "k": k, "p": p, "p_upper": clopper_pearson_upper(k, nn, confidence),
-            "p_lower": clopper_pearson_lower(k, nn, confidence), "n_capsize": nc,
-            "p_capsize": pc, "p_capsize_upper": clopper_pearson_upper(nc, n, confidence),
-            "mpm_deg": most_probable_maximum(capped)}
+                      np.asarray(capsize_angle_deg, float)[..., None], roll)
+    out = {"n": n, "k": k, "p": p, "p_upper": clopper_pearson_upper(k, nn, confidence),
+           "p_lower": clopper_pearson_lower(k, nn, confidence), "n_capsize": nc,
+           "p_capsize": pc, "p_capsize_upper": clopper_pearson_upper(nc, n, confidence),
+           "mpm_deg": most_probable_maximum(capped)}
+    if quantile is not None:
+        with np.errstate(invalid="ignore"):
+            out["q_deg"] = np.nanquantile(capped, quantile, axis=-1)
+    return out
 
 
 def verdict_unclear(k, n, p_limit=DEFAULT_P_LIMIT, confidence=DEFAULT_CONFIDENCE):

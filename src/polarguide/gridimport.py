@@ -729,15 +729,21 @@ def run_cli(args: argparse.Namespace) -> int:
                        n_stations=args.stations, service_speed_kn=args.service_speed_kn,
                        draft_m=args.draft, kg_m=args.kg, kxx_m=args.kxx, trim_m=args.trim,
                        loading_name=args.loading_name, overwrite=args.force)
+    return report_written(path, args.json)
+
+
+def report_written(path, as_json: bool) -> int:
+    """Print what an importer wrote (one JSON object with ``as_json``); returns 0."""
     import tomllib
-    doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    csv_path = path.parent / doc["hull"]["offsets"]
+
+    doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    csv_path = Path(path).parent / doc["hull"]["offsets"]
     n_st = len({ln.split(",", 1)[0] for ln in csv_path.read_text().splitlines()[1:]})
     info = {"toml": str(path), "offsets": str(csv_path), "n_stations": n_st,
             "lpp_m": doc["ship"]["lpp_m"], "breadth_m": doc["ship"]["breadth_m"],
             "depth_m": doc["ship"]["depth_m"],
             "complete": "service_speed_kn" in doc["ship"] and "loading" in doc}
-    if args.json:
+    if as_json:
         print(json.dumps(info))
     else:
         print(f"wrote {path} and {csv_path.name}: {n_st} stations, Lpp {info['lpp_m']} m, "

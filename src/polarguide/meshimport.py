@@ -23,7 +23,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import re
 import sys
@@ -310,24 +309,7 @@ def run_cli(args) -> int:
                        service_speed_kn=args.service_speed_kn, draft_m=args.draft, kg_m=args.kg,
                        kxx_m=args.kxx, trim_m=args.trim, loading_name=args.loading_name,
                        overwrite=args.force)
-    import tomllib
-
-    doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    csv_path = path.parent / doc["hull"]["offsets"]
-    n_st = len({ln.split(",", 1)[0] for ln in csv_path.read_text().splitlines()[1:]})
-    info = {"toml": str(path), "offsets": str(csv_path), "n_stations": n_st,
-            "lpp_m": doc["ship"]["lpp_m"], "breadth_m": doc["ship"]["breadth_m"],
-            "depth_m": doc["ship"]["depth_m"],
-            "complete": "service_speed_kn" in doc["ship"] and "loading" in doc}
-    if args.json:
-        print(json.dumps(info))
-    else:
-        print(f"wrote {path} and {csv_path.name}: {n_st} stations, Lpp {info['lpp_m']} m, "
-              f"B {info['breadth_m']} m, D {info['depth_m']} m")
-        if not info["complete"]:
-            print("note: add service_speed_kn and at least one [[loading]] before use",
-                  file=sys.stderr)
-    return 0
+    return GI.report_written(path, args.json)
 
 
 def main(argv=None) -> int:
