@@ -12,7 +12,12 @@ roll zeta 0.03 unless stated):
   (Te / T_phi = 0.44 calm, 0.45 with the mean GM in waves), 0.06 / 0.05 deg at 0 and 9 m/s;
 * forced heave 2 m at 2 w_mean (GM 0.5 m, h = 0.23 > 4 zeta): 6.7 deg; at 1.5 and 3 w_mean
   0.26 deg; at GM 1 m h = 0.036 < 4 zeta and no parametric roll;
-* numba vs scipy (RK45, rtol 1e-7): max roll within 2e-4 deg, histories within 7e-4 deg.
+* numba vs scipy (RK45, rtol 1e-7): max roll within 2e-4 deg, histories within 7e-4 deg;
+* forward-speed term of the heave damping (-b33 (z' - U th)), H 8 m head waves, Smith on: numba vs
+  scipy heave within 5e-5 m at 4.5 and 7 m/s, max heave 3.14 / 2.75 m and 4.49 / 3.68 m with /
+  without it; calm-water heave-pitch decay at 10 m/s (draft 11.75 m, assumed coefficients): modes
+  10.2957 / 8.8808 s, rates 0.13376 / 0.13526 s-1, the linear eigenvalues to 0.02 % (without the
+  term 10.0650 / 9.0380 s).
 """
 
 from __future__ import annotations
@@ -543,3 +548,116 @@ def test_smith_numba_equals_scipy_and_reduces_heave_and_pitch(gm2):
     # kappa 0.75-0.99 along the demo hull at lambda = Lpp: less heave and pitch
     assert smith.max_heave[0] < 0.95 * plain.max_heave[0]
     assert smith.max_pitch[0] < 0.95 * plain.max_pitch[0]
+
+
+# ---------------------------------------------------------------------------------------------
+# forward-speed term of the heave damping: -b33 (z' - U th)
+
+
+def _speed_cases(speeds, height=8.0):
+    """Head waves of length Lpp at these speeds, as per-case run_3dof arguments."""
+    cases = [_head_wave(height, u) for u in speeds]
+    return {k: [c[1][k] for c in cases] for k in cases[0][1]}
+
+
+def test_speed_term_numba_equals_scipy_reference(gm2):
+    """Kernel and scipy reference with the term (pitch free, Smith on, H 8 m head waves at 4.5
+    and 7 m/s): histories agree to 1e-3 m / 1e-5 rad / 0.01 deg, while the term itself moves
+    the heave by 0.4-0.8 m (max heave 3.14 vs 2.75 m at 4.5 m/s, 4.49 vs 3.68 m at 7 m/s)."""
+    speeds = [4.5, 7.0]
+    run = dict(dt=0.1, duration=300.0, ramp=30.0, record=[0, 1], roll_0=math.radians(8.0),
+               smith=True, speed=speeds, **_speed_cases(speeds))
+    a = T.run_3dof(gm2, **run)
+    b = run_3dof_reference(gm2, **run)
+    off = T.run_3dof(gm2, speed_coupling=False, **run)
+    assert np.nanmax(np.abs(a.heave_history - b.heave_history)) < 1e-3
+    assert np.nanmax(np.abs(a.pitch_history - b.pitch_history)) < 1e-5
+    assert np.degrees(np.nanmax(np.abs(a.history - b.history))) < 0.01
+    np.testing.assert_allclose(a.max_heave, b.max_heave, rtol=1e-4)
+    np.testing.assert_allclose(a.max_roll, b.max_roll, rtol=1e-4)
+    moved = np.nanmax(np.abs(a.heave_history - off.heave_history), axis=1)
+    assert np.all(moved > 0.1), moved
+    assert np.all(a.max_heave > 1.1 * off.max_heave)  # the term raises heave in head seas
+
+
+def test_speed_term_at_zero_speed_changes_nothing_bit_for_bit(ship, gm2):
+    """U = 0 (the model's default speed or given) leaves every history bit-for-bit that of the
+    run without the term, with pitch free in a wave; the same pair at 4.5 m/s differs, so the
+    equality is not vacuous. The params column holds the speed only when the term is on."""
+    wave = _speed_cases([4.5], height=6.0)
+    run = dict(dt=0.1, duration=300.0, ramp=30.0, record=[0], smith=True, **wave)
+    assert gm2.speed_m_s == 0.0
+    base = T.run_3dof(gm2, speed_coupling=False, **run)
+    for extra in ({}, {"speed": 0.0}, {"speed": 0.0, "speed_coupling": True}):
+        res = T.run_3dof(gm2, **run, **extra)
+        for h in ("history", "heave_history", "pitch_history"):
+            assert np.array_equal(getattr(res, h), getattr(base, h), equal_nan=True), (extra, h)
+        assert np.array_equal(res.max_heave, base.max_heave)
+    moving = T.run_3dof(gm2, speed=4.5, **run)
+    assert not np.array_equal(moving.heave_history, base.heave_history, equal_nan=True)
+    assert T.run_3dof(gm2, speed=4.5, speed_coupling=False, **run).max_heave[0] \
+        == base.max_heave[0]
+    # the column: model speed by default, per-case override, zero when off
+    fast = T.build_model(ship, "full load", 2.0, roll_zeta=ZETA, speed_m_s=4.5)
+    assert fast.speed_m_s == 4.5
+    p = T.prepare_3dof([gm2, fast], dt=0.1, duration=1.0)["params"]
+    np.testing.assert_array_equal(p[:, T.K.P_SPEED], [0.0, 4.5])
+    p = T.prepare_3dof(fast, dt=0.1, duration=1.0, speed=[1.0, 2.0],
+                       speed_coupling=[True, False])["params"]
+    np.testing.assert_array_equal(p[:, T.K.P_SPEED], [1.0, 0.0])
+    # the front end at 0 m/s: on and off identical
+    kw = dict(wave_height_m=6.0, wave_length_m=LPP, speed_m_s=0.0, duration_s=200.0)
+    on = T.simulate_3dof(ship, "full load", 2.0, **kw)
+    no = T.simulate_3dof(ship, "full load", 2.0, speed_coupling=False, **kw)
+    assert on["speed_coupling"] is True and no["speed_coupling"] is False
+    for key in ("heave_m", "pitch_rad", "roll_rad"):
+        assert np.array_equal(on[key], no[key])
+
+
+def _identified_modes(z, th, dt):
+    """Complex eigenvalues (Im > 0, by frequency) of the free response z(t), th(t): the 4x4
+    transition of the state (z_n, th_n, z_n-1, th_n-1) fitted by least squares. [s-1]"""
+    s = np.vstack([z[1:], th[1:], z[:-1], th[:-1]])
+    mu = np.linalg.eigvals(s[:, 1:] @ np.linalg.pinv(s[:, :-1]))
+    lam = np.log(mu.astype(complex)) / dt
+    lam = lam[lam.imag > 0]
+    return lam[np.argsort(lam.imag)]
+
+
+def _linear_modes(model, speed):
+    """Eigenvalues of det(M s^2 + B s + C) = 0 about G, masses and damping diagonal, the
+    stiffness of coupled_heave_pitch_periods with -b33 U added in the heave row, pitch column."""
+    m = np.diag([model.mass_kg + model.a33_kg, model.i55_kg_m2 + model.a55_kg_m2])
+    b = np.diag([model.b33, model.b55])
+    c = np.array([[model.c33_n_m, model.c35_n - model.b33 * speed],
+                  [model.c35_n, model.c55_nm_rad + model.c35_n ** 2 / model.c33_n_m]])
+    a = np.block([[np.zeros((2, 2)), np.eye(2)],
+                  [-np.linalg.solve(m, c), -np.linalg.solve(m, b)]])
+    lam = np.linalg.eigvals(a)
+    lam = lam[lam.imag > 0]
+    return lam[np.argsort(lam.imag)]
+
+
+def test_speed_term_free_heave_pitch_decay_matches_linear_eigenvalues(ship):
+    """Calm water, 10 m/s, heave released from 5 cm: the decay's two modes (identified from the
+    histories) have the periods and decay rates of the linear 2x2 system with the extra
+    stiffness -b33 U, within 0.1 % and 0.5 %. Rest draft 11.75 m, mid-cell of the 0.5 m level
+    axis, so the tables are linear over the motion (measured: 10.2957 / 8.8808 s, rates
+    0.13376 / 0.13526 s-1, all within 0.02 %). Without the term the periods are
+    10.0650 / 9.0380 s: 2.2 % and 1.7 % away, outside the tolerance."""
+    speed = 10.0
+    ld = dataclasses.replace(ship.loading("full load"), draft_m=11.75)
+    model = T.build_model(dataclasses.replace(ship, loadings=(ld,)), "full load", 1.0,
+                          roll_zeta=ZETA, radiation=None, speed_m_s=speed,
+                          tables=T.section_tables(ship.hull))
+    dt = 0.05
+    for coupling, u_lin in ((True, speed), (False, 0.0)):
+        res = T.run_3dof(model, dt=dt, duration=60.0, heave_0=0.05, roll_0=0.0, record=[0],
+                         speed_coupling=coupling)
+        sim = _identified_modes(res.heave_history[0], res.pitch_history[0], dt)
+        lin = _linear_modes(model, u_lin)
+        np.testing.assert_allclose(2 * np.pi / sim.imag, 2 * np.pi / lin.imag, rtol=1e-3)
+        np.testing.assert_allclose(-sim.real, -lin.real, rtol=5e-3)
+    with_term, without = _linear_modes(model, speed), _linear_modes(model, 0.0)
+    shift = np.abs(with_term.imag / without.imag - 1)
+    assert np.all(shift > 10e-3), shift  # the tolerance separates the two

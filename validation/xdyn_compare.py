@@ -418,9 +418,12 @@ def band_edges(te, amp, level=BAND_DEG):
 
 def project_runs(ship, rc, case, duration_s):
     """1.5-DOF (cached BEM added inertia), 3-DOF with BEM coefficients, 3-DOF with the old
-    assumed values (half-circle strips, 20 % added roll inertia, 20 % heave/pitch damping), and
-    the 3-DOF with the BEM coefficients and the Smith correction of its heave force and pitch
-    moment (``run_3dof(smith=True)``)."""
+    assumed values (half-circle strips, 20 % added roll inertia, 20 % heave/pitch damping), the
+    3-DOF with the BEM coefficients and the Smith correction of its heave force and pitch moment
+    (``run_3dof(smith=True)``), and the latter without the forward-speed term of the heave
+    damping (``speed_coupling=False``: ``-b33 z'`` instead of ``-b33 (z' - U th)``). Every other
+    3-DOF run has that term (the model's default), as xdyn, whose damping matrix acts on the
+    body-frame velocities (w = z' - U th with surge held at U)."""
     from polarguide.roll.threedof import simulate_3dof
     from polarguide.simulate import simulate_regular
 
@@ -437,14 +440,15 @@ def project_runs(ship, rc, case, duration_s):
         else float(r15.get("max_roll_deg", float("nan")))
     out["pg15_steady_deg"] = steady_amplitude(t, roll) if t.size else float("nan")
     rad = None if case.get("old") else rc
-    for tag, kw, smith in (("pg3", {"radiation": rad}, False),
-                           ("pg3old", {"radiation": None}, False),
-                           ("pg3smith", {"radiation": rad}, True)):
+    for tag, kw, smith, coupling in (("pg3", {"radiation": rad}, False, True),
+                                     ("pg3old", {"radiation": None}, False, True),
+                                     ("pg3smith", {"radiation": rad}, True, True),
+                                     ("pg3smith0", {"radiation": rad}, True, False)):
         r3 = simulate_3dof(ship, LOADING, wave_height_m=case["H_m"], wave_length_m=case["length_m"],
                            speed_m_s=case["U_m_s"], heading_rad=math.radians(case["heading_deg"]),
                            duration_s=duration_s, dt_s=0.1,
                            initial_roll_rad=math.radians(INITIAL_ROLL_DEG), model_kwargs=kw,
-                           smith=smith)
+                           smith=smith, speed_coupling=coupling)
         _store(out, tag, r3)
     return out
 
@@ -515,18 +519,26 @@ def write_outputs(rows, info, a):
              f"{INITIAL_ROLL_DEG:g} deg on both sides; steady = mean |roll| peak over the last "
              "quarter. 1.5-DOF; 3-DOF = with the BEM coefficients; 3-DOF old = with the assumed "
              "values of the first round; 3-DOF+Smith = the 3-DOF with the Smith correction of its "
-             "heave force and pitch moment (run_3dof(smith=True)). xdyn used the 3-DOF's masses, "
+             "heave force and pitch moment (run_3dof(smith=True)). Every 3-DOF column has the "
+             "forward-speed term of the heave damping, -b33 (z' - U th) instead of -b33 z' (the "
+             "damping on the vertical velocity relative to the water in the ship's axes, as xdyn "
+             "applies its damping matrix to the body-frame velocities with surge held at U; the "
+             "model's default), except '3-DOF+Smith, no speed term' (speed_coupling=False: the "
+             "3-DOF+Smith as it was before the term). xdyn used the 3-DOF's masses, "
              "added masses and damping of each case (the old ones in the 'first-round' tables). "
              "Heave and pitch: ranges over the second half of the run.", ""]
     cols = [("Te_s", "Te [s]"), ("U_m_s", "U [m/s]"), ("xdyn_max_deg", "xdyn max"),
             ("xdyn_steady_deg", "xdyn steady"), ("pg15_steady_deg", "1.5-DOF steady"),
             ("pg3_steady_deg", "3-DOF steady"), ("pg3old_steady_deg", "3-DOF old steady"),
             ("pg3smith_steady_deg", "3-DOF+Smith steady"),
+            ("pg3smith0_steady_deg", "3-DOF+Smith, no speed term, steady"),
             ("xdyn_heave_range_m", "xdyn heave [m]"), ("pg3_heave_range_m", "3-DOF heave [m]"),
             ("xdyn_pitch_range_deg", "xdyn pitch [deg]"),
             ("pg3_pitch_range_deg", "3-DOF pitch [deg]"),
             ("pg3smith_heave_range_m", "3-DOF+Smith heave [m]"),
-            ("pg3smith_pitch_range_deg", "3-DOF+Smith pitch [deg]")]
+            ("pg3smith_pitch_range_deg", "3-DOF+Smith pitch [deg]"),
+            ("pg3smith0_heave_range_m", "3-DOF+Smith, no speed term, heave [m]"),
+            ("pg3smith0_pitch_range_deg", "3-DOF+Smith, no speed term, pitch [deg]")]
     for (kind, h), rs in groups.items():
         title = {"head": "head seas", "fol": "following seas",
                  "head_old": "head seas, first-round assumed coefficients (the peer's set-up)",
@@ -541,7 +553,8 @@ def write_outputs(rows, info, a):
         te = [r["Te_s"] for r in rs]
         edges = {k: band_edges(te, [r.get(k, float("nan")) for r in rs])
                  for k in ("xdyn_steady_deg", "pg15_steady_deg", "pg3_steady_deg",
-                           "pg3old_steady_deg", "pg3smith_steady_deg") if all(k in r for r in rs)}
+                           "pg3old_steady_deg", "pg3smith_steady_deg", "pg3smith0_steady_deg")
+                 if all(k in r for r in rs)}
         lines += ["", "Band edges (steady amplitude = 10 deg), Te [s]: " + "; ".join(
             f"{k.split('_')[0]} {v if v else 'none'}" for k, v in edges.items()), ""]
     (RESULTS / "xdyn_compare.md").write_text("\n".join(lines) + "\n")
@@ -569,7 +582,8 @@ def plot(rows):
                               ("pg15_steady_deg", "1.5-DOF", "C0--s"),
                               ("pg3_steady_deg", "3-DOF (BEM)", "C1-^"),
                               ("pg3old_steady_deg", "3-DOF (old)", "C2:v"),
-                              ("pg3smith_steady_deg", "3-DOF+Smith", "C3-.x")):
+                              ("pg3smith_steady_deg", "3-DOF+Smith", "C3-.x"),
+                              ("pg3smith0_steady_deg", "3-DOF+Smith, no U th", "C4:+")):
             if all(key in r for r in rs):
                 ax.plot(te, [r[key] for r in rs], sty, label=lab, ms=4)
         ax.axhline(BAND_DEG, color="0.6", lw=0.8)

@@ -6,7 +6,7 @@ bool). Compiled with ``cache=True``; one case per row of ``params``.
 
 Equations (per case; SI; see :mod:`polarguide.roll.threedof` for the derivation)::
 
-    (m + A33) z''  = rho g sum_s w_s A_s - m g                                  - b33 z'
+    (m + A33) z''  = rho g sum_s w_s A_s - m g                          - b33 (z' - U th)
     (I55 + A55) th'' = rho g sum_s w_s [A_s (x_s - x_G) - th (S_w,s - A_s KG cos phi)] - b55 th'
     (I44 + A44) phi'' = -rho g sum_s w_s (S_xi,s - A_s KG sin phi) + m g FSC sin phi
                         - (b1 + b2 |phi'| + b3 phi'^2) phi'
@@ -19,6 +19,8 @@ with the local water level above the keel point of station s::
 ``z`` heave of G (up positive), ``th`` pitch increment (by the stern / bow up positive), ``phi``
 heel (starboard down positive). ``A_s, S_xi,s, S_w,s`` are interpolated bilinearly in
 (|phi|, lev_s) from the precomputed sectional table (odd symmetry in heel for ``S_xi``).
+``U = P_SPEED``: the heave damping acts on the vertical velocity relative to the water in the
+ship's axes, ``z' - U th`` (0 leaves the force bit-for-bit that of ``- b33 z'``).
 
 Parallel layer
 --------------
@@ -81,7 +83,8 @@ P_DT = 30          #: time step [s]
 P_SKIP = 31        #: transient excluded from the maxima [s]
 P_CAPSIZE = 32     #: |roll| that ends the run as a capsize [rad]
 P_SERIES_DT = 33   #: sample interval of the elevation series [s]
-N_PARAM = 34
+P_SPEED = 34       #: forward speed U of the heave-damping term b33 U th (0 = none) [m s-1]
+N_PARAM = 35
 
 #: Output columns of ``maxima`` (float64[n_case, N_MAX]).
 MAX_ROLL, MAX_HEAVE, MAX_PITCH = 0, 1, 2
@@ -189,18 +192,20 @@ def _sums(table, x_st, w_st, h0, zeta, z, th, phi, cphi, x_g, kg, inv_heel_step,
 @njit(**_JIT)
 def _accel(table, x_st, w_st, h0, zeta, z, zd, th, thd, phi, phid, x_g, kg, fsc, rho_g,
            weight, inv_m33, inv_m55, inv_m44, b33, b55, b1, b2, b3, inv_heel_step, lev_first,
-           inv_lev_step, d3, d5):
+           inv_lev_step, d3, d5, b33u):
     """Accelerations (z'', th'', phi'') of the state at one stage.
 
     ``d3, d5``: the Smith correction sums ``sum c_s zeta_s`` [m2] and
     ``sum c_s zeta_s (x_s - x_G)`` [m3] (0 without it), taken off the heave force and pitch
-    moment.
+    moment. ``b33u = b33 U``: the forward-speed term ``+ b33 U th`` of the heave damping.
     """
     cphi = math.cos(phi)
     sphi = math.sin(phi)
     sa, sax, sxi, sw = _sums(table, x_st, w_st, h0, zeta, z, th, phi, cphi, x_g, kg,
                              inv_heel_step, lev_first, inv_lev_step)
     f3 = rho_g * (sa - d3) - weight - b33 * zd
+    if b33u != 0.0:
+        f3 += b33u * th
     m5 = rho_g * (sax - d5 - th * (sw - kg * cphi * sa)) - b55 * thd
     m4 = (-rho_g * (sxi - kg * sphi * sa) + weight * fsc * sphi
           - (b1 + b2 * abs(phid) + b3 * phid * phid) * phid)
@@ -237,6 +242,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
     inv_m55 = 1.0 / p[P_M55]
     inv_m44 = 1.0 / p[P_M44]
     b33 = p[P_B33]
+    b33u = b33 * p[P_SPEED]
     b55 = p[P_B55]
     b1 = p[P_B1]
     b2 = p[P_B2]
@@ -309,7 +315,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
             zd1 = zd
         a1z, a1t, a1p = _accel(table, x_st, w_st, h0, zeta, z1, zd1, th, thd, phi, phid, x_g,
                                kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
         if pitch_fixed:
             a1t = 0.0
         # stage 2 (mid)
@@ -327,7 +333,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         phid2 = phid + half * a1p
         a2z, a2t, a2p = _accel(table, x_st, w_st, h0, zeta, z2, zd2, th2, thd2, phi2, phid2,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
         if pitch_fixed:
             a2t = 0.0
         # stage 3 (mid, same surface)
@@ -343,7 +349,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         phid3 = phid + half * a2p
         a3z, a3t, a3p = _accel(table, x_st, w_st, h0, zeta, z3, zd3, th3, thd3, phi3, phid3,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
         if pitch_fixed:
             a3t = 0.0
         # stage 4 (end)
@@ -361,7 +367,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
         phid4 = phid + step * a3p
         a4z, a4t, a4p = _accel(table, x_st, w_st, h0, zeta, z4, zd4, th4, thd4, phi4, phid4,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
-                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5)
+                               b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
         if pitch_fixed:
             a4t = 0.0
         # update

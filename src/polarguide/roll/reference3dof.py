@@ -5,8 +5,9 @@ written again without numba: the station sums use
 :func:`polarguide.roll.threedof.sections_at` (an independent numpy bilinear interpolation of
 the same table), the surface is evaluated with ``numpy.cos`` / ``numpy.interp``, and the time
 integration is adaptive (RK45 by default; the bilinear tables make the forces only C0,
-which higher-order methods handle worse) with a terminal capsize event. For tests and
-benchmarks; slow.
+which higher-order methods handle worse) with a terminal capsize event. The heave damping is
+written as ``-b33 (z' - U th)``, ``U = params[:, P_SPEED]`` (the kernel adds ``b33 U th``).
+For tests and benchmarks; slow.
 """
 
 from __future__ import annotations
@@ -93,7 +94,8 @@ def _rhs_factory(args, c):
         if pitch_fixed:
             th, thd = th_hold, 0.0
         f3, m5, m4 = loads(args, c, t, z, th, phi)
-        zdd = (f3 - p[K.P_B33] * zd) / p[K.P_M33]
+        # heave damping on the vertical velocity relative to the water in the ship's axes
+        zdd = (f3 - p[K.P_B33] * (zd - p[K.P_SPEED] * th)) / p[K.P_M33]
         thdd = (m5 - p[K.P_B55] * thd) / p[K.P_M55]
         damp = (p[K.P_B1] + p[K.P_B2] * abs(phid) + p[K.P_B3] * phid * phid) * phid
         phidd = (m4 - damp) / p[K.P_M44]

@@ -10,7 +10,7 @@ to constant added masses and linear damping (+ quadratic/cubic in roll) at one f
 run; diffraction is neglected.
 Surge, sway and yaw are held. Equations (SI)::
 
-    (m + A33) z''    = rho g sum_s w_s A_s - m g - b33 z'
+    (m + A33) z''    = rho g sum_s w_s A_s - m g - b33 (z' - U th)
     (I55 + A55) th'' = rho g sum_s w_s [A_s (x_s - x_G) - th (S_w,s - A_s KG cos phi)] - b55 th'
     (I44 + A44) phi'' = -rho g sum_s w_s (S_xi,s - A_s KG sin phi) + m g FSC sin phi
                         - (b1 + b2 |phi'| + b3 phi'^2) phi'
@@ -26,6 +26,22 @@ hydrostatic-profile force above over-counts ``rho g sum_s w_s (1 - kappa_s) b_s 
 is taken off the heave force (and its moment about G off the pitch moment). The roll moment is
 left on the instantaneous wave profile: the waterline geometry at the flare drives the GM
 variation.
+
+Forward-speed term of the heave damping (``run_3dof(speed_coupling=True)``, on by default): the
+linear heave damping acts on the hull's vertical velocity relative to the water *in the ship's
+axes*. Advancing at U with pitch th (bow up), the hull moves relative to the water with
+(U, 0, z') in earth axes; along its deck normal n = (-sin th, 0, cos th) that is
+``w = z' cos th - U sin th ~ z' - U th``, and the damping force is
+``-b33 w = -b33 z' + b33 U th``: a heave-pitch stiffness coupling ``-b33 U`` proportional to the
+speed. It is the ``U th`` part of the strip-theory relative vertical velocity of an advancing
+section (Salvesen, Tuck & Faltinsen 1970: the forward-speed part ``-U B33 / omega^2`` of A35),
+and what a 6-DOF code does when it applies its damping matrix to the body-frame velocities with
+surge held at U (xdyn, the peer of ``validation/xdyn_compare.py``). It is physics of the advancing
+pitched hull, not a tuning, hence on by default; ``speed_coupling=False`` removes it for
+comparisons. U is the speed each model was built for (``build_model(speed_m_s=...)``) unless
+given per case; at U = 0 the force is bit-for-bit the one without the term. Not modelled: the
+added-mass counterpart ``+A33 U th'`` (B35's ``U A33``, which a body-frame code also produces),
+the speed terms of the pitch equation, and the roll's cos phi in the body-frame heave velocity.
 
 Signs and axes (interfaces section 1): x forward from the AP, z up from the keel.
 
@@ -323,6 +339,11 @@ class ThreeDofModel:
         Where the roll damping came from.
     capsize_angle_rad : float
         Default capsize angle: the calm-water angle of vanishing stability, at most 90 deg. [rad]
+    waterline_breadth_m, bottom_depth_m : numpy.ndarray or None
+        Rest waterline breadth per station and the hull bottom's depth across it (Smith factors).
+    speed_m_s : float
+        Ship speed the model was built for: Ikeda's forward-speed terms and, by default, the
+        forward-speed term ``b33 U th`` of the heave damping in :func:`run_3dof`. [m s-1]
     """
 
     tables: SectionTables
@@ -358,6 +379,7 @@ class ThreeDofModel:
     capsize_angle_rad: float
     waterline_breadth_m: np.ndarray | None = None
     bottom_depth_m: np.ndarray | None = None
+    speed_m_s: float = 0.0
 
     def smith_factors(self, wave_number_rad_m: float) -> np.ndarray:
         """Smith factor of every station, kappa_s = mean over the rest waterline breadth of
@@ -511,7 +533,9 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         Linear heave and pitch damping over critical [-]; by default the BEM radiation damping
         (see ``radiation``), else ``HEAVE_DAMPING_RATIO`` / ``PITCH_DAMPING_RATIO``.
     speed_m_s : float
-        Ship speed for the forward-speed terms of the Ikeda damping. [m s-1]
+        Ship speed: the forward-speed terms of the Ikeda damping, and kept as the model's
+        ``speed_m_s``, the default speed of the heave-damping term ``b33 U th`` of
+        :func:`run_3dof`. [m s-1]
     capsize_angle_rad : float, optional
         Default capsize angle of runs with this model; min(angle of vanishing stability, 90 deg)
         of the calm-water GZ curve by default. [rad]
@@ -635,7 +659,8 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         tan_trim0=tan_trim0, gm_m=st.gm_m, gml_m=gml, waterplane_area_m2=awp, lcf_m=up.lcf_m,
         i44_kg_m2=i44, a44_kg_m2=a44, i55_kg_m2=i55, a55_kg_m2=a55, a33_kg=a33, c33_n_m=c33,
         c44_nm_rad=c44, c55_nm_rad=c55, c35_n=c35, b33=b33, b55=b55, b1=rb1, b2=rb2, b3=rb3,
-        damping_source=damping_source, capsize_angle_rad=float(capsize_angle_rad))
+        damping_source=damping_source, capsize_angle_rad=float(capsize_angle_rad),
+        speed_m_s=float(speed_m_s))
 
 
 #: Points across the waterline half-breadth of the Smith factors.
@@ -803,7 +828,8 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
                  forced_heave_amplitude=None, forced_heave_omega=None, pitch_fixed=False,
                  heave_0=0.0, heave_rate_0=0.0, pitch_0=0.0, pitch_rate_0=0.0,
                  roll_0=DEFAULT_INITIAL_ROLL_RAD, roll_rate_0=0.0, skip=0.0,
-                 capsize_angle=None, smith=False, wave_number=None) -> dict:
+                 capsize_angle=None, smith=False, wave_number=None, speed=None,
+                 speed_coupling=True) -> dict:
     """Checked flat arrays for the 3-DOF kernel (shared with the scipy reference).
 
     Arguments as :func:`run_3dof`. Returns a dict with ``tables``, ``params``
@@ -838,6 +864,9 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
     per["smith"] = np.asarray(smith, float)
     if wave_number is not None:
         per["wave_number"] = wave_number
+    per["speed_coupling"] = np.asarray(speed_coupling, float)
+    if speed is not None:
+        per["speed"] = speed
     n_case = case_count(**per)
     if len(models) not in (1, n_case):
         if n_case == 1:
@@ -912,6 +941,9 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
         raise InputError("exceeds the table's largest heel (pi)", field="capsize_angle",
                          value=float(cap.max()))
     p[:, K.P_CAPSIZE] = cap
+    u = per_case("speed", [m.speed_m_s for m in models] if speed is None else speed, n_case)
+    coupled = per_case("speed_coupling", np.asarray(speed_coupling, float), n_case) != 0
+    p[:, K.P_SPEED] = np.where(coupled, u, 0.0)
     if elev.shape[0] > 0:
         sdt = dt_a if elevation_dt is None else per_case("elevation_dt", elevation_dt, n_case,
                                                          positive=True)
@@ -954,7 +986,8 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
              roll_rate_0: ArrayLike = 0.0, skip: ArrayLike = 0.0,
              capsize_angle: ArrayLike | None = None, record=(),
              parallel: bool = True, smith: ArrayLike = False,
-             wave_number: ArrayLike | None = None) -> ThreeDofResult:
+             wave_number: ArrayLike | None = None, speed: ArrayLike | None = None,
+             speed_coupling: ArrayLike = True) -> ThreeDofResult:
     """Simulate a batch of 3-DOF heave-pitch-roll cases with fixed-step RK4 (numba).
 
     Per-case arguments are scalars or 1-D arrays over cases and broadcast together. The surface
@@ -1011,6 +1044,12 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
         Wave number of the Smith factors; ``|wave_number_along|`` by default (head and
         following seas); required with an elevation series (then one representative value,
         e.g. at the peak period: an approximation). [rad m-1]
+    speed : array_like, optional
+        Ship speed U of the forward-speed term of the heave damping; each model's
+        ``speed_m_s`` by default. [m s-1]
+    speed_coupling : array_like of bool
+        Apply the heave damping to the vertical velocity relative to the water in the ship's
+        axes, ``-b33 (z' - U th)`` (module docstring); on by default, False gives ``-b33 z'``.
 
     Returns
     -------
@@ -1024,7 +1063,7 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
                         heave_0=heave_0, heave_rate_0=heave_rate_0, pitch_0=pitch_0,
                         pitch_rate_0=pitch_rate_0, roll_0=roll_0, roll_rate_0=roll_rate_0,
                         skip=skip, capsize_angle=capsize_angle, smith=smith,
-                        wave_number=wave_number)
+                        wave_number=wave_number, speed=speed, speed_coupling=speed_coupling)
     return _run(args, record, parallel)
 
 
@@ -1063,7 +1102,8 @@ INITIAL_ROLL_IRREGULAR_DEG = 1.0
 def run_irregular(models, params, table_index, elevation, duration_s: float,
                   dt_s: float = IRREGULAR_DT_S, record=(), parallel: bool = True,
                   initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG, smith: ArrayLike = False,
-                  wave_number: ArrayLike | None = None) -> ThreeDofResult:
+                  wave_number: ArrayLike | None = None, speed_m_s: ArrayLike | None = None,
+                  speed_coupling: ArrayLike = True) -> ThreeDofResult:
     """A batch of 3-DOF irregular-sea runs with the call pattern of
     :func:`polarguide.simulate.run_irregular` (the cube's 1.5-DOF batch).
 
@@ -1093,6 +1133,11 @@ def run_irregular(models, params, table_index, elevation, duration_s: float,
     smith, wave_number : optional
         Smith correction of the heave force and pitch moment at one representative wave number
         per case (e.g. at the peak period), as :func:`run_3dof`.
+    speed_m_s : array_like, optional
+        Ship speed of each case for the forward-speed term of the heave damping; the models'
+        ``speed_m_s`` by default. [m s-1]
+    speed_coupling : array_like of bool
+        That term on (default) or off, as :func:`run_3dof`.
 
     Returns
     -------
@@ -1112,7 +1157,8 @@ def run_irregular(models, params, table_index, elevation, duration_s: float,
     args = prepare_3dof(per_case, dt=dt_s, duration=duration_s, elevation=elevation,
                         elevation_dt=dt_s, roll_0=math.radians(initial_roll_deg),
                         capsize_angle=[min(p.capsize_angle_rad, math.pi) for p in params],
-                        smith=smith, wave_number=wave_number)
+                        smith=smith, wave_number=wave_number, speed=speed_m_s,
+                        speed_coupling=speed_coupling)
     p = args["params"]
     p[:, K.P_KG] = [q.kg_eff_m - m.free_surface_correction_m for q, m in zip(params, per_case)]
     p[:, K.P_M44] = [q.inertia_kg_m2 for q in params]
@@ -1157,7 +1203,7 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
                   heading_rad: float = math.pi, duration_s: float = 1200.0, dt_s: float = 0.1,
                   initial_roll_rad: float = DEFAULT_INITIAL_ROLL_RAD, skip_s: float = 0.0,
                   ramp_s: float = 0.0, crest_x0_m: float = 0.0, model_kwargs: dict | None = None,
-                  smith: bool = True) -> dict:
+                  smith: bool = True, speed_coupling: bool = True) -> dict:
     """One 3-DOF run in a regular wave, an irregular sea or calm water.
 
     Parameters
@@ -1198,6 +1244,9 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         here (the front end of ``polarguide simulate --model 3dof``: with it the 3-DOF finds
         xdyn's parametric-roll band, README "Validation against xdyn"); in an irregular sea at
         the wave number of the peak period.
+    speed_coupling : bool
+        The forward-speed term ``b33 U th`` of the heave damping at ``speed_m_s``
+        (:func:`run_3dof`), on by default.
 
     Returns
     -------
@@ -1206,7 +1255,8 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         ``max_roll_rad``, ``max_heave_m``, ``max_pitch_rad``, ``capsized``,
         ``time_to_capsize_s`` (None if not capsized), ``natural_roll_period_s``,
         ``natural_heave_period_s``, ``natural_pitch_period_s``, ``encounter_period_s``
-        (None in calm water), ``gm_m``, ``capsize_angle_rad``, ``damping_source``, ``model``.
+        (None in calm water), ``gm_m``, ``capsize_angle_rad``, ``damping_source``, ``model``,
+        ``smith``, ``speed_coupling``.
     """
     from .. import waves
 
@@ -1231,10 +1281,12 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         kw.update(wave_amplitude=rw.height_m / 2, wave_number_along=rw.k * math.cos(heading_rad),
                   omega_e=rw.omega_e_signed, crest_x0=crest_x0_m)
         te = rw.encounter_period_s
-    res = run_3dof(model, record=[0], smith=smith, **kw)
+    res = run_3dof(model, record=[0], smith=smith, speed=speed_m_s,
+                   speed_coupling=speed_coupling, **kw)
     out = _series_dict(res, model)
     out["encounter_period_s"] = te
     out["smith"] = bool(smith)
+    out["speed_coupling"] = bool(speed_coupling)
     return out
 
 
@@ -1282,7 +1334,7 @@ def simulate_forced_heave(ship, loading_name: str, gm_m: float | None = None, *,
     model = build_model(ship, loading_name, gm_m, **(model_kwargs or {}))
     res = run_3dof(model, dt=dt_s, duration=duration_s, forced_heave_amplitude=amplitude_m,
                    forced_heave_omega=omega_rad_s, pitch_fixed=not pitch_free,
-                   roll_0=initial_roll_rad, skip=skip_s, record=[0])
+                   roll_0=initial_roll_rad, skip=skip_s, record=[0], speed=0.0)
     out = _series_dict(res, model)
     out["encounter_period_s"] = 2 * math.pi / omega_rad_s if omega_rad_s > 0 else None
     return out
