@@ -28,7 +28,11 @@ from .constants import KNOT
 from .cubeio import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
 from .errors import GridFileError
 
-MODELS = ("1.5dof",)
+MODELS = ("1.5dof", "hp")
+"""Roll models of a cube: "1.5dof" (roll on KN tables with heave and pitch balanced
+quasi-statically on Grim's effective wave) and "hp" (roll on tables over the hull's position
+relative to the surface, driven by linear dynamic heave and pitch with BEM coefficients,
+:mod:`polarguide.roll.hproll`; needs the loadings' cached BEM coefficients)."""
 
 _GRID_KEYS = {"loadings", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg"}
 _SIM_KEYS = {"model", "duration_s", "realizations", "seed", "thresholds_deg", "dt_s",
@@ -310,7 +314,7 @@ def _zone_angles(spec, il):
     return np.array([spec["caution_deg"], danger])
 
 
-def run_sea_state(spec: dict) -> dict:
+def run_sea_state(spec: dict, hp_models=None) -> dict:
     """Simulate every cell of one (Hs, Tp) with adaptive effort (runs on Dask workers).
 
     Each round adds realisations to the cells whose verdict is still unclear (the confidence
@@ -324,6 +328,9 @@ def run_sea_state(spec: dict) -> dict:
         ``models`` (LoadingModel list), ``params`` (nested list [loading][gm][speed] of
         RollParameters), ``hs``, ``tp``, axes, simulation settings, ``parallel``.
 
+    hp_models : list of polarguide.roll.hproll.HpRollModel, optional
+        The "hp" model's tables, when not in ``spec`` (Dask sends them once per worker).
+
     Returns
     -------
     dict
@@ -332,10 +339,11 @@ def run_sea_state(spec: dict) -> dict:
     """
     from . import exposure
     from .seas import WaveSystem
-    from .simulate import run_irregular, sea_drive
+    from .simulate import hp_drive, run_irregular, run_irregular_hp, sea_drive
 
     cpu0 = time.process_time()
     models, params = spec["models"], spec["params"]
+    hp_models = hp_models if hp_models is not None else spec.get("hp_models")
     speeds, headings = spec["speed_kn"], spec["heading_deg"]
     n_ld, n_gm, n_sp, n_hd = len(models), len(params[0]), speeds.size, headings.size
     schedule = spec["schedule"]
@@ -359,9 +367,14 @@ def run_sea_state(spec: dict) -> dict:
             systems = [[WaveSystem(spec["hs"], spec["tp"], float(headings[j]),
                                    spreading_s=spec["spreading_s"], gamma=spec["gamma"])]
                        for i, j, r in chunk]
-            zeta, slope = sea_drive(m.lpp_m, m.breadth_m, systems,
-                                    np.array([speeds[i] for i, j, r in chunk]) * KNOT, seeds,
-                                    duration, dt, spec["spectrum"])
+            speed_ms = np.array([speeds[i] for i, j, r in chunk]) * KNOT
+            if hp_models:
+                rel, slope = hp_drive(hp_models, m.lpp_m, m.breadth_m, systems, speed_ms, seeds,
+                                      duration, dt, spec["spectrum"])
+                zeta = None
+            else:
+                zeta, slope = sea_drive(m.lpp_m, m.breadth_m, systems, speed_ms, seeds,
+                                        duration, dt, spec["spectrum"])
             ci = np.array([c[0] for c in chunk])
             cj = np.array([c[1] for c in chunk])
             cr = np.array([c[2] for c in chunk])
@@ -373,14 +386,22 @@ def run_sea_state(spec: dict) -> dict:
                     plist = [params[il][ig][ci[k]] for k in sel]
                     # every sea of the chunk wanted: no copy of the series
                     whole = sel.size == len(chunk)
-                    res = run_irregular([models[il]], plist, np.zeros(sel.size, np.int64),
-                                        zeta if whole else zeta[sel],
-                                        slope if whole else slope[sel], duration, dt,
-                                        parallel=spec.get("parallel", False),
-                                        initial_roll_deg=0.0, warmup_s=warm)
+                    if hp_models:
+                        res = run_irregular_hp(hp_models[il], models[il], plist,
+                                               rel[il] if whole else rel[il][sel],
+                                               slope if whole else slope[sel], duration, dt,
+                                               parallel=spec.get("parallel", False),
+                                               initial_roll_deg=0.0, warmup_s=warm)
+                    else:
+                        res = run_irregular([models[il]], plist, np.zeros(sel.size, np.int64),
+                                            zeta if whole else zeta[sel],
+                                            slope if whole else slope[sel], duration, dt,
+                                            parallel=spec.get("parallel", False),
+                                            initial_roll_deg=0.0, warmup_s=warm)
                     roll[il, ig, ci[sel], cj[sel], cr[sel]] = res.max_roll
                     cap[il, ig, ci[sel], cj[sel], cr[sel]] = res.capsized
             del zeta, slope
+            rel = None
         n_done = n_to
         if n_to == n_max:
             break
@@ -405,11 +426,17 @@ def _specs(ship, grid: Grid, parallel: bool):
     params = [[[roll_parameters(ship, m, gm, v * KNOT) for v in grid.speed_kn]
                for gm in grid.gm_m] for m in models]
     danger = [danger_angle(ship, name, grid) for name in grid.loadings]
+    hp_models = None
+    if grid.model == "hp":
+        from .roll.hproll import hproll_model
+
+        hp_models = [hproll_model(ship, name) for name in grid.loadings]
     specs = []
     for i, hs in enumerate(grid.hs_m):
         for j, tp in enumerate(grid.tp_s):
             specs.append({"i_hs": i, "i_tp": j, "hs": float(hs), "tp": float(tp),
                           "models": models, "params": params, "speed_kn": grid.speed_kn,
+                          "hp_models": hp_models,
                           "heading_deg": grid.heading_deg, "schedule": grid.schedule(),
                           "seed": grid.seed, "duration_s": grid.duration_s, "dt_s": grid.dt_s,
                           "warmup_s": grid.warmup_s, "spreading_s": grid.spreading_s,
@@ -507,7 +534,12 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
                                    processes=True, dashboard_address=None)
             client = Client(cluster)
         try:
-            futs = client.map(run_sea_state, todo, pure=False)
+            hp = todo[0].get("hp_models")
+            if hp:
+                # the tables (tens of MB per loading) go to each worker once, not with every task
+                hp = client.scatter(hp, broadcast=True)
+                todo = [dict(s, hp_models=None) for s in todo]
+            futs = client.map(run_sea_state, todo, pure=False, hp_models=hp)
             for fut in as_completed(futs):
                 _save_part(parts, fut.result())
                 n_new += 1

@@ -304,6 +304,81 @@ def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: floa
                           record=record, parallel=parallel)
 
 
+def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seeds,
+             duration_s: float, dt_s: float = DT_S, spectrum: str = "jonswap"):
+    """Relative-position series of each loading and the slope series, for a batch of seas.
+
+    The sea of each case is synthesised once (:func:`polarguide.seas.short_crested_sea_batch`);
+    every loading gets its own heave-pitch response to it (:func:`polarguide.heavepitch.relative_series`).
+
+    Parameters
+    ----------
+    hp_models : sequence of polarguide.roll.hproll.HpRollModel
+    lpp_m, breadth_m : float
+        Ship length and breadth (for the hull-averaged slope). [m]
+    systems, speed_m_s, seeds, duration_s, dt_s, spectrum
+        As :func:`sea_drive`.
+
+    Returns
+    -------
+    rel : list of numpy.ndarray
+        Per loading, (n_case, n_t, 3): c0 [m], c1 [-], c2 [m].
+    slope : numpy.ndarray, (n_case, n_t)
+        Hull-averaged wave slope. [rad]
+    """
+    from . import seas
+    from .heavepitch import relative_series
+
+    real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
+                                        spectrum=spectrum)
+    return ([relative_series(m.heave_pitch, real) for m in hp_models],
+            effective_slope(real, lpp_m, breadth_m))
+
+
+def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, duration_s: float,
+                     dt_s: float = DT_S, record=(), parallel: bool = True,
+                     initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG,
+                     warmup_s: float = 0.0):
+    """Run a batch of heave-pitch-driven roll cases of one loading (the cube's "hp" model).
+
+    Parameters
+    ----------
+    hp_model : polarguide.roll.hproll.HpRollModel
+    loading : LoadingModel
+        The same loading (its free-surface correction and draft for the slope coefficient).
+    params : sequence of RollParameters
+        One per case (GM, inertia, damping, capsize angle: as the 1.5-DOF).
+    rel : numpy.ndarray, (n_case, n_t, 3)
+        Relative-position series at ``dt_s``, from :func:`hp_drive`.
+    slope : numpy.ndarray, (n_case, n_t)
+        Hull-averaged slope at ``dt_s``. [rad]
+    initial_roll_deg : float or array_like
+        Initial heel (at rest). [deg]
+    warmup_s : float
+        Time excluded from ``max_roll``. [s]
+
+    Returns
+    -------
+    polarguide.roll.common.RollResult
+    """
+    from .roll.hproll import simulate_hproll
+
+    get = lambda name: np.array([getattr(p, name) for p in params])  # noqa: E731
+    fsc = loading.free_surface_correction_m
+    kgs = sorted({float(p.kg_eff_m) for p in params})
+    index = {kg: i for i, kg in enumerate(kgs)}
+    tables = np.stack([hp_model.gz_table(kg - fsc, fsc) for kg in kgs]) if len(kgs) > 1 \
+        else hp_model.gz_table(kgs[0] - fsc, fsc)[None]
+    ti = np.array([index[float(p.kg_eff_m)] for p in params], np.int64)
+    coef = np.array([_slope_coefficient(loading, p.kg_eff_m) for p in params])
+    moment = (get("mass_kg") * G * get("gm_m") * coef)[:, None] * slope
+    return simulate_hproll(tables, hp_model, inertia=get("inertia_kg_m2"), mass=get("mass_kg"),
+                           capsize_angle=get("capsize_angle_rad"), dt=dt_s, duration=duration_s,
+                           rel=rel, moment=moment, table_index=ti, b1=get("b1"), b2=get("b2"),
+                           b3=get("b3"), phi_0=np.deg2rad(initial_roll_deg), skip=warmup_s,
+                           record=record, parallel=parallel)
+
+
 def peak_encounter_period(tp_s, speed_m_s, heading_rad):
     """Encounter period of the spectral peak wave (deep water; inf when it is zero). [s]"""
     we = waves.encounter_frequency(2 * np.pi / np.asarray(tp_s, float), speed_m_s, heading_rad)

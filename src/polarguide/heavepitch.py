@@ -1,0 +1,343 @@
+"""Linear heave and pitch in waves, and the hull's position relative to the water surface.
+
+The cube's model (:mod:`polarguide.roll.hproll`) rolls on hydrostatic tables over the hull's
+position relative to the surface. That position is set by the wave AND by the ship's own heave
+and pitch, which this module computes as the linear response to each wave component, at that
+component's encounter frequency:
+
+    [-we^2 (M + A(we)) + i we B(we) + C] X = F(k, mu),   X = (z, theta)
+
+* ``M``: mass and pitch inertia about G; ``A, B``: heave and pitch added mass and radiation
+  damping of the loading's BEM coefficients (:mod:`polarguide.hydrodynamics`), each component at
+  its own |we| (clipped to the computed range), couplings A35, B35 left out as in the 3-DOF;
+* ``C``: hydrostatic stiffness about G from the waterplane strips of the 3-DOF model
+  (``C33 = rho g sum w b``, ``C35 = rho g sum w b (x - x_G)``,
+  ``C55 = rho g [sum w b (x - x_G)^2 + sum w S_w - KG V]``);
+* forward speed: the heave damping acts on the hull's vertical velocity relative to the water
+  normal to its keel, ``z' - U theta`` (an advancing hull pitched bow up moves down through the
+  water along its own vertical); this adds ``-B33 U`` in the heave row, pitch column;
+* ``F``: the Froude-Krylov force and moment of the incident wave with its pressure decaying with
+  depth (the Smith effect): per station ``rho g w_s b_s kappa_s(k) sinc(k sin(mu) b_s / 2)``,
+  ``kappa_s`` the mean of ``exp(-k d(y))`` over the waterline breadth (``d``: depth of the hull
+  bottom under y; :meth:`polarguide.roll.threedof.ThreeDofModel.smith_factors`), the sinc the
+  mean of the transverse phase over the breadth. Diffraction is neglected, as in xdyn's runs of
+  ``../shared/peers/xdyn-demo``.
+
+Signs and axes as :mod:`polarguide.roll.threedof`: x forward from the AP, ``z`` heave of G up,
+``theta`` pitch bow up. The local water level above station s's keel point moves by
+
+    r_s = zeta_s - z + (x_G - x_s) theta,
+
+which is fitted by weighted least squares (weights ``w_s b_s``: the fit keeps the waterplane's
+linear heave force and pitch moment) with three shapes along the hull:
+
+    r_s ~ c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp)
+
+``c0`` is the mean relative immersion [m], ``c1`` the relative trim slope (by the head positive:
+the water rises forward) [-] and ``c2`` Grim's effective wave (crest amidships positive) [m].
+The hull motion lies in the span of the first two shapes, so it enters ``c0, c1`` exactly.
+Every operation is linear, so each component's complex (c0, c1, c2) per unit wave is summed into
+the FFT bins of the sea (:func:`polarguide.waves._synthesise`): three series per sea and loading.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import G
+from .errors import InputError
+
+#: Wave-number step of the tabulated Smith factors. [rad m-1]
+SMITH_K_STEP = 0.002
+#: Largest wave number of the tabulated Smith factors (beyond: the last value; such waves are
+#: shorter than 6 m and carry no force on a ship). [rad m-1]
+SMITH_K_MAX = 1.0
+#: Components per block of the exact transfer-function evaluation (bounds memory). [-]
+BLOCK = 8192
+#: Step and half-range of the along-hull wave-number axis of the tabulated wave integrals
+#: (12 nodes per period of the integrals' oscillation, 2 pi / Lpp, for a 262 m ship). [rad m-1]
+Q_STEP, Q_MAX = 0.001, 1.0
+#: Step and range of the transverse wave-number axis of the tabulated wave integrals. [rad m-1]
+KY_STEP, KY_MAX = 0.01, 1.0
+#: Names of the relative-position coefficients, in the order of the series' last axis.
+COEFFICIENTS = ("c0_m", "c1", "c2_m")
+
+
+@dataclass(frozen=True, eq=False)
+class HeavePitch:
+    """Linear heave-pitch model of one loading (SI), from its 3-DOF rest state.
+
+    Attributes
+    ----------
+    x_m, weights_m, breadth_m : numpy.ndarray
+        Station positions from the AP, trapezoid weights and rest waterline breadths. [m]
+    x_ref_m, x_g_m, lpp_m : float
+        Reference position of the fit (midship), LCG from the AP, length. [m]
+    rho_kg_m3, mass_kg, i55_kg_m2 : float
+        Water density, mass, dry pitch inertia about G.
+    c33, c35, c55 : float
+        Stiffness about G [N m-1], [N], [N m rad-1].
+    smith_k : numpy.ndarray
+        Wave-number nodes of ``smith_table``. [rad m-1]
+    smith_table : numpy.ndarray
+        Smith factor per (k node, station). [-]
+    omega_bem : numpy.ndarray
+        Frequencies of the BEM curves. [rad s-1]
+    a33, b33, a55, b55 : numpy.ndarray
+        BEM added mass and damping over ``omega_bem`` [kg, N s m-1, kg m2, N m s].
+    projection : numpy.ndarray
+        (3, n_stations) least-squares operator from station levels to (c0, c1, c2).
+    source : str
+        Where the coefficients came from.
+    wave_integrals : numpy.ndarray
+        complex (n_q, n_ky, 5): the Froude-Krylov force, moment and the three projections per
+        unit wave, tabulated over the along-hull wave number q = s k cos(mu) (axis
+        ``-Q_MAX..Q_MAX``, step ``Q_STEP``) and |k sin(mu)| (``0..KY_MAX``, step ``KY_STEP``),
+        interpolated bilinearly by :func:`transfer` (its ``exact=False`` path).
+    """
+
+    x_m: np.ndarray
+    weights_m: np.ndarray
+    breadth_m: np.ndarray
+    x_ref_m: float
+    x_g_m: float
+    lpp_m: float
+    rho_kg_m3: float
+    mass_kg: float
+    i55_kg_m2: float
+    c33: float
+    c35: float
+    c55: float
+    smith_k: np.ndarray
+    smith_table: np.ndarray
+    omega_bem: np.ndarray
+    a33: np.ndarray
+    b33: np.ndarray
+    a55: np.ndarray
+    b55: np.ndarray
+    projection: np.ndarray
+    source: str
+    wave_integrals: np.ndarray | None = None
+
+    def shapes(self) -> np.ndarray:
+        """(n_stations, 3) the fitted shapes 1, x - x_ref, cos(2 pi (x - x_ref) / Lpp)."""
+        xi = self.x_m - self.x_ref_m
+        return np.stack([np.ones_like(xi), xi, np.cos(2 * np.pi * xi / self.lpp_m)], axis=1)
+
+    def coefficients_at(self, omega_e_abs):
+        """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range)."""
+        w = np.clip(np.abs(np.asarray(omega_e_abs, float)), self.omega_bem[0],
+                    self.omega_bem[-1])
+        return tuple(np.interp(w, self.omega_bem, c) for c in (self.a33, self.b33, self.a55,
+                                                               self.b55))
+
+    def smith(self, k):
+        """Smith factors, shape (n, n_stations), at wave numbers ``k`` (n,). [-]"""
+        u = np.clip(np.asarray(k, float) / SMITH_K_STEP, 0.0, self.smith_k.size - 1.000001)
+        i = u.astype(np.int64)
+        f = (u - i)[:, None]
+        return self.smith_table[i] * (1.0 - f) + self.smith_table[i + 1] * f
+
+    def natural_periods(self) -> tuple[float, float]:
+        """Uncoupled heave and pitch periods with the BEM added mass (fixed point). [s]"""
+        out = []
+        for stiff, inertia, added in ((self.c33, self.mass_kg, self.a33),
+                                      (self.c55, self.i55_kg_m2, self.a55)):
+            om = math.sqrt(stiff / inertia)
+            for _ in range(100):
+                a = float(np.interp(np.clip(om, self.omega_bem[0], self.omega_bem[-1]),
+                                    self.omega_bem, added))
+                om = math.sqrt(stiff / (inertia + a))
+            out.append(2 * math.pi / om)
+        return out[0], out[1]
+
+
+def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
+    """Linear heave-pitch model of a loading.
+
+    Parameters
+    ----------
+    model3 : polarguide.roll.threedof.ThreeDofModel
+        The loading's 3-DOF model (rest state, sectional table, masses).
+    rc : polarguide.hydrodynamics.RadiationCoefficients
+        The loading's BEM coefficients.
+    lpp_m : float
+        Length between perpendiculars (the period of the effective-wave shape). [m]
+
+    Returns
+    -------
+    HeavePitch
+    """
+    from .roll.threedof import rest_levels, sections_at
+
+    if rc is None:
+        raise InputError("the heave-pitch model needs the loading's BEM coefficients "
+                         "(polarguide hydro compute)", field="radiation", value=model3.loading)
+    t = model3.tables
+    x, w, b = t.x_m, t.weights_m, np.asarray(model3.waterline_breadth_m, float)
+    rho_g = model3.rho_kg_m3 * G
+    sec = sections_at(t, 0.0, rest_levels(model3))
+    vol = float(np.sum(w * sec[:, 0]))
+    dx = x - model3.x_g_m
+    c33 = rho_g * float(np.sum(w * b))
+    c35 = rho_g * float(np.sum(w * b * dx))
+    c55 = rho_g * (float(np.sum(w * b * dx * dx)) + float(np.sum(w * sec[:, 2]))
+                   - model3.kg_m * vol)
+    ks = np.arange(0.0, SMITH_K_MAX + SMITH_K_STEP / 2, SMITH_K_STEP)
+    depth = np.asarray(model3.bottom_depth_m, float)
+    smith = np.mean(np.exp(-ks[:, None, None] * depth[None]), axis=2)
+    om = np.asarray(rc.omega, float)
+    curve = lambda kind, i: np.array([getattr(rc, kind)(i, i, o) for o in om])  # noqa: E731
+    xi = x - t.x_ref_m
+    lpp = float(lpp_m)
+    phi = np.stack([np.ones_like(xi), xi, np.cos(2 * np.pi * xi / lpp)], axis=1)
+    wt = w * b
+    normal = phi.T @ (wt[:, None] * phi)
+    projection = np.linalg.solve(normal, phi.T * wt[None, :])
+    hp = HeavePitch(x_m=x, weights_m=w, breadth_m=b, x_ref_m=float(t.x_ref_m),
+                      x_g_m=float(model3.x_g_m), lpp_m=lpp, rho_kg_m3=model3.rho_kg_m3,
+                      mass_kg=model3.mass_kg, i55_kg_m2=model3.i55_kg_m2, c33=c33, c35=c35,
+                      c55=c55, smith_k=ks, smith_table=smith, omega_bem=om,
+                      a33=curve("added_mass", "heave"), b33=curve("damping", "heave"),
+                      a55=curve("added_mass", "pitch"), b55=curve("damping", "pitch"),
+                      projection=projection,
+                      source=f"BEM ({rc.attrs.get('source', 'capytaine')}), Smith FK")
+    q = np.arange(-Q_MAX, Q_MAX + Q_STEP / 2, Q_STEP)
+    ky = np.arange(0.0, KY_MAX + KY_STEP / 2, KY_STEP)
+    qq, yy = np.meshgrid(q, ky, indexing="ij")
+    kk = np.hypot(qq, yy).ravel()
+    ints = _wave_integrals(hp, kk, qq.ravel(), yy.ravel())
+    object.__setattr__(hp, "wave_integrals", ints.reshape(q.size, ky.size, 5))
+    return hp
+
+
+def _wave_integrals(hp: HeavePitch, k, q, ky):
+    """(F3, F5, P0, P1, P2) per unit wave for wave numbers k, along-hull q, transverse ky,
+    by direct sums over the stations (in blocks)."""
+    xi = hp.x_m - hp.x_ref_m
+    dx = hp.x_m - hp.x_g_m
+    wb = hp.weights_m * hp.breadth_m
+    rho_g = hp.rho_kg_m3 * G
+    out = np.empty((k.size, 5), complex)
+    for lo in range(0, k.size, BLOCK):
+        sl = slice(lo, min(k.size, lo + BLOCK))
+        phase = np.exp(-1j * q[sl, None] * xi[None, :])
+        # transverse mean of the phase across each waterline (np.sinc(x) = sin(pi x)/(pi x))
+        trans = np.sinc(np.abs(ky[sl, None]) * hp.breadth_m[None, :] / (2 * np.pi))
+        fk = rho_g * hp.smith(k[sl]) * trans * wb[None, :] * phase
+        out[sl, 0] = fk.sum(axis=1)
+        out[sl, 1] = fk @ dx
+        out[sl, 2:] = phase @ hp.projection.T
+    return out
+
+
+def _interp_integrals(hp: HeavePitch, q, ky):
+    """Bilinear interpolation of ``hp.wave_integrals`` at (q, |ky|) (clipped to the axes)."""
+    tab = hp.wave_integrals
+    u = np.clip((q + Q_MAX) / Q_STEP, 0.0, tab.shape[0] - 1.000001)
+    v = np.clip(np.abs(ky) / KY_STEP, 0.0, tab.shape[1] - 1.000001)
+    i = u.astype(np.int64)
+    j = v.astype(np.int64)
+    fu = (u - i)[:, None]
+    fv = (v - j)[:, None]
+    return ((tab[i, j] * (1 - fv) + tab[i, j + 1] * fv) * (1 - fu)
+            + (tab[i + 1, j] * (1 - fv) + tab[i + 1, j + 1] * fv) * fu)
+
+
+def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: bool = True,
+             sign=1.0, exact: bool = False):
+    """Complex responses per unit complex wave amplitude at x_ref, for each component.
+
+    Parameters
+    ----------
+    hp : HeavePitch
+    k, mu, omega_e_abs : array_like, (n,)
+        Wave number [rad m-1], direction relative to the ship (pi = head) [rad] and |encounter
+        frequency| [rad s-1] of each component.
+    speed_m_s : array_like
+        Ship speed, per component or one. [m s-1]
+    speed_coupling : bool
+        Include the forward-speed term ``-B33 U`` of the heave damping.
+    sign : array_like
+        Sign of each component's signed encounter frequency (the station phase is
+        ``exp(-i sign k cos(mu) (x - x_ref))``).
+    exact : bool
+        Sum the wave integrals over the stations instead of interpolating their table.
+
+    Returns
+    -------
+    numpy.ndarray, complex, (n, 5)
+        Heave z [m], pitch theta [rad], and c0 [m], c1 [-], c2 [m], each per metre of wave
+        amplitude, with time factor ``exp(i |we| t)``.
+    """
+    k = np.atleast_1d(np.asarray(k, float))
+    n = k.size
+    mu = np.broadcast_to(np.asarray(mu, float), (n,))
+    w = np.broadcast_to(np.asarray(omega_e_abs, float), (n,))
+    u = np.broadcast_to(np.asarray(speed_m_s, float), (n,))
+    q = np.broadcast_to(np.asarray(sign, float), (n,)) * k * np.cos(mu)
+    ky = k * np.sin(mu)
+    ints = _wave_integrals(hp, k, q, ky) if exact or hp.wave_integrals is None \
+        else _interp_integrals(hp, q, ky)
+    f3, f5 = ints[:, 0], ints[:, 1]
+    a33, b33, a55, b55 = hp.coefficients_at(w)
+    h33 = -w * w * (hp.mass_kg + a33) + 1j * w * b33 + hp.c33
+    h55 = -w * w * (hp.i55_kg_m2 + a55) + 1j * w * b55 + hp.c55
+    h35 = hp.c35 - (b33 * u if speed_coupling else 0.0)
+    h53 = hp.c35
+    det = h33 * h55 - h35 * h53
+    out = np.empty((n, 5), complex)
+    out[:, 0] = z = (f3 * h55 - h35 * f5) / det
+    out[:, 1] = th = (h33 * f5 - h53 * f3) / det
+    out[:, 2] = ints[:, 2] - z + (hp.x_g_m - hp.x_ref_m) * th
+    out[:, 3] = ints[:, 3] - th
+    out[:, 4] = ints[:, 4]
+    return out
+
+
+def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
+    """Series of (c0, c1, c2) for every case of a component sea.
+
+    Parameters
+    ----------
+    hp : HeavePitch
+    sea : polarguide.seas.ComponentSea or polarguide.waves.SeaRealisation
+
+    Returns
+    -------
+    numpy.ndarray, (n_case, n_t, 3)
+        c0 [m], c1 [-], c2 [m] at the sea's samples, C-contiguous.
+    """
+    from . import waves
+
+    we, _, keep = sea._bins
+    _, _, ph, k, s, mu = sea._active
+    speed = sea.component_case_values(sea.speed_m_s)
+    tf = transfer(hp, k, mu, np.abs(we[keep]), speed, speed_coupling=speed_coupling, sign=s)
+    series = waves._synthesise(sea, tf[:, 2:] * ph[:, None])  # (n_case, 3, n_t)
+    return np.ascontiguousarray(np.moveaxis(series, -2, -1))
+
+
+def regular_relative_series(hp: HeavePitch, height_m: float, length_m: float, speed_m_s: float,
+                            heading_rad: float, time_s, *, speed_coupling: bool = True,
+                            crest_x0_m: float | None = None):
+    """(z, theta, c0, c1, c2) series in a regular wave (steady linear response).
+
+    The elevation is ``a cos(k cos(mu) (x - x0) - we t)`` with ``x0`` the crest position at
+    t = 0 (default: x_ref), we signed; returns an array (n_t, 5) [m, rad, m, -, m].
+    """
+    k = 2 * np.pi / float(length_m)
+    omega = math.sqrt(G * k)
+    we = omega - k * float(speed_m_s) * math.cos(heading_rad)
+    s = 1.0 if we >= 0 else -1.0
+    x0 = hp.x_ref_m if crest_x0_m is None else float(crest_x0_m)
+    tf = transfer(hp, [k], [heading_rad], [abs(we)], speed_m_s, speed_coupling=speed_coupling,
+                  sign=s, exact=True)[0]
+    # a cos(q (xi - xi0) - we t) = Re(a e^{i s q xi0} e^{-i s q xi} e^{i |we| t})
+    q = k * math.cos(heading_rad)
+    ph = 0.5 * float(height_m) * np.exp(1j * s * q * (x0 - hp.x_ref_m))
+    t = np.asarray(time_s, float)
+    return np.real(tf[None, :] * ph * np.exp(1j * abs(we) * t)[:, None])

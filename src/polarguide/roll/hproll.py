@@ -1,0 +1,262 @@
+"""Roll driven through dynamic heave and pitch: the cube's model with heave and pitch ("hp").
+
+Model (per case; SI)::
+
+    (I44 + A44) phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + m g GZ(phi, c(t)) = M_w(t)
+
+    GZ(phi, c) = [sum_s w_s S_xi,s - KG sin(phi) sum_s w_s A_s] / V0 - FSC sin(phi)
+
+The restoring arm is that of the hull held at its position relative to the surface, not at a
+quasi-static balance: the section areas ``A_s`` and moments ``S_xi,s`` (about the keel point, in
+the heeled waterline frame, as the 3-DOF model's :func:`~polarguide.hydrostatics.sectional_table`)
+are taken at the local levels
+
+    lev_s = h_eq,s(phi) + c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp)
+
+* ``h_eq,s(phi)``: the calm-water free-floating levels at heel phi (volume and LCB = LCG
+  restored by sinkage and trim, :func:`polarguide.hydrostatics.balance`): with c = 0 the arm is
+  exactly the calm-water GZ curve, so the model keeps the 1.5-DOF's still-water stability; the
+  heave and trim that follow the heel are quasi-static (the roll is much slower than heave);
+* ``c = (c0, c1, c2)``: the wave minus the ship's LINEAR DYNAMIC heave and pitch, fitted along
+  the hull (:mod:`polarguide.heavepitch`): each wave component gets its own heave and pitch
+  response with the BEM added mass and damping at its encounter frequency, the Smith-corrected
+  Froude-Krylov force and the forward-speed term of the heave damping.
+
+Against the 1.5-DOF (heave and pitch balanced quasi-statically on Grim's effective wave), the
+relative immersion and trim now lag and amplify near the heave and pitch resonance, which is what
+the 6-DOF code xdyn shows (issue 11: the 1.5-DOF misses parametric roll at 7-12 kn in head seas,
+where the encounter period is near the heave and pitch periods). Against the 3-DOF (nonlinear
+heave and pitch on 91 strips), heave and pitch are linear and the roll does not feed back on them
+beyond the quasi-static heel sinkage; the gain is a table lookup instead of 91 strips per stage.
+
+Tables: ``sum w S_xi / V0`` and ``sum w A / V0`` on heel 0..90 deg (1 deg) x c0 x c1 x c2
+(uniform axes below, clipped at their ends), once per loading; per GM (KG) they combine into one
+GZ table. Interpolation is linear in all four axes; the error against the direct strip sums at
+random off-node points is a test.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from . import kernels_hproll as K
+from .common import RollResult, case_count, history_rows, new_history, per_case, step_counts
+
+#: Heel step of the tables; the 3-DOF sectional table's step, so heel nodes coincide. [deg]
+HEEL_STEP_DEG = 1.0
+#: Largest heel of the tables (beyond: clipped, and a capsize for every loading). [deg]
+HEEL_MAX_DEG = 90.0
+#: Half-range and step of the mean relative immersion axis c0. [m]
+C0_MAX_M, C0_STEP_M = 8.0, 0.5
+#: Half-range and step of the relative trim slope axis c1. [-]
+C1_MAX, C1_STEP = 0.12, 0.01
+#: Half-range of the effective-wave axis c2 over Lpp (as the 1.5-DOF's amplitude axis). [-]
+C2_MAX_LPP = 0.035
+#: Nodes of the c2 axis. [-]
+N_C2 = 37
+
+
+@dataclass(frozen=True, eq=False)
+class HpRollModel:
+    """Tables of one loading for the heave-pitch-driven roll model.
+
+    Attributes
+    ----------
+    loading : str
+    heave_pitch : polarguide.heavepitch.HeavePitch
+        The loading's linear heave-pitch model.
+    volume_m3 : float
+        Rest displacement volume V0. [m3]
+    heel_step_rad : float
+        Heel nodes ``i * heel_step_rad`` from 0. [rad]
+    first, step : numpy.ndarray
+        (3,) first node and step of the c0 [m], c1 [-], c2 [m] axes.
+    moment_table, volume_table : numpy.ndarray
+        float64[n0, n1, n2, n_heel]: sum w S_xi / V0 [m] and sum w A / V0 [-].
+    """
+
+    loading: str
+    heave_pitch: object
+    volume_m3: float
+    heel_step_rad: float
+    first: np.ndarray
+    step: np.ndarray
+    moment_table: np.ndarray
+    volume_table: np.ndarray
+
+    @property
+    def heel_axis_rad(self) -> np.ndarray:
+        return self.heel_step_rad * np.arange(self.moment_table.shape[-1])
+
+    def axis(self, d: int) -> np.ndarray:
+        """Nodes of coefficient axis d (0: c0 [m], 1: c1 [-], 2: c2 [m])."""
+        return self.first[d] + self.step[d] * np.arange(self.moment_table.shape[d])
+
+    def gz_table(self, kg_m: float, free_surface_correction_m: float = 0.0) -> np.ndarray:
+        """GZ [m] over (c0, c1, c2, heel) for a solid KG and free-surface correction
+        (read-only; the last few are cached)."""
+        return _gz_table(self, float(kg_m), float(free_surface_correction_m))
+
+
+@functools.lru_cache(maxsize=16)
+def _gz_table(model: HpRollModel, kg_m: float, fsc_m: float) -> np.ndarray:
+    s = np.sin(model.heel_axis_rad)
+    out = np.ascontiguousarray(model.moment_table - (kg_m * s) * model.volume_table - fsc_m * s)
+    out.setflags(write=False)
+    return out
+
+
+def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
+    """Build the tables of a loading (about a second of compiled sums).
+
+    Parameters
+    ----------
+    ship : polarguide.ship.Ship
+    loading_name : str
+    radiation : "auto" or polarguide.hydrodynamics.RadiationCoefficients
+        The BEM coefficients; "auto" reads the cache beside the ship file. The model needs them.
+
+    Returns
+    -------
+    HpRollModel
+    """
+    return _cached_model(ship, loading_name, radiation)
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_model(ship, loading_name, radiation):
+    from .. import hydrostatics as H
+    from ..heavepitch import heave_pitch_model
+    from .threedof import _radiation, build_model, section_tables
+
+    rc = _radiation(ship, loading_name, radiation)
+    if rc is None:
+        raise InputError("the heave-pitch model needs the loading's BEM coefficients; compute "
+                         "them with `polarguide hydro` (none valid beside the ship file)",
+                         source=str(getattr(ship, "path", "")), field=f"loading {loading_name!r}")
+    tables = section_tables(ship.hull)
+    if abs(tables.heel_step_rad - math.radians(HEEL_STEP_DEG)) > 1e-12:
+        raise InputError("sectional table heel step differs", field="heel_step_deg")
+    m3 = build_model(ship, loading_name, radiation=rc, tables=tables)
+    hp = heave_pitch_model(m3, rc, lpp_m=ship.lpp_m)
+    st = H.resolve_loading(ship, loading_name)
+    n_heel = int(round(HEEL_MAX_DEG / HEEL_STEP_DEG)) + 1
+    heel = np.radians(HEEL_STEP_DEG) * np.arange(n_heel)
+    eq = H.balance(ship.hull, st.volume_m3, st.lcg_m, heel, x_ref_m=tables.x_ref_m)
+    if not eq.converged.all():
+        raise InputError("calm-water equilibrium at heel not found for every heel",
+                         source=str(getattr(ship, "path", "")), field=f"loading {loading_name!r}")
+    xi = tables.x_m - tables.x_ref_m
+    h_eq = eq.level_m[:, None] - xi[None, :] * eq.tan_trim[:, None]
+    c2_max = C2_MAX_LPP * ship.lpp_m
+    axes = [np.arange(-C0_MAX_M, C0_MAX_M + C0_STEP_M / 2, C0_STEP_M),
+            np.arange(-C1_MAX, C1_MAX + C1_STEP / 2, C1_STEP),
+            np.linspace(-c2_max, c2_max, N_C2)]
+    shape2 = np.cos(2 * np.pi * xi / ship.lpp_m)
+    out_n = np.empty((n_heel,) + tuple(a.size for a in axes))
+    out_v = np.empty_like(out_n)
+    K.relative_sums(tables.table, tables.level_first_m, 1.0 / tables.level_step_m,
+                    tables.weights_m, np.ascontiguousarray(h_eq), xi, shape2, *axes,
+                    out_n, out_v)
+    to_layout = lambda a: np.ascontiguousarray(np.moveaxis(a, 0, -1)) / st.volume_m3  # noqa
+    mt, vt = to_layout(out_n), to_layout(out_v)
+    mt[..., 0] = 0.0  # S_xi vanishes upright on a symmetric hull (checked by section_tables)
+    for a in (mt, vt):
+        a.setflags(write=False)
+    return HpRollModel(loading=st.name, heave_pitch=hp, volume_m3=float(st.volume_m3),
+                       heel_step_rad=math.radians(HEEL_STEP_DEG),
+                       first=np.array([a[0] for a in axes]),
+                       step=np.array([axes[0][1] - axes[0][0], axes[1][1] - axes[1][0],
+                                      axes[2][1] - axes[2][0]]),
+                       moment_table=mt, volume_table=vt)
+
+
+def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_angle, dt,
+                    duration, rel, moment=None, table_index=0, b1=0.0, b2=0.0, b3=0.0,
+                    phi_0=0.0, phi_dot_0=0.0, skip=0.0, record=(), parallel: bool = True
+                    ) -> RollResult:
+    """Run a batch of heave-pitch-driven roll cases.
+
+    Parameters
+    ----------
+    gz_tables : array_like
+        GZ tables [m], (n_tab, n0, n1, n2, n_heel) or one (n0, n1, n2, n_heel), from
+        :meth:`HpRollModel.gz_table` (on the axes of ``model``).
+    model : HpRollModel
+        Gives the table axes.
+    inertia, mass, capsize_angle : array_like
+        Roll inertia with added inertia [kg m2], displacement mass [kg], capsize angle [rad].
+    dt, duration : array_like
+        Step and simulated time per case. [s]
+    rel : array_like, (n_case, n_t, 3)
+        c0 [m], c1 [-], c2 [m] sampled at ``dt`` from t = 0, covering ``duration``.
+    moment : array_like, (n_case, n_t), optional
+        Wave roll moment at the same samples. [N m]
+    table_index : array_like of int
+        Table of each case.
+    b1, b2, b3 : array_like
+        Roll damping [N m s], [N m s2], [N m s3].
+    phi_0, phi_dot_0 : array_like
+        Initial roll [rad] and rate [rad s-1].
+    skip : array_like
+        Time excluded from the maxima (a capsize in it still counts). [s]
+    record : sequence of int
+        Cases whose roll history is kept.
+    parallel : bool
+        prange over cases (False: one thread, for Dask workers).
+
+    Returns
+    -------
+    RollResult
+    """
+    tab = np.asarray(gz_tables, dtype=np.float64)
+    if tab.ndim == 4:
+        tab = tab[None]
+    if tab.ndim != 5 or tab.shape[1:] != model.moment_table.shape:
+        raise InputError("GZ tables must be (n_tab,) + the model's table shape",
+                         field="gz_tables", value=tab.shape)
+    tab = np.require(tab, requirements=["C", "W"])
+    rel = np.ascontiguousarray(np.asarray(rel, dtype=np.float64))
+    if rel.ndim != 3 or rel.shape[2] != 3:
+        raise InputError("must have shape (n_case, n_t, 3)", field="rel", value=rel.shape)
+    n = case_count(inertia=inertia, mass=mass, capsize_angle=capsize_angle, dt=dt,
+                   duration=duration, table_index=table_index, b1=b1, b2=b2, b3=b3,
+                   phi_0=phi_0, phi_dot_0=phi_dot_0, skip=skip)
+    n = max(n, rel.shape[0])
+    if rel.shape[0] != n:
+        raise InputError(f"needs one series per case ({n})", field="rel", value=rel.shape[0])
+    f = lambda name, v: per_case(name, v, n)  # noqa: E731
+    dt_a = per_case("dt", dt, n, positive=True)
+    n_steps = step_counts(dt_a, duration, n)
+    if np.any(n_steps >= rel.shape[1]):
+        raise InputError("the series are shorter than the duration", field="rel",
+                         value=rel.shape[1])
+    ti = per_case("table_index", table_index, n, dtype=np.int64)
+    if np.any(ti < 0) or np.any(ti >= tab.shape[0]):
+        raise InputError("table index out of range", field="table_index", value=int(ti.max()))
+    if moment is None:
+        mom = np.zeros((0, 2))
+    else:
+        mom = np.ascontiguousarray(np.asarray(moment, dtype=np.float64))
+        if mom.shape[0] != n or mom.shape[1] < rel.shape[1]:
+            raise InputError("must have shape (n_case, n_t) like rel", field="moment",
+                             value=mom.shape)
+    rec, rows = history_rows(record, n)
+    history, history_time = new_history(rec, dt_a, n_steps)
+    max_abs = np.empty(n)
+    capsized = np.zeros(n, bool)
+    t_cap = np.empty(n)
+    kernel = K.roll_hp_parallel if parallel else K.roll_hp_serial
+    kernel(tab, float(model.heel_step_rad), np.asarray(model.first, float),
+           np.asarray(model.step, float), ti, f("inertia", inertia), f("mass", mass),
+           f("b1", b1), f("b2", b2), f("b3", b3), f("phi_0", phi_0), f("phi_dot_0", phi_dot_0),
+           per_case("capsize_angle", capsize_angle, n, positive=True), dt_a, n_steps,
+           per_case("skip", skip, n, nonnegative=True), rel, mom, history,
+           rows, max_abs, capsized, t_cap)
+    return RollResult(max_roll=max_abs, capsized=capsized, time_to_capsize=t_cap, record=rec,
+                      history=history, history_time=history_time)
