@@ -13,9 +13,13 @@ component's encounter frequency:
 * ``C``: hydrostatic stiffness about G from the waterplane strips of the 3-DOF model
   (``C33 = rho g sum w b``, ``C35 = rho g sum w b (x - x_G)``,
   ``C55 = rho g [sum w b (x - x_G)^2 + sum w S_w - KG V]``);
-* forward speed: the heave damping acts on the hull's vertical velocity relative to the water
-  normal to its keel, ``z' - U theta`` (an advancing hull pitched bow up moves down through the
-  water along its own vertical); this adds ``-B33 U`` in the heave row, pitch column;
+* forward speed: the heave radiation force acts on the hull's velocity relative to the water
+  normal to its keel, ``w = z' - U theta`` (an advancing hull pitched bow up moves down through
+  the water along its own vertical): ``-A33 w' - B33 w`` adds ``-(B33 + i we A33) U`` in the heave
+  row, pitch column (the forward-speed coupling of strip theory; xdyn, which applies its
+  constant added-mass and damping matrices in the body frame with surge held at U, has the
+  same two terms). Measured against xdyn at H 8 m in head seas near heave resonance (Te 9-10 s,
+  7-9 m/s), without them the heave range is 0.72-0.77 of xdyn's, with them 0.92-0.99;
 * ``F``: the Froude-Krylov force and moment of the incident wave with its pressure decaying with
   depth (the Smith effect): per station ``rho g w_s b_s kappa_s(k) sinc(k sin(mu) b_s / 2)``,
   ``kappa_s`` the mean of ``exp(-k d(y))`` over the waterline breadth (``d``: depth of the hull
@@ -29,15 +33,20 @@ Signs and axes as :mod:`polarguide.roll.threedof`: x forward from the AP, ``z`` 
     r_s = zeta_s - z + (x_G - x_s) theta,
 
 which is fitted by weighted least squares (weights ``w_s b_s``: the fit keeps the waterplane's
-linear heave force and pitch moment) with three shapes along the hull:
+linear heave force and pitch moment) with four shapes along the hull:
 
-    r_s ~ c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp)
+    r_s ~ c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp) + c3 sin(2 pi (x_s - x_ref) / Lpp)
 
 ``c0`` is the mean relative immersion [m], ``c1`` the relative trim slope (by the head positive:
-the water rises forward) [-] and ``c2`` Grim's effective wave (crest amidships positive) [m].
-The hull motion lies in the span of the first two shapes, so it enters ``c0, c1`` exactly.
-Every operation is linear, so each component's complex (c0, c1, c2) per unit wave is summed into
-the FFT bins of the sea (:func:`polarguide.waves._synthesise`): three series per sea and loading.
+the water rises forward) [-], ``c2`` Grim's effective wave (crest amidships positive) [m] and
+``c3`` its antisymmetric partner (crest at the forward quarter positive) [m]. The hull motion
+lies in the span of the first two shapes, so it enters ``c0, c1`` exactly; a wave of length Lpp
+lies in the span of the last two. Without ``c3`` (Grim's three-shape fit) the residual of such a
+wave is lost, and with it, at H 8 m in head seas, 4-5 % of the mean GZ in waves and up to 20 %
+of its variation (measured against the full strip sums; the band of parametric roll then sat
+0.3-0.4 s too high in Te against xdyn). Every operation is linear, so each component's complex
+(c0..c3) per unit wave is summed into the FFT bins of the sea
+(:func:`polarguide.waves._synthesise`): four series per sea and loading.
 """
 
 from __future__ import annotations
@@ -63,7 +72,7 @@ Q_STEP, Q_MAX = 0.001, 1.0
 #: Step and range of the transverse wave-number axis of the tabulated wave integrals. [rad m-1]
 KY_STEP, KY_MAX = 0.01, 1.0
 #: Names of the relative-position coefficients, in the order of the series' last axis.
-COEFFICIENTS = ("c0_m", "c1", "c2_m")
+COEFFICIENTS = ("c0_m", "c1", "c2_m", "c3_m")
 
 
 @dataclass(frozen=True, eq=False)
@@ -89,11 +98,11 @@ class HeavePitch:
     a33, b33, a55, b55 : numpy.ndarray
         BEM added mass and damping over ``omega_bem`` [kg, N s m-1, kg m2, N m s].
     projection : numpy.ndarray
-        (3, n_stations) least-squares operator from station levels to (c0, c1, c2).
+        (4, n_stations) least-squares operator from station levels to (c0, c1, c2, c3).
     source : str
         Where the coefficients came from.
     wave_integrals : numpy.ndarray
-        complex (n_q, n_ky, 5): the Froude-Krylov force, moment and the three projections per
+        complex (n_q, n_ky, 6): the Froude-Krylov force, moment and the four projections per
         unit wave, tabulated over the along-hull wave number q = s k cos(mu) (axis
         ``-Q_MAX..Q_MAX``, step ``Q_STEP``) and |k sin(mu)| (``0..KY_MAX``, step ``KY_STEP``),
         interpolated bilinearly by :func:`transfer` (its ``exact=False`` path).
@@ -123,9 +132,8 @@ class HeavePitch:
     wave_integrals: np.ndarray | None = None
 
     def shapes(self) -> np.ndarray:
-        """(n_stations, 3) the fitted shapes 1, x - x_ref, cos(2 pi (x - x_ref) / Lpp)."""
-        xi = self.x_m - self.x_ref_m
-        return np.stack([np.ones_like(xi), xi, np.cos(2 * np.pi * xi / self.lpp_m)], axis=1)
+        """(n_stations, 4) the fitted shapes 1, x - x_ref, cos and sin(2 pi (x - x_ref) / Lpp)."""
+        return fit_shapes(self.x_m - self.x_ref_m, self.lpp_m)
 
     def coefficients_at(self, omega_e_abs):
         """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range)."""
@@ -153,6 +161,13 @@ class HeavePitch:
                 om = math.sqrt(stiff / (inertia + a))
             out.append(2 * math.pi / om)
         return out[0], out[1]
+
+
+def fit_shapes(xi_m, lpp_m: float) -> np.ndarray:
+    """(n, 4) shapes of the relative-level fit at positions ``xi_m`` from x_ref. [m, m, -, -]"""
+    xi = np.asarray(xi_m, float)
+    arg = 2 * np.pi * xi / float(lpp_m)
+    return np.stack([np.ones_like(xi), xi, np.cos(arg), np.sin(arg)], axis=1)
 
 
 def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
@@ -193,7 +208,7 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
     curve = lambda kind, i: np.array([getattr(rc, kind)(i, i, o) for o in om])  # noqa: E731
     xi = x - t.x_ref_m
     lpp = float(lpp_m)
-    phi = np.stack([np.ones_like(xi), xi, np.cos(2 * np.pi * xi / lpp)], axis=1)
+    phi = fit_shapes(xi, lpp)
     wt = w * b
     normal = phi.T @ (wt[:, None] * phi)
     projection = np.linalg.solve(normal, phi.T * wt[None, :])
@@ -210,18 +225,18 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
     qq, yy = np.meshgrid(q, ky, indexing="ij")
     kk = np.hypot(qq, yy).ravel()
     ints = _wave_integrals(hp, kk, qq.ravel(), yy.ravel())
-    object.__setattr__(hp, "wave_integrals", ints.reshape(q.size, ky.size, 5))
+    object.__setattr__(hp, "wave_integrals", ints.reshape(q.size, ky.size, 6))
     return hp
 
 
 def _wave_integrals(hp: HeavePitch, k, q, ky):
-    """(F3, F5, P0, P1, P2) per unit wave for wave numbers k, along-hull q, transverse ky,
+    """(F3, F5, P0, P1, P2, P3) per unit wave for wave numbers k, along-hull q, transverse ky,
     by direct sums over the stations (in blocks)."""
     xi = hp.x_m - hp.x_ref_m
     dx = hp.x_m - hp.x_g_m
     wb = hp.weights_m * hp.breadth_m
     rho_g = hp.rho_kg_m3 * G
-    out = np.empty((k.size, 5), complex)
+    out = np.empty((k.size, 6), complex)
     for lo in range(0, k.size, BLOCK):
         sl = slice(lo, min(k.size, lo + BLOCK))
         phase = np.exp(-1j * q[sl, None] * xi[None, :])
@@ -260,7 +275,7 @@ def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: b
     speed_m_s : array_like
         Ship speed, per component or one. [m s-1]
     speed_coupling : bool
-        Include the forward-speed term ``-B33 U`` of the heave damping.
+        Include the forward-speed terms ``-(B33 + i we A33) U`` of the heave radiation force.
     sign : array_like
         Sign of each component's signed encounter frequency (the station phase is
         ``exp(-i sign k cos(mu) (x - x_ref))``).
@@ -269,9 +284,9 @@ def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: b
 
     Returns
     -------
-    numpy.ndarray, complex, (n, 5)
-        Heave z [m], pitch theta [rad], and c0 [m], c1 [-], c2 [m], each per metre of wave
-        amplitude, with time factor ``exp(i |we| t)``.
+    numpy.ndarray, complex, (n, 6)
+        Heave z [m], pitch theta [rad], and c0 [m], c1 [-], c2 [m], c3 [m], each per metre of
+        wave amplitude, with time factor ``exp(i |we| t)``.
     """
     k = np.atleast_1d(np.asarray(k, float))
     n = k.size
@@ -286,20 +301,21 @@ def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: b
     a33, b33, a55, b55 = hp.coefficients_at(w)
     h33 = -w * w * (hp.mass_kg + a33) + 1j * w * b33 + hp.c33
     h55 = -w * w * (hp.i55_kg_m2 + a55) + 1j * w * b55 + hp.c55
-    h35 = hp.c35 - (b33 * u if speed_coupling else 0.0)
+    # radiation on the relative normal velocity z' - U theta (and its rate): -B33 U, -i w A33 U
+    h35 = hp.c35 - ((b33 + 1j * w * a33) * u if speed_coupling else 0.0)
     h53 = hp.c35
     det = h33 * h55 - h35 * h53
-    out = np.empty((n, 5), complex)
+    out = np.empty((n, 6), complex)
     out[:, 0] = z = (f3 * h55 - h35 * f5) / det
     out[:, 1] = th = (h33 * f5 - h53 * f3) / det
     out[:, 2] = ints[:, 2] - z + (hp.x_g_m - hp.x_ref_m) * th
     out[:, 3] = ints[:, 3] - th
-    out[:, 4] = ints[:, 4]
+    out[:, 4:] = ints[:, 4:]
     return out
 
 
 def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
-    """Series of (c0, c1, c2) for every case of a component sea.
+    """Series of (c0, c1, c2, c3) for every case of a component sea.
 
     Parameters
     ----------
@@ -308,8 +324,8 @@ def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
 
     Returns
     -------
-    numpy.ndarray, (n_case, n_t, 3)
-        c0 [m], c1 [-], c2 [m] at the sea's samples, C-contiguous.
+    numpy.ndarray, (n_case, n_t, 4)
+        c0 [m], c1 [-], c2 [m], c3 [m] at the sea's samples, C-contiguous.
     """
     from . import waves
 
@@ -317,17 +333,17 @@ def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
     _, _, ph, k, s, mu = sea._active
     speed = sea.component_case_values(sea.speed_m_s)
     tf = transfer(hp, k, mu, np.abs(we[keep]), speed, speed_coupling=speed_coupling, sign=s)
-    series = waves._synthesise(sea, tf[:, 2:] * ph[:, None])  # (n_case, 3, n_t)
+    series = waves._synthesise(sea, tf[:, 2:] * ph[:, None])  # (n_case, 4, n_t)
     return np.ascontiguousarray(np.moveaxis(series, -2, -1))
 
 
 def regular_relative_series(hp: HeavePitch, height_m: float, length_m: float, speed_m_s: float,
                             heading_rad: float, time_s, *, speed_coupling: bool = True,
                             crest_x0_m: float | None = None):
-    """(z, theta, c0, c1, c2) series in a regular wave (steady linear response).
+    """(z, theta, c0, c1, c2, c3) series in a regular wave (steady linear response).
 
     The elevation is ``a cos(k cos(mu) (x - x0) - we t)`` with ``x0`` the crest position at
-    t = 0 (default: x_ref), we signed; returns an array (n_t, 5) [m, rad, m, -, m].
+    t = 0 (default: x_ref), we signed; returns an array (n_t, 6) [m, rad, m, -, m, m].
     """
     k = 2 * np.pi / float(length_m)
     omega = math.sqrt(G * k)

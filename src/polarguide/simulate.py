@@ -322,7 +322,7 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
     Returns
     -------
     rel : list of numpy.ndarray
-        Per loading, (n_case, n_t, 3): c0 [m], c1 [-], c2 [m].
+        Per loading, (n_case, n_t, 4): c0 [m], c1 [-], c2 [m], c3 [m].
     slope : numpy.ndarray, (n_case, n_t)
         Hull-averaged wave slope. [rad]
     """
@@ -348,7 +348,7 @@ def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, durati
         The same loading (its free-surface correction and draft for the slope coefficient).
     params : sequence of RollParameters
         One per case (GM, inertia, damping, capsize angle: as the 1.5-DOF).
-    rel : numpy.ndarray, (n_case, n_t, 3)
+    rel : numpy.ndarray, (n_case, n_t, 4)
         Relative-position series at ``dt_s``, from :func:`hp_drive`.
     slope : numpy.ndarray, (n_case, n_t)
         Hull-averaged slope at ``dt_s``. [rad]

@@ -12,12 +12,13 @@ the heeled waterline frame, as the 3-DOF model's :func:`~polarguide.hydrostatics
 are taken at the local levels
 
     lev_s = h_eq,s(phi) + c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp)
+                        + c3 sin(2 pi (x_s - x_ref) / Lpp)
 
 * ``h_eq,s(phi)``: the calm-water free-floating levels at heel phi (volume and LCB = LCG
   restored by sinkage and trim, :func:`polarguide.hydrostatics.balance`): with c = 0 the arm is
   exactly the calm-water GZ curve, so the model keeps the 1.5-DOF's still-water stability; the
   heave and trim that follow the heel are quasi-static (the roll is much slower than heave);
-* ``c = (c0, c1, c2)``: the wave minus the ship's LINEAR DYNAMIC heave and pitch, fitted along
+* ``c = (c0, c1, c2, c3)``: the wave minus the ship's LINEAR DYNAMIC heave and pitch, fitted along
   the hull (:mod:`polarguide.heavepitch`): each wave component gets its own heave and pitch
   response with the BEM added mass and damping at its encounter frequency, the Smith-corrected
   Froude-Krylov force and the forward-speed term of the heave damping.
@@ -29,10 +30,11 @@ where the encounter period is near the heave and pitch periods). Against the 3-D
 heave and pitch on 91 strips), heave and pitch are linear and the roll does not feed back on them
 beyond the quasi-static heel sinkage; the gain is a table lookup instead of 91 strips per stage.
 
-Tables: ``sum w S_xi / V0`` and ``sum w A / V0`` on heel 0..90 deg (1 deg) x c0 x c1 x c2
+Tables: ``sum w S_xi / V0`` and ``sum w A / V0`` on heel 0..90 deg (2 deg) x c0 x c1 x c2 x c3
 (uniform axes below, clipped at their ends), once per loading; per GM (KG) they combine into one
-GZ table. Interpolation is linear in all four axes; the error against the direct strip sums at
-random off-node points is a test.
+GZ table (float32: half the memory traffic of the kernel). Interpolation is linear in heel and
+on the Kuhn simplex in c; the error against the direct strip sums at random off-node points is
+a test.
 """
 
 from __future__ import annotations
@@ -47,18 +49,19 @@ from ..errors import InputError
 from . import kernels_hproll as K
 from .common import RollResult, case_count, history_rows, new_history, per_case, step_counts
 
-#: Heel step of the tables; the 3-DOF sectional table's step, so heel nodes coincide. [deg]
-HEEL_STEP_DEG = 1.0
+#: Heel step of the tables; a multiple of the 3-DOF sectional table's step, so heel nodes
+#: coincide with its nodes. [deg]
+HEEL_STEP_DEG = 2.0
 #: Largest heel of the tables (beyond: clipped, and a capsize for every loading). [deg]
 HEEL_MAX_DEG = 90.0
 #: Half-range and step of the mean relative immersion axis c0. [m]
 C0_MAX_M, C0_STEP_M = 8.0, 0.5
 #: Half-range and step of the relative trim slope axis c1. [-]
-C1_MAX, C1_STEP = 0.12, 0.01
-#: Half-range of the effective-wave axis c2 over Lpp (as the 1.5-DOF's amplitude axis). [-]
+C1_MAX, C1_STEP = 0.12, 0.02
+#: Half-range of the wave-shape axes c2 and c3 over Lpp (as the 1.5-DOF's amplitude axis). [-]
 C2_MAX_LPP = 0.035
-#: Nodes of the c2 axis. [-]
-N_C2 = 37
+#: Nodes of the c2 and c3 axes. [-]
+N_C2 = 25
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,7 +80,7 @@ class HpRollModel:
     first, step : numpy.ndarray
         (3,) first node and step of the c0 [m], c1 [-], c2 [m] axes.
     moment_table, volume_table : numpy.ndarray
-        float64[n0, n1, n2, n_heel]: sum w S_xi / V0 [m] and sum w A / V0 [-].
+        float64[n0, n1, n2, n3, n_heel]: sum w S_xi / V0 [m] and sum w A / V0 [-].
     """
 
     loading: str
@@ -94,19 +97,20 @@ class HpRollModel:
         return self.heel_step_rad * np.arange(self.moment_table.shape[-1])
 
     def axis(self, d: int) -> np.ndarray:
-        """Nodes of coefficient axis d (0: c0 [m], 1: c1 [-], 2: c2 [m])."""
+        """Nodes of coefficient axis d (0: c0 [m], 1: c1 [-], 2: c2 [m], 3: c3 [m])."""
         return self.first[d] + self.step[d] * np.arange(self.moment_table.shape[d])
 
     def gz_table(self, kg_m: float, free_surface_correction_m: float = 0.0) -> np.ndarray:
-        """GZ [m] over (c0, c1, c2, heel) for a solid KG and free-surface correction
-        (read-only; the last few are cached)."""
+        """GZ [m] over (c0, c1, c2, c3, heel), float32, for a solid KG and free-surface
+        correction (read-only; the last few are cached)."""
         return _gz_table(self, float(kg_m), float(free_surface_correction_m))
 
 
 @functools.lru_cache(maxsize=16)
 def _gz_table(model: HpRollModel, kg_m: float, fsc_m: float) -> np.ndarray:
     s = np.sin(model.heel_axis_rad)
-    out = np.ascontiguousarray(model.moment_table - (kg_m * s) * model.volume_table - fsc_m * s)
+    out = np.ascontiguousarray(model.moment_table - (kg_m * s) * model.volume_table - fsc_m * s,
+                               dtype=np.float32)
     out.setflags(write=False)
     return out
 
@@ -131,7 +135,7 @@ def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
 @functools.lru_cache(maxsize=8)
 def _cached_model(ship, loading_name, radiation):
     from .. import hydrostatics as H
-    from ..heavepitch import heave_pitch_model
+    from ..heavepitch import fit_shapes, heave_pitch_model
     from .threedof import _radiation, build_model, section_tables
 
     rc = _radiation(ship, loading_name, radiation)
@@ -140,8 +144,10 @@ def _cached_model(ship, loading_name, radiation):
                          "them with `polarguide hydro` (none valid beside the ship file)",
                          source=str(getattr(ship, "path", "")), field=f"loading {loading_name!r}")
     tables = section_tables(ship.hull)
-    if abs(tables.heel_step_rad - math.radians(HEEL_STEP_DEG)) > 1e-12:
-        raise InputError("sectional table heel step differs", field="heel_step_deg")
+    ratio = HEEL_STEP_DEG / math.degrees(tables.heel_step_rad)
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise InputError("the heel step must be a multiple of the sectional table's",
+                         field="heel_step_deg", value=HEEL_STEP_DEG)
     m3 = build_model(ship, loading_name, radiation=rc, tables=tables)
     hp = heave_pitch_model(m3, rc, lpp_m=ship.lpp_m)
     st = H.resolve_loading(ship, loading_name)
@@ -154,14 +160,15 @@ def _cached_model(ship, loading_name, radiation):
     xi = tables.x_m - tables.x_ref_m
     h_eq = eq.level_m[:, None] - xi[None, :] * eq.tan_trim[:, None]
     c2_max = C2_MAX_LPP * ship.lpp_m
+    wave_axis = np.linspace(-c2_max, c2_max, N_C2)
     axes = [np.arange(-C0_MAX_M, C0_MAX_M + C0_STEP_M / 2, C0_STEP_M),
-            np.arange(-C1_MAX, C1_MAX + C1_STEP / 2, C1_STEP),
-            np.linspace(-c2_max, c2_max, N_C2)]
-    shape2 = np.cos(2 * np.pi * xi / ship.lpp_m)
+            np.arange(-C1_MAX, C1_MAX + C1_STEP / 2, C1_STEP), wave_axis, wave_axis]
+    shapes = np.ascontiguousarray(fit_shapes(xi, ship.lpp_m)[:, 2:].T)
     out_n = np.empty((n_heel,) + tuple(a.size for a in axes))
     out_v = np.empty_like(out_n)
-    K.relative_sums(tables.table, tables.level_first_m, 1.0 / tables.level_step_m,
-                    tables.weights_m, np.ascontiguousarray(h_eq), xi, shape2, *axes,
+    sections = np.ascontiguousarray(tables.table[:, ::int(round(ratio))])
+    K.relative_sums(sections, tables.level_first_m, 1.0 / tables.level_step_m,
+                    tables.weights_m, np.ascontiguousarray(h_eq), xi, shapes, *axes,
                     out_n, out_v)
     to_layout = lambda a: np.ascontiguousarray(np.moveaxis(a, 0, -1)) / st.volume_m3  # noqa
     mt, vt = to_layout(out_n), to_layout(out_v)
@@ -171,8 +178,7 @@ def _cached_model(ship, loading_name, radiation):
     return HpRollModel(loading=st.name, heave_pitch=hp, volume_m3=float(st.volume_m3),
                        heel_step_rad=math.radians(HEEL_STEP_DEG),
                        first=np.array([a[0] for a in axes]),
-                       step=np.array([axes[0][1] - axes[0][0], axes[1][1] - axes[1][0],
-                                      axes[2][1] - axes[2][0]]),
+                       step=np.array([a[1] - a[0] for a in axes]),
                        moment_table=mt, volume_table=vt)
 
 
@@ -185,7 +191,7 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
     Parameters
     ----------
     gz_tables : array_like
-        GZ tables [m], (n_tab, n0, n1, n2, n_heel) or one (n0, n1, n2, n_heel), from
+        GZ tables [m], float32, (n_tab, n0, n1, n2, n3, n_heel) or one without n_tab, from
         :meth:`HpRollModel.gz_table` (on the axes of ``model``).
     model : HpRollModel
         Gives the table axes.
@@ -193,8 +199,8 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
         Roll inertia with added inertia [kg m2], displacement mass [kg], capsize angle [rad].
     dt, duration : array_like
         Step and simulated time per case. [s]
-    rel : array_like, (n_case, n_t, 3)
-        c0 [m], c1 [-], c2 [m] sampled at ``dt`` from t = 0, covering ``duration``.
+    rel : array_like, (n_case, n_t, 4)
+        c0 [m], c1 [-], c2 [m], c3 [m] sampled at ``dt`` from t = 0, covering ``duration``.
     moment : array_like, (n_case, n_t), optional
         Wave roll moment at the same samples. [N m]
     table_index : array_like of int
@@ -214,16 +220,17 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
     -------
     RollResult
     """
-    tab = np.asarray(gz_tables, dtype=np.float64)
-    if tab.ndim == 4:
+    tab = np.asarray(gz_tables, dtype=np.float32)
+    if tab.ndim == K.N_COEF + 1:
         tab = tab[None]
-    if tab.ndim != 5 or tab.shape[1:] != model.moment_table.shape:
+    if tab.ndim != K.N_COEF + 2 or tab.shape[1:] != model.moment_table.shape:
         raise InputError("GZ tables must be (n_tab,) + the model's table shape",
                          field="gz_tables", value=tab.shape)
     tab = np.require(tab, requirements=["C", "W"])
     rel = np.ascontiguousarray(np.asarray(rel, dtype=np.float64))
-    if rel.ndim != 3 or rel.shape[2] != 3:
-        raise InputError("must have shape (n_case, n_t, 3)", field="rel", value=rel.shape)
+    if rel.ndim != 3 or rel.shape[2] != K.N_COEF:
+        raise InputError(f"must have shape (n_case, n_t, {K.N_COEF})", field="rel",
+                         value=rel.shape)
     n = case_count(inertia=inertia, mass=mass, capsize_angle=capsize_angle, dt=dt,
                    duration=duration, table_index=table_index, b1=b1, b2=b2, b3=b3,
                    phi_0=phi_0, phi_dot_0=phi_dot_0, skip=skip)

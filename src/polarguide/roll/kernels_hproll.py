@@ -2,15 +2,16 @@
 
 The validated entry point is :func:`polarguide.roll.hproll.simulate_hproll`. Per case::
 
-    (I44 + A44) phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + m g GZ(phi, c0, c1, c2) = M(t)
+    (I44 + A44) phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + m g GZ(phi, c) = M(t)
 
-``GZ`` is a table per (loading, KG) on uniform axes: the relative-position coefficients
-(c0, c1, c2) (:mod:`polarguide.heavepitch`) and heel ``|phi|`` (odd in phi), laid out
-``table[t, j0, j1, j2, i]`` so that the two heel nodes of a stage are adjacent in memory. It is
-interpolated linearly in all four (clipped to the axes' ends). The series ``rel[c, n, :]`` =
-(c0, c1, c2) and ``moment[c, n]`` are sampled at the solver step: the RK4 mid-step value is the
-mean of two samples (the series' linear interpolant), and the eight corner weights of a time node
-are computed once per node and shared by the stages that use it.
+``GZ`` is a table per (loading, KG) on uniform axes: the four relative-position coefficients
+c = (c0, c1, c2, c3) (:mod:`polarguide.heavepitch`) and heel ``|phi|`` (odd in phi), laid out
+``table[t, j0, j1, j2, j3, i]`` so that the two heel nodes of a stage are adjacent in memory.
+In c it is interpolated on the Kuhn simplex holding the point (5 reads instead of the 16 of
+multilinear interpolation; clipped to the axes' ends), linearly in heel. The series
+``rel[c, n, :]`` and ``moment[c, n]`` are sampled at the solver step: the RK4 mid-step value is
+the mean of two samples (the series' linear interpolant), and the simplex of a time node is
+found once per node and shared by the stages that use it.
 
 Classical fixed-step RK4 on (phi, phi'), time ``n * dt``. Cases are independent and every
 output element is written by one iteration, so ``*_parallel`` (prange) and ``*_serial`` give the
@@ -29,6 +30,10 @@ from .kernels import _after_step, _damping_moment
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 
+#: Relative-position coefficients of the tables (c0, c1, c2, c3) and vertices of a simplex.
+N_COEF = 4
+N_VERT = N_COEF + 1
+
 
 @njit(inline="always", **_JIT)
 def _axis_weight(x, first, inv_step, n):
@@ -43,30 +48,43 @@ def _axis_weight(x, first, inv_step, n):
 
 
 @njit(inline="always", **_JIT)
-def _corners(rel, c, n, first, inv_step, n0, n1, n2, idx, wgt, a, b):
-    """Fill the eight corner offsets (flat, without heel) and weights of time node value
-    ``a * rel[c, n] + b * rel[c, n + 1]``."""
-    v0 = a * rel[c, n, 0] + b * rel[c, n + 1, 0] if b != 0.0 else rel[c, n, 0]
-    v1 = a * rel[c, n, 1] + b * rel[c, n + 1, 1] if b != 0.0 else rel[c, n, 1]
-    v2 = a * rel[c, n, 2] + b * rel[c, n + 1, 2] if b != 0.0 else rel[c, n, 2]
-    j0, u0 = _axis_weight(v0, first[0], inv_step[0], n0)
-    j1, u1 = _axis_weight(v1, first[1], inv_step[1], n1)
-    j2, u2 = _axis_weight(v2, first[2], inv_step[2], n2)
-    k = 0
-    for d0 in range(2):
-        w0 = u0 if d0 else 1.0 - u0
-        for d1 in range(2):
-            w1 = u1 if d1 else 1.0 - u1
-            for d2 in range(2):
-                w2 = u2 if d2 else 1.0 - u2
-                idx[k] = ((j0 + d0) * n1 + (j1 + d1)) * n2 + (j2 + d2)
-                wgt[k] = w0 * w1 * w2
-                k += 1
+def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, a, b, j, u):
+    """Vertices (flat offsets without heel) and barycentric weights of the simplex holding the
+    time-node value ``a * rel[c, n] + b * rel[c, n + 1]`` (``j, u``: scratch of N_COEF).
+
+    Kuhn (simplex) interpolation: with the fractional parts sorted u_(1) >= ... >= u_(N), the
+    vertices walk from the cell's low corner one axis at a time in that order, with weights
+    1 - u_(1), u_(1) - u_(2), ..., u_(N). N + 1 table reads instead of 2^N; exact for linear
+    data and continuous across cells, like multilinear interpolation.
+    """
+    base = 0
+    for d in range(N_COEF):
+        v = a * rel[c, n, d] + b * rel[c, n + 1, d] if b != 0.0 else rel[c, n, d]
+        jd, ud = _axis_weight(v, first[d], inv_step[d], dims[d])
+        base += jd * strides[d]
+        j[d] = d
+        u[d] = ud
+    # insertion sort of the axes by descending fractional part (N_COEF is small)
+    for p in range(1, N_COEF):
+        q = p
+        while q > 0 and u[j[q]] > u[j[q - 1]]:
+            t = j[q]
+            j[q] = j[q - 1]
+            j[q - 1] = t
+            q -= 1
+    idx[0] = base
+    prev = 1.0
+    for k in range(N_COEF):
+        d = j[k]
+        wgt[k] = prev - u[d]
+        prev = u[d]
+        idx[k + 1] = idx[k] + strides[d]
+    wgt[N_COEF] = prev
 
 
 @njit(inline="always", **_JIT)
 def _gz(flat, phi, inv_heel_step, n_heel, idx, wgt):
-    """GZ [m] at heel phi from the eight corner heel profiles, odd in phi."""
+    """GZ [m] at heel phi from the simplex vertices' heel profiles, odd in phi."""
     x = abs(phi) * inv_heel_step
     if x >= n_heel - 1:
         i = n_heel - 2
@@ -75,7 +93,7 @@ def _gz(flat, phi, inv_heel_step, n_heel, idx, wgt):
         i = int(x)
         v = x - i
     acc = 0.0
-    for k in range(8):
+    for k in range(N_VERT):
         base = idx[k] * n_heel + i
         g0 = flat[base]
         acc += wgt[k] * (g0 + v * (flat[base + 1] - g0))
@@ -92,15 +110,18 @@ def _acc(flat, phi, p, inv_heel_step, n_heel, idx, wgt, weight, b1, b2, b3, inv_
 def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1, b2, b3, phi0,
               dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment, history, history_row,
               max_abs, capsized, time_capsize):
-    n0 = table.shape[1]
-    n1 = table.shape[2]
-    n2 = table.shape[3]
-    n_heel = table.shape[4]
+    dims = np.empty(N_COEF, np.int64)
+    strides = np.empty(N_COEF, np.int64)
+    inv_step = np.empty(N_COEF)
+    n_heel = table.shape[1 + N_COEF]
+    stride = 1
+    for d in range(N_COEF - 1, -1, -1):
+        dims[d] = table.shape[1 + d]
+        inv_step[d] = 1.0 / step_c[d]
+        strides[d] = stride
+        stride *= dims[d]
     flat = table[table_index[c]].ravel()
     inv_heel_step = 1.0 / heel_step
-    inv_step = np.empty(3)
-    for d in range(3):
-        inv_step[d] = 1.0 / step_c[d]
     inv_i = 1.0 / inertia[c]
     weight = mass[c] * G
     cb1 = b1[c]
@@ -113,19 +134,21 @@ def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1
     skip = t_skip[c]
     has_moment = moment.shape[0] > 0
     row = history_row[c]
-    idx_s = np.empty(8, np.int64)
-    wgt_s = np.empty(8)
-    idx_m = np.empty(8, np.int64)
-    wgt_m = np.empty(8)
-    idx_e = np.empty(8, np.int64)
-    wgt_e = np.empty(8)
+    jj = np.empty(N_COEF, np.int64)
+    uu = np.empty(N_COEF)
+    idx_s = np.empty(N_VERT, np.int64)
+    wgt_s = np.empty(N_VERT)
+    idx_m = np.empty(N_VERT, np.int64)
+    wgt_m = np.empty(N_VERT)
+    idx_e = np.empty(N_VERT, np.int64)
+    wgt_e = np.empty(N_VERT)
 
     phi = phi0[c]
     p = dphi0[c]
     peak = abs(phi) if skip <= 0.0 else 0.0
     if row >= 0:
         history[row, 0] = phi
-    _corners(rel, c, 0, first, inv_step, n0, n1, n2, idx_s, wgt_s, 1.0, 0.0)
+    _corners(rel, c, 0, first, inv_step, dims, strides, idx_s, wgt_s, 1.0, 0.0, jj, uu)
     m_start = moment[c, 0] if has_moment else 0.0
     t_cap = math.nan
     is_capsized = abs(phi) > cap
@@ -135,8 +158,8 @@ def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1
     while n < n_steps[c] and not is_capsized:
         t = n * step
         t_end = (n + 1) * step
-        _corners(rel, c, n, first, inv_step, n0, n1, n2, idx_m, wgt_m, 0.5, 0.5)
-        _corners(rel, c, n + 1, first, inv_step, n0, n1, n2, idx_e, wgt_e, 1.0, 0.0)
+        _corners(rel, c, n, first, inv_step, dims, strides, idx_m, wgt_m, 0.5, 0.5, jj, uu)
+        _corners(rel, c, n + 1, first, inv_step, dims, strides, idx_e, wgt_e, 1.0, 0.0, jj, uu)
         if has_moment:
             m_end = moment[c, n + 1]
             m_mid = 0.5 * (m_start + m_end)
@@ -165,7 +188,7 @@ def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1
         peak, is_capsized, t_cap = _after_step(phi, phi_new, t, step, t_end, skip, cap, peak,
                                                t_cap)
         phi = phi_new
-        for k in range(8):
+        for k in range(N_VERT):
             idx_s[k] = idx_e[k]
             wgt_s[k] = wgt_e[k]
         m_start = m_end
@@ -180,12 +203,12 @@ def roll_hp_parallel(table, heel_step, first, step_c, table_index, inertia, mass
                      history_row, max_abs, capsized, time_capsize):
     """Batched heave-pitch-driven roll, ``prange`` over cases.
 
-    ``table`` float64[n_tab, n0, n1, n2, n_heel]: GZ [m] on the heel axis ``i * heel_step`` and
-    the coefficient axes ``first[d] + j * step_c[d]``. Per case (float64[n_case] unless said):
+    ``table`` float32 or float64[n_tab, n0, n1, n2, n3, n_heel]: GZ [m] on the heel axis
+    ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``. Per case (float64[n_case] unless said):
     table_index int64, inertia (with added) [kg m2], mass [kg], b1 [N m s], b2 [N m s2],
     b3 [N m s3], phi0 [rad], dphi0 [rad s-1], capsize_angle [rad], dt [s], n_steps int64,
-    t_skip [s], history_row int64 (-1 = none). ``rel`` float64[n_case, n_t, 3] (c0 [m], c1 [-],
-    c2 [m]) and ``moment`` [N m] float64[n_case, n_t] (or [0, 2] for none), sampled at dt, with
+    t_skip [s], history_row int64 (-1 = none). ``rel`` float64[n_case, n_t, 4] (c0 [m], c1 [-],
+    c2 [m], c3 [m]) and ``moment`` [N m] float64[n_case, n_t] (or [0, 2] for none), sampled at dt, with
     n_t > n_steps. ``history`` float64[n_record, max(n_steps) + 1], NaN-filled by the caller.
     """
     for c in prange(inertia.shape[0]):
@@ -211,11 +234,12 @@ def roll_hp_serial(table, heel_step, first, step_c, table_index, inertia, mass, 
 
 
 @njit(parallel=True, **_JIT)
-def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shape2, c0, c1, c2,
+def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, c0, c1, c2, c3,
                   out_n, out_v):
-    """``out_n[i, j0, j1, j2] = sum_s w_s S_xi,s`` and ``out_v = sum_s w_s A_s`` at heel node i
-    and levels ``h_eq[i, s] + c0[j0] + c1[j1] xi_s + c2[j2] shape2_s`` (linear in level, clipped:
-    beyond the table's level range the section values are constant)."""
+    """``out_n[i, j0, j1, j2, j3] = sum_s w_s S_xi,s`` and ``out_v = sum_s w_s A_s`` at heel
+    node i and levels ``h_eq[i, s] + c0[j0] + c1[j1] xi_s + c2[j2] shapes[0, s]
+    + c3[j3] shapes[1, s]`` (linear in level, clipped: beyond the table's level range the
+    section values are constant)."""
     n_heel = h_eq.shape[0]
     n_st = xi.shape[0]
     n_lev = sections.shape[2]
@@ -223,14 +247,16 @@ def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shape2, 
         for j0 in range(c0.shape[0]):
             for j1 in range(c1.shape[0]):
                 for j2 in range(c2.shape[0]):
-                    sn = 0.0
-                    sv = 0.0
-                    for s in range(n_st):
-                        lev = h_eq[i, s] + c0[j0] + c1[j1] * xi[s] + c2[j2] * shape2[s]
-                        j, v = _axis_weight(lev, lev_first, inv_lev_step, n_lev)
-                        a0 = sections[s, i, j, 0]
-                        x0 = sections[s, i, j, 1]
-                        sv += weights[s] * (a0 + v * (sections[s, i, j + 1, 0] - a0))
-                        sn += weights[s] * (x0 + v * (sections[s, i, j + 1, 1] - x0))
-                    out_n[i, j0, j1, j2] = sn
-                    out_v[i, j0, j1, j2] = sv
+                    for j3 in range(c3.shape[0]):
+                        sn = 0.0
+                        sv = 0.0
+                        for s in range(n_st):
+                            lev = (h_eq[i, s] + c0[j0] + c1[j1] * xi[s] + c2[j2] * shapes[0, s]
+                                   + c3[j3] * shapes[1, s])
+                            j, v = _axis_weight(lev, lev_first, inv_lev_step, n_lev)
+                            a0 = sections[s, i, j, 0]
+                            x0 = sections[s, i, j, 1]
+                            sv += weights[s] * (a0 + v * (sections[s, i, j + 1, 0] - a0))
+                            sn += weights[s] * (x0 + v * (sections[s, i, j + 1, 1] - x0))
+                        out_n[i, j0, j1, j2, j3] = sn
+                        out_v[i, j0, j1, j2, j3] = sv
