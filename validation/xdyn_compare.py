@@ -450,7 +450,43 @@ def project_runs(ship, rc, case, duration_s):
                            initial_roll_rad=math.radians(INITIAL_ROLL_DEG), model_kwargs=kw,
                            smith=smith, speed_coupling=coupling)
         _store(out, tag, r3)
+    if not case.get("old"):
+        t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s)
+        _store(out, "hp", {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
+                           "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
     return out
+
+
+def load_state(ship):
+    from polarguide.hydrostatics import resolve_loading
+
+    return resolve_loading(ship, LOADING)
+
+
+def hp_run(ship, st, rc, case, duration_s, dt_s=0.1):
+    """The cube's model ("hp", :mod:`polarguide.roll.hproll`) in the case's regular wave, with the
+    3-DOF's roll inertia and damping of the case (as xdyn): (time [s], roll [rad], heave [m],
+    pitch [rad]). Heave and pitch are its linear steady response (from t = 0)."""
+    from polarguide.heavepitch import regular_relative_series
+    from polarguide.roll.hproll import hproll_model, simulate_hproll
+
+    model = hproll_model(ship, LOADING, rc)
+    m3 = model_values(ship, st, rc, case)
+    t = dt_s * np.arange(int(round(duration_s / dt_s)) + 2)
+    series = regular_relative_series(model.heave_pitch, case["H_m"], case["length_m"],
+                                     case["U_m_s"], math.radians(case["heading_deg"]), t)
+    res = simulate_hproll(model.gz_table(m3.kg_m, m3.free_surface_correction_m), model,
+                          inertia=m3.i44_kg_m2 + m3.a44_kg_m2, mass=m3.mass_kg,
+                          capsize_angle=m3.capsize_angle_rad, dt=dt_s, duration=duration_s,
+                          rel=series[None, :, 2:], b1=m3.b1, b2=m3.b2, b3=m3.b3,
+                          phi_0=math.radians(INITIAL_ROLL_DEG), record=[0])
+    return res.history_time[0], res.history[0], series[:, 0], series[:, 1]
+
+
+def hp_steady(ship, st, rc, case, duration_s) -> float:
+    """Steady roll amplitude of the cube's model in a case. [deg]"""
+    t, roll, _, _ = hp_run(ship, st, rc, case, duration_s)
+    return steady_amplitude(t, roll)
 
 
 def _store(out, tag, r3):
@@ -526,14 +562,20 @@ def write_outputs(rows, info, a):
              "model's default), except '3-DOF+Smith, no speed term' (speed_coupling=False: the "
              "3-DOF+Smith as it was before the term). xdyn used the 3-DOF's masses, "
              "added masses and damping of each case (the old ones in the 'first-round' tables). "
-             "Heave and pitch: ranges over the second half of the run.", ""]
+             "Heave and pitch: ranges over the second half of the run. 'hp (cube)' = the cube's "
+             "model (polarguide.roll.hproll): roll on tables over the hull's position relative "
+             "to the surface, driven by linear heave and pitch (BEM added mass and damping at the "
+             "encounter frequency, Smith-corrected Froude-Krylov force, forward-speed terms "
+             "-(B33 + i we A33) U), with the 3-DOF's roll inertia and damping of the case.", ""]
     cols = [("Te_s", "Te [s]"), ("U_m_s", "U [m/s]"), ("xdyn_max_deg", "xdyn max"),
-            ("xdyn_steady_deg", "xdyn steady"), ("pg15_steady_deg", "1.5-DOF steady"),
+            ("xdyn_steady_deg", "xdyn steady"), ("hp_steady_deg", "hp (cube) steady"),
+            ("pg15_steady_deg", "1.5-DOF steady"),
             ("pg3_steady_deg", "3-DOF steady"), ("pg3old_steady_deg", "3-DOF old steady"),
             ("pg3smith_steady_deg", "3-DOF+Smith steady"),
             ("pg3smith0_steady_deg", "3-DOF+Smith, no speed term, steady"),
-            ("xdyn_heave_range_m", "xdyn heave [m]"), ("pg3_heave_range_m", "3-DOF heave [m]"),
-            ("xdyn_pitch_range_deg", "xdyn pitch [deg]"),
+            ("xdyn_heave_range_m", "xdyn heave [m]"), ("hp_heave_range_m", "hp heave [m]"),
+            ("pg3_heave_range_m", "3-DOF heave [m]"),
+            ("xdyn_pitch_range_deg", "xdyn pitch [deg]"), ("hp_pitch_range_deg", "hp pitch [deg]"),
             ("pg3_pitch_range_deg", "3-DOF pitch [deg]"),
             ("pg3smith_heave_range_m", "3-DOF+Smith heave [m]"),
             ("pg3smith_pitch_range_deg", "3-DOF+Smith pitch [deg]"),
@@ -552,7 +594,7 @@ def write_outputs(rows, info, a):
                 else f"{r[k]:.2f}" for k, _ in cols) + " |")
         te = [r["Te_s"] for r in rs]
         edges = {k: band_edges(te, [r.get(k, float("nan")) for r in rs])
-                 for k in ("xdyn_steady_deg", "pg15_steady_deg", "pg3_steady_deg",
+                 for k in ("xdyn_steady_deg", "hp_steady_deg", "pg15_steady_deg", "pg3_steady_deg",
                            "pg3old_steady_deg", "pg3smith_steady_deg", "pg3smith0_steady_deg")
                  if all(k in r for r in rs)}
         lines += ["", "Band edges (steady amplitude = 10 deg), Te [s]: " + "; ".join(
@@ -579,6 +621,7 @@ def plot(rows):
         rs = sorted(rs, key=lambda r: r["Te_s"])
         te = [r["Te_s"] for r in rs]
         for key, lab, sty in (("xdyn_steady_deg", "xdyn", "k-o"),
+                              ("hp_steady_deg", "hp (cube)", "C5-D"),
                               ("pg15_steady_deg", "1.5-DOF", "C0--s"),
                               ("pg3_steady_deg", "3-DOF (BEM)", "C1-^"),
                               ("pg3old_steady_deg", "3-DOF (old)", "C2:v"),

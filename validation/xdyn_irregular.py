@@ -74,10 +74,10 @@ WARMUP_S = 300.0
 #: Time step of the project's models and sample interval of their elevation series. [s]
 PROJECT_DT_S = 0.1
 #: The project's models run on the other phase sets.
-SPREAD_MODELS = ("pg15", "pg3smith")
+SPREAD_MODELS = ("pg15", "pg3smith", "hp")
 #: Labels of the series.
 LABELS = {"xdyn": "xdyn", "pg15": "1.5-DOF", "pg3": "3-DOF", "pg3smith": "3-DOF+Smith",
-          "pg3smith0": "3-DOF+Smith, no speed term"}
+          "pg3smith0": "3-DOF+Smith, no speed term", "hp": "hp (cube)"}
 
 
 def threedof_variants() -> dict:
@@ -95,7 +95,7 @@ def threedof_variants() -> dict:
 
 
 def models_run() -> tuple:
-    return ("pg15",) + tuple(threedof_variants())
+    return ("pg15",) + tuple(threedof_variants()) + ("hp",)
 #: Fixed NED points (x, y = 0) where xdyn writes its sea at t = 0, for the component check. [m]
 CHECK_X_M = (-500.0, 500.0, 21)
 
@@ -303,7 +303,7 @@ def project_inputs(ship, st, rc, case):
     lm = S.loading_model(ship, XC.LOADING)
     p = S.roll_parameters(ship, lm, m.gm_m, case["U_m_s"])
     tb = m.tables
-    return {"m": m, "lm": lm, "p": p,
+    return {"m": m, "lm": lm, "p": p, "ship": ship, "rc": rc,
             "xb_stations": tb.x_m - st.lcg_m,  # body x (forward from G) of the stations
             "xb_ref": tb.x_ref_m - st.lcg_m,   # the 1.5-DOF's effective-wave centre
             "kp": (2 * math.pi / case["tp_s"]) ** 2 / G, "lpp_m": ship.lpp_m}
@@ -331,6 +331,8 @@ def project_runs(case, inp, comp, t, x_track, models=None):
                               dur, PROJECT_DT_S, record=[0], parallel=False,
                               initial_roll_deg=XC.INITIAL_ROLL_DEG)
         out["pg15"] = {"time_s": res.history_time[0], "roll_rad": res.history[0]}
+    if "hp" in models:
+        out["hp"] = hp_run(case, inp, comp, t, x_track)
     need3 = {k: v for k, v in threedof_variants().items() if k in models}
     if need3:
         elev = elevation_up(comp, x_track, t, inp["xb_stations"])
@@ -341,6 +343,41 @@ def project_runs(case, inp, comp, t, x_track, models=None):
             out[key] = {"time_s": r.history_time[0], "roll_rad": r.history[0],
                         "heave_m": r.heave_history[0], "pitch_rad": r.pitch_history[0]}
     return out
+
+
+def hp_run(case, inp, comp, t, x_track):
+    """The cube's model ("hp") on xdyn's components along xdyn's track.
+
+    Each component's elevation at body offset xi from x_ref is Re(C(t) e^{-i q xi}) with
+    C(t) = conj(B) or B, B = -i a e^{i phase} e^{i (kc (x_track + x_ref - x_G) - omega t)},
+    whichever turns with e^{+i |we| t} (q = sign(we) kc); the relative-position series are then
+    Re(T C(t)) summed over the components, T from :func:`polarguide.heavepitch.transfer`.
+    """
+    from polarguide.heavepitch import transfer
+    from polarguide.roll.hproll import hproll_model, simulate_hproll
+
+    m = inp["m"]
+    model = hproll_model(inp["ship"], XC.LOADING, inp["rc"])
+    kc = comp["k"] * np.cos(comp["psi"])
+    u = case["U_m_s"]
+    we = comp["omega"] - kc * u
+    sign = np.where(we >= 0, 1.0, -1.0)
+    tf = transfer(model.heave_pitch, comp["k"], comp["psi"], np.abs(we), u, sign=sign)
+    shift = inp["xb_ref"]
+    b = (-1j * comp["a"] * np.exp(1j * comp["phase"]))[None, :] * np.exp(
+        1j * (np.outer(np.asarray(x_track, float) + shift, kc) - np.outer(t, comp["omega"])))
+    c = np.where(sign[None, :] > 0, np.conj(b), b)
+    series = np.real(c @ tf)  # (n_t, 6): z, theta, c0..c3
+    dur = float(t[-1])
+    res = simulate_hproll(model.gz_table(m.kg_m, m.free_surface_correction_m), model,
+                          inertia=m.i44_kg_m2 + m.a44_kg_m2, mass=m.mass_kg,
+                          capsize_angle=m.capsize_angle_rad, dt=PROJECT_DT_S, duration=dur,
+                          rel=np.ascontiguousarray(series[None, :, 2:]), b1=m.b1, b2=m.b2,
+                          b3=m.b3, phi_0=math.radians(XC.INITIAL_ROLL_DEG), record=[0],
+                          parallel=False)
+    return {"time_s": res.history_time[0], "roll_rad": res.history[0],
+            "heave_m": series[:res.history.shape[1], 0],
+            "pitch_rad": series[:res.history.shape[1], 1]}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -650,7 +687,7 @@ def plot(rows, series):
     fig, axes = plt.subplots(n, 3, figsize=(15, 3.3 * n), squeeze=False,
                              gridspec_kw={"width_ratios": [2.4, 1.1, 0.8]})
     colours = {"xdyn": ("k", 1.0), "pg15": ("C0", 0.7), "pg3": ("C2", 0.7),
-               "pg3smith": ("C3", 0.8), "pg3smith0": ("C1", 0.6)}
+               "pg3smith": ("C3", 0.8), "pg3smith0": ("C1", 0.6), "hp": ("C5", 0.9)}
     for (ax, az, ah), r in zip(axes, rows):
         ser = series[r["case"]]
         ref = ser.get("xdyn", ser["pg3smith"])

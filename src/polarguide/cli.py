@@ -179,8 +179,8 @@ def cmd_simulate(args):
         if args.hs is None or args.tp is None:
             raise InputError("irregular seas need both --hs and --tp", field="--hs/--tp",
                              value=[args.hs, args.tp])
-        if args.model not in ("1.5dof",):
-            raise InputError("irregular seas run with --model 1.5dof", field="--model",
+        if args.model not in ("1.5dof", "hp"):
+            raise InputError("irregular seas run with --model 1.5dof or hp", field="--model",
                              value=args.model)
         out = _irregular(ship, args, duration)
     elif sea[1]:
@@ -273,7 +273,7 @@ def _irregular(ship, args, duration):
                                 realizations=n, exposure_h=exposure_h, warmup_s=warmup,
                                 initial_roll_deg=phi0, seed=args.seed,
                                 thresholds_deg=exposure.DEFAULT_THRESHOLDS_DEG,
-                                confidence=conf, record=1)
+                                confidence=conf, record=1, model=args.model)
     out["max_roll_deg"] = out["most_probable_max_deg"]
     out["capsized"] = any(r["capsized"] for r in out["realizations"])
     caps = [r["time_to_capsize_s"] for r in out["realizations"] if r["capsized"]]
@@ -311,7 +311,8 @@ def _regular(ship, args, duration):
                                        args.speed_kn, args.heading_deg,
                                        wave_period_s=args.wave_period, duration_s=duration,
                                        **phi0)
-    raise InputError("unknown model (1dof, 1.5dof, 3dof)", field="--model", value=args.model)
+    raise InputError("regular waves run with --model 1dof, 1.5dof or 3dof (hp: irregular seas)",
+                     field="--model", value=args.model)
 
 
 def _degrees(out: dict) -> dict:
@@ -445,7 +446,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--swell-heading-deg", type=float,
                    help="second wave system: heading, signed -180..180, positive from "
                         "starboard [deg]")
-    r.add_argument("--model", default="1.5dof", choices=["1dof", "1.5dof", "3dof"])
+    r.add_argument("--model", default="1.5dof", choices=["1dof", "1.5dof", "3dof", "hp"],
+                   help="roll model; hp (the cube's: roll driven through linear dynamic heave "
+                        "and pitch) for irregular seas only")
     r.add_argument("--duration", type=float, help="simulated time [s]")
     r.add_argument("--out", help="time series file (.csv or .nc)")
     r.add_argument("--json", action="store_true")

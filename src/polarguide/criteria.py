@@ -31,10 +31,13 @@ Project choices and limits (not regulation text):
 * The C1 logic ``C_i = 0 if (GM_w > 0 and dGM/GM_w < R_PR) or V_PR > V_S`` is the physically
   consistent reading of the recalled text; the exact and/or wording is unverified. Level 2 is
   passed when C1 <= R_PR1 or C2 <= R_PR2.
-* The natural roll period uses the ship file's kxx plus the added inertia of
-  :func:`polarguide.damping.added_roll_inertia` (20 % of the dry inertia), and the damping is the
-  ship file's ``[damping]`` or the simplified Ikeda method at each speed (``b1 + b2 p|p|``
-  fitted over 2-40 deg); see :func:`roll_properties`.
+* The natural roll period uses the ship file's kxx plus the added inertia of the loading's
+  cached BEM coefficients at the natural roll frequency (:mod:`polarguide.hydrodynamics`; without
+  a valid cache, :func:`polarguide.damping.added_roll_inertia`: an assumed 20 % of the dry
+  inertia), and the damping is the ship file's ``[damping]`` or the simplified Ikeda method at
+  each speed (``b1 + b2 p|p|`` fitted over 2-40 deg) with its wave part from the same BEM
+  coefficients; as the roll models (:func:`polarguide.simulate.roll_parameters`); see
+  :func:`roll_properties`.
 * Hydrostatics in waves are Froude-Krylov (no Smith effect), balanced quasi-statically in sinkage
   and trim; in C2 each sea state is represented by one regular wave (the effective wave height,
   crest moving along the hull at the encounter rate), run to a steady state from 5 deg.
@@ -531,9 +534,20 @@ def _inertia_and_period(ship, state) -> tuple[float, float, float]:
                          field=f"loading {state.name!r}.gm", value=gm)
     kxx = ship.loading(state.name).kxx_m
     mass = state.displacement_t * 1000.0
-    a44 = float(DMP.added_roll_inertia(mass, kxx))
+    rad = _radiation(ship, state, mass, kxx)
+    a44 = float(DMP.added_roll_inertia(mass, kxx)) if rad is None else float(rad.a44_kg_m2)
     period = float(DMP.natural_roll_period(mass, gm, kxx, a44))
     return mass * kxx ** 2 + a44, period, a44
+
+
+def _radiation(ship, state, mass_kg, kxx_m):
+    """The loading's BEM roll radiation (added inertia, wave damping) at the state's GM, or None
+    without a valid cache (then the assumed 20 % added inertia and Ikeda's wave damping)."""
+    from .hydrodynamics import ship_roll_radiation
+
+    if not (math.isfinite(state.gm_m) and state.gm_m > 0):
+        return None
+    return ship_roll_radiation(ship, state.name, mass_kg, kxx_m, state.gm_m, state.kg_m)
 
 
 def natural_roll_period(ship, state) -> float:
@@ -568,11 +582,16 @@ def roll_properties(ship, state, speed_m_s: float = 0.0, *,
     from . import damping as DMP  # noqa: N812
 
     up = state.upright
+    mass = state.displacement_t * 1000.0
+    kxx = ship.loading(state.name).kxx_m
+    rad = _radiation(ship, state, mass, kxx)
     d = DMP.ship_roll_damping(
-        ship, mass_kg=state.displacement_t * 1000.0, kxx_m=ship.loading(state.name).kxx_m,
+        ship, mass_kg=mass, kxx_m=kxx,
         draft_m=up.draft_m, cb=state.volume_m3 / (ship.lpp_m * ship.breadth_m * up.draft_m),
         cm=midship_coefficient(ship, up.draft_m), gm_m=state.gm_m, kg_m=state.kg_m,
-        speed_m_s=speed_m_s, phi_a_rad=roll_amplitude_rad)
+        speed_m_s=speed_m_s, phi_a_rad=roll_amplitude_rad,
+        a44_kgm2=None if rad is None else rad.a44_kg_m2,
+        wave_b44_nms=None if rad is None else rad.b44_nms)
     return RollProperties(d.inertia_kgm2, d.natural_period_s, d.b1_nms, d.b2_nms2, d.b3_nms3,
                           d.zeta, d.source)
 

@@ -3,9 +3,9 @@
 The cube holds one wave system per sea state. Accident reports of container losses name a long
 swell under a modest wind sea, so the bridge can enter a second system and ask for an
 assessment *now*: :func:`assess_now` runs :func:`polarguide.simulate.simulate_statistics` (the
-cube's 1.5-DOF model, its exposure, its spreading and its confidence bounds) at the current
-course and speed and at the recommended alternatives, and classifies each point with the cube's
-zone rule (:func:`polarguide.zones.classify_probability` on the upper confidence bounds).
+cube's own roll model, named by its ``model`` attribute, its exposure, its spreading and its
+confidence bounds) at the current course and speed and at the recommended alternatives, and
+classifies each point with the cube's zone rule (:func:`polarguide.zones.classify_probability` on the upper confidence bounds).
 
 Every result says that it is a live simulation, how many realisations of how long, when it was
 made and for which inputs; the dashboard marks it out of date as soon as any input changes.
@@ -126,7 +126,7 @@ class LiveResult:
 def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds, *,
                realizations=DEFAULT_REALIZATIONS, exposure_h=None, spreading_s=math.inf,
                budget_s=DEFAULT_BUDGET_S, seed=1, signature=(), simulate=None,
-               clock=time.perf_counter) -> LiveResult:
+               clock=time.perf_counter, model="1.5dof") -> LiveResult:
     """Simulate the sea now at several courses and speeds and classify each by the zone rule.
 
     Parameters
@@ -157,6 +157,9 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
         Stored in the result.
     simulate : callable, optional
         Stand-in for :func:`polarguide.simulate.simulate_statistics` (tests).
+    model : {"1.5dof", "hp"}
+        Roll model: the cube's own (its ``model`` attribute), so that the live zones and the
+        cube's come from the same physics.
     clock : callable
         Time source. [s]
 
@@ -192,9 +195,10 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
         try:
             systems = [WaveSystem(float(h), float(t), signed_wave_heading_deg(course, d),
                                   spreading_s=spreading_s) for h, t, d in systems_true]
+            extra = {} if model == "1.5dof" else {"model": model}
             out = simulate(ship, loading, gm_m, systems, float(speed), realizations=int(
                 realizations), exposure_h=exp_h, seed=seed, thresholds_deg=angles,
-                confidence=thresholds.confidence)
+                confidence=thresholds.confidence, **extra)
         except InputError as exc:
             res.ok = False
             res.message = f"live assessment: {exc}"

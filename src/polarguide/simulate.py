@@ -446,7 +446,7 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
                         warmup_s: float | None = None, initial_roll_deg: float = 0.0,
                         seed: int = 1, thresholds_deg=(15.0, 25.0, 40.0),
                         confidence: float = 0.90, dt_s: float = DT_S,
-                        spectrum: str = "jonswap", record: int = 0):
+                        spectrum: str = "jonswap", record: int = 0, model: str = "1.5dof"):
     """Roll statistics over an exposure from independent realisations of a (multi-system) sea.
 
     Parameters
@@ -475,6 +475,9 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
         One-sided confidence of the Clopper-Pearson bounds. [-]
     record : int
         Realisations whose roll histories are returned (from the first). [-]
+    model : {"1.5dof", "hp"}
+        Roll model: the 1.5-DOF, or the cube's heave-pitch-driven model
+        (:mod:`polarguide.roll.hproll`; needs the loading's BEM coefficients).
 
     Returns
     -------
@@ -499,6 +502,9 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
         raise InputError("must be >= 0", field="speed_kn", value=speed_kn)
     if not (np.isfinite(initial_roll_deg) and abs(initial_roll_deg) < 60):
         raise InputError("must lie in -60..60", field="initial_roll_deg", value=initial_roll_deg)
+    roll_model = str(model)
+    if roll_model not in ("1.5dof", "hp"):
+        raise InputError("unknown model (1.5dof, hp)", field="model", value=model)
     n = int(realizations)
     warm = exposure.WARMUP_S if warmup_s is None else float(warmup_s)
     exposure_s = float(exposure_h) * 3600.0
@@ -508,16 +514,25 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
     u = speed_kn * KNOT
     p = roll_parameters(ship, model, gm, u)
     seeds = [[int(seed), r] for r in range(n)]
-    zeta_eff, slope = sea_drive(ship.lpp_m, ship.breadth_m, systems, u, seeds, duration, dt_s,
-                                spectrum)
     rec = list(range(min(int(record), n)))
-    res = run_irregular([model], [p] * n, np.zeros(n, np.int64), zeta_eff, slope, duration,
-                        dt_s, record=rec, initial_roll_deg=initial_roll_deg, warmup_s=warm)
+    if roll_model == "hp":
+        from .roll.hproll import hproll_model
+
+        hp = hproll_model(ship, loading)
+        rel, slope = hp_drive([hp], ship.lpp_m, ship.breadth_m, systems, u, seeds, duration,
+                              dt_s, spectrum)
+        res = run_irregular_hp(hp, model, [p] * n, rel[0], slope, duration, dt_s, record=rec,
+                               initial_roll_deg=initial_roll_deg, warmup_s=warm)
+    else:
+        zeta_eff, slope = sea_drive(ship.lpp_m, ship.breadth_m, systems, u, seeds, duration,
+                                    dt_s, spectrum)
+        res = run_irregular([model], [p] * n, np.zeros(n, np.int64), zeta_eff, slope, duration,
+                            dt_s, record=rec, initial_roll_deg=initial_roll_deg, warmup_s=warm)
     roll_deg = np.rad2deg(res.max_roll)
     cap_deg = np.rad2deg(p.capsize_angle_rad)
     st = exposure.summarise(roll_deg, res.capsized, thresholds_deg, confidence, cap_deg)
     out = {
-        "model": "1.5dof", "realizations": [
+        "model": roll_model, "realizations": [
             {"max_roll_deg": float(min(r, cap_deg) if c else r), "capsized": bool(c),
              "time_to_capsize_s": (float(t) if c else None)}
             for r, c, t in zip(roll_deg, res.capsized, res.time_to_capsize)],

@@ -723,7 +723,8 @@ class BridgeDashboard:
                 ship, i["loading"], i["gm_m"], systems, points, self.thresholds,
                 realizations=realizations or live.DEFAULT_REALIZATIONS,
                 spreading_s=live.cube_spreading_s(self.guide.attrs), budget_s=budget_s,
-                signature=sig, simulate=simulate)
+                signature=sig, simulate=simulate,
+                model=str(self.guide.attrs.get("model", "1.5dof")))
         except Exception as exc:  # the bridge must never see a traceback
             log.exception("live assessment failed")
             return live.LiveResult(ok=False, signature=sig, message=(

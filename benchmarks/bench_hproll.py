@@ -1,0 +1,141 @@
+"""Benchmark: the cube's heave-pitch-driven roll kernel ("hp") against its scipy reference.
+
+Cases: ``--cases`` (default 200) short-crested seas (cos-2s, s = 10) of the demo ship, full load,
+GM 1.5 m: Hs 7..11 m, Tp 12..15 s, headings 150..180 deg, 0..12 kn, 1800 s at dt = 0.5 s (the
+cube's step). The driving (relative-position series of the linear heave-pitch response, slope
+moment) comes from :func:`polarguide.simulate.hp_drive`, as in the cube; its time is printed but
+not counted. Roll inertia and damping: :func:`polarguide.simulate.roll_parameters` per speed.
+
+Timing: the kernel is compiled (or loaded from cache) by a warm-up call on two cases, then the
+batched call is timed, best of 3, all cores (``prange``); the serial kernel (one thread, as on a
+Dask worker) is timed too. The scipy reference (:mod:`polarguide.roll.reference_hproll`:
+solve_ivp DOP853 rtol 1e-10 per sample interval, numpy simplex interpolation) runs a seeded
+random subset of the cases over two processes within ``--scipy-budget-s``; its time is
+extrapolated to all cases. The last line is
+``speedup_vs_scipy=X case_steps_per_s=Y serial_case_steps_per_s=Z max_roll_diff_deg=D``
+(D: largest difference of max roll over the compared cases, clipped at the capsize angle).
+
+Run: ``python benchmarks/bench_hproll.py [--cases 200] [--scipy-budget-s 120]``. The figures
+depend on what else runs on the machine: the load average is printed first.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+DT = 0.5
+DURATION = 1800.0
+GM = 1.5
+LOADING = "full load"
+
+
+def setup(n_case: int, seed: int):
+    import polarguide
+    from polarguide.roll.hproll import hproll_model
+    from polarguide.seas import WaveSystem
+    from polarguide.simulate import hp_drive, loading_model, roll_parameters
+
+    ship = polarguide.load_ship("demo")
+    model = hproll_model(ship, LOADING)
+    lm = loading_model(ship, LOADING)
+    rng = np.random.default_rng(seed)
+    hs = rng.uniform(7, 11, n_case)
+    tp = rng.uniform(12, 15, n_case)
+    heading = rng.uniform(150, 180, n_case)
+    speed = rng.uniform(0, 12, n_case) * 0.514444
+    systems = [[WaveSystem(float(h), float(t), float(m), spreading_s=10)]
+               for h, t, m in zip(hs, tp, heading)]
+    t0 = time.perf_counter()
+    rel, slope = hp_drive([model], lm.lpp_m, lm.breadth_m, systems, speed,
+                          [[seed, i] for i in range(n_case)], DURATION, DT)
+    drive_s = time.perf_counter() - t0
+    params = [roll_parameters(ship, lm, GM, float(v)) for v in speed]
+    return ship, model, lm, params, rel[0], slope, drive_s
+
+
+def run_numba(model, lm, params, rel, slope, parallel):
+    from polarguide.simulate import run_irregular_hp
+
+    return run_irregular_hp(model, lm, params, rel, slope, DURATION, DT, parallel=parallel,
+                            initial_roll_deg=1.0)
+
+
+_SHARED = {}
+
+
+def _init(seed, n_case):
+    _SHARED["setup"] = setup(n_case, seed)
+
+
+def _reference_case(c):
+    from polarguide.roll.reference_hproll import reference_hproll
+    from polarguide.simulate import _slope_coefficient
+    from polarguide.constants import G
+
+    ship, model, lm, params, rel, slope, _ = _SHARED["setup"]
+    p = params[c]
+    fsc = lm.free_surface_correction_m
+    table = model.gz_table(p.kg_eff_m - fsc, fsc)
+    moment = p.mass_kg * G * p.gm_m * _slope_coefficient(lm, p.kg_eff_m) * slope[c]
+    t0 = time.perf_counter()
+    peak, capsized, _ = reference_hproll(
+        table, model.first, model.step, model.heel_step_rad, inertia=p.inertia_kg_m2,
+        mass=p.mass_kg, b1=p.b1, b2=p.b2, b3=p.b3, phi_0=np.radians(1.0), phi_dot_0=0.0, dt=DT,
+        duration=DURATION, rel=rel[c], moment=moment, capsize_angle=p.capsize_angle_rad)
+    return c, min(peak, p.capsize_angle_rad), time.perf_counter() - t0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", type=int, default=200)
+    ap.add_argument("--scipy-budget-s", type=float, default=120.0)
+    ap.add_argument("--seed", type=int, default=2026)
+    a = ap.parse_args()
+    print(f"load average {os.getloadavg()}", flush=True)
+    ship, model, lm, params, rel, slope, drive_s = setup(a.cases, a.seed)
+    n_steps = int(round(DURATION / DT))
+    print(f"{a.cases} cases x {n_steps} steps; driving synthesis {drive_s:.2f} s (not counted)")
+    run_numba(model, lm, params[:2], rel[:2], slope[:2], True)
+    run_numba(model, lm, params[:2], rel[:2], slope[:2], False)
+    times = {}
+    for parallel in (True, False):
+        best = np.inf
+        for _ in range(3 if parallel else 1):
+            t0 = time.perf_counter()
+            res = run_numba(model, lm, params, rel, slope, parallel)
+            best = min(best, time.perf_counter() - t0)
+        times[parallel] = best
+    numba_s = times[True]
+    cs = a.cases * n_steps / numba_s
+    cs_serial = a.cases * n_steps / times[False]
+    print(f"numba: {numba_s:.3f} s all cores, {times[False]:.3f} s one thread")
+    order = np.random.default_rng(a.seed).permutation(a.cases)
+    done, spent = [], 0.0
+    t_wall = time.perf_counter()
+    with ProcessPoolExecutor(2, initializer=_init, initargs=(a.seed, a.cases)) as ex:
+        futs = [ex.submit(_reference_case, int(c)) for c in order]
+        for f in futs:
+            c, peak, el = f.result()
+            done.append((c, peak))
+            spent += el
+            if len(done) >= 20 and time.perf_counter() - t_wall > a.scipy_budget_s:
+                for g in futs:
+                    g.cancel()
+                break
+    wall = time.perf_counter() - t_wall
+    scipy_all = wall * a.cases / len(done)
+    cap = np.array([p.capsize_angle_rad for p in params])
+    diff = max(abs(min(res.max_roll[c], cap[c]) - peak) for c, peak in done)
+    print(f"scipy reference: {len(done)} cases in {wall:.1f} s on 2 processes"
+          + ("" if len(done) == a.cases else f", extrapolated to {scipy_all:.0f} s for all"))
+    print(f"speedup_vs_scipy={scipy_all / numba_s:.0f} case_steps_per_s={cs:.3g} "
+          f"serial_case_steps_per_s={cs_serial:.3g} max_roll_diff_deg={np.degrees(diff):.3f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,107 @@
+"""Linear heave and pitch, and the relative-level fit (polarguide.heavepitch).
+
+Independent checks: closed-form limits (long-wave heave and pitch follow the wave; a rigid
+motion lies in the span of the fit), the exact sums against their table, and the forward-speed
+terms against their definition. Figures measured when written (demo ship, full load, BEM cache of
+the repository): long-wave (lambda 100 km) head-sea heave and pitch within 0.5 % of the wave's;
+the tabulated wave integrals within 0.8 % of the exact sums (20,000 random components).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import polarguide
+from polarguide import heavepitch as HP
+from polarguide.hydrodynamics import cached_coefficients
+from polarguide.roll.threedof import build_model
+
+
+@pytest.fixture(scope="module")
+def hp():
+    ship = polarguide.load_ship("demo")
+    rc = cached_coefficients(ship, "full load")
+    return HP.heave_pitch_model(build_model(ship, "full load", radiation=rc), rc, ship.lpp_m)
+
+
+def test_long_waves_lift_and_tilt_the_ship_with_the_surface(hp):
+    """k -> 0: the response is quasi-static, z = a and theta = the wave slope k a (closed form);
+    the relative position then vanishes."""
+    k = 2 * math.pi / 100000.0
+    tf = HP.transfer(hp, [k], [math.pi], [math.sqrt(9.81 * k)], 0.0, exact=True)[0]
+    assert abs(tf[0]) == pytest.approx(1.0, abs=0.005)
+    assert abs(tf[1]) / k == pytest.approx(1.0, abs=0.005)
+    assert abs(tf[2]) < 0.005 and abs(tf[3]) < 0.05 * k and np.all(np.abs(tf[4:]) < 0.005)
+
+
+def test_a_rigid_motion_is_fitted_exactly(hp):
+    """The fit of -z + (x_G - x) theta returns c0 = -z + (x_G - x_ref) theta, c1 = -theta."""
+    z, th = 0.7, 0.013
+    level = -z + (hp.x_g_m - hp.x_m) * th
+    c = hp.projection @ level
+    np.testing.assert_allclose(c, [-z + (hp.x_g_m - hp.x_ref_m) * th, -th, 0, 0], atol=1e-12)
+
+
+def test_a_wave_of_ship_length_is_in_the_span_of_the_fit(hp):
+    xi = hp.x_m - hp.x_ref_m
+    k = 2 * math.pi / hp.lpp_m
+    level = 2.0 * np.cos(k * xi - 0.3)
+    np.testing.assert_allclose(hp.shapes() @ (hp.projection @ level), level, atol=1e-9)
+
+
+def test_tabulated_wave_integrals_match_the_exact_sums(hp):
+    rng = np.random.default_rng(1)
+    om = rng.uniform(0.25, 2.0, 20000)
+    k = om ** 2 / 9.81
+    mu = rng.uniform(0, 2 * np.pi, om.size)
+    u = rng.uniform(0, 10, om.size)
+    wes = om - k * u * np.cos(mu)
+    a = HP.transfer(hp, k, mu, np.abs(wes), u, sign=np.sign(wes))
+    b = HP.transfer(hp, k, mu, np.abs(wes), u, sign=np.sign(wes), exact=True)
+    err = np.abs(a - b).max(axis=0) / np.abs(b).max(axis=0)
+    assert np.all(err < 0.012), err
+
+
+def test_speed_terms_follow_their_definition(hp):
+    """The heave row, pitch column gains -(B33 + i we A33) U: solve the 2x2 system by hand."""
+    k = 2 * math.pi / 262.0
+    om = math.sqrt(9.81 * k)
+    u = 5.0
+    we = om + k * u
+    on = HP.transfer(hp, [k], [math.pi], [we], u, exact=True)[0]
+    off = HP.transfer(hp, [k], [math.pi], [we], u, exact=True, speed_coupling=False)[0]
+    a33, b33, a55, b55 = (float(v) for v in hp.coefficients_at(we))
+    f = HP._wave_integrals(hp, np.array([k]), np.array([-k]), np.array([0.0]))[0]
+    m = np.array([[-we ** 2 * (hp.mass_kg + a33) + 1j * we * b33 + hp.c33,
+                   hp.c35 - (b33 + 1j * we * a33) * u],
+                  [hp.c35, -we ** 2 * (hp.i55_kg_m2 + a55) + 1j * we * b55 + hp.c55]])
+    np.testing.assert_allclose(on[:2], np.linalg.solve(m, f[:2]), rtol=1e-10)
+    assert abs(on[0] - off[0]) > 0.05 * abs(off[0])  # the terms matter at 5 m/s
+    at_rest = HP.transfer(hp, [k], [math.pi], [om], 0.0, exact=True)[0]
+    at_rest_off = HP.transfer(hp, [k], [math.pi], [om], 0.0, exact=True, speed_coupling=False)[0]
+    np.testing.assert_array_equal(at_rest, at_rest_off)
+
+
+def test_component_sea_series_are_the_sum_of_their_components(hp):
+    """The FFT synthesis of a 3-component sea equals the direct sum of cosines (one case)."""
+    from polarguide.seas import ComponentSea
+
+    k = np.array([0.02, 0.03, 0.05])
+    om = np.sqrt(9.81 * k)
+    sea = ComponentSea(case=np.zeros(3, np.int64), omega=om, k=k, amplitude=np.array([1.0, 0.5, 0.3]),
+                       phase=np.array([0.1, 1.0, 2.0]), mu=np.array([math.pi, 2.8, 3.0]),
+                       system=np.zeros(3, np.int64), n_case=1, dt_s=0.5, n_t=400, n_fft=4096,
+                       speed_m_s=np.array([3.0]))
+    series = HP.relative_series(hp, sea)[0]
+    we = sea.omega_e_signed
+    sg = np.sign(we)
+    tf = HP.transfer(hp, k, sea.mu, np.abs(we), 3.0, sign=sg)
+    t = sea.time_s
+    # each component's elevation factor a e^{-i s eps} e^{i |we| t}; bins round |we| to the grid
+    w_bin = np.rint(np.abs(we) / sea.d_omega_e) * sea.d_omega_e
+    direct = sum(np.real(tf[j, 2:][None, :] * sea.amplitude[j] * np.exp(-1j * sg[j] * sea.phase[j])
+                         * np.exp(1j * w_bin[j] * t)[:, None]) for j in range(3))
+    np.testing.assert_allclose(series, direct, atol=1e-9)

@@ -1,0 +1,167 @@
+"""Roll driven through dynamic heave and pitch, the cube's "hp" model (polarguide.roll.hproll).
+
+Which checks are independent and which are regression:
+
+* calm water: the table at c = 0 against the 1.5-DOF's KN from the hydrostatics' own balance
+  (independent route: free-floating equilibrium per heel);
+* the table against the direct strip sums of the sectional table at 300 random off-node points
+  (|c0| < 4 m, |c1| < 0.06, |c2|, |c3| < 5 m; independent of the tabulation; the bounds are the
+  measured interpolation error with a margin, regression figures: at 2, 10, 20, 40 deg heel
+  rms 0.002, 0.009, 0.012, 0.014 m, max 0.014, 0.064, 0.029, 0.038 m, rms 1-1.4 % of the GZ range
+  it spans; multilinear interpolation would be about 20 % closer at 3 times the reads);
+* the numba kernel against the scipy reference (:mod:`polarguide.roll.reference_hproll`, an
+  independent implementation of the same equation and interpolation) and parallel = serial;
+* xdyn (another code, 6-DOF, nonlinear Froude-Krylov on the hull mesh) in regular head waves of
+  length Lpp, H 8 m: the band of parametric roll within 0.3 s of xdyn's and the steady amplitude
+  within 25 % inside it (the issue's goal). Measured when written: band [9.61, 12.04] s against
+  xdyn's [9.43, 12.14] s; amplitude -6 % .. +11 % at Te 9.75-12 s.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+import pytest
+
+import polarguide
+from polarguide import hydrostatics as H
+from polarguide.roll import hproll
+from polarguide.roll.reference_hproll import reference_hproll, simplex_gz
+from polarguide.roll.threedof import section_tables
+from polarguide.heavepitch import fit_shapes
+
+from conftest import REPO, SHARED
+
+
+@pytest.fixture(scope="module")
+def ship():
+    return polarguide.load_ship("demo")
+
+
+@pytest.fixture(scope="module")
+def model(ship):
+    return hproll.hproll_model(ship, "full load")
+
+
+def test_calm_water_table_is_the_calm_gz_curve(ship, model):
+    from polarguide.simulate import loading_model
+
+    lm = loading_model(ship, "full load")
+    zero = tuple(int(np.argmin(np.abs(model.axis(d)))) for d in range(4))
+    assert all(abs(model.axis(d)[zero[d]]) < 1e-9 for d in range(4))
+    kn = model.moment_table[zero]
+    ja = int(np.argmin(np.abs(lm.amp_axis_m)))
+    ref = np.interp(model.heel_axis_rad, lm.heel_axis_rad, lm.kn_effective[:, ja])
+    np.testing.assert_allclose(kn, ref, atol=3e-3)
+    np.testing.assert_allclose(model.volume_table[zero], 1.0, atol=3e-4)
+
+
+def _direct_gz(ship, model, kg, c, heel_index):
+    """GZ from the sectional table summed over the stations at the fitted levels."""
+    tabs = section_tables(ship.hull)
+    st = H.resolve_loading(ship, "full load")
+    heel = model.heel_axis_rad[heel_index]
+    eq = H.balance(ship.hull, st.volume_m3, st.lcg_m, heel, x_ref_m=tabs.x_ref_m)
+    xi = tabs.x_m - tabs.x_ref_m
+    lev = (eq.level_m - xi * eq.tan_trim)[None, :] + c @ fit_shapes(xi, ship.lpp_m).T
+    i = int(round(heel / tabs.heel_step_rad))
+    y = np.clip((lev - tabs.level_first_m) / tabs.level_step_m, 0, tabs.n_level - 1.000001)
+    j = y.astype(int)
+    v = y - j
+    s = np.arange(xi.size)[None, :]
+    area = tabs.table[s, i, j, 0] * (1 - v) + tabs.table[s, i, j + 1, 0] * v
+    s_xi = tabs.table[s, i, j, 1] * (1 - v) + tabs.table[s, i, j + 1, 1] * v
+    w = tabs.weights_m
+    return ((s_xi * w).sum(1) - kg * math.sin(heel) * (area * w).sum(1)) / st.volume_m3
+
+
+def test_table_matches_the_strip_sums_between_its_nodes(ship, model):
+    kg = H.resolve_loading(ship, "full load").kg_m
+    gz = model.gz_table(kg)
+    rng = np.random.default_rng(3)
+    n = 300
+    c = np.column_stack([rng.uniform(-4, 4, n), rng.uniform(-0.06, 0.06, n),
+                         rng.uniform(-5, 5, n), rng.uniform(-5, 5, n)])
+    for heel_index in (1, 5, 10, 20):
+        direct = _direct_gz(ship, model, kg, c, heel_index)
+        table = simplex_gz(gz, model.first, model.step, model.heel_step_rad, c,
+                           np.full(n, model.heel_axis_rad[heel_index]))
+        err = table - direct
+        assert np.max(np.abs(err)) < 0.08 and np.sqrt(np.mean(err ** 2)) < 0.02, heel_index
+        # the tabulation error is a small part of the GZ variation it resolves
+        assert np.sqrt(np.mean(err ** 2)) < 0.03 * np.ptp(direct)
+
+
+def _drive(n, n_t, dt, seed=0):
+    rng = np.random.default_rng(seed)
+    t = dt * np.arange(n_t)
+    rel = np.empty((n, n_t, 4))
+    for d, amp in enumerate((3.0, 0.04, 4.0, 3.0)):
+        ph = rng.uniform(0, 2 * np.pi, (n, 1))
+        rel[:, :, d] = amp * np.sin(0.45 * t[None, :] + ph) * (1 + 0.2 * np.sin(0.05 * t))[None]
+    moment = 2e8 * np.sin(0.23 * t)[None, :] * rng.uniform(0, 1, (n, 1))
+    return rel, moment
+
+
+def test_kernel_matches_the_scipy_reference(ship, model):
+    kg = H.resolve_loading(ship, "full load").kg_m
+    gz = model.gz_table(kg)
+    dt, dur = 0.1, 60.0
+    rel, moment = _drive(2, int(dur / dt) + 2, dt)
+    kw = dict(inertia=2.2e10, mass=7.7e7, b1=2e9, b2=1e9, b3=0.0)
+    res = hproll.simulate_hproll(gz, model, capsize_angle=1.2, dt=dt, duration=dur, rel=rel,
+                                 moment=moment, phi_0=0.05, record=[0, 1], **kw)
+    for c in range(2):
+        peak, capsized, hist = reference_hproll(gz, model.first, model.step,
+                                                model.heel_step_rad, phi_0=0.05, phi_dot_0=0.0,
+                                                dt=dt, duration=dur, rel=rel[c],
+                                                moment=moment[c], capsize_angle=1.2, **kw)
+        assert not capsized and not res.capsized[c]
+        assert abs(res.max_roll[c] - peak) < math.radians(1e-3)
+        np.testing.assert_allclose(res.history[c], hist, atol=math.radians(2e-3))
+    assert np.ptp(np.degrees(res.history)) > 4.0  # the roll swings through the table
+
+
+def test_parallel_equals_serial_bit_for_bit(ship, model):
+    kg = H.resolve_loading(ship, "full load").kg_m
+    rel, moment = _drive(6, 2002, 0.5, seed=4)
+    kw = dict(inertia=2.2e10, mass=7.7e7, capsize_angle=1.2, dt=0.5, duration=1000.0, rel=rel,
+              moment=moment, b1=1e9, phi_0=0.02)
+    a = hproll.simulate_hproll(model.gz_table(kg), model, parallel=True, **kw)
+    b = hproll.simulate_hproll(model.gz_table(kg), model, parallel=False, **kw)
+    np.testing.assert_array_equal(a.max_roll, b.max_roll)
+
+
+def test_bad_series_shape_is_refused(model):
+    from polarguide.errors import InputError
+
+    with pytest.raises(InputError, match="rel"):
+        hproll.simulate_hproll(model.gz_table(15.0), model, inertia=1e10, mass=1e7,
+                               capsize_angle=1.0, dt=0.5, duration=10.0, rel=np.zeros((1, 30, 3)))
+
+
+@pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
+                    reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
+def test_band_of_parametric_roll_against_xdyn():
+    """Independent: xdyn's cached steady amplitudes (validation/results/xdyn_compare.csv)."""
+    import csv
+
+    sys.path.insert(0, str(REPO / "validation"))
+    import xdyn_compare as X
+
+    ship, st, rc = X.load()
+    rows = {r["case"]: r for r in csv.DictReader(open(X.RESULTS / "xdyn_compare.csv"))}
+    te, ours, theirs = [], [], []
+    for case in X.cases(ship, ["head8"]):
+        te.append(case["Te_s"])
+        ours.append(X.hp_steady(ship, st, rc, case, 900.0))
+        theirs.append(float(rows[case["case"]]["xdyn_steady_deg"]))
+    ours, theirs = np.array(ours), np.array(theirs)
+    e_ours, e_xdyn = X.band_edges(te, ours), X.band_edges(te, theirs)
+    assert len(e_ours) == len(e_xdyn) == 2, (e_ours, e_xdyn)
+    assert np.all(np.abs(np.array(e_ours) - np.array(e_xdyn)) <= 0.3), (e_ours, e_xdyn)
+    inside = (np.array(te) >= 9.75) & (np.array(te) <= 12.0)
+    ratio = ours[inside] / theirs[inside]
+    assert np.all(np.abs(ratio - 1) <= 0.25), ratio
