@@ -129,11 +129,25 @@ def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
     -------
     HpRollModel
     """
-    return _cached_model(ship, loading_name, radiation)
+    # keyed by the ship file's content, not the Ship object: callers that load the ship again
+    # (the dashboard's live assessment, the CLI) find the tables already built
+    key = (str(getattr(ship, "path", None)), getattr(ship, "sha256", id(ship)), loading_name,
+           radiation if isinstance(radiation, str) or radiation is None else id(radiation))
+    model = _MODELS.get(key)
+    if model is None:
+        model = _build_model(ship, loading_name, radiation)
+        if len(_MODELS) >= _MODELS_MAX:
+            _MODELS.pop(next(iter(_MODELS)))
+        _MODELS[key] = model
+    return model
 
 
-@functools.lru_cache(maxsize=8)
-def _cached_model(ship, loading_name, radiation):
+#: Built models of this process (each about 200 MB of tables), oldest dropped first.
+_MODELS: dict = {}
+_MODELS_MAX = 4
+
+
+def _build_model(ship, loading_name, radiation):
     from .. import hydrostatics as H
     from ..heavepitch import fit_shapes, heave_pitch_model
     from .threedof import _radiation, build_model, section_tables
