@@ -10,10 +10,12 @@ Timing: the kernel is compiled (or loaded from cache) by a warm-up call on two c
 batched call is timed, best of 3, all cores (``prange``); the serial kernel (one thread, as on a
 Dask worker) is timed too. The scipy reference (:mod:`polarguide.roll.reference_hproll`:
 solve_ivp DOP853 rtol 1e-10 per sample interval, numpy simplex interpolation) runs a seeded
-random subset of the cases over two processes within ``--scipy-budget-s``; its time is
+random subset of the cases (at least 4; each takes about 100 s) over two processes within
+``--scipy-budget-s``; its time is
 extrapolated to all cases. The last line is
 ``speedup_vs_scipy=X case_steps_per_s=Y serial_case_steps_per_s=Z max_roll_diff_deg=D``
-(D: largest difference of max roll over the compared cases, clipped at the capsize angle).
+(D: largest difference of max roll over the compared cases, clipped at the capsize angle; Y and Z
+count the RK4 steps actually integrated, a capsized case stopping at its capsize).
 
 Run: ``python benchmarks/bench_hproll.py [--cases 200] [--scipy-budget-s 120]``. The figures
 depend on what else runs on the machine: the load average is printed first.
@@ -22,6 +24,7 @@ depend on what else runs on the machine: the load average is printed first.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -111,19 +114,26 @@ def main():
             best = min(best, time.perf_counter() - t0)
         times[parallel] = best
     numba_s = times[True]
-    cs = a.cases * n_steps / numba_s
-    cs_serial = a.cases * n_steps / times[False]
+    # integrated steps only: a capsized case stops at its capsize
+    steps = np.where(res.capsized, np.ceil(np.nan_to_num(res.time_to_capsize) / DT), n_steps)
+    done_steps = float(np.sum(np.minimum(steps, n_steps)))
+    print(f"integrated steps {done_steps:.0f} of {a.cases * n_steps} "
+          f"({int(res.capsized.sum())} capsized)")
+    cs = done_steps / numba_s
+    cs_serial = done_steps / times[False]
     print(f"numba: {numba_s:.3f} s all cores, {times[False]:.3f} s one thread")
     order = np.random.default_rng(a.seed).permutation(a.cases)
     done, spent = [], 0.0
     t_wall = time.perf_counter()
-    with ProcessPoolExecutor(2, initializer=_init, initargs=(a.seed, a.cases)) as ex:
+    # spawn: the numba threading layer of this process must not be forked
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_init, initargs=(a.seed, a.cases)) as ex:
         futs = [ex.submit(_reference_case, int(c)) for c in order]
         for f in futs:
             c, peak, el = f.result()
             done.append((c, peak))
             spent += el
-            if len(done) >= 20 and time.perf_counter() - t_wall > a.scipy_budget_s:
+            if len(done) >= 4 and time.perf_counter() - t_wall > a.scipy_budget_s:
                 for g in futs:
                     g.cancel()
                 break
