@@ -26,9 +26,10 @@ class FakeSim:
         self.delay_s = delay_s
 
     def __call__(self, ship, loading, gm_m, systems, speed_kn, *, realizations, exposure_h,
-                 seed, thresholds_deg, confidence):
+                 seed, thresholds_deg, confidence, model="1.5dof"):
         self.calls.append({"systems": systems, "speed_kn": speed_kn, "n": realizations,
-                           "exposure_h": exposure_h, "thresholds": thresholds_deg})
+                           "exposure_h": exposure_h, "thresholds": thresholds_deg,
+                           "model": model})
         if self.delay_s:
             time.sleep(self.delay_s)
         mu = abs(systems[0].heading_deg)
@@ -107,6 +108,8 @@ def test_dashboard_live_assessment_and_staleness(dash):
     assert res.ok and res.points[0].label == "own ship"
     assert len(res.points) == 1 + min(len(dash.advice.options), 4)
     assert len(sim.calls[0]["systems"]) == 2
+    # the live zones come from the cube's own model (the demo cube's: "hp")
+    assert {c["model"] for c in sim.calls} == {dash.guide.attrs["model"]} == {"hp"}
     dash.show_live(res)
     html = str(dash.live_result.object)
     assert "data-live='done'" in html and "LIVE ASSESSMENT" in html and "zone (live)" in html
