@@ -80,12 +80,14 @@ def test_simulate_statistics_bad_input(capsys, extra, needle):
 
 
 def test_simulate_with_the_cube_model(capsys):
-    """`--model hp` (the cube's model) in irregular seas; regular waves refuse it by name."""
+    """`--model hp` (the cube's model) in irregular seas and in regular waves."""
     code, out, err = run(capsys, *BASE[:7], "5", *BASE[8:], "--realizations", "3",
                          "--exposure-h", "0.25", "--model", "hp", "--json")
     assert code == 0, err
     d = json.loads(out)
     assert d["model"] == "hp" and len(d["realizations"]) == 3
     code, out, err = run(capsys, *BASE[:10], "--wave-height", "8", "--wave-period", "12",
-                         "--model", "hp")
-    assert code == 2 and "--model" in err and "hp" in err and "Traceback" not in err
+                         "--model", "hp", "--duration", "300", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["model"] == "hp" and d["max_roll_deg"] >= 0 and "BEM" in d["radiation"]

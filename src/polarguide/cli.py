@@ -311,8 +311,13 @@ def _regular(ship, args, duration):
                                        args.speed_kn, args.heading_deg,
                                        wave_period_s=args.wave_period, duration_s=duration,
                                        **phi0)
-    raise InputError("regular waves run with --model 1dof, 1.5dof or 3dof (hp: irregular seas)",
-                     field="--model", value=args.model)
+    if args.model == "hp":
+        return S.simulate_regular_hp(ship, args.loading, args.gm, args.wave_height,
+                                     args.speed_kn, args.heading_deg,
+                                     wave_period_s=args.wave_period, duration_s=duration,
+                                     **phi0)
+    raise InputError("unknown model (1dof, 1.5dof, 3dof, hp)", field="--model",
+                     value=args.model)
 
 
 def _degrees(out: dict) -> dict:
@@ -447,8 +452,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="second wave system: heading, signed -180..180, positive from "
                         "starboard [deg]")
     r.add_argument("--model", default="1.5dof", choices=["1dof", "1.5dof", "3dof", "hp"],
-                   help="roll model; hp (the cube's: roll driven through linear dynamic heave "
-                        "and pitch) for irregular seas only")
+                   help="roll model; hp is the cube's: roll driven through linear dynamic heave "
+                        "and pitch")
     r.add_argument("--duration", type=float, help="simulated time [s]")
     r.add_argument("--out", help="time series file (.csv or .nc)")
     r.add_argument("--json", action="store_true")

@@ -188,9 +188,6 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
     """
     from .roll.threedof import rest_levels, sections_at
 
-    if rc is None:
-        raise InputError("the heave-pitch model needs the loading's BEM coefficients "
-                         "(polarguide hydro compute)", field="radiation", value=model3.loading)
     t = model3.tables
     x, w, b = t.x_m, t.weights_m, np.asarray(model3.waterline_breadth_m, float)
     rho_g = model3.rho_kg_m3 * G
@@ -204,8 +201,14 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
     ks = np.arange(0.0, SMITH_K_MAX + SMITH_K_STEP / 2, SMITH_K_STEP)
     depth = np.asarray(model3.bottom_depth_m, float)
     smith = np.mean(np.exp(-ks[:, None, None] * depth[None]), axis=2)
-    om = np.asarray(rc.omega, float)
-    curve = lambda kind, i: np.array([getattr(rc, kind)(i, i, o) for o in om])  # noqa: E731
+    if rc is None:  # the 3-DOF's assumed values (half-circle strips, assumed damping), constant
+        om = np.array([0.0, 1e3])
+        const = {("added_mass", "heave"): model3.a33_kg, ("damping", "heave"): model3.b33,
+                 ("added_mass", "pitch"): model3.a55_kg_m2, ("damping", "pitch"): model3.b55}
+        curve = lambda kind, i: np.full(2, const[(kind, i)])  # noqa: E731
+    else:
+        om = np.asarray(rc.omega, float)
+        curve = lambda kind, i: np.array([getattr(rc, kind)(i, i, o) for o in om])  # noqa: E731
     xi = x - t.x_ref_m
     lpp = float(lpp_m)
     phi = fit_shapes(xi, lpp)
@@ -219,7 +222,10 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
                       a33=curve("added_mass", "heave"), b33=curve("damping", "heave"),
                       a55=curve("added_mass", "pitch"), b55=curve("damping", "pitch"),
                       projection=projection,
-                      source=f"BEM ({rc.attrs.get('source', 'capytaine')}), Smith FK")
+                      source=(f"BEM ({rc.attrs.get('source', 'capytaine')}), Smith FK"
+                              if rc is not None else "ASSUMED heave/pitch added mass and "
+                              "damping (no valid BEM cache beside the ship file; "
+                              "python -m polarguide.hydrodynamics SHIP), Smith FK"))
     q = np.arange(-Q_MAX, Q_MAX + Q_STEP / 2, Q_STEP)
     ky = np.arange(0.0, KY_MAX + KY_STEP / 2, KY_STEP)
     qq, yy = np.meshgrid(q, ky, indexing="ij")

@@ -617,6 +617,51 @@ def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: floa
     }
 
 
+def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: float,
+                        speed_kn: float, heading_deg: float, *, wave_length_m=None,
+                        wave_period_s=None, duration_s: float = 1800.0, dt_s: float = 0.1,
+                        initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG):
+    """The cube's "hp" model in a regular wave (steady linear heave and pitch from t = 0).
+
+    Same inputs and outputs as :func:`simulate_regular`, plus ``heave_m``, ``pitch_deg`` (the
+    linear response) and ``radiation`` (where the heave/pitch coefficients came from).
+    """
+    from .heavepitch import regular_relative_series
+    from .roll.hproll import hproll_model, simulate_hproll
+
+    model = loading_model(ship, loading)
+    gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
+    u = speed_kn * KNOT
+    mu = np.deg2rad(heading_deg)
+    wave = waves.regular_wave(wave_height_m, u, mu, length_m=wave_length_m,
+                              period_s=wave_period_s)
+    p = roll_parameters(ship, model, gm, u)
+    hp = hproll_model(ship, loading)
+    t = np.arange(int(round(duration_s / dt_s)) + 2) * dt_s
+    series = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t)
+    moment = model.mass_kg * G * gm * _slope_coefficient(model, p.kg_eff_m) * wave.k * 0.5 \
+        * wave.height_m * np.sin(mu) * np.sinc(wave.k * np.cos(mu) * ship.lpp_m / (2 * np.pi)) \
+        * np.sinc(wave.k * np.sin(mu) * ship.breadth_m / (2 * np.pi)) \
+        * np.sin(-wave.omega_e_signed * t)
+    fsc = model.free_surface_correction_m
+    res = simulate_hproll(hp.gz_table(p.kg_eff_m - fsc, fsc), hp, inertia=p.inertia_kg_m2,
+                          mass=p.mass_kg, capsize_angle=p.capsize_angle_rad, dt=dt_s,
+                          duration=duration_s, rel=series[None, :, 2:], moment=moment[None],
+                          b1=p.b1, b2=p.b2, b3=p.b3, phi_0=np.deg2rad(initial_roll_deg),
+                          record=[0], parallel=False)
+    n = res.history.shape[1]
+    return {
+        "model": "hp", "time_s": res.history_time[0], "roll_deg": np.rad2deg(res.history[0]),
+        "max_roll_deg": float(np.rad2deg(res.max_roll[0])), "capsized": bool(res.capsized[0]),
+        "time_to_capsize_s": float(res.time_to_capsize[0]),
+        "natural_roll_period_s": p.natural_period_s,
+        "encounter_period_s": float(wave.encounter_period_s),
+        "wave_length_m": wave.length_m, "wave_period_s": wave.period_s, "gm_m": gm,
+        "damping": p.damping_source, "radiation": hp.heave_pitch.source,
+        "heave_m": series[:n, 0], "pitch_deg": np.rad2deg(series[:n, 1]),
+    }
+
+
 def simulate_regular_1dof(ship, loading: str, gm_m: float | None, wave_height_m: float,
                           speed_kn: float, heading_deg: float, *, wave_period_s: float,
                           duration_s: float = 1200.0, dt_s: float = DT_S,

@@ -152,11 +152,9 @@ def _build_model(ship, loading_name, radiation):
     from ..heavepitch import fit_shapes, heave_pitch_model
     from .threedof import _radiation, build_model, section_tables
 
+    # without a valid BEM cache beside the ship file the 3-DOF's assumed coefficients are used
+    # as constant curves, and the model's ``heave_pitch.source`` says so
     rc = _radiation(ship, loading_name, radiation)
-    if rc is None:
-        raise InputError("the heave-pitch model needs the loading's BEM coefficients; compute "
-                         "them with `polarguide hydro` (none valid beside the ship file)",
-                         source=str(getattr(ship, "path", "")), field=f"loading {loading_name!r}")
     tables = section_tables(ship.hull)
     ratio = HEEL_STEP_DEG / math.degrees(tables.heel_step_rad)
     if abs(ratio - round(ratio)) > 1e-9:
