@@ -160,14 +160,15 @@ def test_embedded_demo_cube_is_reproducible_by_its_command(tmp_path):
     for key in ("gm_m", "hs_m", "tp_s"):
         start = text.index(f"{key} = [")
         stop = text.index("]", start) + 1
-        value = {"gm_m": 1.5, "hs_m": 10.0, "tp_s": 13.0}[key]
+        # two GMs: the members that run in lockstep on one sea (simulate_hproll_members)
+        value = {"gm_m": "1.5, 2.5", "hs_m": 10.0, "tp_s": 13.0}[key]
         text = text[:start] + f"{key} = [{value}]" + text[stop:]
     grid = tmp_path / "slice.toml"
     grid.write_text(text)
     out = tmp_path / "slice.nc"
     build_cube("demo", grid, out, in_process=True, progress=False)
     new = open_cube(out)
-    ref = shipped.sel(loading=["full load"], gm_m=[1.5], hs_m=[10.0], tp_s=[13.0])
+    ref = shipped.sel(loading=["full load"], gm_m=[1.5, 2.5], hs_m=[10.0], tp_s=[13.0])
     for v in ("max_roll_deg", "p_capsize", "p_exceed_upper", "n_realizations"):
         assert np.array_equal(new[v].values, ref[v].values), v
     assert float(ref["max_roll_deg"].max()) > 15.0     # a sea state with parametric roll

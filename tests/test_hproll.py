@@ -134,6 +134,51 @@ def test_parallel_equals_serial_bit_for_bit(ship, model):
     np.testing.assert_array_equal(a.max_roll, b.max_roll)
 
 
+def test_members_in_lockstep_equal_cases_run_alone_bit_for_bit(ship, model):
+    """The cube runs the GMs of a loading on one sea in lockstep (simulate_hproll_members, one
+    simplex per time node for all): each member must give exactly what simulate_hproll gives for
+    it alone (moment scaled from the sea's series, some members capsizing, one inactive)."""
+    kg = H.resolve_loading(ship, "full load").kg_m
+    kgs = [kg - 1.0, kg, kg + 1.5]
+    tables = model.gz_tables(kgs)
+    rel, moment = _drive(4, 2002, 0.5, seed=7)
+    rng = np.random.default_rng(3)
+    shape = (4, 3)
+    inertia = rng.uniform(1.8e10, 2.6e10, shape)
+    mass = np.full(shape, 7.7e7)
+    b1 = rng.uniform(0.5e9, 2e9, shape)
+    b2 = rng.uniform(0, 1e9, shape)
+    cap = np.full(shape, 0.9)
+    scale = rng.uniform(0.2, 3.0, shape)
+    phi0 = rng.uniform(-0.1, 0.1, shape)
+    ti = np.tile([0, 1, 2], (4, 1))
+    active = np.ones(shape, bool)
+    active[2, 1] = False
+    roll, capsized, t_cap = hproll.simulate_hproll_members(
+        tables, model, active=active, table_index=ti, inertia=inertia, mass=mass,
+        capsize_angle=cap, b1=b1, b2=b2, b3=0.0, dt=0.5, duration=1000.0, rel=rel,
+        moment=moment, moment_scale=scale, phi_0=phi0, skip=100.0, parallel=False)
+    assert np.isnan(roll[2, 1]) and not capsized[2, 1]
+    assert capsized[active].any() and not capsized[active].all()
+    for c in range(4):
+        for g in range(3):
+            if not active[c, g]:
+                continue
+            alone = hproll.simulate_hproll(
+                model.gz_table(kgs[g]), model, inertia=inertia[c, g], mass=mass[c, g],
+                capsize_angle=cap[c, g], b1=b1[c, g], b2=b2[c, g], dt=0.5, duration=1000.0,
+                rel=rel[c:c + 1], moment=scale[c, g] * moment[c:c + 1], phi_0=phi0[c, g],
+                skip=100.0, parallel=False)
+            assert alone.max_roll[0] == roll[c, g]
+            assert alone.capsized[0] == capsized[c, g]
+            np.testing.assert_array_equal(alone.time_to_capsize[0], t_cap[c, g])
+    par = hproll.simulate_hproll_members(
+        tables, model, active=active, table_index=ti, inertia=inertia, mass=mass,
+        capsize_angle=cap, b1=b1, b2=b2, b3=0.0, dt=0.5, duration=1000.0, rel=rel,
+        moment=moment, moment_scale=scale, phi_0=phi0, skip=100.0, parallel=True)[0]
+    np.testing.assert_array_equal(par, roll)
+
+
 def test_bad_series_shape_is_refused(model):
     from polarguide.errors import InputError
 

@@ -339,7 +339,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
     """
     from . import exposure
     from .seas import WaveSystem
-    from .simulate import hp_drive, run_irregular, run_irregular_hp, sea_drive
+    from .simulate import hp_drive, run_irregular, run_irregular_hp_members, sea_drive
 
     cpu0 = time.process_time()
     models, params = spec["models"], spec["params"]
@@ -379,6 +379,23 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
             cj = np.array([c[1] for c in chunk])
             cr = np.array([c[2] for c in chunk])
             for il in range(n_ld):
+                if hp_models:
+                    # the GMs of a sea run in lockstep on its series (one simplex per time node)
+                    act = need[il][:, ci, cj].T  # (n_chunk, n_gm)
+                    sel = np.nonzero(act.any(axis=1))[0]
+                    if sel.size == 0:
+                        continue
+                    whole = sel.size == len(chunk)
+                    plist = [[params[il][ig][ci[k]] for ig in range(n_gm)] for k in sel]
+                    r, c = run_irregular_hp_members(
+                        hp_models[il], models[il], plist, act[sel],
+                        rel[il] if whole else rel[il][sel], slope if whole else slope[sel],
+                        duration, dt, parallel=spec.get("parallel", False),
+                        initial_roll_deg=0.0, warmup_s=warm)
+                    ks, gs = np.nonzero(act[sel])
+                    roll[il, gs, ci[sel][ks], cj[sel][ks], cr[sel][ks]] = r[ks, gs]
+                    cap[il, gs, ci[sel][ks], cj[sel][ks], cr[sel][ks]] = c[ks, gs]
+                    continue
                 for ig in range(n_gm):
                     sel = np.nonzero(need[il, ig, ci, cj])[0]
                     if sel.size == 0:
@@ -386,18 +403,11 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
                     plist = [params[il][ig][ci[k]] for k in sel]
                     # every sea of the chunk wanted: no copy of the series
                     whole = sel.size == len(chunk)
-                    if hp_models:
-                        res = run_irregular_hp(hp_models[il], models[il], plist,
-                                               rel[il] if whole else rel[il][sel],
-                                               slope if whole else slope[sel], duration, dt,
-                                               parallel=spec.get("parallel", False),
-                                               initial_roll_deg=0.0, warmup_s=warm)
-                    else:
-                        res = run_irregular([models[il]], plist, np.zeros(sel.size, np.int64),
-                                            zeta if whole else zeta[sel],
-                                            slope if whole else slope[sel], duration, dt,
-                                            parallel=spec.get("parallel", False),
-                                            initial_roll_deg=0.0, warmup_s=warm)
+                    res = run_irregular([models[il]], plist, np.zeros(sel.size, np.int64),
+                                        zeta if whole else zeta[sel],
+                                        slope if whole else slope[sel], duration, dt,
+                                        parallel=spec.get("parallel", False),
+                                        initial_roll_deg=0.0, warmup_s=warm)
                     roll[il, ig, ci[sel], cj[sel], cr[sel]] = res.max_roll
                     cap[il, ig, ci[sel], cj[sel], cr[sel]] = res.capsized
             del zeta, slope

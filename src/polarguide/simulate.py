@@ -379,6 +379,69 @@ def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, durati
                            record=record, parallel=parallel)
 
 
+def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, rel, slope,
+                             duration_s: float, dt_s: float = DT_S, parallel: bool = True,
+                             initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG,
+                             warmup_s: float = 0.0):
+    """Run the members (GMs) of one loading on each sea in lockstep (the cube's "hp" path).
+
+    Member g of sea c gives what :func:`run_irregular_hp` gives for ``params[c][g]`` on sea c
+    alone (the same bits): the moment is ``m g GM k_slope * slope`` in both.
+
+    Parameters
+    ----------
+    hp_model : polarguide.roll.hproll.HpRollModel
+    loading : LoadingModel
+    params : nested sequence [n_case][n_member] of RollParameters (or None where not active)
+    active : array_like of bool, (n_case, n_member)
+    rel, slope : numpy.ndarray
+        (n_case, n_t, 4) and (n_case, n_t), from :func:`hp_drive`.
+    duration_s, dt_s, warmup_s : float
+        Simulated time, step, time excluded from the maxima. [s]
+    initial_roll_deg : float
+        Initial heel (at rest). [deg]
+
+    Returns
+    -------
+    max_roll : numpy.ndarray, (n_case, n_member)
+        [rad], NaN where not active.
+    capsized : numpy.ndarray of bool, (n_case, n_member)
+    """
+    from .roll.hproll import simulate_hproll_members
+
+    active = np.asarray(active, bool)
+    n, n_member = active.shape
+    fsc = loading.free_surface_correction_m
+    # one table per KG of every member given (active or not): the same set on every call of a
+    # build, so the stacked tables are made once per loading (HpRollModel.gz_tables' cache)
+    kgs = sorted({float(p.kg_eff_m) for row in params for p in row if p is not None})
+    index = {kg: i for i, kg in enumerate(kgs)}
+    coef = {kg: _slope_coefficient(loading, kg) for kg in kgs}
+    fields = ("inertia_kg_m2", "mass_kg", "capsize_angle_rad", "b1", "b2", "b3")
+    vals = {f: np.ones((n, n_member)) for f in fields}
+    scale = np.zeros((n, n_member))
+    ti = np.zeros((n, n_member), np.int64)
+    for c in range(n):
+        for g in range(n_member):
+            if not active[c, g]:
+                continue
+            p = params[c][g]
+            kg = float(p.kg_eff_m)
+            ti[c, g] = index[kg]
+            for f in fields:
+                vals[f][c, g] = getattr(p, f)
+            # as run_irregular_hp's moment: (m g GM k) * slope, the product taken first
+            scale[c, g] = p.mass_kg * G * p.gm_m * coef[kg]
+    tab = hp_model.gz_tables([kg - fsc for kg in kgs], fsc)
+    roll, cap, _ = simulate_hproll_members(
+        tab, hp_model, active=active, table_index=ti, inertia=vals["inertia_kg_m2"],
+        mass=vals["mass_kg"], capsize_angle=vals["capsize_angle_rad"], b1=vals["b1"],
+        b2=vals["b2"], b3=vals["b3"], dt=dt_s, duration=duration_s, rel=rel, moment=slope,
+        moment_scale=scale, phi_0=np.deg2rad(initial_roll_deg), skip=warmup_s,
+        parallel=parallel)
+    return roll, cap
+
+
 def peak_encounter_period(tp_s, speed_m_s, heading_rad):
     """Encounter period of the spectral peak wave (deep water; inf when it is zero). [s]"""
     we = waves.encounter_frequency(2 * np.pi / np.asarray(tp_s, float), speed_m_s, heading_rad)

@@ -882,9 +882,10 @@ def _synthesise(real, values):
                         tuple(range(len(shape) - 1, len(shape) - 1 + len(extra))))
     n_bins = shape[-1]
     spec = np.zeros(coeff.shape[:-1] + (real.n_fft // 2 + 1,), dtype=complex)
-    spec[..., :n_bins] = coeff * (real.n_fft / 2.0)  # irfft divides by n and halves the pair ...
+    # irfft divides by n and halves the pair ... (written in place: one pass, no temporary)
+    np.multiply(coeff, real.n_fft / 2.0, out=spec[..., :n_bins])
     spec[..., 0] = coeff[..., 0].real * real.n_fft   # ... except the real DC term
-    return _fft.irfft(spec, n=real.n_fft, axis=-1)[..., :real.n_t]
+    return _fft.irfft(spec, n=real.n_fft, axis=-1, overwrite_x=True)[..., :real.n_t]
 
 
 def elevation(realisation, x_m):

@@ -105,12 +105,31 @@ class HpRollModel:
         correction (read-only; the last few are cached)."""
         return _gz_table(self, float(kg_m), float(free_surface_correction_m))
 
+    def gz_tables(self, kg_m, free_surface_correction_m: float = 0.0) -> np.ndarray:
+        """GZ tables [m] of several solid KGs [m], stacked (n_kg, n0, n1, n2, n3, n_heel), float32
+        (read-only; cached per loading for the last few KG sets, as the cube asks for its GMs)."""
+        return _gz_tables(self, tuple(float(k) for k in np.atleast_1d(kg_m)),
+                          float(free_surface_correction_m))
+
+
+def _fill_gz(model: HpRollModel, kg_m: float, fsc_m: float, out: np.ndarray) -> np.ndarray:
+    s = np.sin(model.heel_axis_rad)
+    out[...] = model.moment_table - (kg_m * s) * model.volume_table - fsc_m * s
+    return out
+
 
 @functools.lru_cache(maxsize=16)
 def _gz_table(model: HpRollModel, kg_m: float, fsc_m: float) -> np.ndarray:
-    s = np.sin(model.heel_axis_rad)
-    out = np.ascontiguousarray(model.moment_table - (kg_m * s) * model.volume_table - fsc_m * s,
-                               dtype=np.float32)
+    out = _fill_gz(model, kg_m, fsc_m, np.empty(model.moment_table.shape, np.float32))
+    out.setflags(write=False)
+    return out
+
+
+@functools.lru_cache(maxsize=4)
+def _gz_tables(model: HpRollModel, kgs: tuple, fsc_m: float) -> np.ndarray:
+    out = np.empty((len(kgs),) + model.moment_table.shape, np.float32)
+    for i, kg in enumerate(kgs):
+        _fill_gz(model, kg, fsc_m, out[i])
     out.setflags(write=False)
     return out
 
@@ -232,50 +251,149 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
     -------
     RollResult
     """
-    tab = np.asarray(gz_tables, dtype=np.float32)
-    if tab.ndim == K.N_COEF + 1:
-        tab = tab[None]
-    if tab.ndim != K.N_COEF + 2 or tab.shape[1:] != model.moment_table.shape:
-        raise InputError("GZ tables must be (n_tab,) + the model's table shape",
-                         field="gz_tables", value=tab.shape)
-    tab = np.require(tab, requirements=["C", "W"])
-    rel = np.ascontiguousarray(np.asarray(rel, dtype=np.float64))
-    if rel.ndim != 3 or rel.shape[2] != K.N_COEF:
-        raise InputError(f"must have shape (n_case, n_t, {K.N_COEF})", field="rel",
-                         value=rel.shape)
+    tab = _checked_tables(gz_tables, model)
+    rel = _checked_rel(rel)
     n = case_count(inertia=inertia, mass=mass, capsize_angle=capsize_angle, dt=dt,
                    duration=duration, table_index=table_index, b1=b1, b2=b2, b3=b3,
                    phi_0=phi_0, phi_dot_0=phi_dot_0, skip=skip)
     n = max(n, rel.shape[0])
     if rel.shape[0] != n:
         raise InputError(f"needs one series per case ({n})", field="rel", value=rel.shape[0])
-    f = lambda name, v: per_case(name, v, n)  # noqa: E731
+    f = lambda name, v, **kw: per_case(name, v, n, **kw).reshape(n, 1)  # noqa: E731
     dt_a = per_case("dt", dt, n, positive=True)
     n_steps = step_counts(dt_a, duration, n)
     if np.any(n_steps >= rel.shape[1]):
         raise InputError("the series are shorter than the duration", field="rel",
                          value=rel.shape[1])
-    ti = per_case("table_index", table_index, n, dtype=np.int64)
+    ti = f("table_index", table_index, dtype=np.int64)
     if np.any(ti < 0) or np.any(ti >= tab.shape[0]):
         raise InputError("table index out of range", field="table_index", value=int(ti.max()))
-    if moment is None:
-        mom = np.zeros((0, 2))
-    else:
-        mom = np.ascontiguousarray(np.asarray(moment, dtype=np.float64))
-        if mom.shape[0] != n or mom.shape[1] < rel.shape[1]:
-            raise InputError("must have shape (n_case, n_t) like rel", field="moment",
-                             value=mom.shape)
+    mom = _checked_moment(moment, rel, n)
     rec, rows = history_rows(record, n)
     history, history_time = new_history(rec, dt_a, n_steps)
-    max_abs = np.empty(n)
-    capsized = np.zeros(n, bool)
-    t_cap = np.empty(n)
+    max_abs = np.empty((n, 1))
+    capsized = np.zeros((n, 1), bool)
+    t_cap = np.empty((n, 1))
     kernel = K.roll_hp_parallel if parallel else K.roll_hp_serial
     kernel(tab, float(model.heel_step_rad), np.asarray(model.first, float),
-           np.asarray(model.step, float), ti, f("inertia", inertia), f("mass", mass),
-           f("b1", b1), f("b2", b2), f("b3", b3), f("phi_0", phi_0), f("phi_dot_0", phi_dot_0),
-           per_case("capsize_angle", capsize_angle, n, positive=True), dt_a, n_steps,
-           per_case("skip", skip, n, nonnegative=True), rel, mom, history,
-           rows, max_abs, capsized, t_cap)
+           np.asarray(model.step, float), ti, np.ones((n, 1), bool), f("inertia", inertia),
+           f("mass", mass), f("b1", b1), f("b2", b2), f("b3", b3), np.ones((n, 1)),
+           f("phi_0", phi_0), f("phi_dot_0", phi_dot_0),
+           f("capsize_angle", capsize_angle, positive=True), dt_a, n_steps,
+           per_case("skip", skip, n, nonnegative=True), rel, mom, history, rows.reshape(n, 1),
+           max_abs, capsized, t_cap)
+    max_abs, capsized, t_cap = max_abs[:, 0], capsized[:, 0], t_cap[:, 0]
     return RollResult(max_roll=max_abs, capsized=capsized, time_to_capsize=t_cap, record=rec,
                       history=history, history_time=history_time)
+
+
+def _checked_tables(gz_tables, model: HpRollModel) -> np.ndarray:
+    tab = np.asarray(gz_tables, dtype=np.float32)
+    if tab.ndim == K.N_COEF + 1:
+        tab = tab[None]
+    if tab.ndim != K.N_COEF + 2 or tab.shape[1:] != model.moment_table.shape:
+        raise InputError("GZ tables must be (n_tab,) + the model's table shape",
+                         field="gz_tables", value=tab.shape)
+    # the kernel only reads the tables: a read-only cached table is passed as it is (numba
+    # compiles read-only arrays as their own type), never copied (tens of MB per GM)
+    return np.require(tab, requirements=["C"])
+
+
+def _checked_rel(rel) -> np.ndarray:
+    rel = np.ascontiguousarray(np.asarray(rel, dtype=np.float64))
+    if rel.ndim != 3 or rel.shape[2] != K.N_COEF:
+        raise InputError(f"must have shape (n_case, n_t, {K.N_COEF})", field="rel",
+                         value=rel.shape)
+    return rel
+
+
+def _checked_moment(moment, rel: np.ndarray, n: int) -> np.ndarray:
+    if moment is None:
+        return np.zeros((0, 2))
+    mom = np.ascontiguousarray(np.asarray(moment, dtype=np.float64))
+    if mom.ndim != 2 or mom.shape[0] != n or mom.shape[1] < rel.shape[1]:
+        raise InputError("must have shape (n_case, n_t) like rel", field="moment",
+                         value=mom.shape)
+    return mom
+
+
+def simulate_hproll_members(gz_tables, model: HpRollModel, *, active, table_index, inertia, mass,
+                            capsize_angle, b1, b2, b3, dt, duration, rel, moment=None,
+                            moment_scale=1.0, phi_0=0.0, phi_dot_0=0.0, skip=0.0,
+                            parallel: bool = True):
+    """Run several members (GMs of one loading) on each sea's series, in lockstep.
+
+    Member g of sea c is the case :func:`simulate_hproll` would run with the per-case values
+    ``[c, g]`` and the moment ``moment_scale[c, g] * moment[c]``: the same bits (tested), for
+    less work, since the simplex of each time node is found once for all members.
+
+    Parameters
+    ----------
+    gz_tables : array_like
+        GZ tables [m], float32, (n_tab, n0, n1, n2, n3, n_heel).
+    model : HpRollModel
+    active : array_like of bool, (n_case, n_member)
+        Members to run; the others come out NaN (max roll, time to capsize) and False.
+    table_index : array_like of int, (n_case, n_member)
+    inertia, mass, capsize_angle, b1, b2, b3 : array_like, (n_case, n_member)
+        As :func:`simulate_hproll`: [kg m2], [kg], [rad], [N m s], [N m s2], [N m s3].
+    dt, duration, skip : array_like, (n_case,) or scalar
+        Step, simulated time and time excluded from the maxima, per sea. [s]
+    rel : array_like, (n_case, n_t, 4)
+        As :func:`simulate_hproll`.
+    moment : array_like, (n_case, n_t), optional
+        Moment series of each sea. [N m] (or any unit that ``moment_scale`` turns into N m)
+    moment_scale : array_like, (n_case, n_member)
+        Factor of each member's moment. [-]
+    phi_0, phi_dot_0 : array_like, (n_case, n_member)
+        Initial roll [rad] and rate [rad s-1].
+    parallel : bool
+        prange over seas (False: one thread, for Dask workers).
+
+    Returns
+    -------
+    max_roll : numpy.ndarray, (n_case, n_member)
+        Largest |roll| after ``skip``. [rad]
+    capsized : numpy.ndarray of bool, (n_case, n_member)
+    time_to_capsize : numpy.ndarray, (n_case, n_member)
+        [s], NaN where no capsize.
+    """
+    tab = _checked_tables(gz_tables, model)
+    rel = _checked_rel(rel)
+    act = np.asarray(active, dtype=bool)
+    if act.ndim != 2 or act.shape[0] != rel.shape[0]:
+        raise InputError(f"must have shape (n_case={rel.shape[0]}, n_member)", field="active",
+                         value=act.shape)
+    n, n_member = act.shape
+
+    def member(name, v, dtype=np.float64, positive=False):
+        arr = np.array(np.broadcast_to(np.asarray(v, dtype=dtype), (n, n_member)), order="C")
+        if dtype is np.float64:
+            bad = ~np.isfinite(arr) | ((arr <= 0) if positive else False)
+            if np.any(bad & act):
+                raise InputError("must be finite" + (" and positive" if positive else ""),
+                                 field=name, value=float(arr[bad & act][0]))
+        return arr
+
+    ti = member("table_index", table_index, dtype=np.int64)
+    if np.any(act & ((ti < 0) | (ti >= tab.shape[0]))):
+        raise InputError("table index out of range", field="table_index", value=int(ti.max()))
+    dt_a = per_case("dt", dt, n, positive=True)
+    n_steps = step_counts(dt_a, duration, n)
+    if np.any(n_steps >= rel.shape[1]):
+        raise InputError("the series are shorter than the duration", field="rel",
+                         value=rel.shape[1])
+    mom = _checked_moment(moment, rel, n)
+    max_abs = np.full((n, n_member), np.nan)
+    capsized = np.zeros((n, n_member), bool)
+    t_cap = np.full((n, n_member), np.nan)
+    kernel = K.roll_hp_parallel if parallel else K.roll_hp_serial
+    kernel(tab, float(model.heel_step_rad), np.asarray(model.first, float),
+           np.asarray(model.step, float), ti, np.ascontiguousarray(act),
+           member("inertia", inertia, positive=True), member("mass", mass, positive=True),
+           member("b1", b1), member("b2", b2), member("b3", b3),
+           member("moment_scale", moment_scale), member("phi_0", phi_0),
+           member("phi_dot_0", phi_dot_0), member("capsize_angle", capsize_angle, positive=True),
+           dt_a, n_steps, per_case("skip", skip, n, nonnegative=True), rel, mom,
+           np.empty((0, 1)), np.full((n, n_member), -1, np.int64), max_abs, capsized, t_cap)
+    return max_abs, capsized, t_cap

@@ -11,9 +11,11 @@ In c it is interpolated on the Kuhn simplex holding the point (5 reads instead o
 multilinear interpolation; clipped to the axes' ends), linearly in heel. The series
 ``rel[c, n, :]`` and ``moment[c, n]`` are sampled at the solver step: the RK4 mid-step value is
 the mean of two samples (the series' linear interpolant), and the simplex of a time node is
-found once per node and shared by the stages that use it.
+found once per node and shared by the stages that use it and by every *member* of the sea: the
+cube runs the GMs of a loading on the same relative-position series, so they step in lockstep
+(each member's arithmetic is exactly that of a case run alone: same bits, tested).
 
-Classical fixed-step RK4 on (phi, phi'), time ``n * dt``. Cases are independent and every
+Classical fixed-step RK4 on (phi, phi'), time ``n * dt``. Seas are independent and every
 output element is written by one iteration, so ``*_parallel`` (prange) and ``*_serial`` give the
 same bits.
 """
@@ -64,14 +66,13 @@ def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, a, b, j, u):
         base += jd * strides[d]
         j[d] = d
         u[d] = ud
-    # insertion sort of the axes by descending fractional part (N_COEF is small)
-    for p in range(1, N_COEF):
-        q = p
-        while q > 0 and u[j[q]] > u[j[q - 1]]:
-            t = j[q]
-            j[q] = j[q - 1]
-            j[q - 1] = t
-            q -= 1
+    # stable descending order of the fractional parts by branch-free ranks (ties keep the axis
+    # order, as a stable sort): data-dependent branches here cost more than the whole step
+    for d in range(N_COEF):
+        r = 0
+        for e in range(N_COEF):
+            r += (u[e] > u[d]) | ((e < d) & (u[e] == u[d]))
+        j[r] = d
     idx[0] = base
     prev = 1.0
     for k in range(N_COEF):
@@ -83,8 +84,9 @@ def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, a, b, j, u):
 
 
 @njit(inline="always", **_JIT)
-def _gz(flat, phi, inv_heel_step, n_heel, idx, wgt):
-    """GZ [m] at heel phi from the simplex vertices' heel profiles, odd in phi."""
+def _gz(flat, off, phi, inv_heel_step, n_heel, idx, wgt):
+    """GZ [m] at heel phi from the simplex vertices' heel profiles (of the table starting at flat
+    offset ``off``), odd in phi."""
     x = abs(phi) * inv_heel_step
     if x >= n_heel - 1:
         i = n_heel - 2
@@ -94,22 +96,25 @@ def _gz(flat, phi, inv_heel_step, n_heel, idx, wgt):
         v = x - i
     acc = 0.0
     for k in range(N_VERT):
-        base = idx[k] * n_heel + i
+        base = off + idx[k] * n_heel + i
         g0 = flat[base]
         acc += wgt[k] * (g0 + v * (flat[base + 1] - g0))
     return acc if phi >= 0.0 else -acc
 
 
 @njit(inline="always", **_JIT)
-def _acc(flat, phi, p, inv_heel_step, n_heel, idx, wgt, weight, b1, b2, b3, inv_i, m):
+def _acc(flat, off, phi, p, inv_heel_step, n_heel, idx, wgt, weight, b1, b2, b3, inv_i, m):
     return (m - _damping_moment(p, b1, b2, b3)
-            - weight * _gz(flat, phi, inv_heel_step, n_heel, idx, wgt)) * inv_i
+            - weight * _gz(flat, off, phi, inv_heel_step, n_heel, idx, wgt)) * inv_i
 
 
 @njit(**_JIT)
-def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1, b2, b3, phi0,
-              dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment, history, history_row,
-              max_abs, capsized, time_capsize):
+def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2, b3,
+             moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment,
+             history, history_row, max_abs, capsized, time_capsize):
+    """Every member (GM, ...) of sea ``c`` in lockstep: the simplex of a time node is found once
+    for all of them (the members differ only in table, mass, inertia, damping and moment scale)."""
+    n_member = inertia.shape[1]
     dims = np.empty(N_COEF, np.int64)
     strides = np.empty(N_COEF, np.int64)
     inv_step = np.empty(N_COEF)
@@ -120,20 +125,14 @@ def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1
         inv_step[d] = 1.0 / step_c[d]
         strides[d] = stride
         stride *= dims[d]
-    flat = table[table_index[c]].ravel()
+    flat = table.ravel()
+    table_size = stride * n_heel
     inv_heel_step = 1.0 / heel_step
-    inv_i = 1.0 / inertia[c]
-    weight = mass[c] * G
-    cb1 = b1[c]
-    cb2 = b2[c]
-    cb3 = b3[c]
     step = dt[c]
     half = 0.5 * step
     sixth = step / 6.0
-    cap = capsize_angle[c]
     skip = t_skip[c]
     has_moment = moment.shape[0] > 0
-    row = history_row[c]
     jj = np.empty(N_COEF, np.int64)
     uu = np.empty(N_COEF)
     idx_s = np.empty(N_VERT, np.int64)
@@ -142,90 +141,120 @@ def _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1
     wgt_m = np.empty(N_VERT)
     idx_e = np.empty(N_VERT, np.int64)
     wgt_e = np.empty(N_VERT)
-
-    phi = phi0[c]
-    p = dphi0[c]
-    peak = abs(phi) if skip <= 0.0 else 0.0
-    if row >= 0:
-        history[row, 0] = phi
+    phi = np.empty(n_member)
+    p = np.empty(n_member)
+    peak = np.zeros(n_member)
+    t_cap = np.full(n_member, math.nan)
+    running = np.zeros(n_member, np.bool_)
+    n_running = 0
+    for g in range(n_member):
+        if not active[c, g]:
+            continue
+        phi[g] = phi0[c, g]
+        p[g] = dphi0[c, g]
+        if skip <= 0.0:
+            peak[g] = abs(phi[g])
+        if history_row[c, g] >= 0:
+            history[history_row[c, g], 0] = phi[g]
+        if abs(phi[g]) > capsize_angle[c, g]:
+            t_cap[g] = 0.0
+        else:
+            running[g] = True
+            n_running += 1
     _corners(rel, c, 0, first, inv_step, dims, strides, idx_s, wgt_s, 1.0, 0.0, jj, uu)
-    m_start = moment[c, 0] if has_moment else 0.0
-    t_cap = math.nan
-    is_capsized = abs(phi) > cap
-    if is_capsized:
-        t_cap = 0.0
+    s_start = moment[c, 0] if has_moment else 0.0
     n = 0
-    while n < n_steps[c] and not is_capsized:
+    while n < n_steps[c] and n_running > 0:
         t = n * step
         t_end = (n + 1) * step
         _corners(rel, c, n, first, inv_step, dims, strides, idx_m, wgt_m, 0.5, 0.5, jj, uu)
         _corners(rel, c, n + 1, first, inv_step, dims, strides, idx_e, wgt_e, 1.0, 0.0, jj, uu)
-        if has_moment:
-            m_end = moment[c, n + 1]
+        s_end = moment[c, n + 1] if has_moment else 0.0
+        for g in range(n_member):
+            if not running[g]:
+                continue
+            off = table_index[c, g] * table_size
+            inv_i = 1.0 / inertia[c, g]
+            weight = mass[c, g] * G
+            cb1 = b1[c, g]
+            cb2 = b2[c, g]
+            cb3 = b3[c, g]
+            m_start = moment_scale[c, g] * s_start
+            m_end = moment_scale[c, g] * s_end
             m_mid = 0.5 * (m_start + m_end)
-        else:
-            m_end = 0.0
-            m_mid = 0.0
-        a1 = _acc(flat, phi, p, inv_heel_step, n_heel, idx_s, wgt_s, weight, cb1, cb2, cb3,
-                  inv_i, m_start)
-        phi_b = phi + half * p
-        p_b = p + half * a1
-        a2 = _acc(flat, phi_b, p_b, inv_heel_step, n_heel, idx_m, wgt_m, weight, cb1, cb2, cb3,
-                  inv_i, m_mid)
-        phi_c = phi + half * p_b
-        p_c = p + half * a2
-        a3 = _acc(flat, phi_c, p_c, inv_heel_step, n_heel, idx_m, wgt_m, weight, cb1, cb2, cb3,
-                  inv_i, m_mid)
-        phi_d = phi + step * p_c
-        p_d = p + step * a3
-        a4 = _acc(flat, phi_d, p_d, inv_heel_step, n_heel, idx_e, wgt_e, weight, cb1, cb2, cb3,
-                  inv_i, m_end)
-        phi_new = phi + sixth * (p + 2.0 * p_b + 2.0 * p_c + p_d)
-        p = p + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            ph = phi[g]
+            pg = p[g]
+            a1 = _acc(flat, off, ph, pg, inv_heel_step, n_heel, idx_s, wgt_s, weight, cb1, cb2,
+                      cb3, inv_i, m_start)
+            phi_b = ph + half * pg
+            p_b = pg + half * a1
+            a2 = _acc(flat, off, phi_b, p_b, inv_heel_step, n_heel, idx_m, wgt_m, weight, cb1,
+                      cb2, cb3, inv_i, m_mid)
+            phi_c = ph + half * p_b
+            p_c = pg + half * a2
+            a3 = _acc(flat, off, phi_c, p_c, inv_heel_step, n_heel, idx_m, wgt_m, weight, cb1,
+                      cb2, cb3, inv_i, m_mid)
+            phi_d = ph + step * p_c
+            p_d = pg + step * a3
+            a4 = _acc(flat, off, phi_d, p_d, inv_heel_step, n_heel, idx_e, wgt_e, weight, cb1,
+                      cb2, cb3, inv_i, m_end)
+            phi_new = ph + sixth * (pg + 2.0 * p_b + 2.0 * p_c + p_d)
+            p[g] = pg + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            if history_row[c, g] >= 0:
+                history[history_row[c, g], n + 1] = phi_new
+            pk, is_capsized, tc = _after_step(ph, phi_new, t, step, t_end, skip,
+                                              capsize_angle[c, g], peak[g], t_cap[g])
+            peak[g] = pk
+            t_cap[g] = tc
+            phi[g] = phi_new
+            if is_capsized:
+                running[g] = False
+                n_running -= 1
         n += 1
-        if row >= 0:
-            history[row, n] = phi_new
-        peak, is_capsized, t_cap = _after_step(phi, phi_new, t, step, t_end, skip, cap, peak,
-                                               t_cap)
-        phi = phi_new
         for k in range(N_VERT):
             idx_s[k] = idx_e[k]
             wgt_s[k] = wgt_e[k]
-        m_start = m_end
-    max_abs[c] = peak
-    capsized[c] = is_capsized
-    time_capsize[c] = t_cap
+        s_start = s_end
+    for g in range(n_member):
+        if active[c, g]:
+            max_abs[c, g] = peak[g]
+            capsized[c, g] = not running[g]
+            time_capsize[c, g] = t_cap[g]
 
 
 @njit(parallel=True, **_JIT)
-def roll_hp_parallel(table, heel_step, first, step_c, table_index, inertia, mass, b1, b2, b3,
-                     phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment, history,
-                     history_row, max_abs, capsized, time_capsize):
-    """Batched heave-pitch-driven roll, ``prange`` over cases.
+def roll_hp_parallel(table, heel_step, first, step_c, table_index, active, inertia, mass, b1,
+                     b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
+                     moment, history, history_row, max_abs, capsized, time_capsize):
+    """Batched heave-pitch-driven roll, ``prange`` over seas, each with its members in lockstep.
 
     ``table`` float32 or float64[n_tab, n0, n1, n2, n3, n_heel]: GZ [m] on the heel axis
-    ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``. Per case (float64[n_case] unless said):
-    table_index int64, inertia (with added) [kg m2], mass [kg], b1 [N m s], b2 [N m s2],
-    b3 [N m s3], phi0 [rad], dphi0 [rad s-1], capsize_angle [rad], dt [s], n_steps int64,
-    t_skip [s], history_row int64 (-1 = none). ``rel`` float64[n_case, n_t, 4] (c0 [m], c1 [-],
-    c2 [m], c3 [m]) and ``moment`` [N m] float64[n_case, n_t] (or [0, 2] for none), sampled at dt, with
-    n_t > n_steps. ``history`` float64[n_record, max(n_steps) + 1], NaN-filled by the caller.
+    ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``.
+    Per sea c (float64[n_case] unless said): dt [s], n_steps int64, t_skip [s]; ``rel``
+    float64[n_case, n_t, 4] (c0 [m], c1 [-], c2 [m], c3 [m]) and the moment series ``moment``
+    float64[n_case, n_t] (or [0, 2] for none), sampled at dt, with n_t > n_steps.
+    Per member (c, g) (float64[n_case, n_member] unless said): table_index int64, active bool,
+    inertia (with added) [kg m2], mass [kg], b1 [N m s], b2 [N m s2], b3 [N m s3],
+    moment_scale [-] (the member's moment is ``moment_scale * moment``), phi0 [rad],
+    dphi0 [rad s-1], capsize_angle [rad], history_row int64 (-1 = none); outputs max_abs,
+    capsized, time_capsize (left untouched where not active). ``history``
+    float64[n_record, max(n_steps) + 1], NaN-filled by the caller.
     """
     for c in prange(inertia.shape[0]):
-        _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1, b2, b3,
-                  phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment, history,
-                  history_row, max_abs, capsized, time_capsize)
+        _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2,
+                 b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment,
+                 history, history_row, max_abs, capsized, time_capsize)
 
 
 @njit(**_JIT)
-def roll_hp_serial(table, heel_step, first, step_c, table_index, inertia, mass, b1, b2, b3,
-                   phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment, history,
-                   history_row, max_abs, capsized, time_capsize):
+def roll_hp_serial(table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2,
+                   b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
+                   moment, history, history_row, max_abs, capsized, time_capsize):
     """Same as :func:`roll_hp_parallel`, one thread."""
     for c in range(inertia.shape[0]):
-        _one_case(c, table, heel_step, first, step_c, table_index, inertia, mass, b1, b2, b3,
-                  phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment, history,
-                  history_row, max_abs, capsized, time_capsize)
+        _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2,
+                 b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment,
+                 history, history_row, max_abs, capsized, time_capsize)
 
 
 # ---------------------------------------------------------------------------------------------
