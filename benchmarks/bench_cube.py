@@ -28,9 +28,8 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from dask.distributed import LocalCluster
 
-from polarguide.cube import build_cube, load_grid
+from polarguide.cube import build_cube, load_grid, local_cluster
 from polarguide.ship import data_dir, load_ship
 
 REPO = Path(__file__).resolve().parents[1]
@@ -49,8 +48,7 @@ def slice_grid(quick: bool) -> str:
 
 
 def timed_on_cluster(n_workers, grid, out):
-    with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster:
+    with local_cluster(n_workers) as cluster:
         build_cube("demo", TINY, out.with_name(f"warm{n_workers}.nc"),
                    scheduler=cluster.scheduler_address, progress=False)
         t0 = time.perf_counter()

@@ -13,9 +13,13 @@ solve_ivp DOP853 rtol 1e-10 per sample interval, numpy simplex interpolation) ru
 random subset of the cases (at least 4; each takes about 100 s) over two processes within
 ``--scipy-budget-s``; its time is
 extrapolated to all cases. The last line is
-``speedup_vs_scipy=X case_steps_per_s=Y serial_case_steps_per_s=Z max_roll_diff_deg=D``
+``speedup_vs_scipy=X case_steps_per_s=Y serial_case_steps_per_s=Z member_case_steps_per_s=M
+serial_member_case_steps_per_s=S max_roll_diff_deg=D``
 (D: largest difference of max roll over the compared cases, clipped at the capsize angle; Y and Z
-count the RK4 steps actually integrated, a capsized case stopping at its capsize).
+count the RK4 steps actually integrated, a capsized case stopping at its capsize; X compares the
+per-case kernel (Y) with the reference). M and S: the cube's call pattern, five GMs (1.0-3.0 m)
+in lockstep on each sea (:func:`polarguide.simulate.run_irregular_hp_members`); its GM 1.5 m
+column must equal the per-case run bit for bit (checked).
 
 Run: ``python benchmarks/bench_hproll.py [--cases 200] [--scipy-budget-s 120]``. The figures
 depend on what else runs on the machine: the load average is printed first.
@@ -34,6 +38,8 @@ import numpy as np
 DT = 0.5
 DURATION = 1800.0
 GM = 1.5
+#: The GMs run in lockstep on each sea, as the cube runs a loading's GMs (GM above among them).
+GMS = [1.0, 1.5, 2.0, 2.5, 3.0]
 LOADING = "full load"
 
 
@@ -58,7 +64,7 @@ def setup(n_case: int, seed: int):
                           [[seed, i] for i in range(n_case)], DURATION, DT)
     drive_s = time.perf_counter() - t0
     params = [roll_parameters(ship, lm, GM, float(v)) for v in speed]
-    return ship, model, lm, params, rel[0], slope, drive_s
+    return ship, model, lm, params, rel[0], slope, drive_s, speed
 
 
 def run_numba(model, lm, params, rel, slope, parallel):
@@ -80,7 +86,7 @@ def _reference_case(c):
     from polarguide.simulate import _slope_coefficient
     from polarguide.constants import G
 
-    ship, model, lm, params, rel, slope, _ = _SHARED["setup"]
+    ship, model, lm, params, rel, slope, _, _ = _SHARED["setup"]
     p = params[c]
     fsc = lm.free_surface_correction_m
     table = model.gz_table(p.kg_eff_m - fsc, fsc)
@@ -100,7 +106,7 @@ def main():
     ap.add_argument("--seed", type=int, default=2026)
     a = ap.parse_args()
     print(f"load average {os.getloadavg()}", flush=True)
-    ship, model, lm, params, rel, slope, drive_s = setup(a.cases, a.seed)
+    ship, model, lm, params, rel, slope, drive_s, speed = setup(a.cases, a.seed)
     n_steps = int(round(DURATION / DT))
     print(f"{a.cases} cases x {n_steps} steps; driving synthesis {drive_s:.2f} s (not counted)")
     run_numba(model, lm, params[:2], rel[:2], slope[:2], True)
@@ -122,6 +128,33 @@ def main():
     cs = done_steps / numba_s
     cs_serial = done_steps / times[False]
     print(f"numba: {numba_s:.3f} s all cores, {times[False]:.3f} s one thread")
+    # the cube's call pattern: the GMs of a loading in lockstep on each sea's series
+    from polarguide.simulate import roll_parameters, run_irregular_hp_members
+
+    members = [[roll_parameters(ship, lm, gm, float(v)) for gm in GMS] for v in speed]
+    active = np.ones((a.cases, len(GMS)), bool)
+    kw = dict(initial_roll_deg=1.0)
+    run_irregular_hp_members(model, lm, members[:2], active[:2], rel[:2], slope[:2], DURATION,
+                             DT, parallel=True, **kw)
+    run_irregular_hp_members(model, lm, members[:2], active[:2], rel[:2], slope[:2], DURATION,
+                             DT, parallel=False, **kw)
+    m_times = {}
+    for parallel in (True, False):
+        best = np.inf
+        for _ in range(3 if parallel else 1):
+            t0 = time.perf_counter()
+            m_roll, m_cap, m_tcap = run_irregular_hp_members(
+                model, lm, members, active, rel, slope, DURATION, DT, parallel=parallel, **kw)
+            best = min(best, time.perf_counter() - t0)
+        m_times[parallel] = best
+    g15 = GMS.index(GM)
+    assert np.array_equal(m_roll[:, g15], res.max_roll), "members must equal the cases alone"
+    m_steps = np.where(m_cap, np.ceil(np.nan_to_num(m_tcap) / DT), n_steps)
+    m_done = float(np.sum(np.minimum(m_steps, n_steps)))
+    cs_m, cs_m_serial = m_done / m_times[True], m_done / m_times[False]
+    print(f"members (GM {GMS} m on each sea, the cube's path): {m_done:.0f} integrated steps "
+          f"({int(m_cap.sum())} capsized) in {m_times[True]:.3f} s all cores, "
+          f"{m_times[False]:.3f} s one thread; GM {GM} m equals the cases alone bit for bit")
     order = np.random.default_rng(a.seed).permutation(a.cases)
     done, spent = [], 0.0
     t_wall = time.perf_counter()
@@ -144,7 +177,9 @@ def main():
     print(f"scipy reference: {len(done)} cases in {wall:.1f} s on 2 processes"
           + ("" if len(done) == a.cases else f", extrapolated to {scipy_all:.0f} s for all"))
     print(f"speedup_vs_scipy={scipy_all / numba_s:.0f} case_steps_per_s={cs:.3g} "
-          f"serial_case_steps_per_s={cs_serial:.3g} max_roll_diff_deg={np.degrees(diff):.3f}")
+          f"serial_case_steps_per_s={cs_serial:.3g} member_case_steps_per_s={cs_m:.3g} "
+          f"serial_member_case_steps_per_s={cs_m_serial:.3g} "
+          f"max_roll_diff_deg={np.degrees(diff):.3f}")
 
 
 if __name__ == "__main__":

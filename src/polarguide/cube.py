@@ -304,8 +304,20 @@ def case_seed(base: int, hs, tp, speed_kn, heading_deg, r: int):
 # ----------------------------------------------------------------------------------------------
 # one task: one sea state, all loadings, GMs, speeds, headings and realisations
 
-SEA_CHUNK = 192
-"""Sea realisations synthesised at once in a task (bounds memory: 2 series of n_t each). [-]"""
+SEA_CHUNK = 64
+"""Sea realisations synthesised at once in a task. [-]
+
+It bounds the arrays of a chunk (spectrum, series) to about 22 MB each, below glibc's largest
+mmap threshold (32 MB), so that they are recycled from the heap instead of being mapped afresh at
+every chunk: on this project's (virtual) 2-core machine first-touch page faults made the
+192-sea chunks' FFT and copies 3-8 times slower (one standard-grid sea state: 74 s -> 50 s of
+CPU). The results do not depend on it (every sea is synthesised and integrated on its own).
+"""
+
+#: Environment of the build's own Dask workers: heap allocations up to 32 MB and no trimming of
+#: the heap's top below 1 GB, instead of Dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` (which
+#: hands freed memory back at once, so each chunk pays its page faults again). [bytes]
+WORKER_MALLOC_ENV = {"MALLOC_MMAP_THRESHOLD_": 32 * 2**20, "MALLOC_TRIM_THRESHOLD_": 2**30}
 
 
 def _zone_angles(spec, il):
@@ -387,7 +399,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
                         continue
                     whole = sel.size == len(chunk)
                     plist = [[params[il][ig][ci[k]] for ig in range(n_gm)] for k in sel]
-                    r, c = run_irregular_hp_members(
+                    r, c, _ = run_irregular_hp_members(
                         hp_models[il], models[il], plist, act[sel],
                         rel[il] if whole else rel[il][sel], slope if whole else slope[sel],
                         duration, dt, parallel=spec.get("parallel", False),
@@ -475,6 +487,19 @@ def _save_part(folder: Path, res: dict):
     os.replace(tmp, path)
 
 
+def local_cluster(n_workers: int):
+    """A local Dask cluster of single-threaded worker processes for cube builds, with
+    :data:`WORKER_MALLOC_ENV` in their environment."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    env.update(WORKER_MALLOC_ENV)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None)
+
+
 def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = None,
                workers: int | None = None, progress: bool = True, in_process: bool = False,
                stop_after: int | None = None):
@@ -534,14 +559,13 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
                 bar.close()
                 return None
     else:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, as_completed
 
         cluster = None
         if scheduler:
             client = Client(scheduler)
         else:
-            cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
+            cluster = local_cluster(workers or os.cpu_count() or 1)
             client = Client(cluster)
         try:
             hp = todo[0].get("hp_models")

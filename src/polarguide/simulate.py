@@ -406,6 +406,8 @@ def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, re
     max_roll : numpy.ndarray, (n_case, n_member)
         [rad], NaN where not active.
     capsized : numpy.ndarray of bool, (n_case, n_member)
+    time_to_capsize : numpy.ndarray, (n_case, n_member)
+        [s], NaN where no capsize.
     """
     from .roll.hproll import simulate_hproll_members
 
@@ -433,13 +435,12 @@ def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, re
             # as run_irregular_hp's moment: (m g GM k) * slope, the product taken first
             scale[c, g] = p.mass_kg * G * p.gm_m * coef[kg]
     tab = hp_model.gz_tables([kg - fsc for kg in kgs], fsc)
-    roll, cap, _ = simulate_hproll_members(
+    return simulate_hproll_members(
         tab, hp_model, active=active, table_index=ti, inertia=vals["inertia_kg_m2"],
         mass=vals["mass_kg"], capsize_angle=vals["capsize_angle_rad"], b1=vals["b1"],
         b2=vals["b2"], b3=vals["b3"], dt=dt_s, duration=duration_s, rel=rel, moment=slope,
         moment_scale=scale, phi_0=np.deg2rad(initial_roll_deg), skip=warmup_s,
         parallel=parallel)
-    return roll, cap
 
 
 def peak_encounter_period(tp_s, speed_m_s, heading_rad):
