@@ -363,20 +363,43 @@ def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, durati
     """
     from .roll.hproll import simulate_hproll
 
-    get = lambda name: np.array([getattr(p, name) for p in params])  # noqa: E731
-    fsc = loading.free_surface_correction_m
-    kgs = sorted({float(p.kg_eff_m) for p in params})
-    index = {kg: i for i, kg in enumerate(kgs)}
-    tables = np.stack([hp_model.gz_table(kg - fsc, fsc) for kg in kgs]) if len(kgs) > 1 \
-        else hp_model.gz_table(kgs[0] - fsc, fsc)[None]
-    ti = np.array([index[float(p.kg_eff_m)] for p in params], np.int64)
-    coef = np.array([_slope_coefficient(loading, p.kg_eff_m) for p in params])
-    moment = (get("mass_kg") * G * get("gm_m") * coef)[:, None] * slope
-    return simulate_hproll(tables, hp_model, inertia=get("inertia_kg_m2"), mass=get("mass_kg"),
-                           capsize_angle=get("capsize_angle_rad"), dt=dt_s, duration=duration_s,
-                           rel=rel, moment=moment, table_index=ti, b1=get("b1"), b2=get("b2"),
-                           b3=get("b3"), phi_0=np.deg2rad(initial_roll_deg), skip=warmup_s,
+    tab, ti, vals, scale = _hp_member_arrays(hp_model, loading, [[p] for p in params],
+                                             np.ones((len(params), 1), bool))
+    return simulate_hproll(tab, hp_model, inertia=vals["inertia_kg_m2"][:, 0],
+                           mass=vals["mass_kg"][:, 0], capsize_angle=vals["capsize_angle_rad"][:, 0],
+                           dt=dt_s, duration=duration_s, rel=rel, moment=scale[:, :1] * slope,
+                           table_index=ti[:, 0], b1=vals["b1"][:, 0], b2=vals["b2"][:, 0],
+                           b3=vals["b3"][:, 0], phi_0=np.deg2rad(initial_roll_deg), skip=warmup_s,
                            record=record, parallel=parallel)
+
+
+def _hp_member_arrays(hp_model, loading: LoadingModel, params, active):
+    """GZ tables and per-(case, member) arrays of the hp model for nested ``params[c][g]``.
+
+    One table per KG of every member given (active or not): the same set on every call of a
+    build, so the stacked tables are made once per loading (``HpRollModel.gz_tables``' cache).
+    The moment scale is ``m g GM k_slope`` (the moment is that times the hull-averaged slope).
+    """
+    n, n_member = active.shape
+    fsc = loading.free_surface_correction_m
+    kgs = sorted({float(p.kg_eff_m) for row in params for p in row if p is not None})
+    index = {kg: i for i, kg in enumerate(kgs)}
+    coef = {kg: _slope_coefficient(loading, kg) for kg in kgs}
+    fields = ("inertia_kg_m2", "mass_kg", "capsize_angle_rad", "b1", "b2", "b3")
+    vals = {f: np.ones((n, n_member)) for f in fields}
+    scale = np.zeros((n, n_member))
+    ti = np.zeros((n, n_member), np.int64)
+    for c in range(n):
+        for g in range(n_member):
+            if not active[c, g]:
+                continue
+            p = params[c][g]
+            kg = float(p.kg_eff_m)
+            ti[c, g] = index[kg]
+            for f in fields:
+                vals[f][c, g] = getattr(p, f)
+            scale[c, g] = p.mass_kg * G * p.gm_m * coef[kg]
+    return hp_model.gz_tables([kg - fsc for kg in kgs], fsc), ti, vals, scale
 
 
 def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, rel, slope,
@@ -412,29 +435,7 @@ def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, re
     from .roll.hproll import simulate_hproll_members
 
     active = np.asarray(active, bool)
-    n, n_member = active.shape
-    fsc = loading.free_surface_correction_m
-    # one table per KG of every member given (active or not): the same set on every call of a
-    # build, so the stacked tables are made once per loading (HpRollModel.gz_tables' cache)
-    kgs = sorted({float(p.kg_eff_m) for row in params for p in row if p is not None})
-    index = {kg: i for i, kg in enumerate(kgs)}
-    coef = {kg: _slope_coefficient(loading, kg) for kg in kgs}
-    fields = ("inertia_kg_m2", "mass_kg", "capsize_angle_rad", "b1", "b2", "b3")
-    vals = {f: np.ones((n, n_member)) for f in fields}
-    scale = np.zeros((n, n_member))
-    ti = np.zeros((n, n_member), np.int64)
-    for c in range(n):
-        for g in range(n_member):
-            if not active[c, g]:
-                continue
-            p = params[c][g]
-            kg = float(p.kg_eff_m)
-            ti[c, g] = index[kg]
-            for f in fields:
-                vals[f][c, g] = getattr(p, f)
-            # as run_irregular_hp's moment: (m g GM k) * slope, the product taken first
-            scale[c, g] = p.mass_kg * G * p.gm_m * coef[kg]
-    tab = hp_model.gz_tables([kg - fsc for kg in kgs], fsc)
+    tab, ti, vals, scale = _hp_member_arrays(hp_model, loading, params, active)
     return simulate_hproll_members(
         tab, hp_model, active=active, table_index=ti, inertia=vals["inertia_kg_m2"],
         mass=vals["mass_kg"], capsize_angle=vals["capsize_angle_rad"], b1=vals["b1"],
@@ -623,6 +624,40 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
     return out
 
 
+def _regular_case(ship, loading, gm_m, wave_height_m, speed_kn, heading_deg, wave_length_m,
+                  wave_period_s):
+    """(loading model, GM [m], U [m/s], heading [rad], wave, roll parameters) of a regular case."""
+    model = loading_model(ship, loading)
+    gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
+    u = speed_kn * KNOT
+    mu = np.deg2rad(heading_deg)
+    wave = waves.regular_wave(wave_height_m, u, mu, length_m=wave_length_m,
+                              period_s=wave_period_s)
+    return model, gm, u, mu, wave, roll_parameters(ship, model, gm, u)
+
+
+def _regular_slope_moment(ship, model, p, gm, wave, mu, t):
+    """Wave roll moment of a regular wave [N m] at times t [s]: the transverse slope of
+    eta = (H/2) cos(k x cos mu - k y sin mu - w_e t) at the centre, averaged over the hull."""
+    slope_amp = wave.k * 0.5 * wave.height_m * np.sin(mu) * _slope_coefficient(model, p.kg_eff_m)
+    avg = np.sinc(wave.k * np.cos(mu) * ship.lpp_m / (2 * np.pi)) * np.sinc(
+        wave.k * np.sin(mu) * ship.breadth_m / (2 * np.pi))
+    return model.mass_kg * G * gm * slope_amp * avg * np.sin(-wave.omega_e_signed * t)
+
+
+def _regular_result(name, res, p, wave, gm):
+    """The result dict shared by the regular-wave models (first recorded case of ``res``)."""
+    return {
+        "model": name, "time_s": res.history_time[0], "roll_deg": np.rad2deg(res.history[0]),
+        "max_roll_deg": float(np.rad2deg(res.max_roll[0])), "capsized": bool(res.capsized[0]),
+        "time_to_capsize_s": float(res.time_to_capsize[0]),
+        "natural_roll_period_s": p.natural_period_s,
+        "encounter_period_s": float(wave.encounter_period_s),
+        "wave_length_m": wave.length_m, "wave_period_s": wave.period_s, "gm_m": gm,
+        "damping": p.damping_source,
+    }
+
+
 def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: float,
                      speed_kn: float, heading_deg: float, *, wave_period_s: float | None = None,
                      wave_length_m: float | None = None, duration_s: float = 1200.0,
@@ -636,21 +671,12 @@ def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: floa
     """
     from .roll.onehalfdof import simulate_15dof
 
-    model = loading_model(ship, loading)
-    gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
-    u = speed_kn * KNOT
-    mu = np.deg2rad(heading_deg)
-    wave = waves.regular_wave(wave_height_m, u, mu, length_m=wave_length_m,
-                              period_s=wave_period_s)
-    p = roll_parameters(ship, model, gm, u)
+    model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,
+                                              heading_deg, wave_length_m, wave_period_s)
     n_t = int(round(duration_s / dt_s)) + 1
     t = np.arange(n_t) * dt_s
-    slope_amp = wave.k * 0.5 * wave.height_m * np.sin(mu) * _slope_coefficient(model, p.kg_eff_m)
-    # transverse slope of eta = (H/2) cos(k x cos mu - k y sin mu - w_e t): d/dy at the centre
     lam_hull = wave.apparent_length_m
-    avg = np.sinc(wave.k * np.cos(mu) * ship.lpp_m / (2 * np.pi)) * np.sinc(
-        wave.k * np.sin(mu) * ship.breadth_m / (2 * np.pi))
-    moment = model.mass_kg * G * gm * slope_amp * avg * np.sin(-wave.omega_e_signed * t)
+    moment = _regular_slope_moment(ship, model, p, gm, wave, mu, t)
     if np.isfinite(wave.apparent_length_m):
         phases = np.arange(N_CREST_PHASES) / N_CREST_PHASES
         kn, conv, _ = H.kn_wave_table(ship.hull, model.volume_m3, model.lcg_m,
@@ -670,15 +696,7 @@ def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: floa
                          mass=p.mass_kg, kg_eff=p.kg_eff_m, capsize_angle=p.capsize_angle_rad,
                          dt=dt_s, duration=duration_s, b1=p.b1, b2=p.b2, b3=p.b3,
                          phi_0=np.deg2rad(initial_roll_deg), moment=moment, record=[0], **kw)
-    return {
-        "model": "1.5dof", "time_s": res.history_time[0], "roll_deg": np.rad2deg(res.history[0]),
-        "max_roll_deg": float(np.rad2deg(res.max_roll[0])), "capsized": bool(res.capsized[0]),
-        "time_to_capsize_s": float(res.time_to_capsize[0]),
-        "natural_roll_period_s": p.natural_period_s,
-        "encounter_period_s": float(wave.encounter_period_s),
-        "wave_length_m": wave.length_m, "wave_period_s": wave.period_s, "gm_m": gm,
-        "damping": p.damping_source,
-    }
+    return _regular_result("1.5dof", res, p, wave, gm)
 
 
 def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: float,
@@ -693,20 +711,12 @@ def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: f
     from .heavepitch import regular_relative_series
     from .roll.hproll import hproll_model, simulate_hproll
 
-    model = loading_model(ship, loading)
-    gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
-    u = speed_kn * KNOT
-    mu = np.deg2rad(heading_deg)
-    wave = waves.regular_wave(wave_height_m, u, mu, length_m=wave_length_m,
-                              period_s=wave_period_s)
-    p = roll_parameters(ship, model, gm, u)
+    model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,
+                                              heading_deg, wave_length_m, wave_period_s)
     hp = hproll_model(ship, loading)
     t = np.arange(int(round(duration_s / dt_s)) + 2) * dt_s
     series = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t)
-    moment = model.mass_kg * G * gm * _slope_coefficient(model, p.kg_eff_m) * wave.k * 0.5 \
-        * wave.height_m * np.sin(mu) * np.sinc(wave.k * np.cos(mu) * ship.lpp_m / (2 * np.pi)) \
-        * np.sinc(wave.k * np.sin(mu) * ship.breadth_m / (2 * np.pi)) \
-        * np.sin(-wave.omega_e_signed * t)
+    moment = _regular_slope_moment(ship, model, p, gm, wave, mu, t)
     fsc = model.free_surface_correction_m
     res = simulate_hproll(hp.gz_table(p.kg_eff_m - fsc, fsc), hp, inertia=p.inertia_kg_m2,
                           mass=p.mass_kg, capsize_angle=p.capsize_angle_rad, dt=dt_s,
@@ -714,16 +724,8 @@ def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: f
                           b1=p.b1, b2=p.b2, b3=p.b3, phi_0=np.deg2rad(initial_roll_deg),
                           record=[0], parallel=False)
     n = res.history.shape[1]
-    return {
-        "model": "hp", "time_s": res.history_time[0], "roll_deg": np.rad2deg(res.history[0]),
-        "max_roll_deg": float(np.rad2deg(res.max_roll[0])), "capsized": bool(res.capsized[0]),
-        "time_to_capsize_s": float(res.time_to_capsize[0]),
-        "natural_roll_period_s": p.natural_period_s,
-        "encounter_period_s": float(wave.encounter_period_s),
-        "wave_length_m": wave.length_m, "wave_period_s": wave.period_s, "gm_m": gm,
-        "damping": p.damping_source, "radiation": hp.heave_pitch.source,
-        "heave_m": series[:n, 0], "pitch_deg": np.rad2deg(series[:n, 1]),
-    }
+    return dict(_regular_result("hp", res, p, wave, gm), radiation=hp.heave_pitch.source,
+                heave_m=series[:n, 0], pitch_deg=np.rad2deg(series[:n, 1]))
 
 
 def simulate_regular_1dof(ship, loading: str, gm_m: float | None, wave_height_m: float,
