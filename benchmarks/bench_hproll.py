@@ -9,20 +9,24 @@ not counted. Roll inertia and damping: :func:`polarguide.simulate.roll_parameter
 Timing: the kernel is compiled (or loaded from cache) by a warm-up call on two cases, then the
 batched call is timed, best of 3, all cores (``prange``); the serial kernel (one thread, as on a
 Dask worker) is timed too. The scipy reference (:mod:`polarguide.roll.reference_hproll`:
-solve_ivp DOP853 rtol 1e-10 per sample interval, numpy simplex interpolation) runs a seeded
-random subset of the cases (at least 4; each takes about 100 s) over two processes within
-``--scipy-budget-s``; its time is
-extrapolated to all cases. The last line is
-``speedup_vs_scipy=X case_steps_per_s=Y serial_case_steps_per_s=Z member_case_steps_per_s=M
-serial_member_case_steps_per_s=S max_roll_diff_deg=D``
+solve_ivp DOP853 rtol 1e-10 per sample interval, numpy interpolation from the node values) is
+slow on these storm seas (the GZ surface is only piecewise smooth, so DOP853 at that tolerance
+takes many short steps: about 0.2 s per 0.5 s step, 12 min per case of 1800 s), so it runs ``--ref-cases`` (default 4)
+seeded random cases over their first ``--ref-duration-s`` (default 120 s) on two processes, and
+the kernel runs the same cases over the same time for the comparison of max roll; the speed-up
+compares the time per integrated case-step of the reference (wall, 2 processes) with the
+kernel's (wall, all cores, the full batch). The last line is
+``speedup_vs_scipy=X member_speedup_vs_scipy=XM case_steps_per_s=Y serial_case_steps_per_s=Z
+member_case_steps_per_s=M serial_member_case_steps_per_s=S max_roll_diff_deg=D``
 (D: largest difference of max roll over the compared cases, clipped at the capsize angle; Y and Z
 count the RK4 steps actually integrated, a capsized case stopping at its capsize; X compares the
-per-case kernel (Y) with the reference). M and S: the cube's call pattern, five GMs (1.0-3.0 m)
-in lockstep on each sea (:func:`polarguide.simulate.run_irregular_hp_members`); its GM 1.5 m
-column must equal the per-case run bit for bit (checked).
+per-case kernel (Y) with the reference, XM the cube's path (M)). M and S: the cube's call
+pattern, five GMs (1.0-3.0 m) in lockstep on each sea
+(:func:`polarguide.simulate.run_irregular_hp_members`); its GM 1.5 m column must equal the
+per-case run bit for bit (checked).
 
-Run: ``python benchmarks/bench_hproll.py [--cases 200] [--scipy-budget-s 120]``. The figures
-depend on what else runs on the machine: the load average is printed first.
+Run: ``python benchmarks/bench_hproll.py [--cases 200] [--ref-cases 4] [--ref-duration-s 120]``.
+The figures depend on what else runs on the machine: the load average is printed first.
 """
 
 from __future__ import annotations
@@ -67,10 +71,10 @@ def setup(n_case: int, seed: int):
     return ship, model, lm, params, rel[0], slope, drive_s, speed
 
 
-def run_numba(model, lm, params, rel, slope, parallel):
+def run_numba(model, lm, params, rel, slope, parallel, duration=DURATION):
     from polarguide.simulate import run_irregular_hp
 
-    return run_irregular_hp(model, lm, params, rel, slope, DURATION, DT, parallel=parallel,
+    return run_irregular_hp(model, lm, params, rel, slope, duration, DT, parallel=parallel,
                             initial_roll_deg=1.0)
 
 
@@ -81,7 +85,7 @@ def _init(seed, n_case):
     _SHARED["setup"] = setup(n_case, seed)
 
 
-def _reference_case(c):
+def _reference_case(c, duration):
     from polarguide.roll.reference_hproll import reference_hproll
     from polarguide.simulate import _slope_coefficient
     from polarguide.constants import G
@@ -89,20 +93,21 @@ def _reference_case(c):
     ship, model, lm, params, rel, slope, _, _ = _SHARED["setup"]
     p = params[c]
     fsc = lm.free_surface_correction_m
-    table = model.gz_table(p.kg_eff_m - fsc, fsc)
+    table = model.gz_table(p.kg_eff_m - fsc, fsc).values()
     moment = p.mass_kg * G * p.gm_m * _slope_coefficient(lm, p.kg_eff_m) * slope[c]
     t0 = time.perf_counter()
     peak, capsized, _ = reference_hproll(
         table, model.first, model.step, model.heel_step_rad, inertia=p.inertia_kg_m2,
         mass=p.mass_kg, b1=p.b1, b2=p.b2, b3=p.b3, phi_0=np.radians(1.0), phi_dot_0=0.0, dt=DT,
-        duration=DURATION, rel=rel[c], moment=moment, capsize_angle=p.capsize_angle_rad)
+        duration=duration, rel=rel[c], moment=moment, capsize_angle=p.capsize_angle_rad)
     return c, min(peak, p.capsize_angle_rad), time.perf_counter() - t0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, default=200)
-    ap.add_argument("--scipy-budget-s", type=float, default=120.0)
+    ap.add_argument("--ref-cases", type=int, default=4)
+    ap.add_argument("--ref-duration-s", type=float, default=120.0)
     ap.add_argument("--seed", type=int, default=2026)
     a = ap.parse_args()
     print(f"load average {os.getloadavg()}", flush=True)
@@ -155,31 +160,30 @@ def main():
     print(f"members (GM {GMS} m on each sea, the cube's path): {m_done:.0f} integrated steps "
           f"({int(m_cap.sum())} capsized) in {m_times[True]:.3f} s all cores, "
           f"{m_times[False]:.3f} s one thread; GM {GM} m equals the cases alone bit for bit")
-    order = np.random.default_rng(a.seed).permutation(a.cases)
-    done, spent = [], 0.0
+    sub = np.sort(np.random.default_rng(a.seed).permutation(a.cases)[:a.ref_cases])
     t_wall = time.perf_counter()
     # spawn: the numba threading layer of this process must not be forked
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn"),
                              initializer=_init, initargs=(a.seed, a.cases)) as ex:
-        futs = [ex.submit(_reference_case, int(c)) for c in order]
-        for f in futs:
-            c, peak, el = f.result()
-            done.append((c, peak))
-            spent += el
-            if len(done) >= 4 and time.perf_counter() - t_wall > a.scipy_budget_s:
-                for g in futs:
-                    g.cancel()
-                break
+        done = list(ex.map(_reference_case, [int(c) for c in sub],
+                           [a.ref_duration_s] * len(sub)))
     wall = time.perf_counter() - t_wall
-    scipy_all = wall * a.cases / len(done)
-    cap = np.array([p.capsize_angle_rad for p in params])
-    diff = max(abs(min(res.max_roll[c], cap[c]) - peak) for c, peak in done)
-    print(f"scipy reference: {len(done)} cases in {wall:.1f} s on 2 processes"
-          + ("" if len(done) == a.cases else f", extrapolated to {scipy_all:.0f} s for all"))
-    print(f"speedup_vs_scipy={scipy_all / numba_s:.0f} case_steps_per_s={cs:.3g} "
+    short = run_numba(model, lm, [params[c] for c in sub], rel[sub], slope[sub], False,
+                      duration=a.ref_duration_s)
+    cap = np.array([params[c].capsize_angle_rad for c in sub])
+    ref_peak = np.array([peak for _, peak, _ in done])
+    diff = float(np.max(np.abs(np.minimum(short.max_roll, cap) - ref_peak)))
+    ref_steps = len(sub) * int(round(a.ref_duration_s / DT))
+    ref_per_step = wall / ref_steps
+    print(f"scipy reference: cases {sub.tolist()} over {a.ref_duration_s:g} s, {ref_steps} "
+          f"case-steps in {wall:.1f} s on 2 processes ({ref_per_step * 1e3:.1f} ms per "
+          f"case-step); max roll there: reference {np.degrees(ref_peak).round(3).tolist()} deg, "
+          f"kernel {np.degrees(np.minimum(short.max_roll, cap)).round(3).tolist()} deg")
+    print(f"speedup_vs_scipy={ref_per_step * cs:.3g} "
+          f"member_speedup_vs_scipy={ref_per_step * cs_m:.3g} case_steps_per_s={cs:.3g} "
           f"serial_case_steps_per_s={cs_serial:.3g} member_case_steps_per_s={cs_m:.3g} "
           f"serial_member_case_steps_per_s={cs_m_serial:.3g} "
-          f"max_roll_diff_deg={np.degrees(diff):.3f}")
+          f"max_roll_diff_deg={np.degrees(diff):.4f}")
 
 
 if __name__ == "__main__":

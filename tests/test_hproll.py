@@ -7,14 +7,19 @@ Which checks are independent and which are regression:
 * the table against the direct strip sums of the sectional table at 300 random off-node points
   (|c0| < 4 m, |c1| < 0.06, |c2|, |c3| < 5 m; independent of the tabulation; the bounds are the
   measured interpolation error with a margin, regression figures: at 2, 10, 20, 40 deg heel
-  rms 0.002, 0.009, 0.012, 0.014 m, max 0.014, 0.064, 0.029, 0.038 m, rms 1-1.4 % of the GZ range
-  it spans; multilinear interpolation would be about 20 % closer at 3 times the reads);
+  rms 0.0021, 0.0052, 0.0046, 0.0055 m, max 0.017, 0.025, 0.021, 0.031 m, mean +0.0004,
+  +0.0006, +0.0008, -0.0005 m, rms 0.3-1.4 % of the GZ range it spans; the plain simplex, before
+  the second-order correction: rms 0.0020, 0.0092, 0.0116, 0.0140 m, mean up to +0.0031 and
+  -0.0082 m);
 * the numba kernel against the scipy reference (:mod:`polarguide.roll.reference_hproll`, an
   independent implementation of the same equation and interpolation) and parallel = serial;
 * xdyn (another code, 6-DOF, nonlinear Froude-Krylov on the hull mesh) in regular head waves of
-  length Lpp, H 8 m: the band of parametric roll within 0.3 s of xdyn's and the steady amplitude
-  within 25 % inside it (the issue's goal). Measured when written: band [9.61, 12.04] s against
-  xdyn's [9.43, 12.14] s; amplitude -6 % .. +11 % at Te 9.75-12 s.
+  length Lpp: the band of parametric roll within 0.3 s of xdyn's and the steady amplitude within
+  25 % inside it (the issue's goal), at H 8 m (dt 0.1 s and the cube's 0.5 s) and at H Lpp/60 =
+  4.367 m (the cube's dt 0.5 s). Measured when written: H 8 m band [9.61, 12.18] s (dt 0.1 s),
+  [9.61, 12.19] s (dt 0.5 s) against xdyn's [9.43, 12.14] s, amplitude +4 % .. +14 % at
+  Te 9.75-12 s; H 4.367 m: band from 12.52 s (dt 0.1 s), 12.64 s (dt 0.5 s) against xdyn's
+  12.69 s, amplitude -1 % .. 0 % at Te 12.75-12.95 s.
 """
 
 from __future__ import annotations
@@ -86,12 +91,13 @@ def test_table_matches_the_strip_sums_between_its_nodes(ship, model):
                          rng.uniform(-5, 5, n), rng.uniform(-5, 5, n)])
     for heel_index in (1, 5, 10, 20):
         direct = _direct_gz(ship, model, kg, c, heel_index)
-        table = simplex_gz(gz, model.first, model.step, model.heel_step_rad, c,
+        table = simplex_gz(gz.values(), model.first, model.step, model.heel_step_rad, c,
                            np.full(n, model.heel_axis_rad[heel_index]))
         err = table - direct
-        assert np.max(np.abs(err)) < 0.08 and np.sqrt(np.mean(err ** 2)) < 0.02, heel_index
+        assert np.max(np.abs(err)) < 0.04 and np.sqrt(np.mean(err ** 2)) < 0.008, heel_index
+        assert abs(err.mean()) < 0.0015, heel_index  # no bias (the plain simplex had 0.003-0.008)
         # the tabulation error is a small part of the GZ variation it resolves
-        assert np.sqrt(np.mean(err ** 2)) < 0.03 * np.ptp(direct)
+        assert np.sqrt(np.mean(err ** 2)) < 0.02 * np.ptp(direct)
 
 
 def _drive(n, n_t, dt, seed=0):
@@ -106,21 +112,32 @@ def _drive(n, n_t, dt, seed=0):
 
 
 def test_kernel_matches_the_scipy_reference(ship, model):
+    """Independent implementation (scipy DOP853, numpy interpolation from the node values).
+    RK4 on the piecewise-smooth GZ converges to it: the bound at dt 0.1 s is its discretisation
+    error (measured 1.8e-5 rad on the peak), at dt 0.025 s (the same series resampled) 10 times
+    smaller."""
     kg = H.resolve_loading(ship, "full load").kg_m
     gz = model.gz_table(kg)
     dt, dur = 0.1, 60.0
-    rel, moment = _drive(2, int(dur / dt) + 2, dt)
+    rel, moment = _drive(1, int(dur / dt) + 2, dt, seed=0)
+    rel, moment = rel[:1], moment[:1]
     kw = dict(inertia=2.2e10, mass=7.7e7, b1=2e9, b2=1e9, b3=0.0)
     res = hproll.simulate_hproll(gz, model, capsize_angle=1.2, dt=dt, duration=dur, rel=rel,
-                                 moment=moment, phi_0=0.05, record=[0, 1], **kw)
-    for c in range(2):
-        peak, capsized, hist = reference_hproll(gz, model.first, model.step,
-                                                model.heel_step_rad, phi_0=0.05, phi_dot_0=0.0,
-                                                dt=dt, duration=dur, rel=rel[c],
-                                                moment=moment[c], capsize_angle=1.2, **kw)
-        assert not capsized and not res.capsized[c]
-        assert abs(res.max_roll[c] - peak) < math.radians(1e-3)
-        np.testing.assert_allclose(res.history[c], hist, atol=math.radians(2e-3))
+                                 moment=moment, phi_0=0.05, record=[0], **kw)
+    t = dt * np.arange(rel.shape[1])
+    fine_t = np.arange(4 * (rel.shape[1] - 1) + 1) * dt / 4
+    fine = hproll.simulate_hproll(
+        gz, model, capsize_angle=1.2, dt=dt / 4, duration=dur,
+        rel=np.stack([np.interp(fine_t, t, rel[0, :, d]) for d in range(4)], -1)[None],
+        moment=np.interp(fine_t, t, moment[0])[None], phi_0=0.05, **kw)
+    peak, capsized, hist = reference_hproll(gz.values(), model.first, model.step,
+                                            model.heel_step_rad, phi_0=0.05, phi_dot_0=0.0,
+                                            dt=dt, duration=dur, rel=rel[0], moment=moment[0],
+                                            capsize_angle=1.2, **kw)
+    assert not capsized and not res.capsized[0]
+    assert abs(res.max_roll[0] - peak) < 3e-5
+    assert abs(fine.max_roll[0] - peak) < 3e-6
+    np.testing.assert_allclose(res.history[0], hist, atol=math.radians(4e-3))
     assert np.ptp(np.degrees(res.history)) > 4.0  # the roll swings through the table
 
 
@@ -189,8 +206,13 @@ def test_bad_series_shape_is_refused(model):
 
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
-def test_band_of_parametric_roll_against_xdyn():
-    """Independent: xdyn's cached steady amplitudes (validation/results/xdyn_compare.csv)."""
+@pytest.mark.parametrize("set_name, dt_s, inside_s", [
+    ("head8", 0.1, (9.75, 12.0)), ("head8", 0.5, (9.75, 12.0)), ("head44", 0.1, (12.75, 12.95)),
+    ("head44", 0.5, (12.75, 12.95))])
+def test_band_of_parametric_roll_against_xdyn(set_name, dt_s, inside_s):
+    """Independent: xdyn's cached steady amplitudes (validation/results/xdyn_compare.csv). The
+    issue's goal for the cube's model: band edges within 0.3 s of xdyn's, steady amplitude within
+    25 % inside the band, at H 8 m and Lpp/60 = 4.367 m, at dt 0.1 s and the cube's 0.5 s."""
     import csv
 
     sys.path.insert(0, str(REPO / "validation"))
@@ -199,14 +221,15 @@ def test_band_of_parametric_roll_against_xdyn():
     ship, st, rc = X.load()
     rows = {r["case"]: r for r in csv.DictReader(open(X.RESULTS / "xdyn_compare.csv"))}
     te, ours, theirs = [], [], []
-    for case in X.cases(ship, ["head8"]):
+    for case in X.cases(ship, [set_name]):
         te.append(case["Te_s"])
-        ours.append(X.hp_steady(ship, st, rc, case, 900.0))
+        ours.append(X.hp_steady(ship, st, rc, case, 900.0, dt_s))
         theirs.append(float(rows[case["case"]]["xdyn_steady_deg"]))
-    ours, theirs = np.array(ours), np.array(theirs)
+    ours, theirs, te = np.array(ours), np.array(theirs), np.array(te)
     e_ours, e_xdyn = X.band_edges(te, ours), X.band_edges(te, theirs)
-    assert len(e_ours) == len(e_xdyn) == 2, (e_ours, e_xdyn)
+    assert len(e_ours) == len(e_xdyn) >= 1, (e_ours, e_xdyn)
     assert np.all(np.abs(np.array(e_ours) - np.array(e_xdyn)) <= 0.3), (e_ours, e_xdyn)
-    inside = (np.array(te) >= 9.75) & (np.array(te) <= 12.0)
+    inside = (te >= inside_s[0]) & (te <= inside_s[1])
+    assert inside.any() and np.all(theirs[inside] > X.BAND_DEG)
     ratio = ours[inside] / theirs[inside]
     assert np.all(np.abs(ratio - 1) <= 0.25), ratio

@@ -1,25 +1,22 @@
-"""Known bias of the hp model's GZ tables over a regular-wave cycle (polarguide.roll.hproll).
+"""Bias of the hp model's GZ tables over a regular-wave cycle (polarguide.roll.hproll).
 
-**A regression bound on a known defect**, not a property to keep. The cube's model "hp" reads its
-restoring arm from GZ tables over the relative-position coefficients c0..c3 (Kuhn-simplex
-interpolation) and heel. Over a regular-wave cycle the GZ surface is strongly convex in the
-relative trim c1 (GM 2.155 / 1.504 / 1.763 m at c1 = -0.04 / 0 / +0.04 through the cycle's mean
-point) and the c1 axis is coarse (step 0.02), so linear interpolation between its nodes (with
-smaller shares from c2, c3 and the 2 deg heel step) raises the mean GM over the cycle. Measured
-when written (demo ship at T 12 m, GM 1.50 m, head waves of length Lpp, H 4.367 m, Te 12.5 s):
-mean GM 1.720 m from the table against 1.685 m from the direct sums (+2.1 %; the diagnosis
-found 1.681 m for the coupled 3-DOF+Smith), which moves the parametric-roll band low in Te
-(``validation/hp_table_bias.py`` and ``validation/results/hp_table_bias.md`` have the figures:
-at H 4.367 m and the cube's dt 0.5 s the band's lower edge is 12.38 s with the table, 12.86 s with
-the direct sums, 12.90 s in xdyn). Here, on the package's demo ship ("full load" moved to GM
-1.50 m, free-surface correction in KG, its own BEM cache): 1.723 against 1.688 m, +2.06 %.
+**Independent check** (the reference is the direct strip sum, written here in numpy, not the
+package's kernel). The cube's model "hp" reads its restoring arm from tables over the
+relative-position coefficients c0..c3 and heel. Over a regular-wave cycle the GZ surface is
+strongly convex in the relative trim c1 (GM 2.155 / 1.504 / 1.763 m at c1 = -0.04 / 0 / +0.04
+through the cycle's mean point) and the c1 axis is coarse (step 0.02), so plain linear (Kuhn
+simplex) interpolation between the nodes raised the mean GM over the cycle by 2.1 % and moved the
+parametric-roll band low in Te (H 4.367 m, dt 0.5 s: lower edge 12.38 s against 12.86 s with the
+direct sums and 12.90 s in xdyn; ``validation/hp_table_bias.py``). The model now removes the
+simplex's second-order error (``kernels_hproll``: exact for quadratics); measured when written
+on the xdyn comparison's ship: mean GM 1.6841 m against 1.6847 m from the direct sums (-0.03 %;
+plain simplex +2.06 %), band edge 12.84 s. Here, on the package's demo ship ("full load" moved to
+GM 1.50 m, free-surface correction in KG, its own BEM cache), the test bounds the relative bias of
+the mean GM at 0.3 % and checks that the plain simplex (``second_order=False``) shows the bias the
+correction removes (more than 1.5 %, so the check is not vacuous).
 
-The test bounds the relative bias of the mean GM at 3 %: it fails if the tables get worse, and
-keeps passing if the defect is fixed (then update this docstring).
-
-The independent reference is the direct sum the tables are built from, written here in numpy
-(per-station ``np.interp`` over the level axis, not the package's kernel): the 3-DOF's sectional
-table summed over the 91 stations at the levels ``h_eq,s(phi) + c0 + c1 xi + c2 cos + c3 sin``,
+The direct sum: the 3-DOF's sectional table summed over the 91 stations at the levels
+``h_eq,s(phi) + c0 + c1 xi + c2 cos + c3 sin`` (per-station ``np.interp`` over the level axis),
 ``GZ = (sum w S_xi - KG sin(phi) sum w A) / V0 - FSC sin(phi)``. GM = GZ(2 deg) / sin(2 deg), at a
 node of the table's heel axis, so only the interpolation in c counts.
 """
@@ -73,8 +70,8 @@ def _direct_gz(ship, c, kg_m):
 
 
 def test_mean_gm_over_a_wave_cycle_table_against_direct_sums(ship):
-    """Known defect, bounded: the table's mean GM over the cycle within 3 % of the direct sums'
-    (measured +2.06 %: 1.723 against 1.688 m)."""
+    """The table's mean GM over the cycle within 0.3 % of the direct sums' (plain simplex: more
+    than 1.5 % high)."""
     model = hproll.hproll_model(ship, "full load")
     st = H.resolve_loading(ship, "full load", gm_m=GM_M)
     kg = st.kg_eff_m  # GM 1.50 m with the correction in KG, as the xdyn comparison's "fair"
@@ -86,12 +83,15 @@ def test_mean_gm_over_a_wave_cycle_table_against_direct_sums(ship):
     c = regular_relative_series(model.heave_pitch, round(lpp / 60, 3), lpp, speed, math.pi,
                                 t)[:, 2:]
     sn = math.sin(math.radians(HEEL_DEG))
-    table = simplex_gz(model.gz_table(kg, 0.0), model.first, model.step, model.heel_step_rad, c,
-                       np.full(N_PHASE, math.radians(HEEL_DEG))) / sn
+    values = model.gz_table(kg, 0.0).values()
+    heel = np.full(N_PHASE, math.radians(HEEL_DEG))
+    table = simplex_gz(values, model.first, model.step, model.heel_step_rad, c, heel) / sn
+    plain = simplex_gz(values, model.first, model.step, model.heel_step_rad, c, heel,
+                       second_order=False) / sn
     direct = _direct_gz(ship, c, kg) / sn
 
     # the reference is the tables' own sum: equal at a node (c = 0, the calm-water GM)
-    at_node = simplex_gz(model.gz_table(kg, 0.0), model.first, model.step, model.heel_step_rad,
+    at_node = simplex_gz(values, model.first, model.step, model.heel_step_rad,
                          np.zeros((1, 4)), [math.radians(HEEL_DEG)])[0] / sn
     assert abs(at_node - _direct_gz(ship, np.zeros((1, 4)), kg)[0] / sn) < 1e-3
     assert abs(at_node - GM_M) < 0.02
@@ -101,4 +101,7 @@ def test_mean_gm_over_a_wave_cycle_table_against_direct_sums(ship):
     # the measured direct figure (regression: 1.688 m), then the bound on the known bias
     assert abs(direct.mean() - 1.688) < 0.02, direct.mean()
     bias = table.mean() / direct.mean() - 1.0
-    assert abs(bias) < 0.03, (table.mean(), direct.mean(), bias)
+    print(f"mean GM: table {table.mean():.4f}, plain {plain.mean():.4f}, direct "
+          f"{direct.mean():.4f} m; bias {100 * bias:+.3f} %")
+    assert plain.mean() / direct.mean() - 1.0 > 0.015, (plain.mean(), direct.mean())
+    assert abs(bias) < 0.003, (table.mean(), direct.mean(), bias)

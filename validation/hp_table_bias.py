@@ -367,7 +367,7 @@ def gm_cycle(s: Setup) -> dict:
     t = TE_CHECK_S * np.arange(N_PHASE) / N_PHASE
     c = regular_relative_series(s.model.heave_pitch, case["H_m"], case["length_m"], case["U_m_s"],
                                 math.pi, t)[:, 2:]
-    tab = s.model.gz_table(kg, fsc)
+    tab = s.model.gz_table(kg, fsc).values()
     out = {"case": case, "kg_m": kg, "fsc_m": fsc, "c_range": [[float(c[:, d].min()),
                                                                float(c[:, d].max())]
                                                               for d in range(4)]}
@@ -380,15 +380,21 @@ def gm_cycle(s: Setup) -> dict:
 
     heels = (GM_HEEL_DEG, 1.0, 5.0, 10.0, 20.0)
     per_heel = {}
+    plain = {}
     for hdeg in heels:
         h = math.radians(hdeg)
         g_tab = simplex_gz(tab, s.model.first, s.model.step, s.model.heel_step_rad, c,
                            np.full(N_PHASE, h))
+        g_plain = simplex_gz(tab, s.model.first, s.model.step, s.model.heel_step_rad, c,
+                             np.full(N_PHASE, h), second_order=False)
+        plain[hdeg] = g_plain
         g_dir = s.direct.gz(h, c, kg, fsc)
         per_heel[hdeg] = (g_tab, g_dir)
     sn = math.sin(math.radians(GM_HEEL_DEG))
     g_tab, g_dir = per_heel[GM_HEEL_DEG]
     out["table"], out["direct"] = stats(g_tab / sn), stats(g_dir / sn)
+    out["plain_simplex"] = stats(plain[GM_HEEL_DEG] / sn)
+    out["plain_bias_m"] = out["plain_simplex"]["mean_m"] - out["direct"]["mean_m"]
     out["bias_m"] = out["table"]["mean_m"] - out["direct"]["mean_m"]
     out["bias_rel"] = out["bias_m"] / out["direct"]["mean_m"]
     out["mean_gz_by_heel"] = {f"{hd:g}": {"table_m": float(a.mean()), "direct_m": float(b.mean()),
@@ -413,7 +419,8 @@ def gm_cycle(s: Setup) -> dict:
         hi[:, d] = lo[:, d] + s.model.step[d]
         err = ((1 - u) * s.direct.gz(h, lo, kg, fsc) + u * s.direct.gz(h, hi, kg, fsc)
                - g_dir) / sn
-        shares[name] = {"bias_m": float(err.mean()), "share": float(err.mean() / out["bias_m"])}
+        shares[name] = {"bias_m": float(err.mean()),
+                        "share": float(err.mean() / out["plain_bias_m"])}
     # the heel step alone, between nodes (c exact): GZ linear between 0/2 and 4/6 deg
     for hdeg in (1.0, 5.0):
         lo_h, hi_h = (math.radians(hdeg - 1.0), math.radians(hdeg + 1.0))
@@ -517,13 +524,17 @@ def report(res: dict) -> str:
              f"GM = GZ({GM_HEEL_DEG:g} deg) / sin({GM_HEEL_DEG:g} deg) at {N_PHASE} phases.", "",
              "| | mean GM [m] | 1st harmonic [m] | 1st harmonic / mean [-] | min [m] | max [m] |",
              "|---|---|---|---|---|---|"]
-    for name, v in (("table", ct), ("direct sums", cd)):
+    for name, v in (("table (the model: simplex + second-order correction)", ct),
+                    ("plain simplex (the model before the correction)", g["plain_simplex"]),
+                    ("direct sums", cd)):
         lines.append(f"| {name} | {v['mean_m']:.4f} | {v['first_harmonic_m']:.4f} | "
                      f"{v['first_harmonic_m'] / v['mean_m']:.4f} | {v['min_m']:.3f} | "
                      f"{v['max_m']:.3f} |")
-    lines += ["", f"Bias of the mean GM: {g['bias_m']:+.4f} m ({100 * g['bias_rel']:+.2f} %). "
+    lines += ["", f"Bias of the mean GM: {g['bias_m']:+.4f} m ({100 * g['bias_rel']:+.2f} %); "
+              f"plain simplex {g['plain_bias_m']:+.4f} m "
+              f"({100 * g['plain_bias_m'] / cd['mean_m']:+.2f} %). "
               "Bias of linear interpolation along one axis alone (the others exact), mean over the "
-              "cycle, as GM [m] (share of the table's bias): " + "; ".join(
+              "cycle, as GM [m] (share of the plain simplex's bias): " + "; ".join(
                   f"{k} {v['bias_m']:+.4f}" + (f" ({100 * v['share']:.0f} %)" if "share" in v
                                                else "")
                   for k, v in g["axis_bias"].items()) + " (the heel step's error at the "
@@ -582,17 +593,20 @@ def conclusions(res: dict) -> list:
     h_tab = g["table"]["first_harmonic_m"] / g["table"]["mean_m"]
     h_dir = g["direct"]["first_harmonic_m"] / g["direct"]["mean_m"]
     sc = res["scans"]
-    out = [f"- **Mean GM over the cycle**: table {g['table']['mean_m']:.3f} m, direct sums "
-           f"{g['direct']['mean_m']:.3f} m ({100 * g['bias_rel']:+.1f} %). The first harmonic "
-           f"rises with it ({g['table']['first_harmonic_m']:.3f} against "
-           f"{g['direct']['first_harmonic_m']:.3f} m, {h_tab:.3f} and {h_dir:.3f} of the mean):"
-           " the relative modulation is nearly the same, so the bias acts through the mean "
-           "restoring (the roll natural frequency, hence the band's place in Te) more than "
-           f"through the strength of the excitation. Linear interpolation along {big} alone gives "
-           f"{ab[big]['bias_m']:+.4f} m ({100 * ab[big]['share']:.0f} % of the bias; the four "
-           f"axes alone {100 * sum(ab[k]['share'] for k in axes):.0f} %, the rest is the "
-           "simplex's cross terms); the tables equal the direct sums at their nodes (within "
-           f"{max(abs(v) for v in g['node_check_m']):.0e} m), so the bias is the interpolation."]
+    pl = g["plain_simplex"]
+    out = [f"- **Mean GM over the cycle**: the model's table (Kuhn simplex with its second-order "
+           f"error removed) {g['table']['mean_m']:.4f} m, direct sums "
+           f"{g['direct']['mean_m']:.4f} m ({100 * g['bias_rel']:+.2f} %); the plain simplex "
+           f"(the model before) {pl['mean_m']:.4f} m "
+           f"({100 * g['plain_bias_m'] / g['direct']['mean_m']:+.2f} %). First harmonic: table "
+           f"{g['table']['first_harmonic_m']:.4f}, plain {pl['first_harmonic_m']:.4f}, direct "
+           f"{g['direct']['first_harmonic_m']:.4f} m ({h_tab:.3f} and {h_dir:.3f} of the mean "
+           "for table and direct). The plain simplex's bias came from the GZ surface's convexity: "
+           f"linear interpolation along {big} alone gives {ab[big]['bias_m']:+.4f} m "
+           f"({100 * ab[big]['share']:.0f} % of it; the four axes alone "
+           f"{100 * sum(ab[k]['share'] for k in axes):.0f} %, the rest is the simplex's cross "
+           "terms, which the correction removes too); the tables equal the direct sums at their "
+           f"nodes (within {max(abs(v) for v in g['node_check_m']):.0e} m)."]
     for set_name in ("head44", "head8"):
         e = sc[set_name]["band_edges_s"]
         h = sc[set_name]["rows"][0]["H_m"]
@@ -635,8 +649,8 @@ def conclusions(res: dict) -> list:
                f"{spread('table_dt0.1_steady_deg')} and {spread('direct_dt0.1_steady_deg')}. "
                "Near the threshold one run from 3 deg with one wave phase does not decide "
                "whether a case is in the band; the growth rate (c) is the sharper measure.")
-    out.append("- The model is unchanged by this script: it documents a known limitation of the "
-               "tables (regression bound in `tests/test_hproll_bias.py`).")
+    out.append("- The script does not change the model; `tests/test_hproll_bias.py` bounds the "
+               "table's bias against the direct sums (independent reference).")
     return out
 
 

@@ -19,10 +19,13 @@ are cached in ``validation/results/hydro_fair.nc``.
 Usage::
 
     python validation/xdyn_compare.py [--cases head8,head44,fol8,fol44] [--duration 900]
-        [--dt 0.1] [--jobs-file PATH] [--project-only]
+        [--dt 0.1] [--jobs-file PATH] [--project-only] [--only CASE,...]
 
 xdyn results are cached per case in ``validation/results/xdyn_runs/<case>.csv`` (a case is rerun
-only when its YAML changes), so the script can be interrupted and restarted.
+only when its YAML changes), so the script can be interrupted and restarted. Those run files are
+not kept in the repository: with ``--project-only`` and no run file, a case keeps xdyn's figures
+from the last full run's ``results/xdyn_compare.csv`` and only the project's columns are
+recomputed.
 """
 
 from __future__ import annotations
@@ -56,6 +59,8 @@ BAND_DEG = 10.0
 #: Mesh of the STL: points per half-section (keel to deck) and station step.
 STL_N_GIRTH = 22
 STL_STATION_STEP = 2
+#: The cube's time step (data/grids/demo.toml, standard.toml): the hp model also runs at it. [s]
+CUBE_DT_S = 0.5
 #: Minimum half-breadth given to xdyn (it fails on zero-width sections, peer README). [m]
 MIN_HALF_BREADTH_M = 0.05
 
@@ -193,7 +198,8 @@ def speed_for_te(te_s: float, length_m: float, heading_deg: float) -> float:
 def cases(ship, sets):
     lpp = ship.lpp_m
     out = []
-    scan = {"head": [12.95, 12.5, 12.25, 12.0, 11.5, 11.0, 10.5, 10.0, 9.75, 9.5, 9.25, 9.0],
+    scan = {"head": [12.95, 12.75, 12.5, 12.25, 12.0, 11.5, 11.0, 10.5, 10.0, 9.75, 9.5, 9.25,
+                     9.0],
             "fol": [13.5, 14.0, 14.5, 15.0, 16.0, 17.0]}
     for name in sets:
         old = name.endswith("old")  # the first round's assumed coefficients (the peer's runs)
@@ -202,8 +208,10 @@ def cases(ship, sets):
         height = 8.0 if name.endswith("8") else round(lpp / 60, 3)
         mu = 180.0 if kind == "head" else 0.0
         for te in scan[kind]:
-            if te in (12.25, 9.75, 9.25) and height != 8.0:
-                continue  # finer Te only where the H 8 m band edges are
+            # finer Te only where the band edges are: 12.25, 9.75, 9.25 s at H 8 m, 12.75 and
+            # 12.25 s at Lpp/60
+            if (te in (9.75, 9.25) and height != 8.0) or (te == 12.75 and height == 8.0):
+                continue
             u = speed_for_te(te, lpp, mu)
             if u < -1e-9:
                 continue
@@ -451,9 +459,10 @@ def project_runs(ship, rc, case, duration_s):
                            smith=smith, speed_coupling=coupling)
         _store(out, tag, r3)
     if not case.get("old"):
-        t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s)
-        _store(out, "hp", {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
-                           "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
+        for tag, dt in (("hp", 0.1), ("hp05", CUBE_DT_S)):
+            t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s, dt)
+            _store(out, tag, {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
+                              "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
     return out
 
 
@@ -483,9 +492,9 @@ def hp_run(ship, st, rc, case, duration_s, dt_s=0.1):
     return res.history_time[0], res.history[0], series[:, 0], series[:, 1]
 
 
-def hp_steady(ship, st, rc, case, duration_s) -> float:
-    """Steady roll amplitude of the cube's model in a case. [deg]"""
-    t, roll, _, _ = hp_run(ship, st, rc, case, duration_s)
+def hp_steady(ship, st, rc, case, duration_s, dt_s=0.1) -> float:
+    """Steady roll amplitude of the cube's model in a case (at time step ``dt_s`` [s]). [deg]"""
+    t, roll, _, _ = hp_run(ship, st, rc, case, duration_s, dt_s)
     return steady_amplitude(t, roll)
 
 
@@ -508,6 +517,9 @@ def main(argv=None) -> int:
     ap.add_argument("--dt", type=float, default=0.2)
     ap.add_argument("--project-only", action="store_true",
                     help="skip xdyn (use its cached runs where present)")
+    ap.add_argument("--only", default="",
+                    help="run xdyn only for these comma-separated case names (the others as "
+                         "--project-only)")
     a = ap.parse_args(argv)
     RESULTS.mkdir(parents=True, exist_ok=True)
     ship, st, rc = load()
@@ -515,6 +527,12 @@ def main(argv=None) -> int:
     info = write_stl(ship, st, stl)
     print(f"mesh: {info['triangles']} triangles, volume {info['mesh_volume_m3']:.1f} m3 "
           f"(hydrostatics {st.volume_m3:.1f})", flush=True)
+    # xdyn's figures of the last full run, for cases whose run file is not here (the runs are not
+    # kept in the repository: --project-only then recomputes the project's columns only)
+    cached = {}
+    if (RESULTS / "xdyn_compare.csv").exists():
+        with open(RESULTS / "xdyn_compare.csv") as fh:
+            cached = {r["case"]: r for r in csv.DictReader(fh)}
     rows = []
     for case in cases(ship, a.cases.split(",")):
         m = model_values(ship, st, rc, case)
@@ -522,7 +540,8 @@ def main(argv=None) -> int:
         row.update(a33_kg=m.a33_kg, a44_kg_m2=m.a44_kg_m2, a55_kg_m2=m.a55_kg_m2, b33=m.b33,
                    b55=m.b55, b1=m.b1, b2=m.b2)
         path = RUNS / f"{case['case']}.csv"
-        if not a.project_only:
+        only = [c for c in a.only.split(",") if c]
+        if not a.project_only and (not only or case["case"] in only):
             path = run_xdyn(case, xdyn_yaml(ship, st, m, case, a.duration), stl, a.duration, a.dt)
         if path.exists():
             t, phi, z, th = read_xdyn(path)
@@ -531,6 +550,10 @@ def main(argv=None) -> int:
             half = t >= t[-1] / 2
             row["xdyn_heave_range_m"] = float(np.ptp(z[half]))
             row["xdyn_pitch_range_deg"] = float(np.degrees(np.ptp(th[half])))
+        elif case["case"] in cached and cached[case["case"]].get("xdyn_steady_deg"):
+            for k in ("xdyn_max_deg", "xdyn_steady_deg", "xdyn_heave_range_m",
+                      "xdyn_pitch_range_deg"):
+                row[k] = float(cached[case["case"]][k])
         row.update(project_runs(ship, rc, case, a.duration))
         rows.append(row)
         print("  " + ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}"
@@ -566,9 +589,11 @@ def write_outputs(rows, info, a):
              "model (polarguide.roll.hproll): roll on tables over the hull's position relative "
              "to the surface, driven by linear heave and pitch (BEM added mass and damping at the "
              "encounter frequency, Smith-corrected Froude-Krylov force, forward-speed terms "
-             "-(B33 + i we A33) U), with the 3-DOF's roll inertia and damping of the case.", ""]
+             "-(B33 + i we A33) U), with the 3-DOF's roll inertia and damping of the case, at dt 0.1 s "
+             f"and at the cube's dt {CUBE_DT_S:g} s.", ""]
     cols = [("Te_s", "Te [s]"), ("U_m_s", "U [m/s]"), ("xdyn_max_deg", "xdyn max"),
             ("xdyn_steady_deg", "xdyn steady"), ("hp_steady_deg", "hp (cube) steady"),
+            ("hp05_steady_deg", f"hp (cube) at the cube's dt {CUBE_DT_S:g} s, steady"),
             ("pg15_steady_deg", "1.5-DOF steady"),
             ("pg3_steady_deg", "3-DOF steady"), ("pg3old_steady_deg", "3-DOF old steady"),
             ("pg3smith_steady_deg", "3-DOF+Smith steady"),
@@ -594,7 +619,8 @@ def write_outputs(rows, info, a):
                 else f"{r[k]:.2f}" for k, _ in cols) + " |")
         te = [r["Te_s"] for r in rs]
         edges = {k: band_edges(te, [r.get(k, float("nan")) for r in rs])
-                 for k in ("xdyn_steady_deg", "hp_steady_deg", "pg15_steady_deg", "pg3_steady_deg",
+                 for k in ("xdyn_steady_deg", "hp_steady_deg", "hp05_steady_deg",
+                           "pg15_steady_deg", "pg3_steady_deg",
                            "pg3old_steady_deg", "pg3smith_steady_deg", "pg3smith0_steady_deg")
                  if all(k in r for r in rs)}
         lines += ["", "Band edges (steady amplitude = 10 deg), Te [s]: " + "; ".join(
@@ -622,6 +648,7 @@ def plot(rows):
         te = [r["Te_s"] for r in rs]
         for key, lab, sty in (("xdyn_steady_deg", "xdyn", "k-o"),
                               ("hp_steady_deg", "hp (cube)", "C5-D"),
+                              ("hp05_steady_deg", "hp (cube, dt 0.5 s)", "C6:d"),
                               ("pg15_steady_deg", "1.5-DOF", "C0--s"),
                               ("pg3_steady_deg", "3-DOF (BEM)", "C1-^"),
                               ("pg3old_steady_deg", "3-DOF (old)", "C2:v"),

@@ -570,7 +570,8 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
         try:
             hp = todo[0].get("hp_models")
             if hp:
-                # the tables (tens of MB per loading) go to each worker once, not with every task
+                # the M, V tables (about 100 MB per loading) go to each worker once, not with every
+                # task; a worker makes their second differences (1 GB) itself on first use
                 hp = client.scatter(hp, broadcast=True)
                 todo = [dict(s, hp_models=None) for s in todo]
             futs = client.map(run_sea_state, todo, pure=False, hp_models=hp)

@@ -30,17 +30,18 @@ where the encounter period is near the heave and pitch periods). Against the 3-D
 heave and pitch on 91 strips), heave and pitch are linear and the roll does not feed back on them
 beyond the quasi-static heel sinkage; the gain is a table lookup instead of 91 strips per stage.
 
-Tables: ``sum w S_xi / V0`` and ``sum w A / V0`` on heel 0..90 deg (2 deg) x c0 x c1 x c2 x c3
-(uniform axes below, clipped at their ends), once per loading; per GM (KG) they combine into one
-GZ table (float32: half the memory traffic of the kernel). Interpolation is linear in heel and
-on the Kuhn simplex in c; the error against the direct strip sums at random off-node points is
-a test.
+Tables: ``M = sum w S_xi / V0`` and ``V = sum w A / V0`` on heel 0..90 deg (2 deg) x c0 x c1 x c2
+x c3 (uniform axes below, clipped at their ends), once per loading, float32 (half the memory
+traffic of the kernel), with their second differences; every GM (KG) of the loading reads the
+same tables (``GZ = M - KG sin(phi) V - FSC sin(phi)``). Interpolation is linear in heel and, in
+c, on the Kuhn simplex with its second-order error removed (:mod:`.kernels_hproll`): exact for
+quadratics. The error against the direct strip sums at random off-node points is a test.
 """
 
 from __future__ import annotations
 
-import functools
 import math
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,9 +79,13 @@ class HpRollModel:
     heel_step_rad : float
         Heel nodes ``i * heel_step_rad`` from 0. [rad]
     first, step : numpy.ndarray
-        (3,) first node and step of the c0 [m], c1 [-], c2 [m] axes.
-    moment_table, volume_table : numpy.ndarray
-        float64[n0, n1, n2, n3, n_heel]: sum w S_xi / V0 [m] and sum w A / V0 [-].
+        (4,) first node and step of the c0 [m], c1 [-], c2 [m], c3 [m] axes.
+    mv_table : numpy.ndarray
+        float32[n0, n1, n2, n3, n_heel, 2]: sum w S_xi / V0 [m] and sum w A / V0 [-].
+    curv_table : numpy.ndarray
+        float32[n0, n1, n2, n3, n_heel, 20]: their second differences in c
+        (:func:`polarguide.roll.kernels_hproll.curvatures`; about 1 GB, so made on first use and
+        left out of pickles: a Dask build sends a worker only ``mv_table``).
     """
 
     loading: str
@@ -89,53 +94,87 @@ class HpRollModel:
     heel_step_rad: float
     first: np.ndarray
     step: np.ndarray
-    moment_table: np.ndarray
-    volume_table: np.ndarray
+    mv_table: np.ndarray
+
+    @functools.cached_property
+    def curv_table(self) -> np.ndarray:
+        curv = np.empty(self.mv_table.shape[:-1] + (2 * K.N_CURV,), np.float32)
+        # from the float32 values the kernel reads (a reference computing them from those values
+        # agrees to the float32 rounding of the differences)
+        K.curvatures(self.mv_table, curv)
+        curv.setflags(write=False)
+        return curv
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state.pop("curv_table", None)  # made again on first use
+        return state
+
+    @property
+    def shape(self) -> tuple:
+        """(n0, n1, n2, n3, n_heel) of the tables."""
+        return self.mv_table.shape[:-1]
+
+    @property
+    def moment_table(self) -> np.ndarray:
+        """sum w S_xi / V0 [m] over (c0, c1, c2, c3, heel), float32 (a view)."""
+        return self.mv_table[..., 0]
+
+    @property
+    def volume_table(self) -> np.ndarray:
+        """sum w A / V0 [-] over (c0, c1, c2, c3, heel), float32 (a view)."""
+        return self.mv_table[..., 1]
 
     @property
     def heel_axis_rad(self) -> np.ndarray:
-        return self.heel_step_rad * np.arange(self.moment_table.shape[-1])
+        return self.heel_step_rad * np.arange(self.shape[-1])
 
     def axis(self, d: int) -> np.ndarray:
         """Nodes of coefficient axis d (0: c0 [m], 1: c1 [-], 2: c2 [m], 3: c3 [m])."""
-        return self.first[d] + self.step[d] * np.arange(self.moment_table.shape[d])
+        return self.first[d] + self.step[d] * np.arange(self.shape[d])
 
-    def gz_table(self, kg_m: float, free_surface_correction_m: float = 0.0) -> np.ndarray:
-        """GZ [m] over (c0, c1, c2, c3, heel), float32, for a solid KG and free-surface
-        correction (read-only; the last few are cached)."""
-        return _gz_table(self, float(kg_m), float(free_surface_correction_m))
+    def gz_table(self, kg_m: float, free_surface_correction_m: float = 0.0) -> "GzTables":
+        """The GZ table of a solid KG [m] and free-surface correction [m] (a
+        :class:`GzTables` of one)."""
+        return GzTables(self, np.array([float(kg_m)]),
+                        np.array([float(free_surface_correction_m)]))
 
-    def gz_tables(self, kg_m, free_surface_correction_m: float = 0.0) -> np.ndarray:
-        """GZ tables [m] of several solid KGs [m], stacked (n_kg, n0, n1, n2, n3, n_heel), float32
-        (read-only; cached per loading for the last few KG sets, as the cube asks for its GMs)."""
-        return _gz_tables(self, tuple(float(k) for k in np.atleast_1d(kg_m)),
-                          float(free_surface_correction_m))
-
-
-def _fill_gz(model: HpRollModel, kg_m: float, fsc_m: float, out: np.ndarray) -> np.ndarray:
-    s = np.sin(model.heel_axis_rad)
-    out[...] = model.moment_table - (kg_m * s) * model.volume_table - fsc_m * s
-    return out
+    def gz_tables(self, kg_m, free_surface_correction_m: float = 0.0) -> "GzTables":
+        """The GZ tables of several solid KGs [m] with one free-surface correction [m]."""
+        kg = np.atleast_1d(np.asarray(kg_m, float)).ravel()
+        return GzTables(self, kg, np.full(kg.shape, float(free_surface_correction_m)))
 
 
-@functools.lru_cache(maxsize=16)
-def _gz_table(model: HpRollModel, kg_m: float, fsc_m: float) -> np.ndarray:
-    out = _fill_gz(model, kg_m, fsc_m, np.empty(model.moment_table.shape, np.float32))
-    out.setflags(write=False)
-    return out
+@dataclass(frozen=True, eq=False)
+class GzTables:
+    """GZ tables of one loading, ``GZ = M - KG sin(phi) V - FSC sin(phi)`` for each (KG, FSC):
+    the kernel combines them from the loading's M and V tables as it reads them (no table is
+    stored per GM).
 
+    Attributes
+    ----------
+    model : HpRollModel
+    kg_m, fsc_m : numpy.ndarray
+        (n_tab,) solid KG [m] and free-surface correction [m] of each table.
+    """
 
-@functools.lru_cache(maxsize=4)
-def _gz_tables(model: HpRollModel, kgs: tuple, fsc_m: float) -> np.ndarray:
-    out = np.empty((len(kgs),) + model.moment_table.shape, np.float32)
-    for i, kg in enumerate(kgs):
-        _fill_gz(model, kg, fsc_m, out[i])
-    out.setflags(write=False)
-    return out
+    model: HpRollModel
+    kg_m: np.ndarray
+    fsc_m: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.kg_m.size)
+
+    def values(self, k: int = 0) -> np.ndarray:
+        """GZ [m] of table k at the nodes, float64 (n0, n1, n2, n3, n_heel): what the kernel
+        interpolates (for references and checks)."""
+        s = np.sin(self.model.heel_axis_rad)
+        mt = self.model.moment_table.astype(float)
+        return mt - (self.kg_m[k] * s) * self.model.volume_table - self.fsc_m[k] * s
 
 
 def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
-    """Build the tables of a loading (about a second of compiled sums).
+    """Build the tables of a loading (a few seconds of compiled sums).
 
     Parameters
     ----------
@@ -161,9 +200,9 @@ def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
     return model
 
 
-#: Built models of this process (each about 200 MB of tables), oldest dropped first.
+#: Built models of this process (each about 1.1 GB of tables), oldest dropped first.
 _MODELS: dict = {}
-_MODELS_MAX = 4
+_MODELS_MAX = 3
 
 
 def _build_model(ship, loading_name, radiation):
@@ -195,22 +234,17 @@ def _build_model(ship, loading_name, radiation):
     axes = [np.arange(-C0_MAX_M, C0_MAX_M + C0_STEP_M / 2, C0_STEP_M),
             np.arange(-C1_MAX, C1_MAX + C1_STEP / 2, C1_STEP), wave_axis, wave_axis]
     shapes = np.ascontiguousarray(fit_shapes(xi, ship.lpp_m)[:, 2:].T)
-    out_n = np.empty((n_heel,) + tuple(a.size for a in axes))
-    out_v = np.empty_like(out_n)
+    mv = np.empty(tuple(a.size for a in axes) + (n_heel, 2), np.float32)
     sections = np.ascontiguousarray(tables.table[:, ::int(round(ratio))])
     K.relative_sums(sections, tables.level_first_m, 1.0 / tables.level_step_m,
                     tables.weights_m, np.ascontiguousarray(h_eq), xi, shapes, *axes,
-                    out_n, out_v)
-    to_layout = lambda a: np.ascontiguousarray(np.moveaxis(a, 0, -1)) / st.volume_m3  # noqa
-    mt, vt = to_layout(out_n), to_layout(out_v)
-    mt[..., 0] = 0.0  # S_xi vanishes upright on a symmetric hull (checked by section_tables)
-    for a in (mt, vt):
-        a.setflags(write=False)
+                    float(st.volume_m3), mv)
+    mv[..., 0, 0] = 0.0  # S_xi vanishes upright on a symmetric hull (checked by section_tables)
+    mv.setflags(write=False)
     return HpRollModel(loading=st.name, heave_pitch=hp, volume_m3=float(st.volume_m3),
                        heel_step_rad=math.radians(HEEL_STEP_DEG),
                        first=np.array([a[0] for a in axes]),
-                       step=np.array([a[1] - a[0] for a in axes]),
-                       moment_table=mt, volume_table=vt)
+                       step=np.array([a[1] - a[0] for a in axes]), mv_table=mv)
 
 
 def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_angle, dt,
@@ -221,11 +255,10 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
 
     Parameters
     ----------
-    gz_tables : array_like
-        GZ tables [m], float32, (n_tab, n0, n1, n2, n3, n_heel) or one without n_tab, from
-        :meth:`HpRollModel.gz_table` (on the axes of ``model``).
+    gz_tables : GzTables
+        The (KG, FSC) of each table, from :meth:`HpRollModel.gz_table` or ``gz_tables``.
     model : HpRollModel
-        Gives the table axes.
+        The loading's tables (those of ``gz_tables``).
     inertia, mass, capsize_angle : array_like
         Roll inertia with added inertia [kg m2], displacement mass [kg], capsize angle [rad].
     dt, duration : array_like
@@ -251,7 +284,7 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
     -------
     RollResult
     """
-    tab = _checked_tables(gz_tables, model)
+    _checked_tables(gz_tables, model)
     rel = _checked_rel(rel)
     n = case_count(inertia=inertia, mass=mass, capsize_angle=capsize_angle, dt=dt,
                    duration=duration, table_index=table_index, b1=b1, b2=b2, b3=b3,
@@ -266,7 +299,7 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
         raise InputError("the series are shorter than the duration", field="rel",
                          value=rel.shape[1])
     ti = f("table_index", table_index, dtype=np.int64)
-    if np.any(ti < 0) or np.any(ti >= tab.shape[0]):
+    if np.any(ti < 0) or np.any(ti >= len(gz_tables)):
         raise InputError("table index out of range", field="table_index", value=int(ti.max()))
     mom = _checked_moment(moment, rel, n)
     rec, rows = history_rows(record, n)
@@ -275,8 +308,9 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
     capsized = np.zeros((n, 1), bool)
     t_cap = np.empty((n, 1))
     kernel = K.roll_hp_parallel if parallel else K.roll_hp_serial
-    kernel(tab, float(model.heel_step_rad), np.asarray(model.first, float),
-           np.asarray(model.step, float), ti, np.ones((n, 1), bool), f("inertia", inertia),
+    kernel(model.mv_table, model.curv_table, float(model.heel_step_rad),
+           np.asarray(model.first, float), np.asarray(model.step, float), gz_tables.kg_m[ti],
+           gz_tables.fsc_m[ti], np.ones((n, 1), bool), f("inertia", inertia),
            f("mass", mass), f("b1", b1), f("b2", b2), f("b3", b3), np.ones((n, 1)),
            f("phi_0", phi_0), f("phi_dot_0", phi_dot_0),
            f("capsize_angle", capsize_angle, positive=True), dt_a, n_steps,
@@ -287,16 +321,13 @@ def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_ang
                       history=history, history_time=history_time)
 
 
-def _checked_tables(gz_tables, model: HpRollModel) -> np.ndarray:
-    tab = np.asarray(gz_tables, dtype=np.float32)
-    if tab.ndim == K.N_COEF + 1:
-        tab = tab[None]
-    if tab.ndim != K.N_COEF + 2 or tab.shape[1:] != model.moment_table.shape:
-        raise InputError("GZ tables must be (n_tab,) + the model's table shape",
-                         field="gz_tables", value=tab.shape)
-    # the kernel only reads the tables: a read-only cached table is passed as it is (numba
-    # compiles read-only arrays as their own type), never copied (tens of MB per GM)
-    return np.require(tab, requirements=["C"])
+def _checked_tables(gz_tables, model: HpRollModel) -> None:
+    if not isinstance(gz_tables, GzTables) or gz_tables.model is not model:
+        raise InputError("must be the GzTables of the model given (HpRollModel.gz_table(s))",
+                         field="gz_tables", value=type(gz_tables).__name__)
+    if not (np.all(np.isfinite(gz_tables.kg_m)) and np.all(np.isfinite(gz_tables.fsc_m))):
+        raise InputError("KG and free-surface correction must be finite", field="gz_tables",
+                         value=f"{gz_tables.kg_m}, {gz_tables.fsc_m}")
 
 
 def _checked_rel(rel) -> np.ndarray:
@@ -329,8 +360,8 @@ def simulate_hproll_members(gz_tables, model: HpRollModel, *, active, table_inde
 
     Parameters
     ----------
-    gz_tables : array_like
-        GZ tables [m], float32, (n_tab, n0, n1, n2, n3, n_heel).
+    gz_tables : GzTables
+        The (KG, FSC) of each table (:meth:`HpRollModel.gz_tables`).
     model : HpRollModel
     active : array_like of bool, (n_case, n_member)
         Members to run; the others come out NaN (max roll, time to capsize) and False.
@@ -358,7 +389,7 @@ def simulate_hproll_members(gz_tables, model: HpRollModel, *, active, table_inde
     time_to_capsize : numpy.ndarray, (n_case, n_member)
         [s], NaN where no capsize.
     """
-    tab = _checked_tables(gz_tables, model)
+    _checked_tables(gz_tables, model)
     rel = _checked_rel(rel)
     act = np.asarray(active, dtype=bool)
     if act.ndim != 2 or act.shape[0] != rel.shape[0]:
@@ -376,8 +407,9 @@ def simulate_hproll_members(gz_tables, model: HpRollModel, *, active, table_inde
         return arr
 
     ti = member("table_index", table_index, dtype=np.int64)
-    if np.any(act & ((ti < 0) | (ti >= tab.shape[0]))):
+    if np.any(act & ((ti < 0) | (ti >= len(gz_tables)))):
         raise InputError("table index out of range", field="table_index", value=int(ti.max()))
+    ti = np.where(act, ti, 0)
     dt_a = per_case("dt", dt, n, positive=True)
     n_steps = step_counts(dt_a, duration, n)
     if np.any(n_steps >= rel.shape[1]):
@@ -388,8 +420,10 @@ def simulate_hproll_members(gz_tables, model: HpRollModel, *, active, table_inde
     capsized = np.zeros((n, n_member), bool)
     t_cap = np.full((n, n_member), np.nan)
     kernel = K.roll_hp_parallel if parallel else K.roll_hp_serial
-    kernel(tab, float(model.heel_step_rad), np.asarray(model.first, float),
-           np.asarray(model.step, float), ti, np.ascontiguousarray(act),
+    kernel(model.mv_table, model.curv_table, float(model.heel_step_rad),
+           np.asarray(model.first, float), np.asarray(model.step, float),
+           np.ascontiguousarray(gz_tables.kg_m[ti]), np.ascontiguousarray(gz_tables.fsc_m[ti]),
+           np.ascontiguousarray(act),
            member("inertia", inertia, positive=True), member("mass", mass, positive=True),
            member("b1", b1), member("b2", b2), member("b3", b3),
            member("moment_scale", moment_scale), member("phi_0", phi_0),

@@ -4,16 +4,31 @@ The validated entry point is :func:`polarguide.roll.hproll.simulate_hproll`. Per
 
     (I44 + A44) phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + m g GZ(phi, c) = M(t)
 
-``GZ`` is a table per (loading, KG) on uniform axes: the four relative-position coefficients
-c = (c0, c1, c2, c3) (:mod:`polarguide.heavepitch`) and heel ``|phi|`` (odd in phi), laid out
-``table[t, j0, j1, j2, j3, i]`` so that the two heel nodes of a stage are adjacent in memory.
-In c it is interpolated on the Kuhn simplex holding the point (5 reads instead of the 16 of
-multilinear interpolation; clipped to the axes' ends), linearly in heel. The series
-``rel[c, n, :]`` and ``moment[c, n]`` are sampled at the solver step: the RK4 mid-step value is
-the mean of two samples (the series' linear interpolant), and the simplex of a time node is
-found once per node and shared by the stages that use it and by every *member* of the sea: the
-cube runs the GMs of a loading on the same relative-position series, so they step in lockstep
-(each member's arithmetic is exactly that of a case run alone: same bits, tested).
+    GZ = M(phi, c) - KG sin(phi) V(phi, c) - FSC sin(phi)
+
+``M = sum w S_xi / V0`` and ``V = sum w A / V0`` are tables of one loading on uniform axes: the
+four relative-position coefficients c = (c0, c1, c2, c3) (:mod:`polarguide.heavepitch`) and heel
+``|phi|`` (odd in phi), float32, laid out ``mv[j0, j1, j2, j3, i, (M, V)]`` so that the two heel
+nodes of a vertex are adjacent in memory; KG and FSC are per member (GM), so every GM of a loading
+reads the same table. In c they are interpolated on the Kuhn simplex holding the point (5 reads
+instead of the 16 of multilinear interpolation; clipped to the axes' ends) **with its second-order
+error removed**: on a cell, the simplex interpolant of a quadratic exceeds it by
+
+    sum_d u_d (1 - u_d) / 2 * D_dd + sum_{d<e} min(u_d, u_e) (1 - max(u_d, u_e)) * D_de
+
+(u: the fractional parts; D_dd: the centred second difference along axis d, D_de: the cell's
+mixed difference, both in table units), and that is subtracted, with the ten differences read at
+the cell's base node from a second table ``curv[j0, j1, j2, j3, i, (M: 10, V: 10)]``. Exact at the
+nodes, continuous, exact for quadratics (the plain simplex is exact only for linear data): the GZ
+surface is strongly convex in c1, and without the correction the mean GM over a wave cycle was
+2 % high (``validation/hp_table_bias.py``). Heel is linear between its nodes.
+
+The series ``rel[c, n, :]`` and ``moment[c, n]`` are sampled at the solver step: the RK4 mid-step
+value is the mean of two samples (the series' linear interpolant), and the simplex of a time node
+(vertices, weights, correction weights) is found once per node and shared by the stages that use
+it and by every *member* of the sea: the cube runs the GMs of a loading on the same
+relative-position series, so they step in lockstep and read the same table cells (each member's
+arithmetic is exactly that of a case run alone: same bits, tested).
 
 Classical fixed-step RK4 on (phi, phi'), time ``n * dt``. Seas are independent and every
 output element is written by one iteration, so ``*_parallel`` (prange) and ``*_serial`` give the
@@ -35,6 +50,11 @@ _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 #: Relative-position coefficients of the tables (c0, c1, c2, c3) and vertices of a simplex.
 N_COEF = 4
 N_VERT = N_COEF + 1
+#: Second differences per node: N_COEF along the axes, then the mixed pairs (0,1), (0,2), (0,3),
+#: (1,2), (1,3), (2,3).
+N_CURV = N_COEF + N_COEF * (N_COEF - 1) // 2
+#: Time nodes whose simplex a sea keeps: step start, mid-step, step end.
+N_NODE = 3
 
 
 @njit(inline="always", **_JIT)
@@ -50,18 +70,19 @@ def _axis_weight(x, first, inv_step, n):
 
 
 @njit(inline="always", **_JIT)
-def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, a, b, j, u):
-    """Vertices (flat offsets without heel) and barycentric weights of the simplex holding the
-    time-node value ``a * rel[c, n] + b * rel[c, n + 1]`` (``j, u``: scratch of N_COEF).
+def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, q, b, a_n, a_n1, j, u):
+    """Time node ``b``'s simplex: vertices ``idx[b]`` (flat node offsets, ``idx[b, 0]`` the cell's
+    base node), barycentric weights ``wgt[b]`` and correction weights ``q[b]`` of the time-node
+    value ``a_n * rel[c, n] + a_n1 * rel[c, n + 1]`` (``j, u``: scratch of N_COEF).
 
     Kuhn (simplex) interpolation: with the fractional parts sorted u_(1) >= ... >= u_(N), the
     vertices walk from the cell's low corner one axis at a time in that order, with weights
-    1 - u_(1), u_(1) - u_(2), ..., u_(N). N + 1 table reads instead of 2^N; exact for linear
-    data and continuous across cells, like multilinear interpolation.
+    1 - u_(1), u_(1) - u_(2), ..., u_(N). The correction weights are u_d (1 - u_d) / 2 and
+    min(u_d, u_e) (1 - max(u_d, u_e)), the simplex's error on x_d^2 / 2 and x_d x_e.
     """
     base = 0
     for d in range(N_COEF):
-        v = a * rel[c, n, d] + b * rel[c, n + 1, d] if b != 0.0 else rel[c, n, d]
+        v = a_n * rel[c, n, d] + a_n1 * rel[c, n + 1, d] if a_n1 != 0.0 else rel[c, n, d]
         jd, ud = _axis_weight(v, first[d], inv_step[d], dims[d])
         base += jd * strides[d]
         j[d] = d
@@ -73,20 +94,29 @@ def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, a, b, j, u):
         for e in range(N_COEF):
             r += (u[e] > u[d]) | ((e < d) & (u[e] == u[d]))
         j[r] = d
-    idx[0] = base
+    idx[b, 0] = base
     prev = 1.0
     for k in range(N_COEF):
         d = j[k]
-        wgt[k] = prev - u[d]
+        wgt[b, k] = prev - u[d]
         prev = u[d]
-        idx[k + 1] = idx[k] + strides[d]
-    wgt[N_COEF] = prev
+        idx[b, k + 1] = idx[b, k] + strides[d]
+    wgt[b, N_COEF] = prev
+    t = 0
+    for d in range(N_COEF):
+        q[b, t] = 0.5 * u[d] * (1.0 - u[d])
+        t += 1
+    for d in range(N_COEF):
+        for e in range(d + 1, N_COEF):
+            q[b, t] = min(u[d], u[e]) * (1.0 - max(u[d], u[e]))
+            t += 1
 
 
 @njit(inline="always", **_JIT)
-def _gz(flat, off, phi, inv_heel_step, n_heel, idx, wgt):
-    """GZ [m] at heel phi from the simplex vertices' heel profiles (of the table starting at flat
-    offset ``off``), odd in phi."""
+def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc):
+    """GZ [m] at heel phi (odd in phi) on time node ``b``'s simplex: M and V interpolated and
+    corrected at the two heel nodes around |phi| (four independent sums), combined with the
+    member's KG and FSC, linear in heel."""
     x = abs(phi) * inv_heel_step
     if x >= n_heel - 1:
         i = n_heel - 2
@@ -94,40 +124,55 @@ def _gz(flat, off, phi, inv_heel_step, n_heel, idx, wgt):
     else:
         i = int(x)
         v = x - i
-    acc = 0.0
+    m0 = 0.0
+    v0 = 0.0
+    m1 = 0.0
+    v1 = 0.0
     for k in range(N_VERT):
-        base = off + idx[k] * n_heel + i
-        g0 = flat[base]
-        acc += wgt[k] * (g0 + v * (flat[base + 1] - g0))
+        o = (idx[b, k] * n_heel + i) * 2
+        w = wgt[b, k]
+        m0 += w * mv[o]
+        v0 += w * mv[o + 1]
+        m1 += w * mv[o + 2]
+        v1 += w * mv[o + 3]
+    o = (idx[b, 0] * n_heel + i) * (2 * N_CURV)
+    o1 = o + 2 * N_CURV
+    for t in range(N_CURV):
+        w = q[b, t]
+        m0 -= w * curv[o + t]
+        v0 -= w * curv[o + N_CURV + t]
+        m1 -= w * curv[o1 + t]
+        v1 -= w * curv[o1 + N_CURV + t]
+    g0 = m0 - sin_heel[i] * (kg * v0 + fsc)
+    g1 = m1 - sin_heel[i + 1] * (kg * v1 + fsc)
+    acc = g0 + v * (g1 - g0)
     return acc if phi >= 0.0 else -acc
 
 
-@njit(inline="always", **_JIT)
-def _acc(flat, off, phi, p, inv_heel_step, n_heel, idx, wgt, weight, b1, b2, b3, inv_i, m):
-    return (m - _damping_moment(p, b1, b2, b3)
-            - weight * _gz(flat, off, phi, inv_heel_step, n_heel, idx, wgt)) * inv_i
-
-
 @njit(**_JIT)
-def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2, b3,
-             moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment,
-             history, history_row, max_abs, capsized, time_capsize):
+def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia, mass,
+             b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
+             moment, history, history_row, max_abs, capsized, time_capsize):
     """Every member (GM, ...) of sea ``c`` in lockstep: the simplex of a time node is found once
-    for all of them (the members differ only in table, mass, inertia, damping and moment scale)."""
+    for all of them, and they read the same table cells (the members differ only in KG, FSC,
+    mass, inertia, damping and moment scale)."""
     n_member = inertia.shape[1]
     dims = np.empty(N_COEF, np.int64)
     strides = np.empty(N_COEF, np.int64)
     inv_step = np.empty(N_COEF)
-    n_heel = table.shape[1 + N_COEF]
+    n_heel = mv_table.shape[N_COEF]
     stride = 1
     for d in range(N_COEF - 1, -1, -1):
-        dims[d] = table.shape[1 + d]
+        dims[d] = mv_table.shape[d]
         inv_step[d] = 1.0 / step_c[d]
         strides[d] = stride
         stride *= dims[d]
-    flat = table.ravel()
-    table_size = stride * n_heel
+    mv = mv_table.ravel()
+    curv = curv_table.ravel()
     inv_heel_step = 1.0 / heel_step
+    sin_heel = np.empty(n_heel)
+    for i in range(n_heel):
+        sin_heel[i] = math.sin(i * heel_step)
     step = dt[c]
     half = 0.5 * step
     sixth = step / 6.0
@@ -135,12 +180,9 @@ def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, m
     has_moment = moment.shape[0] > 0
     jj = np.empty(N_COEF, np.int64)
     uu = np.empty(N_COEF)
-    idx_s = np.empty(N_VERT, np.int64)
-    wgt_s = np.empty(N_VERT)
-    idx_m = np.empty(N_VERT, np.int64)
-    wgt_m = np.empty(N_VERT)
-    idx_e = np.empty(N_VERT, np.int64)
-    wgt_e = np.empty(N_VERT)
+    idx = np.empty((N_NODE, N_VERT), np.int64)
+    wgt = np.empty((N_NODE, N_VERT))
+    q = np.empty((N_NODE, N_CURV))
     phi = np.empty(n_member)
     p = np.empty(n_member)
     peak = np.zeros(n_member)
@@ -161,21 +203,25 @@ def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, m
         else:
             running[g] = True
             n_running += 1
-    _corners(rel, c, 0, first, inv_step, dims, strides, idx_s, wgt_s, 1.0, 0.0, jj, uu)
+    # time nodes: bs = step start, bm = mid-step, be = step end (the next step's start)
+    bs, bm, be = 0, 1, 2
+    _corners(rel, c, 0, first, inv_step, dims, strides, idx, wgt, q, bs, 1.0, 0.0, jj, uu)
     s_start = moment[c, 0] if has_moment else 0.0
     n = 0
     while n < n_steps[c] and n_running > 0:
         t = n * step
         t_end = (n + 1) * step
-        _corners(rel, c, n, first, inv_step, dims, strides, idx_m, wgt_m, 0.5, 0.5, jj, uu)
-        _corners(rel, c, n + 1, first, inv_step, dims, strides, idx_e, wgt_e, 1.0, 0.0, jj, uu)
+        _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, q, bm, 0.5, 0.5, jj, uu)
+        _corners(rel, c, n + 1, first, inv_step, dims, strides, idx, wgt, q, be, 1.0, 0.0, jj,
+                 uu)
         s_end = moment[c, n + 1] if has_moment else 0.0
         for g in range(n_member):
             if not running[g]:
                 continue
-            off = table_index[c, g] * table_size
             inv_i = 1.0 / inertia[c, g]
             weight = mass[c, g] * G
+            ckg = kg[c, g]
+            cfsc = fsc[c, g]
             cb1 = b1[c, g]
             cb2 = b2[c, g]
             cb3 = b3[c, g]
@@ -184,20 +230,24 @@ def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, m
             m_mid = 0.5 * (m_start + m_end)
             ph = phi[g]
             pg = p[g]
-            a1 = _acc(flat, off, ph, pg, inv_heel_step, n_heel, idx_s, wgt_s, weight, cb1, cb2,
-                      cb3, inv_i, m_start)
+            a1 = (m_start - _damping_moment(pg, cb1, cb2, cb3) - weight * _gz(
+                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bs,
+                ph, ckg, cfsc)) * inv_i
             phi_b = ph + half * pg
             p_b = pg + half * a1
-            a2 = _acc(flat, off, phi_b, p_b, inv_heel_step, n_heel, idx_m, wgt_m, weight, cb1,
-                      cb2, cb3, inv_i, m_mid)
+            a2 = (m_mid - _damping_moment(p_b, cb1, cb2, cb3) - weight * _gz(
+                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bm,
+                phi_b, ckg, cfsc)) * inv_i
             phi_c = ph + half * p_b
             p_c = pg + half * a2
-            a3 = _acc(flat, off, phi_c, p_c, inv_heel_step, n_heel, idx_m, wgt_m, weight, cb1,
-                      cb2, cb3, inv_i, m_mid)
+            a3 = (m_mid - _damping_moment(p_c, cb1, cb2, cb3) - weight * _gz(
+                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bm,
+                phi_c, ckg, cfsc)) * inv_i
             phi_d = ph + step * p_c
             p_d = pg + step * a3
-            a4 = _acc(flat, off, phi_d, p_d, inv_heel_step, n_heel, idx_e, wgt_e, weight, cb1,
-                      cb2, cb3, inv_i, m_end)
+            a4 = (m_end - _damping_moment(p_d, cb1, cb2, cb3) - weight * _gz(
+                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, be,
+                phi_d, ckg, cfsc)) * inv_i
             phi_new = ph + sixth * (pg + 2.0 * p_b + 2.0 * p_c + p_d)
             p[g] = pg + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
             if history_row[c, g] >= 0:
@@ -211,9 +261,7 @@ def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, m
                 running[g] = False
                 n_running -= 1
         n += 1
-        for k in range(N_VERT):
-            idx_s[k] = idx_e[k]
-            wgt_s[k] = wgt_e[k]
+        bs, be = be, bs
         s_start = s_end
     for g in range(n_member):
         if active[c, g]:
@@ -223,38 +271,39 @@ def _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, m
 
 
 @njit(parallel=True, **_JIT)
-def roll_hp_parallel(table, heel_step, first, step_c, table_index, active, inertia, mass, b1,
-                     b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
-                     moment, history, history_row, max_abs, capsized, time_capsize):
+def roll_hp_parallel(mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
+                     mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps,
+                     t_skip, rel, moment, history, history_row, max_abs, capsized, time_capsize):
     """Batched heave-pitch-driven roll, ``prange`` over seas, each with its members in lockstep.
 
-    ``table`` float32 or float64[n_tab, n0, n1, n2, n3, n_heel]: GZ [m] on the heel axis
-    ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``.
+    ``mv_table`` float32[n0, n1, n2, n3, n_heel, 2]: M [m] and V [-] on the heel axis
+    ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``; ``curv_table``
+    float32[n0, n1, n2, n3, n_heel, 2 * N_CURV]: their second differences (:func:`curvatures`).
     Per sea c (float64[n_case] unless said): dt [s], n_steps int64, t_skip [s]; ``rel``
     float64[n_case, n_t, 4] (c0 [m], c1 [-], c2 [m], c3 [m]) and the moment series ``moment``
     float64[n_case, n_t] (or [0, 2] for none), sampled at dt, with n_t > n_steps.
-    Per member (c, g) (float64[n_case, n_member] unless said): table_index int64, active bool,
-    inertia (with added) [kg m2], mass [kg], b1 [N m s], b2 [N m s2], b3 [N m s3],
-    moment_scale [-] (the member's moment is ``moment_scale * moment``), phi0 [rad],
-    dphi0 [rad s-1], capsize_angle [rad], history_row int64 (-1 = none); outputs max_abs,
-    capsized, time_capsize (left untouched where not active). ``history``
-    float64[n_record, max(n_steps) + 1], NaN-filled by the caller.
+    Per member (c, g) (float64[n_case, n_member] unless said): kg (solid KG) [m], fsc
+    (free-surface correction) [m], active bool, inertia (with added) [kg m2], mass [kg],
+    b1 [N m s], b2 [N m s2], b3 [N m s3], moment_scale [-] (the member's moment is
+    ``moment_scale * moment``), phi0 [rad], dphi0 [rad s-1], capsize_angle [rad], history_row
+    int64 (-1 = none); outputs max_abs, capsized, time_capsize (left untouched where not active).
+    ``history`` float64[n_record, max(n_steps) + 1], NaN-filled by the caller.
     """
     for c in prange(inertia.shape[0]):
-        _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2,
-                 b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment,
-                 history, history_row, max_abs, capsized, time_capsize)
+        _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
+                 mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip,
+                 rel, moment, history, history_row, max_abs, capsized, time_capsize)
 
 
 @njit(**_JIT)
-def roll_hp_serial(table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2,
-                   b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
-                   moment, history, history_row, max_abs, capsized, time_capsize):
+def roll_hp_serial(mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
+                   mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps,
+                   t_skip, rel, moment, history, history_row, max_abs, capsized, time_capsize):
     """Same as :func:`roll_hp_parallel`, one thread."""
     for c in range(inertia.shape[0]):
-        _one_sea(c, table, heel_step, first, step_c, table_index, active, inertia, mass, b1, b2,
-                 b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel, moment,
-                 history, history_row, max_abs, capsized, time_capsize)
+        _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
+                 mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip,
+                 rel, moment, history, history_row, max_abs, capsized, time_capsize)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -264,11 +313,11 @@ def roll_hp_serial(table, heel_step, first, step_c, table_index, active, inertia
 
 @njit(parallel=True, **_JIT)
 def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, c0, c1, c2, c3,
-                  out_n, out_v):
-    """``out_n[i, j0, j1, j2, j3] = sum_s w_s S_xi,s`` and ``out_v = sum_s w_s A_s`` at heel
-    node i and levels ``h_eq[i, s] + c0[j0] + c1[j1] xi_s + c2[j2] shapes[0, s]
-    + c3[j3] shapes[1, s]`` (linear in level, clipped: beyond the table's level range the
-    section values are constant)."""
+                  volume, out):
+    """``out[j0, j1, j2, j3, i, 0] = sum_s w_s S_xi,s / volume`` and ``out[..., i, 1] =
+    sum_s w_s A_s / volume`` (float32; float64 sums) at heel node i and levels ``h_eq[i, s] + c0[j0]
+    + c1[j1] xi_s + c2[j2] shapes[0, s] + c3[j3] shapes[1, s]`` (linear in level, clipped: beyond
+    the table's level range the section values are constant)."""
     n_heel = h_eq.shape[0]
     n_st = xi.shape[0]
     n_lev = sections.shape[2]
@@ -287,5 +336,62 @@ def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, 
                             x0 = sections[s, i, j, 1]
                             sv += weights[s] * (a0 + v * (sections[s, i, j + 1, 0] - a0))
                             sn += weights[s] * (x0 + v * (sections[s, i, j + 1, 1] - x0))
-                        out_n[i, j0, j1, j2, j3] = sn
-                        out_v[i, j0, j1, j2, j3] = sv
+                        out[j0, j1, j2, j3, i, 0] = sn / volume
+                        out[j0, j1, j2, j3, i, 1] = sv / volume
+
+
+@njit(parallel=True, **_JIT)
+def curvatures(mv, out):
+    """Second differences of the M and V tables ``mv[j0, j1, j2, j3, i, 2]`` (any float) into
+    ``out[j0, j1, j2, j3, i, 2 * N_CURV]`` (M's N_CURV, then V's), at each node j:
+
+    * along axis d: ``f(j - e_d) - 2 f(j) + f(j + e_d)``, centred at j, or at the axis's second
+      (last but one) node where j is its first (last) node;
+    * mixed (d, e): ``f(j + e_d + e_e) - f(j + e_d) - f(j + e_e) + f(j)``, the difference of the
+      cell whose base node is j (0 on the last node of d or e, which is no cell's base).
+    """
+    n0, n1, n2, n3, n_heel = mv.shape[0], mv.shape[1], mv.shape[2], mv.shape[3], mv.shape[4]
+    dims = (n0, n1, n2, n3)
+    for j0 in prange(n0):
+        jj = np.empty(N_COEF, np.int64)
+        a = np.empty(N_COEF, np.int64)
+        b = np.empty(N_COEF, np.int64)
+        for j1 in range(n1):
+            for j2 in range(n2):
+                for j3 in range(n3):
+                    jj[0] = j0
+                    jj[1] = j1
+                    jj[2] = j2
+                    jj[3] = j3
+                    for i in range(n_heel):
+                        for w in range(2):
+                            f0 = float(mv[j0, j1, j2, j3, i, w])
+                            base = w * N_CURV
+                            for d in range(N_COEF):
+                                for k in range(N_COEF):
+                                    a[k] = jj[k]
+                                cen = min(max(jj[d], 1), dims[d] - 2)
+                                a[d] = cen - 1
+                                lo = float(mv[a[0], a[1], a[2], a[3], i, w])
+                                a[d] = cen
+                                mid = float(mv[a[0], a[1], a[2], a[3], i, w])
+                                a[d] = cen + 1
+                                hi = float(mv[a[0], a[1], a[2], a[3], i, w])
+                                out[j0, j1, j2, j3, i, base + d] = lo - 2.0 * mid + hi
+                            t = N_COEF
+                            for d in range(N_COEF):
+                                for e in range(d + 1, N_COEF):
+                                    if jj[d] >= dims[d] - 1 or jj[e] >= dims[e] - 1:
+                                        out[j0, j1, j2, j3, i, base + t] = 0.0
+                                    else:
+                                        for k in range(N_COEF):
+                                            a[k] = jj[k]
+                                            b[k] = jj[k]
+                                        a[d] += 1
+                                        b[e] += 1
+                                        fd = float(mv[a[0], a[1], a[2], a[3], i, w])
+                                        fe = float(mv[b[0], b[1], b[2], b[3], i, w])
+                                        a[e] += 1
+                                        fde = float(mv[a[0], a[1], a[2], a[3], i, w])
+                                        out[j0, j1, j2, j3, i, base + t] = fde - fd - fe + f0
+                                    t += 1

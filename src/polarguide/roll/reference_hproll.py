@@ -3,9 +3,10 @@
 An independent implementation of the equation of :mod:`polarguide.roll.kernels_hproll`, for tests
 and benchmarks: adaptive :func:`scipy.integrate.solve_ivp` (DOP853, tight tolerances) per case,
 the driving series interpolated linearly in time with :func:`numpy.interp`, and the GZ table
-interpolated by :func:`simplex_gz`, a numpy version of the Kuhn-simplex interpolation written
-from its definition (barycentric weights of the simplex ``x_(1) >= ... >= x_(N)`` of the unit
-cell); it shares no code with the kernel. The right-hand side is piecewise smooth (linear in time
+interpolated by :func:`simplex_gz`, a numpy version of the kernel's interpolation written from
+its definition (barycentric weights of the simplex ``x_(1) >= ... >= x_(N)`` of the unit cell,
+minus the simplex's error on the cell's quadratic, with the second differences taken here from
+the node values); it shares no code with the kernel. The right-hand side is piecewise smooth (linear in time
 between samples), so each case is integrated sample interval by sample interval.
 """
 
@@ -22,12 +23,18 @@ RTOL = 1e-10
 ATOL = 1e-12
 
 
-def simplex_gz(table: np.ndarray, first, step, heel_step: float, c, phi) -> np.ndarray:
+def simplex_gz(table: np.ndarray, first, step, heel_step: float, c, phi,
+               second_order: bool = True) -> np.ndarray:
     """GZ [m] at points ``c`` (n, N) and heels ``phi`` (n,) of one table (n_0..n_N-1, n_heel).
 
-    Coefficients outside the axes are clipped to their ends; heel is linear and odd.
+    Coefficients outside the axes are clipped to their ends; heel is linear and odd. With
+    ``second_order`` (the model's interpolation) the simplex interpolant's error on the cell's
+    quadratic is removed: ``u_d (1 - u_d) / 2`` times the centred second difference along d at
+    the cell's base node (at the axis's second node where the base is its first) and
+    ``min(u_d, u_e) (1 - max(u_d, u_e))`` times the cell's mixed difference of (d, e).
+    Without it, plain Kuhn-simplex interpolation.
     """
-    tab = np.asarray(table)  # indexed in place (a float64 copy of the table would dominate)
+    tab = table if isinstance(table, np.ndarray) else np.asarray(table)
     c = np.atleast_2d(np.asarray(c, float))
     phi = np.atleast_1d(np.asarray(phi, float))
     n_dim = c.shape[1]
@@ -41,20 +48,38 @@ def simplex_gz(table: np.ndarray, first, step, heel_step: float, c, phi) -> np.n
     v = np.minimum(h - i, 1.0)
     rows = np.arange(c.shape[0])
 
-    def heel_value(vertex):
-        idx = tuple(vertex[:, d] for d in range(n_dim))
-        g0 = tab[idx + (i,)].astype(float)
-        return g0 + v * (tab[idx + (i + 1,)] - g0)
+    def node(vertex, heel):
+        return tab[tuple(vertex[:, d] for d in range(n_dim)) + (heel,)].astype(float)
+
+    def at_heel(vertex):
+        """The node values at ``vertex`` (n, N), linear in heel."""
+        g0 = node(vertex, i)
+        return g0 + v * (node(vertex, i + 1) - g0)
 
     vertex = low.copy()
     sorted_frac = frac[rows[:, None], order]
     weights = np.concatenate([1.0 - sorted_frac[:, :1],
                               sorted_frac[:, :-1] - sorted_frac[:, 1:],
                               sorted_frac[:, -1:]], axis=1)
-    out = weights[:, 0] * heel_value(vertex)
+    out = weights[:, 0] * at_heel(vertex)
     for k in range(n_dim):
         vertex[rows, order[:, k]] += 1
-        out += weights[:, k + 1] * heel_value(vertex)
+        out += weights[:, k + 1] * at_heel(vertex)
+    if second_order:
+        unit = np.eye(n_dim, dtype=int)
+        for d in range(n_dim):
+            centre = low.copy()
+            centre[:, d] = np.maximum(centre[:, d], 1)  # low <= dims - 2 already
+            second = (at_heel(centre - unit[d]) - 2.0 * at_heel(centre)
+                      + at_heel(centre + unit[d]))
+            out -= 0.5 * frac[:, d] * (1.0 - frac[:, d]) * second
+        for d in range(n_dim):
+            for e in range(d + 1, n_dim):
+                mixed = (at_heel(low + unit[d] + unit[e]) - at_heel(low + unit[d])
+                         - at_heel(low + unit[e]) + at_heel(low))
+                lo_f = np.minimum(frac[:, d], frac[:, e])
+                hi_f = np.maximum(frac[:, d], frac[:, e])
+                out -= lo_f * (1.0 - hi_f) * mixed
     return np.where(phi < 0, -out, out)
 
 
@@ -63,7 +88,8 @@ def reference_hproll(table, first, step, heel_step, *, inertia, mass, b1, b2, b3
     """One case: max |roll| [rad], capsized flag and the roll at t = k dt [rad].
 
     Parameters as :func:`polarguide.roll.hproll.simulate_hproll` for a single case: ``table``
-    (n_0, .., n_heel) GZ [m]; ``rel`` (n_t, N) at ``dt``; ``moment`` (n_t,) [N m] or None.
+    (n_0, .., n_heel) GZ [m] at the nodes (``GzTables.values``); ``rel`` (n_t, N) at ``dt``;
+    ``moment`` (n_t,) [N m] or None.
     """
     rel = np.asarray(rel, float)
     n_steps = int(round(duration / dt))
