@@ -374,11 +374,11 @@ def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, durati
 
 
 def _hp_member_arrays(hp_model, loading: LoadingModel, params, active):
-    """GZ tables and per-(case, member) arrays of the hp model for nested ``params[c][g]``.
+    """GZ tables (their KG and FSC; the loading's M and V tables are shared) and per-(case,
+    member) arrays of the hp model for nested ``params[c][g]``.
 
-    One table per KG of every member given (active or not): the same set on every call of a
-    build, so the stacked tables are made once per loading (``HpRollModel.gz_tables``' cache).
-    The moment scale is ``m g GM k_slope`` (the moment is that times the hull-averaged slope).
+    One table per KG of every member given (active or not). The moment scale is
+    ``m g GM k_slope`` (the moment is that times the hull-averaged slope).
     """
     n, n_member = active.shape
     fsc = loading.free_surface_correction_m
