@@ -559,8 +559,24 @@ def main(argv=None) -> int:
         print("  " + ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}"
                                for k, v in row.items() if k.endswith("_deg") or k == "case"),
               flush=True)
-        write_outputs(rows, info, a)
+        write_outputs(_with_cached(rows, cached), info, a)
     return 0
+
+
+def _with_cached(rows, cached):
+    """``rows`` followed by the cached rows of the cases not run now (so that a run of some cases
+    keeps the others in the outputs), their numbers as floats."""
+    def value(v):
+        if v in ("True", "False"):
+            return v == "True"
+        try:
+            return float(v)
+        except ValueError:
+            return v
+
+    done = {r["case"] for r in rows}
+    return rows + [{k: value(v) for k, v in r.items() if v != ""} for c, r in cached.items()
+                   if c not in done]
 
 
 def write_outputs(rows, info, a):
