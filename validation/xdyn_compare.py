@@ -533,6 +533,7 @@ def main(argv=None) -> int:
     if (RESULTS / "xdyn_compare.csv").exists():
         with open(RESULTS / "xdyn_compare.csv") as fh:
             cached = {r["case"]: r for r in csv.DictReader(fh)}
+    only = {c for c in a.only.split(",") if c}
     rows = []
     for case in cases(ship, a.cases.split(",")):
         m = model_values(ship, st, rc, case)
@@ -540,7 +541,6 @@ def main(argv=None) -> int:
         row.update(a33_kg=m.a33_kg, a44_kg_m2=m.a44_kg_m2, a55_kg_m2=m.a55_kg_m2, b33=m.b33,
                    b55=m.b55, b1=m.b1, b2=m.b2)
         path = RUNS / f"{case['case']}.csv"
-        only = [c for c in a.only.split(",") if c]
         if not a.project_only and (not only or case["case"] in only):
             path = run_xdyn(case, xdyn_yaml(ship, st, m, case, a.duration), stl, a.duration, a.dt)
         if path.exists():

@@ -40,8 +40,8 @@ quadratics. The error against the direct strip sums at random off-node points is
 
 from __future__ import annotations
 
-import math
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
