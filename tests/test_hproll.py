@@ -204,6 +204,21 @@ def test_bad_series_shape_is_refused(model):
                                capsize_angle=1.0, dt=0.5, duration=10.0, rel=np.zeros((1, 30, 3)))
 
 
+def test_table_that_does_not_vanish_upright_is_refused(model):
+    """The kernel takes GZ = 0 at heel node 0 (odd in heel) without reading the tables there."""
+    import dataclasses
+
+    from polarguide.errors import InputError
+
+    mv = np.array(model.mv_table)
+    mv[3, 4, 5, 6, 0, 0] = 1e-3
+    bad = dataclasses.replace(model, mv_table=mv)
+    with pytest.raises(InputError, match="vanish upright"):
+        hproll.simulate_hproll(bad.gz_table(15.0), bad, inertia=1e10, mass=1e7,
+                               capsize_angle=1.0, dt=0.5, duration=10.0,
+                               rel=np.zeros((1, 30, 4)))
+
+
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 @pytest.mark.parametrize("set_name, dt_s, inside_s", [

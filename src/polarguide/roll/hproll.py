@@ -328,6 +328,11 @@ def _checked_tables(gz_tables, model: HpRollModel) -> None:
     if not (np.all(np.isfinite(gz_tables.kg_m)) and np.all(np.isfinite(gz_tables.fsc_m))):
         raise InputError("KG and free-surface correction must be finite", field="gz_tables",
                          value=f"{gz_tables.kg_m}, {gz_tables.fsc_m}")
+    upright = model.mv_table[..., 0, 0]
+    if np.any(upright != 0.0):
+        # the kernel takes GZ = 0 upright (odd in heel) without reading the tables there
+        raise InputError("the moment table must vanish upright (heel node 0)",
+                         field="mv_table", value=float(np.abs(upright).max()))
 
 
 def _checked_rel(rel) -> np.ndarray:

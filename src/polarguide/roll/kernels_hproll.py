@@ -27,8 +27,12 @@ The series ``rel[c, n, :]`` and ``moment[c, n]`` are sampled at the solver step:
 value is the mean of two samples (the series' linear interpolant), and the simplex of a time node
 (vertices, weights, correction weights) is found once per node and shared by the stages that use
 it and by every *member* of the sea: the cube runs the GMs of a loading on the same
-relative-position series, so they step in lockstep and read the same table cells (each member's
-arithmetic is exactly that of a case run alone: same bits, tested).
+relative-position series, so they step in lockstep and read the same table cells. So are the
+corrected M and V of a heel node on a time node: the first member (or stage) that needs them
+computes them, the others read them, until the node's simplex changes (each member's arithmetic is
+exactly that of a case run alone: same bits, tested). The stepping loop is compiled without
+numba's reference counting (``_nrt=False``, scratch arrays made by its caller): with it, that
+shared lookup ran 2-4 times slower than recomputing the sums, and 1.7-2 times faster without it.
 
 Classical fixed-step RK4 on (phi, phi'), time ``n * dt``. Seas are independent and every
 output element is written by one iteration, so ``*_parallel`` (prange) and ``*_serial`` give the
@@ -112,39 +116,54 @@ def _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, q, b, a_n, a_n
             t += 1
 
 
+@njit(**_JIT)
+def _fill_node(mv, curv, n_heel, idx, wgt, q, b, i, node_m, node_v):
+    """M and V of heel node ``i`` on time node ``b``'s simplex, with the simplex's second-order
+    error removed, into ``node_m[b, i]`` and ``node_v[b, i]``."""
+    m = 0.0
+    v = 0.0
+    for k in range(N_VERT):
+        o = (idx[b, k] * n_heel + i) * 2
+        w = wgt[b, k]
+        m += w * mv[o]
+        v += w * mv[o + 1]
+    o = (idx[b, 0] * n_heel + i) * (2 * N_CURV)
+    for t in range(N_CURV):
+        w = q[b, t]
+        m -= w * curv[o + t]
+        v -= w * curv[o + N_CURV + t]
+    node_m[b, i] = m
+    node_v[b, i] = v
+
+
 @njit(inline="always", **_JIT)
-def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc):
-    """GZ [m] at heel phi (odd in phi) on time node ``b``'s simplex: M and V interpolated and
-    corrected at the two heel nodes around |phi| (four independent sums), combined with the
-    member's KG and FSC, linear in heel."""
+def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc, node_m, node_v,
+        stamp, serial):
+    """GZ [m] at heel phi (odd in phi) on time node ``b``: the M and V of the two heel nodes
+    around |phi| (computed by the first member that needs them on this time node, whose
+    ``serial[b]`` they are stamped with, then read by the others) combined with the member's KG
+    and FSC, linear in heel."""
     x = abs(phi) * inv_heel_step
-    if x >= n_heel - 1:
+    if not x < n_heel - 1:  # beyond the last node (or NaN: never an index out of the tables)
         i = n_heel - 2
         v = 1.0
     else:
         i = int(x)
         v = x - i
-    m0 = 0.0
-    v0 = 0.0
-    m1 = 0.0
-    v1 = 0.0
-    for k in range(N_VERT):
-        o = (idx[b, k] * n_heel + i) * 2
-        w = wgt[b, k]
-        m0 += w * mv[o]
-        v0 += w * mv[o + 1]
-        m1 += w * mv[o + 2]
-        v1 += w * mv[o + 3]
-    o = (idx[b, 0] * n_heel + i) * (2 * N_CURV)
-    o1 = o + 2 * N_CURV
-    for t in range(N_CURV):
-        w = q[b, t]
-        m0 -= w * curv[o + t]
-        v0 -= w * curv[o + N_CURV + t]
-        m1 -= w * curv[o1 + t]
-        v1 -= w * curv[o1 + N_CURV + t]
-    g0 = m0 - sin_heel[i] * (kg * v0 + fsc)
-    g1 = m1 - sin_heel[i + 1] * (kg * v1 + fsc)
+    s = serial[b]
+    if i == 0:
+        # upright: M = 0 in the table (checked by the callers) and sin 0 = 0, so the sum below
+        # would give exactly +0 too
+        g0 = 0.0
+    else:
+        if stamp[b, i] != s:
+            _fill_node(mv, curv, n_heel, idx, wgt, q, b, i, node_m, node_v)
+            stamp[b, i] = s
+        g0 = node_m[b, i] - sin_heel[i] * (kg * node_v[b, i] + fsc)
+    if stamp[b, i + 1] != s:
+        _fill_node(mv, curv, n_heel, idx, wgt, q, b, i + 1, node_m, node_v)
+        stamp[b, i + 1] = s
+    g1 = node_m[b, i + 1] - sin_heel[i + 1] * (kg * node_v[b, i + 1] + fsc)
     acc = g0 + v * (g1 - g0)
     return acc if phi >= 0.0 else -acc
 
@@ -153,24 +172,52 @@ def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc)
 def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia, mass,
              b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
              moment, history, history_row, max_abs, capsized, time_capsize):
-    """Every member (GM, ...) of sea ``c`` in lockstep: the simplex of a time node is found once
-    for all of them, and they read the same table cells (the members differ only in KG, FSC,
-    mass, inertia, damping and moment scale)."""
+    """Every member (GM, ...) of sea ``c`` in lockstep: the scratch arrays are made here and the
+    steps run in :func:`_lockstep`, compiled without reference counting (with it, every array
+    passed into the branchy node lookup was increfed and decrefed at each stage, which made the
+    shared node values 2-4 times slower than recomputing them)."""
     n_member = inertia.shape[1]
-    dims = np.empty(N_COEF, np.int64)
-    strides = np.empty(N_COEF, np.int64)
-    inv_step = np.empty(N_COEF)
     n_heel = mv_table.shape[N_COEF]
+    _lockstep(c, mv_table.shape[0], mv_table.shape[1], mv_table.shape[2], mv_table.shape[3],
+              n_heel, mv_table.ravel(), curv_table.ravel(), heel_step, first, step_c, kg, fsc,
+              active, inertia, mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt,
+              n_steps, t_skip, rel, moment, history, history_row, max_abs, capsized,
+              time_capsize, np.empty((3, N_COEF), np.int64), np.empty((2, N_COEF)),
+              np.empty(n_heel), np.empty((N_NODE, N_VERT), np.int64),
+              np.empty((N_NODE, N_VERT)), np.empty((N_NODE, N_CURV)),
+              np.empty((N_NODE, n_heel)), np.empty((N_NODE, n_heel)),
+              np.full((N_NODE, n_heel), -1, np.int64), np.zeros(N_NODE, np.int64),
+              np.empty((2, n_member)), np.zeros(n_member), np.full(n_member, math.nan),
+              np.zeros(n_member, np.bool_))
+
+
+@njit(_nrt=False, **_JIT)
+def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg, fsc, active,
+              inertia, mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps,
+              t_skip, rel, moment, history, history_row, max_abs, capsized, time_capsize, iscr,
+              fscr, sin_heel, idx, wgt, q, node_m, node_v, stamp, serial, state, peak, t_cap,
+              running):
+    """The steps of :func:`_one_sea` (no allocation here: ``_nrt=False``). Scratch: ``iscr``
+    int64[3, N_COEF] (dims, strides, axis order), ``fscr`` float64[2, N_COEF] (inverse steps,
+    fractional parts), ``node_m``/``node_v``/``stamp`` [N_NODE, n_heel] (a time node's heel
+    node values and the ``serial[b]`` they were computed for), ``state`` [2, n_member]
+    (roll, roll rate)."""
+    n_member = inertia.shape[1]
+    dims = iscr[0]
+    strides = iscr[1]
+    jj = iscr[2]
+    inv_step = fscr[0]
+    uu = fscr[1]
+    phi = state[0]
+    p = state[1]
+    shape = (n0, n1, n2, n3)
     stride = 1
     for d in range(N_COEF - 1, -1, -1):
-        dims[d] = mv_table.shape[d]
+        dims[d] = shape[d]
         inv_step[d] = 1.0 / step_c[d]
         strides[d] = stride
         stride *= dims[d]
-    mv = mv_table.ravel()
-    curv = curv_table.ravel()
     inv_heel_step = 1.0 / heel_step
-    sin_heel = np.empty(n_heel)
     for i in range(n_heel):
         sin_heel[i] = math.sin(i * heel_step)
     step = dt[c]
@@ -178,16 +225,6 @@ def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active,
     sixth = step / 6.0
     skip = t_skip[c]
     has_moment = moment.shape[0] > 0
-    jj = np.empty(N_COEF, np.int64)
-    uu = np.empty(N_COEF)
-    idx = np.empty((N_NODE, N_VERT), np.int64)
-    wgt = np.empty((N_NODE, N_VERT))
-    q = np.empty((N_NODE, N_CURV))
-    phi = np.empty(n_member)
-    p = np.empty(n_member)
-    peak = np.zeros(n_member)
-    t_cap = np.full(n_member, math.nan)
-    running = np.zeros(n_member, np.bool_)
     n_running = 0
     for g in range(n_member):
         if not active[c, g]:
@@ -203,9 +240,12 @@ def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active,
         else:
             running[g] = True
             n_running += 1
-    # time nodes: bs = step start, bm = mid-step, be = step end (the next step's start)
+    # time nodes: bs = step start, bm = mid-step, be = step end (the next step's start); a node's
+    # serial changes whenever its simplex does, which invalidates its heel node values
     bs, bm, be = 0, 1, 2
     _corners(rel, c, 0, first, inv_step, dims, strides, idx, wgt, q, bs, 1.0, 0.0, jj, uu)
+    count = 1
+    serial[bs] = count
     s_start = moment[c, 0] if has_moment else 0.0
     n = 0
     while n < n_steps[c] and n_running > 0:
@@ -214,6 +254,9 @@ def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active,
         _corners(rel, c, n, first, inv_step, dims, strides, idx, wgt, q, bm, 0.5, 0.5, jj, uu)
         _corners(rel, c, n + 1, first, inv_step, dims, strides, idx, wgt, q, be, 1.0, 0.0, jj,
                  uu)
+        serial[bm] = count + 1
+        serial[be] = count + 2
+        count += 2
         s_end = moment[c, n + 1] if has_moment else 0.0
         for g in range(n_member):
             if not running[g]:
@@ -232,22 +275,22 @@ def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active,
             pg = p[g]
             a1 = (m_start - _damping_moment(pg, cb1, cb2, cb3) - weight * _gz(
                 mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bs,
-                ph, ckg, cfsc)) * inv_i
+                ph, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
             phi_b = ph + half * pg
             p_b = pg + half * a1
             a2 = (m_mid - _damping_moment(p_b, cb1, cb2, cb3) - weight * _gz(
                 mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bm,
-                phi_b, ckg, cfsc)) * inv_i
+                phi_b, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
             phi_c = ph + half * p_b
             p_c = pg + half * a2
             a3 = (m_mid - _damping_moment(p_c, cb1, cb2, cb3) - weight * _gz(
                 mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bm,
-                phi_c, ckg, cfsc)) * inv_i
+                phi_c, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
             phi_d = ph + step * p_c
             p_d = pg + step * a3
             a4 = (m_end - _damping_moment(p_d, cb1, cb2, cb3) - weight * _gz(
                 mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, be,
-                phi_d, ckg, cfsc)) * inv_i
+                phi_d, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
             phi_new = ph + sixth * (pg + 2.0 * p_b + 2.0 * p_c + p_d)
             p[g] = pg + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
             if history_row[c, g] >= 0:
