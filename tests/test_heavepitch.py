@@ -105,3 +105,25 @@ def test_component_sea_series_are_the_sum_of_their_components(hp):
     direct = sum(np.real(tf[j, 2:][None, :] * sea.amplitude[j] * np.exp(-1j * sg[j] * sea.phase[j])
                          * np.exp(1j * w_bin[j] * t)[:, None]) for j in range(3))
     np.testing.assert_allclose(series, direct, atol=1e-9)
+
+
+def test_compiled_wave_integral_lookup_equals_numpy_bilinear_bit_for_bit():
+    """heavepitch._interp_integrals reads the wave-integral table with a compiled loop
+    (_wave_kernels.bilinear_complex): it must give the bits of the numpy expression it replaced,
+    clipping at the table's ends included."""
+    from polarguide._wave_kernels import bilinear_complex
+
+    rng = np.random.default_rng(2)
+    tab = rng.normal(size=(201, 11, 6)) + 1j * rng.normal(size=(201, 11, 6))
+    q = rng.uniform(-0.15, 0.15, 5000)
+    ky = rng.uniform(-0.15, 0.15, 5000)
+    q_max, q_step, ky_step = 0.1, 0.001, 0.01
+    u = np.clip((q + q_max) / q_step, 0.0, tab.shape[0] - 1.000001)
+    v = np.clip(np.abs(ky) / ky_step, 0.0, tab.shape[1] - 1.000001)
+    i, j = u.astype(np.int64), v.astype(np.int64)
+    fu, fv = (u - i)[:, None], (v - j)[:, None]
+    want = ((tab[i, j] * (1 - fv) + tab[i, j + 1] * fv) * (1 - fu)
+            + (tab[i + 1, j] * (1 - fv) + tab[i + 1, j + 1] * fv) * fu)
+    got = np.empty_like(want)
+    bilinear_complex(tab, q, ky, -q_max, q_step, ky_step, got)
+    np.testing.assert_array_equal(got, want)

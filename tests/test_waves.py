@@ -457,3 +457,26 @@ def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     ref = W._synthesise(real, -1j * s * k * np.sin(mu) * mean_fac * ph)
     assert np.max(np.abs(avg - ref)) < 1e-3 * np.max(np.abs(ref))
     assert np.std(avg) < np.std(W.wave_slope_midship(real))
+
+
+def test_compiled_bin_sums_equal_numpy_bincount_bit_for_bit():
+    """waves._synthesise sums the components into FFT bins with a compiled pass
+    (_wave_kernels.bin_spectrum); it must give the bits of the numpy formulation it replaced:
+    a bincount per series and part, times n / 2, the DC term real times n."""
+    from polarguide._wave_kernels import bin_spectrum
+
+    rng = np.random.default_rng(5)
+    n_lead, n_bins, n_extra, n_comp, n_fft = 3, 40, 4, 2000, 90
+    cell = rng.integers(0, n_lead * n_bins, n_comp)
+    values = rng.normal(size=(n_comp, n_extra)) + 1j * rng.normal(size=(n_comp, n_extra))
+    ref = np.zeros((n_extra, n_lead * n_bins), complex)
+    for j in range(n_extra):
+        ref[j] = (np.bincount(cell, values[:, j].real, n_lead * n_bins)
+                  + 1j * np.bincount(cell, values[:, j].imag, n_lead * n_bins))
+    ref = np.moveaxis(ref.reshape(n_extra, n_lead, n_bins), 0, 1)
+    want = np.zeros((n_lead, n_extra, n_fft // 2 + 1), complex)
+    want[..., :n_bins] = ref * (n_fft / 2.0)
+    want[..., 0] = ref[..., 0].real * n_fft
+    got = np.zeros_like(want)
+    bin_spectrum(cell, values, n_bins, n_fft / 2.0, float(n_fft), got)
+    np.testing.assert_array_equal(got, want)

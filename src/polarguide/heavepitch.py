@@ -56,6 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._wave_kernels import bilinear_complex
 from .constants import G
 from .errors import InputError
 
@@ -258,14 +259,10 @@ def _wave_integrals(hp: HeavePitch, k, q, ky):
 def _interp_integrals(hp: HeavePitch, q, ky):
     """Bilinear interpolation of ``hp.wave_integrals`` at (q, |ky|) (clipped to the axes)."""
     tab = hp.wave_integrals
-    u = np.clip((q + Q_MAX) / Q_STEP, 0.0, tab.shape[0] - 1.000001)
-    v = np.clip(np.abs(ky) / KY_STEP, 0.0, tab.shape[1] - 1.000001)
-    i = u.astype(np.int64)
-    j = v.astype(np.int64)
-    fu = (u - i)[:, None]
-    fv = (v - j)[:, None]
-    return ((tab[i, j] * (1 - fv) + tab[i, j + 1] * fv) * (1 - fu)
-            + (tab[i + 1, j] * (1 - fv) + tab[i + 1, j + 1] * fv) * fu)
+    out = np.empty((np.size(q), tab.shape[2]), complex)
+    bilinear_complex(tab, np.ascontiguousarray(q, float), np.ascontiguousarray(ky, float),
+                     -Q_MAX, Q_STEP, KY_STEP, out)
+    return out
 
 
 def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: bool = True,

@@ -36,6 +36,7 @@ import numpy as np
 from scipy import fft as _fft
 from scipy.special import gamma as _gamma_fn
 
+from ._wave_kernels import bin_spectrum as _bin_spectrum
 from .constants import G
 from .errors import InputError
 
@@ -873,18 +874,16 @@ def _synthesise(real, values):
     n_cell = int(np.prod(shape))
     values = np.asarray(values)
     extra = values.shape[1:]
-    v = values.reshape(len(cell), int(np.prod(extra)))
-    coeff = np.empty((v.shape[1], n_cell), dtype=complex)
-    for j in range(v.shape[1]):  # one pass per extra series; bincount has no complex weights
-        coeff[j] = (np.bincount(cell, v[:, j].real, n_cell)
-                    + 1j * np.bincount(cell, v[:, j].imag, n_cell))
-    coeff = np.moveaxis(coeff.reshape(extra + shape), tuple(range(len(extra))),
-                        tuple(range(len(shape) - 1, len(shape) - 1 + len(extra))))
+    n_extra = int(np.prod(extra))
+    v = np.ascontiguousarray(values.reshape(len(cell), n_extra), dtype=complex)
     n_bins = shape[-1]
-    spec = np.zeros(coeff.shape[:-1] + (real.n_fft // 2 + 1,), dtype=complex)
-    # irfft divides by n and halves the pair ... (written in place: one pass, no temporary)
-    np.multiply(coeff, real.n_fft / 2.0, out=spec[..., :n_bins])
-    spec[..., 0] = coeff[..., 0].real * real.n_fft   # ... except the real DC term
+    n_lead = n_cell // n_bins
+    spec = np.zeros((n_lead, n_extra, real.n_fft // 2 + 1), dtype=complex)
+    # the bins' sums times n / 2 (irfft divides by n and halves the pair), the DC term real times
+    # n: one compiled pass instead of a bincount per series and part
+    _bin_spectrum(np.ascontiguousarray(cell, dtype=np.int64), v, n_bins, real.n_fft / 2.0,
+                  float(real.n_fft), spec)
+    spec = spec.reshape(tuple(shape[:-1]) + tuple(extra) + (spec.shape[-1],))
     return _fft.irfft(spec, n=real.n_fft, axis=-1, overwrite_x=True)[..., :real.n_t]
 
 
