@@ -392,49 +392,44 @@ def curvatures(mv, out):
       (last but one) node where j is its first (last) node;
     * mixed (d, e): ``f(j + e_d + e_e) - f(j + e_d) - f(j + e_e) + f(j)``, the difference of the
       cell whose base node is j (0 on the last node of d or e, which is no cell's base).
+
+    A node's heel and (M, V) values are contiguous: each difference is a pass over those rows.
     """
     n0, n1, n2, n3, n_heel = mv.shape[0], mv.shape[1], mv.shape[2], mv.shape[3], mv.shape[4]
-    dims = (n0, n1, n2, n3)
-    for j0 in prange(n0):
+    n_row = 2 * n_heel
+    rows = mv.reshape(n0 * n1 * n2 * n3, n_row)
+    res = out.reshape(n0 * n1 * n2 * n3, n_heel, 2 * N_CURV)
+    dims = np.array([n0, n1, n2, n3])
+    strides = np.array([n1 * n2 * n3, n2 * n3, n3, 1])
+    for node in prange(rows.shape[0]):
         jj = np.empty(N_COEF, np.int64)
-        a = np.empty(N_COEF, np.int64)
-        b = np.empty(N_COEF, np.int64)
-        for j1 in range(n1):
-            for j2 in range(n2):
-                for j3 in range(n3):
-                    jj[0] = j0
-                    jj[1] = j1
-                    jj[2] = j2
-                    jj[3] = j3
+        for d in range(N_COEF):
+            jj[d] = (node // strides[d]) % dims[d]
+        f0 = rows[node]
+        for d in range(N_COEF):
+            cen = node + (min(max(jj[d], 1), dims[d] - 2) - jj[d]) * strides[d]
+            lo = rows[cen - strides[d]]
+            mid = rows[cen]
+            hi = rows[cen + strides[d]]
+            for i in range(n_heel):
+                for w in range(2):
+                    k = 2 * i + w
+                    res[node, i, w * N_CURV + d] = (float(lo[k]) - 2.0 * float(mid[k])
+                                                    + float(hi[k]))
+        t = N_COEF
+        for d in range(N_COEF):
+            for e in range(d + 1, N_COEF):
+                if jj[d] >= dims[d] - 1 or jj[e] >= dims[e] - 1:
                     for i in range(n_heel):
                         for w in range(2):
-                            f0 = float(mv[j0, j1, j2, j3, i, w])
-                            base = w * N_CURV
-                            for d in range(N_COEF):
-                                for k in range(N_COEF):
-                                    a[k] = jj[k]
-                                cen = min(max(jj[d], 1), dims[d] - 2)
-                                a[d] = cen - 1
-                                lo = float(mv[a[0], a[1], a[2], a[3], i, w])
-                                a[d] = cen
-                                mid = float(mv[a[0], a[1], a[2], a[3], i, w])
-                                a[d] = cen + 1
-                                hi = float(mv[a[0], a[1], a[2], a[3], i, w])
-                                out[j0, j1, j2, j3, i, base + d] = lo - 2.0 * mid + hi
-                            t = N_COEF
-                            for d in range(N_COEF):
-                                for e in range(d + 1, N_COEF):
-                                    if jj[d] >= dims[d] - 1 or jj[e] >= dims[e] - 1:
-                                        out[j0, j1, j2, j3, i, base + t] = 0.0
-                                    else:
-                                        for k in range(N_COEF):
-                                            a[k] = jj[k]
-                                            b[k] = jj[k]
-                                        a[d] += 1
-                                        b[e] += 1
-                                        fd = float(mv[a[0], a[1], a[2], a[3], i, w])
-                                        fe = float(mv[b[0], b[1], b[2], b[3], i, w])
-                                        a[e] += 1
-                                        fde = float(mv[a[0], a[1], a[2], a[3], i, w])
-                                        out[j0, j1, j2, j3, i, base + t] = fde - fd - fe + f0
-                                    t += 1
+                            res[node, i, w * N_CURV + t] = 0.0
+                else:
+                    fd = rows[node + strides[d]]
+                    fe = rows[node + strides[e]]
+                    fde = rows[node + strides[d] + strides[e]]
+                    for i in range(n_heel):
+                        for w in range(2):
+                            k = 2 * i + w
+                            res[node, i, w * N_CURV + t] = (float(fde[k]) - float(fd[k])
+                                                            - float(fe[k]) + float(f0[k]))
+                t += 1
