@@ -871,13 +871,12 @@ def _synthesise(real, values):
     _, cell, *_ = real._active
     # (..., n_bins); component seas (polarguide.seas) say their own
     shape = getattr(real, "cell_shape", None) or real.amplitude.shape[:-1]
-    n_cell = int(np.prod(shape))
     values = np.asarray(values)
     extra = values.shape[1:]
     n_extra = int(np.prod(extra))
     v = np.ascontiguousarray(values.reshape(len(cell), n_extra), dtype=complex)
     n_bins = shape[-1]
-    n_lead = n_cell // n_bins
+    n_lead = int(np.prod(shape[:-1]))
     spec = np.zeros((n_lead, n_extra, real.n_fft // 2 + 1), dtype=complex)
     # the bins' sums times n / 2 (irfft divides by n and halves the pair), the DC term real times
     # n: one compiled pass instead of a bincount per series and part

@@ -105,6 +105,11 @@ class HpRollModel:
         curv.setflags(write=False)
         return curv
 
+    @functools.cached_property
+    def upright_moment_m(self) -> float:
+        """Largest |M| at heel node 0 (must be 0: GZ is odd in heel; checked once). [m]"""
+        return float(np.abs(self.mv_table[..., 0, 0]).max())
+
     def __getstate__(self):
         state = dict(self.__dict__)
         state.pop("curv_table", None)  # made again on first use
@@ -328,11 +333,10 @@ def _checked_tables(gz_tables, model: HpRollModel) -> None:
     if not (np.all(np.isfinite(gz_tables.kg_m)) and np.all(np.isfinite(gz_tables.fsc_m))):
         raise InputError("KG and free-surface correction must be finite", field="gz_tables",
                          value=f"{gz_tables.kg_m}, {gz_tables.fsc_m}")
-    upright = model.mv_table[..., 0, 0]
-    if np.any(upright != 0.0):
+    if model.upright_moment_m != 0.0:
         # the kernel takes GZ = 0 upright (odd in heel) without reading the tables there
         raise InputError("the moment table must vanish upright (heel node 0)",
-                         field="mv_table", value=float(np.abs(upright).max()))
+                         field="mv_table", value=model.upright_moment_m)
 
 
 def _checked_rel(rel) -> np.ndarray:

@@ -396,18 +396,15 @@ def curvatures(mv, out):
     A node's heel and (M, V) values are contiguous: each difference is a pass over those rows.
     """
     n0, n1, n2, n3, n_heel = mv.shape[0], mv.shape[1], mv.shape[2], mv.shape[3], mv.shape[4]
-    n_row = 2 * n_heel
-    rows = mv.reshape(n0 * n1 * n2 * n3, n_row)
+    rows = mv.reshape(n0 * n1 * n2 * n3, 2 * n_heel)
     res = out.reshape(n0 * n1 * n2 * n3, n_heel, 2 * N_CURV)
     dims = np.array([n0, n1, n2, n3])
     strides = np.array([n1 * n2 * n3, n2 * n3, n3, 1])
     for node in prange(rows.shape[0]):
-        jj = np.empty(N_COEF, np.int64)
-        for d in range(N_COEF):
-            jj[d] = (node // strides[d]) % dims[d]
         f0 = rows[node]
         for d in range(N_COEF):
-            cen = node + (min(max(jj[d], 1), dims[d] - 2) - jj[d]) * strides[d]
+            jd = (node // strides[d]) % dims[d]
+            cen = node + (min(max(jd, 1), dims[d] - 2) - jd) * strides[d]
             lo = rows[cen - strides[d]]
             mid = rows[cen]
             hi = rows[cen + strides[d]]
@@ -419,7 +416,8 @@ def curvatures(mv, out):
         t = N_COEF
         for d in range(N_COEF):
             for e in range(d + 1, N_COEF):
-                if jj[d] >= dims[d] - 1 or jj[e] >= dims[e] - 1:
+                if ((node // strides[d]) % dims[d] >= dims[d] - 1
+                        or (node // strides[e]) % dims[e] >= dims[e] - 1):
                     for i in range(n_heel):
                         for w in range(2):
                             res[node, i, w * N_CURV + t] = 0.0
