@@ -127,3 +127,46 @@ def test_compiled_wave_integral_lookup_equals_numpy_bilinear_bit_for_bit():
     got = np.empty_like(want)
     bilinear_complex(tab, q, ky, -q_max, q_step, ky_step, got)
     np.testing.assert_array_equal(got, want)
+
+
+def _transfer_numpy(hp, k, mu, w, u, speed_coupling, sign):
+    """The numpy formulation that heavepitch.transfer compiled (session 7), kept as the
+    reference of its bits."""
+    q = sign * k * np.cos(mu)
+    ky = k * np.sin(mu)
+    ints = HP._interp_integrals(hp, q, ky)
+    f3, f5 = ints[:, 0], ints[:, 1]
+    a33, b33, a55, b55 = hp.coefficients_at(w)
+    h33 = -w * w * (hp.mass_kg + a33) + 1j * w * b33 + hp.c33
+    h55 = -w * w * (hp.i55_kg_m2 + a55) + 1j * w * b55 + hp.c55
+    h35 = hp.c35 - ((b33 + 1j * w * a33) * u if speed_coupling else 0.0)
+    h53 = hp.c35
+    det = h33 * h55 - h35 * h53
+    out = np.empty((k.size, 6), complex)
+    out[:, 0] = z = (f3 * h55 - h35 * f5) / det
+    out[:, 1] = th = (h33 * f5 - h53 * f3) / det
+    out[:, 2] = ints[:, 2] - z + (hp.x_g_m - hp.x_ref_m) * th
+    out[:, 3] = ints[:, 3] - th
+    out[:, 4:] = ints[:, 4:]
+    return out
+
+
+@pytest.mark.parametrize("speed_coupling", [True, False])
+def test_compiled_heave_pitch_solve_equals_numpy_bit_for_bit(hp, speed_coupling):
+    """transfer's per-component solve and its np.interp of the BEM curves are compiled
+    (_wave_kernels.heave_pitch_response, interp_columns): the same bits as the numpy
+    expressions they replaced (numpy's complex products are fused on a CPU with FMA; the kernel
+    asks numpy which), on frequencies below, inside and above the BEM range and on its nodes."""
+    from polarguide._wave_kernels import numpy_complex_product_is_fused
+
+    rng = np.random.default_rng(4)
+    n = 4000
+    k = rng.uniform(0.002, 0.3, n)
+    mu = rng.uniform(0.0, np.pi, n)
+    w = np.concatenate([rng.uniform(0.0, 3.5, n - 10), hp.omega_bem[:10]])
+    u = rng.uniform(0.0, 12.0, n)
+    sign = rng.choice([-1.0, 1.0], n)
+    want = _transfer_numpy(hp, k, mu, w, u, speed_coupling, sign)
+    got = HP.transfer(hp, k, mu, w, u, speed_coupling=speed_coupling, sign=sign)
+    assert isinstance(numpy_complex_product_is_fused(), bool)
+    np.testing.assert_array_equal(got.view(float), want.view(float))

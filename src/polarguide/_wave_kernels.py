@@ -1,17 +1,86 @@
-"""Compiled kernels of the wave synthesis: FFT bin sums and the wave-integral table lookup.
+"""Compiled kernels of the wave synthesis: FFT bin sums, the wave-integral table lookup, the
+BEM coefficients' interpolation and the heave-pitch solve of every wave component.
 
-Both do, element by element and in the same order, the float64 arithmetic of the numpy
-expressions they replace (``np.bincount`` sums, bilinear interpolation), compiled without
-fastmath, so their results are those bits (tests/test_waves.py, tests/test_heavepitch.py); they
-exist because numpy's passes over large complex arrays (one ``bincount`` per series and part,
-fancy indexing of a 2001 x 101 x 6 complex table) cost more than the FFT of a chunk of seas.
+Each does, element by element and in the same order, the float64 arithmetic of the numpy
+expressions it replaces (``np.bincount`` sums, bilinear interpolation, ``np.interp``, complex
+products and quotients), compiled without fastmath, so its results are those bits
+(tests/test_waves.py, tests/test_heavepitch.py); they exist because numpy's passes over large
+complex arrays (one ``bincount`` per series and part, fancy indexing of a 2001 x 101 x 6 complex
+table, a dozen temporaries per component in the heave-pitch solve) cost more than the FFT of a
+chunk of seas. numpy multiplies complex arrays with a fused multiply-add where the CPU has one
+(its SIMD loops): :func:`numpy_complex_product_is_fused` finds out which, once, and
+:func:`heave_pitch_response` forms its products the same way.
 """
 
 from __future__ import annotations
 
-from numba import njit
+import functools
+
+import numpy as np
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 _JIT = dict(cache=True, nogil=True)
+
+
+@intrinsic
+def _fma(typingctx, x, y, z):
+    """``x * y + z`` rounded once (LLVM's ``llvm.fma.f64``)."""
+    def codegen(context, builder, signature, args):
+        d = ir.DoubleType()
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(d, [d, d, d]),
+                                            "llvm.fma.f64")
+        return builder.call(fn, args)
+
+    return types.float64(types.float64, types.float64, types.float64), codegen
+
+
+@njit(inline="always", **_JIT)
+def _cmul(ar, ai, br, bi, fused):
+    """The complex product numpy forms: fused ``(fma(ar, br, -ai bi), fma(ar, bi, ai br))`` or
+    plain ``(ar br - ai bi, ar bi + ai br)``."""
+    if fused:
+        return _fma(ar, br, -(ai * bi)), _fma(ar, bi, ai * br)
+    return ar * br - ai * bi, ar * bi + ai * br
+
+
+@njit(inline="always", **_JIT)
+def _cdiv(ar, ai, br, bi):
+    """numpy's complex quotient (Smith's algorithm, as its ``divide`` loop)."""
+    if abs(br) >= abs(bi):
+        if br == 0.0 and bi == 0.0:
+            return ar / abs(br), ai / abs(bi)
+        rat = bi / br
+        scl = 1.0 / (br + bi * rat)
+        return (ar + ai * rat) * scl, (ai - ar * rat) * scl
+    rat = br / bi
+    scl = 1.0 / (bi + br * rat)
+    return (ar * rat + ai) * scl, (ai * rat - ar) * scl
+
+
+@njit(**_JIT)
+def _products(a, b, fused, out):
+    for r in range(a.shape[0]):
+        re, im = _cmul(a[r].real, a[r].imag, b[r].real, b[r].imag, fused)
+        out[r] = complex(re, im)
+
+
+@functools.cache
+def numpy_complex_product_is_fused() -> bool:
+    """Whether numpy's complex multiply on this machine rounds each part once (FMA), as its SIMD
+    loops do where the CPU has FMA; checked on 256 random products against both forms."""
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=256) + 1j * rng.normal(size=256)
+    b = rng.normal(size=256) + 1j * rng.normal(size=256)
+    want = a * b
+    for fused in (True, False):
+        got = np.empty_like(want)
+        _products(a, b, fused, got)
+        if np.array_equal(got, want):
+            return fused
+    raise RuntimeError("numpy's complex product matches neither the fused nor the plain form")
 
 
 @njit(**_JIT)
@@ -59,3 +128,83 @@ def bilinear_complex(table, x, y, x_first, x_step, y_step, out):
             d = table[i + 1, j + 1, m]
             out[r, m] = complex((a.real * gv + b.real * fv) * gu + (c.real * gv + d.real * fv) * fu,
                                 (a.imag * gv + b.imag * fv) * gu + (c.imag * gv + d.imag * fv) * fu)
+
+
+@njit(**_JIT)
+def interp_columns(x, xp, fp, out):
+    """``out[:, m] = np.interp(x, xp, fp[m])`` for x within ``[xp[0], xp[-1]]`` (the caller
+    clips), with numpy's arithmetic: ``slope (x - xp[j]) + fp[j]`` on the interval
+    ``xp[j] <= x < xp[j + 1]``, ``fp[j]`` at a node."""
+    n_xp = xp.shape[0]
+    for r in range(x.shape[0]):
+        xv = x[r]
+        lo = 0
+        hi = n_xp  # xp[lo] <= xv < xp[hi] (hi = n_xp: beyond the last node)
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if xp[mid] <= xv:
+                lo = mid
+            else:
+                hi = mid
+        for m in range(fp.shape[0]):
+            if lo == n_xp - 1 or xp[lo] == xv:
+                out[r, m] = fp[m, lo]
+                continue
+            slope = (fp[m, lo + 1] - fp[m, lo]) / (xp[lo + 1] - xp[lo])
+            v = slope * (xv - xp[lo]) + fp[m, lo]
+            if np.isnan(v):
+                v = slope * (xv - xp[lo + 1]) + fp[m, lo + 1]
+                if np.isnan(v) and fp[m, lo] == fp[m, lo + 1]:
+                    v = fp[m, lo]
+            out[r, m] = v
+
+
+@njit(**_JIT)
+def heave_pitch_response(ints, w, u, coef, mass, i55, c33, c35, c55, x_arm, speed_coupling,
+                         fused, out):
+    """Heave z, pitch theta and (c0, c1, c2, c3) per unit wave of each component, the float64
+    operations of :func:`polarguide.heavepitch.transfer`'s numpy expressions in their order.
+
+    ``ints`` complex[n, 6]: (F3, F5, P0, P1, P2, P3); ``w`` |we| [rad s-1], ``u`` speed [m s-1]
+    (float64[n]); ``coef`` float64[n, 4]: a33, b33, a55, b55 at w; ``x_arm`` = x_G - x_ref [m];
+    ``fused``: :func:`numpy_complex_product_is_fused`. Into ``out`` complex[n, 6].
+    """
+    for r in range(w.shape[0]):
+        wr = w[r]
+        a33 = coef[r, 0]
+        b33 = coef[r, 1]
+        # h33 = -w w (m + a33) + 1j w b33 + c33 (the imaginary unit times real parts is exact)
+        h33r = -wr * wr * (mass + a33) + c33
+        h33i = wr * b33
+        h55r = -wr * wr * (i55 + coef[r, 2]) + c55
+        h55i = wr * coef[r, 3]
+        f3r = ints[r, 0].real
+        f3i = ints[r, 0].imag
+        f5r = ints[r, 1].real
+        f5i = ints[r, 1].imag
+        pr, pi = _cmul(h33r, h33i, h55r, h55i, fused)
+        ar, ai = _cmul(f3r, f3i, h55r, h55i, fused)
+        if speed_coupling:
+            # h35 = c35 - (b33 + 1j w a33) u: complex; h53 = c35 real
+            h35r = c35 - b33 * u[r]
+            h35i = -((wr * a33) * u[r])
+            dr = pr - h35r * c35
+            di = pi - h35i * c35
+            br, bi = _cmul(h35r, h35i, f5r, f5i, fused)
+        else:
+            # h35 = c35 - 0.0, a real: its products are real times complex
+            h35r = c35 - 0.0
+            dr = pr - h35r * c35
+            di = pi
+            br = h35r * f5r
+            bi = h35r * f5i
+        zr, zi = _cdiv(ar - br, ai - bi, dr, di)
+        cr, ci = _cmul(h33r, h33i, f5r, f5i, fused)
+        tr, ti = _cdiv(cr - c35 * f3r, ci - c35 * f3i, dr, di)
+        out[r, 0] = complex(zr, zi)
+        out[r, 1] = complex(tr, ti)
+        out[r, 2] = complex((ints[r, 2].real - zr) + x_arm * tr,
+                            (ints[r, 2].imag - zi) + x_arm * ti)
+        out[r, 3] = complex(ints[r, 3].real - tr, ints[r, 3].imag - ti)
+        out[r, 4] = ints[r, 4]
+        out[r, 5] = ints[r, 5]

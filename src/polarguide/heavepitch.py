@@ -56,7 +56,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._wave_kernels import bilinear_complex
+from ._wave_kernels import (bilinear_complex, heave_pitch_response, interp_columns,
+                            numpy_complex_product_is_fused)
 from .constants import G
 from .errors import InputError
 
@@ -300,20 +301,19 @@ def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: b
     ky = k * np.sin(mu)
     ints = _wave_integrals(hp, k, q, ky) if exact or hp.wave_integrals is None \
         else _interp_integrals(hp, q, ky)
-    f3, f5 = ints[:, 0], ints[:, 1]
-    a33, b33, a55, b55 = hp.coefficients_at(w)
-    h33 = -w * w * (hp.mass_kg + a33) + 1j * w * b33 + hp.c33
-    h55 = -w * w * (hp.i55_kg_m2 + a55) + 1j * w * b55 + hp.c55
-    # radiation on the relative normal velocity z' - U theta (and its rate): -B33 U, -i w A33 U
-    h35 = hp.c35 - ((b33 + 1j * w * a33) * u if speed_coupling else 0.0)
-    h53 = hp.c35
-    det = h33 * h55 - h35 * h53
+    # h33 = -w^2 (M + A33) + i w B33 + C33, h55 alike, h53 = C35 and, with the radiation on the
+    # relative normal velocity z' - U theta (and its rate), h35 = C35 - (B33 + i w A33) U;
+    # z = (F3 h55 - h35 F5) / det, theta = (h33 F5 - h53 F3) / det: compiled, with the float64
+    # operations of those numpy expressions (_wave_kernels.heave_pitch_response)
+    coef = np.empty((n, 4))
+    interp_columns(np.clip(np.abs(w), hp.omega_bem[0], hp.omega_bem[-1]), hp.omega_bem,
+                   np.stack([hp.a33, hp.b33, hp.a55, hp.b55]), coef)
     out = np.empty((n, 6), complex)
-    out[:, 0] = z = (f3 * h55 - h35 * f5) / det
-    out[:, 1] = th = (h33 * f5 - h53 * f3) / det
-    out[:, 2] = ints[:, 2] - z + (hp.x_g_m - hp.x_ref_m) * th
-    out[:, 3] = ints[:, 3] - th
-    out[:, 4:] = ints[:, 4:]
+    heave_pitch_response(np.ascontiguousarray(ints), np.ascontiguousarray(w, float),
+                         np.ascontiguousarray(u, float), coef, float(hp.mass_kg),
+                         float(hp.i55_kg_m2), float(hp.c33), float(hp.c35), float(hp.c55),
+                         float(hp.x_g_m - hp.x_ref_m), bool(speed_coupling),
+                         numpy_complex_product_is_fused(), out)
     return out
 
 
