@@ -33,6 +33,7 @@ import pytest
 import polarguide
 from polarguide import hydrostatics as H
 from polarguide.roll import hproll
+from polarguide.roll.kernels_hproll import _axis_weight
 from polarguide.roll.reference_hproll import reference_hproll, simplex_gz
 from polarguide.roll.threedof import section_tables
 from polarguide.heavepitch import fit_shapes
@@ -98,6 +99,57 @@ def test_table_matches_the_strip_sums_between_its_nodes(ship, model):
         assert abs(err.mean()) < 0.0015, heel_index  # no bias (the plain simplex had 0.003-0.008)
         # the tabulation error is a small part of the GZ variation it resolves
         assert np.sqrt(np.mean(err ** 2)) < 0.02 * np.ptp(direct)
+
+
+def _relative_sums_per_entry(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, c0,
+                             c1, c2, c3, volume, out):
+    """The table sums as first written (session 5): a pass over the stations per table entry;
+    kept as the reference of the reordered kernel's bits."""
+    n_lev = sections.shape[2]
+    for i in range(h_eq.shape[0]):
+        for j0 in range(c0.shape[0]):
+            for j1 in range(c1.shape[0]):
+                for j2 in range(c2.shape[0]):
+                    for j3 in range(c3.shape[0]):
+                        sn = 0.0
+                        sv = 0.0
+                        for s in range(xi.shape[0]):
+                            lev = (h_eq[i, s] + c0[j0] + c1[j1] * xi[s] + c2[j2] * shapes[0, s]
+                                   + c3[j3] * shapes[1, s])
+                            j, v = _axis_weight(lev, lev_first, inv_lev_step, n_lev)
+                            a0 = sections[s, i, j, 0]
+                            x0 = sections[s, i, j, 1]
+                            sv += weights[s] * (a0 + v * (sections[s, i, j + 1, 0] - a0))
+                            sn += weights[s] * (x0 + v * (sections[s, i, j + 1, 1] - x0))
+                        out[j0, j1, j2, j3, i, 0] = sn / volume
+                        out[j0, j1, j2, j3, i, 1] = sv / volume
+
+
+def test_table_sums_equal_their_per_entry_formulation_bit_for_bit():
+    """relative_sums loops over the stations outside a plane of sums (faster); each sum still
+    runs over the stations in order, so the table has the bits of a pass per entry (levels
+    below, inside and above the sectional table included)."""
+    from numba import njit
+
+    from polarguide.roll.kernels_hproll import relative_sums
+
+    rng = np.random.default_rng(8)
+    n_st, n_heel, n_lev = 17, 4, 30
+    sections = rng.normal(size=(n_st, n_heel, n_lev, 2))
+    h_eq = rng.uniform(5.0, 9.0, (n_heel, n_st))
+    xi = np.linspace(-100.0, 100.0, n_st)
+    shapes = rng.normal(size=(2, n_st))
+    weights = rng.uniform(1.0, 8.0, n_st)
+    axes = [np.linspace(-8, 8, 5), np.linspace(-0.1, 0.1, 3), np.linspace(-9, 9, 4),
+            np.linspace(-9, 9, 6)]
+    args = (sections, 0.5, 1.0 / 0.4, weights, h_eq, xi, shapes, *axes, 7.5e4)
+    shape = tuple(a.size for a in axes) + (n_heel, 2)
+    got = np.empty(shape, np.float32)
+    want = np.empty(shape, np.float32)
+    relative_sums(*args, got)
+    # compiled as the kernel is (FMA contraction allowed, numpy's error model)
+    njit(error_model="numpy", fastmath={"contract"})(_relative_sums_per_entry)(*args, want)
+    np.testing.assert_array_equal(got, want)
 
 
 def _drive(n, n_t, dt, seed=0):
