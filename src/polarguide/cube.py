@@ -547,6 +547,10 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
         mpath.write_text(json.dumps(manifest))
     models, params, specs = _specs(ship, grid, parallel=in_process)
     todo = [s for s in specs if not (parts / _part_name(s["i_hs"], s["i_tp"])).exists()]
+    # the highest seas first: their rolls reach more heel nodes and cost up to 1.7 times the
+    # calmest ones, so the workers' last tasks are short and finish close together (each sea
+    # state is seeded by its own values: the order changes no result)
+    todo.sort(key=lambda s: -s["hs"])
     t0 = time.perf_counter()
     n_new = 0
     bar = _progress(len(specs), len(specs) - len(todo), progress)
