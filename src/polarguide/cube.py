@@ -318,6 +318,14 @@ CPU). The results do not depend on it (every sea is synthesised and integrated o
 #: the heap's top below 1 GB, instead of Dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` (which
 #: hands freed memory back at once, so each chunk pays its page faults again). [bytes]
 WORKER_MALLOC_ENV = {"MALLOC_MMAP_THRESHOLD_": 32 * 2**20, "MALLOC_TRIM_THRESHOLD_": 2**30}
+#: Dask's periodic work that a build of a few dozen minute-long tasks on 2 cores does not need:
+#: the workers' statistical profiler (a stack sample every 10 ms), work stealing, the event
+#: loops' 20 ms tick and the 0.5 s system monitor. With the defaults the build's own process
+#: (scheduler and client) took 7-14 % of a core throughout a build, taken from the workers.
+QUIET_DASK_CONFIG = {"distributed.worker.profile.enabled": False,
+                     "distributed.scheduler.work-stealing": False,
+                     "distributed.admin.tick.interval": "1s",
+                     "distributed.admin.system-monitor.interval": "5s"}
 
 
 def _zone_angles(spec, il):
@@ -495,7 +503,7 @@ def local_cluster(n_workers: int):
 
     env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     env.update(WORKER_MALLOC_ENV)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env, **QUIET_DASK_CONFIG}):
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                             dashboard_address=None)
 
