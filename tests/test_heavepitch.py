@@ -136,7 +136,9 @@ def _transfer_numpy(hp, k, mu, w, u, speed_coupling, sign):
     ky = k * np.sin(mu)
     ints = HP._interp_integrals(hp, q, ky)
     f3, f5 = ints[:, 0], ints[:, 1]
-    a33, b33, a55, b55 = hp.coefficients_at(w)
+    wc = np.clip(np.abs(w), hp.omega_bem[0], hp.omega_bem[-1])
+    a33, b33, a55, b55 = (np.interp(wc, hp.omega_bem, c)
+                          for c in (hp.a33, hp.b33, hp.a55, hp.b55))
     h33 = -w * w * (hp.mass_kg + a33) + 1j * w * b33 + hp.c33
     h55 = -w * w * (hp.i55_kg_m2 + a55) + 1j * w * b55 + hp.c55
     h35 = hp.c35 - ((b33 + 1j * w * a33) * u if speed_coupling else 0.0)

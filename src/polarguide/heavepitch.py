@@ -137,12 +137,19 @@ class HeavePitch:
         """(n_stations, 4) the fitted shapes 1, x - x_ref, cos and sin(2 pi (x - x_ref) / Lpp)."""
         return fit_shapes(self.x_m - self.x_ref_m, self.lpp_m)
 
+    def coefficient_columns(self, omega_e_abs) -> np.ndarray:
+        """(n, 4) a33, b33, a55, b55 at |we| (linear interpolation, clipped to the BEM range;
+        compiled, the bits of ``np.interp``)."""
+        w = np.clip(np.abs(np.atleast_1d(np.asarray(omega_e_abs, float))), self.omega_bem[0],
+                    self.omega_bem[-1])
+        out = np.empty((w.size, 4))
+        interp_columns(w, np.asarray(self.omega_bem, float),
+                       np.stack([self.a33, self.b33, self.a55, self.b55]).astype(float), out)
+        return out
+
     def coefficients_at(self, omega_e_abs):
         """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range)."""
-        w = np.clip(np.abs(np.asarray(omega_e_abs, float)), self.omega_bem[0],
-                    self.omega_bem[-1])
-        return tuple(np.interp(w, self.omega_bem, c) for c in (self.a33, self.b33, self.a55,
-                                                               self.b55))
+        return tuple(self.coefficient_columns(omega_e_abs).T)
 
     def smith(self, k):
         """Smith factors, shape (n, n_stations), at wave numbers ``k`` (n,). [-]"""
@@ -305,12 +312,10 @@ def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: b
     # relative normal velocity z' - U theta (and its rate), h35 = C35 - (B33 + i w A33) U;
     # z = (F3 h55 - h35 F5) / det, theta = (h33 F5 - h53 F3) / det: compiled, with the float64
     # operations of those numpy expressions (_wave_kernels.heave_pitch_response)
-    coef = np.empty((n, 4))
-    interp_columns(np.clip(np.abs(w), hp.omega_bem[0], hp.omega_bem[-1]), hp.omega_bem,
-                   np.stack([hp.a33, hp.b33, hp.a55, hp.b55]), coef)
     out = np.empty((n, 6), complex)
     heave_pitch_response(np.ascontiguousarray(ints), np.ascontiguousarray(w, float),
-                         np.ascontiguousarray(u, float), coef, float(hp.mass_kg),
+                         np.ascontiguousarray(u, float), hp.coefficient_columns(w),
+                         float(hp.mass_kg),
                          float(hp.i55_kg_m2), float(hp.c33), float(hp.c35), float(hp.c55),
                          float(hp.x_g_m - hp.x_ref_m), bool(speed_coupling),
                          numpy_complex_product_is_fused(), out)
