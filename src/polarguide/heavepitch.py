@@ -148,8 +148,10 @@ class HeavePitch:
         return out
 
     def coefficients_at(self, omega_e_abs):
-        """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range)."""
-        return tuple(self.coefficient_columns(omega_e_abs).T)
+        """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range), each
+        of the shape of ``omega_e_abs``."""
+        shape = np.shape(omega_e_abs)
+        return tuple(c.reshape(shape) for c in self.coefficient_columns(omega_e_abs).T)
 
     def smith(self, k):
         """Smith factors, shape (n, n_stations), at wave numbers ``k`` (n,). [-]"""
