@@ -55,3 +55,26 @@ def box_ship_dir(tmp_path):
     (tmp_path / "box.toml").write_text(BOX_TOML)
     (tmp_path / "box.csv").write_text(box_offsets())
     return tmp_path
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _no_server_thread_outlives_the_session():
+    """Stop dashboard server threads a failed test left running.
+
+    A Panel server thread is not a daemon: one left running keeps the interpreter alive after
+    the summary, and the CI job then runs into its time limit instead of reporting the failure.
+    """
+    yield
+    import sys
+    import threading
+
+    threads_mod = sys.modules.get("panel.io.threads")
+    if threads_mod is None:
+        return
+    for t in threading.enumerate():
+        if isinstance(t, threads_mod.StoppableThread) and t.is_alive():
+            try:
+                t.stop()
+            except Exception:  # noqa: BLE001 - best effort at exit
+                pass
+            t.join(timeout=10)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import concurrent.futures
 import html
 import math
 import sys
@@ -198,7 +199,10 @@ def test_time_history_one_realisation(dash, monkeypatch):
     monkeypatch.setitem(sys.modules, "polarguide.simulate", fake)
     dash.ship = "demo"
     dash.build_office()
-    asyncio.run(dash._on_history())
+    # in a thread of its own: pytest-playwright's sync API keeps an event loop running in
+    # this thread once a browser test has run, and asyncio.run refuses to nest
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        pool.submit(asyncio.run, dash._on_history()).result()
     assert calls["gm_m"] == 1.2 and calls["heading_deg"] == 0.0 and calls["ship"] == "demo"
     assert len(dash.history_src.data["t"]) == 11
     assert "ONE REALISATION" in _text(dash.history_note)

@@ -136,6 +136,8 @@ def test_strip_and_alarm_in_chromium(tmp_path, page):
             timeout=20000)
         page.screenshot(path=str(tmp_path / "monitor.png"))
     finally:
-        pn.state.kill_all_servers()
+        pn.state.kill_all_servers()   # serve() returns only a listening, registered server
+        server.join(timeout=30)
         hub.stop()
+    assert not server.is_alive()
     assert not errors, errors

@@ -11,6 +11,7 @@ import argparse
 import os
 import socket
 import sys
+import time
 
 DEFAULT_PORT = 5006
 DEFAULT_ADDRESS = "127.0.0.1"
@@ -109,12 +110,42 @@ def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, 
                       websocket_origin=origins, title="polarguide bridge dashboard",
                       threaded=threaded, start=True, verbose=not threaded, **kwargs)
     host = "127.0.0.1" if address in ("0.0.0.0", "", "::", None) else address
+    if threaded:
+        # pn.serve(threaded=True) returns before the thread's server listens, and a thread
+        # stopped before it registers its server keeps running (the interpreter then never
+        # exits): hand back only a server that accepts connections
+        _wait_listening(server, host, port)
     try:
         server.url = f"http://{host}:{port}/{APP_PATH}"
         server.port = port
     except AttributeError:  # pragma: no cover - read-only attribute on some Panel versions
         pass
     return server
+
+
+SERVER_START_TIMEOUT_S = 120.0
+"""How long a threaded server may take to accept connections. [s]"""
+
+
+def _wait_listening(thread, host, port, timeout_s=SERVER_START_TIMEOUT_S):
+    """Block until ``host:port`` accepts a TCP connection; stop ``thread`` and raise otherwise."""
+
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            with socket.create_connection((host, port), timeout=1.0):
+                return
+        except OSError:
+            if not thread.is_alive():
+                break
+            time.sleep(0.05)
+    if thread.is_alive():
+        try:
+            thread.stop()
+        except Exception:  # noqa: BLE001 - best effort: the error below is the message
+            pass
+    raise RuntimeError(f"the dashboard server on {host}:{port} did not accept connections "
+                       f"within {timeout_s:.0f} s")
 
 
 def add_subparser(subparsers) -> argparse.ArgumentParser:
