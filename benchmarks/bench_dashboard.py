@@ -24,7 +24,6 @@ import statistics
 import sys
 import tempfile
 import time
-import urllib.request
 from pathlib import Path
 
 import numpy as np
@@ -101,14 +100,8 @@ def bench_browser(cube, label, loads=3):
     ready = (f"() => window.Bokeh && Bokeh.documents.length > 0 && {cells} && "
              f"{cells}.data.zone.length > 0")
     sig = f"() => Array.from({cells}.data.roll).join('|')"
-    server = serve(cube, port=0, threaded=True, liveness=True)
+    server = serve(cube, port=0, threaded=True)  # returns once it accepts connections
     try:
-        for _ in range(300):
-            try:
-                urllib.request.urlopen(f"http://127.0.0.1:{server.port}/liveness", timeout=2)
-                break
-            except OSError:
-                time.sleep(0.1)
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=str(CHROMIUM),
                                         args=["--no-sandbox", "--disable-gpu",

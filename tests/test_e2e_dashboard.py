@@ -12,7 +12,6 @@ from __future__ import annotations
 import os
 import shutil
 import time
-import urllib.request
 import warnings
 from pathlib import Path
 from urllib.parse import urlparse
@@ -49,22 +48,9 @@ def browser_type_launch_args(browser_type_launch_args):
             "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
 
 
-def _wait_live(port, timeout_s=30.0):
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout_s:
-        try:
-            with urllib.request.urlopen(f"http://127.0.0.1:{port}/liveness", timeout=2) as r:
-                if r.status == 200:
-                    return
-        except OSError:
-            time.sleep(0.1)
-    raise RuntimeError(f"dashboard server on port {port} did not come up")
-
-
 def _serve(cube):
-    server = serve(cube, port=0, address="127.0.0.1", threaded=True, liveness=True)
-    _wait_live(server.port)
-    return server
+    # serve() returns once the server accepts connections
+    return serve(cube, port=0, address="127.0.0.1", threaded=True)
 
 
 @pytest.fixture(scope="module", autouse=True)

@@ -51,6 +51,7 @@ of its variation (measured against the full strip sums; the band of parametric r
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -143,9 +144,13 @@ class HeavePitch:
         w = np.clip(np.abs(np.atleast_1d(np.asarray(omega_e_abs, float))), self.omega_bem[0],
                     self.omega_bem[-1])
         out = np.empty((w.size, 4))
-        interp_columns(w, np.asarray(self.omega_bem, float),
-                       np.stack([self.a33, self.b33, self.a55, self.b55]).astype(float), out)
+        interp_columns(w, np.asarray(self.omega_bem, float), self._bem_curves, out)
         return out
+
+    @functools.cached_property
+    def _bem_curves(self) -> np.ndarray:
+        """(4, n_omega) a33, b33, a55, b55 as float64 rows (stacked once, not per call)."""
+        return np.stack([self.a33, self.b33, self.a55, self.b55]).astype(float)
 
     def coefficients_at(self, omega_e_abs):
         """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range), each
