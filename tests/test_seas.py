@@ -107,6 +107,30 @@ def test_same_seed_same_sea_and_different_seed_different_sea():
     assert not np.allclose(a, c)
 
 
+def test_single_precision_series_round_the_double_ones():
+    """The cube's heave-pitch path synthesises float32 series (simulate.SERIES_DTYPE_HP): the
+    same float64 bin sums, one single-precision FFT. Against the float64 series of the same sea
+    (independent of the dtype choice: numpy's float64 FFT), the error stays at float32 rounding,
+    below 1e-5 of the series' largest value, and is not zero (the path is really taken)."""
+    w = seas.WaveSystem(7.0, 13.0, 165.0, spreading_s=10.0)
+    kw = dict(speed_m_s=[0.0, 6.0, 12.0], seeds=[[4, r] for r in range(3)], duration_s=5400.0,
+              dt_s=0.5)
+    d64 = seas.short_crested_sea_batch([w], **kw)
+    d32 = seas.short_crested_sea_batch([w], **kw, series_dtype="float32")
+    for f in (lambda s: waves.elevation(s, [-100.0, 0.0, 120.0]),
+              lambda s: waves.wave_slope_hull_averaged(s, 262.0, 40.0)):
+        a, b = f(d64), f(d32)
+        assert a.dtype == np.float64 and b.dtype == np.float32 and a.shape == b.shape
+        err = np.abs(b.astype(float) - a).max() / np.abs(a).max()
+        assert 0.0 < err < 1e-5
+
+
+def test_series_dtype_bad_value_names_the_field():
+    with pytest.raises(InputError, match="series_dtype"):
+        seas.short_crested_sea_batch([seas.WaveSystem(3.0, 10.0, 180.0)], 0.0, [[1]], 600.0, 0.5,
+                                     series_dtype="float16")
+
+
 @pytest.mark.parametrize("kw,field", [
     (dict(hs_m=-1.0, tp_s=10.0, heading_deg=180.0), "hs_m"),
     (dict(hs_m=3.0, tp_s=0.0, heading_deg=180.0), "tp_s"),

@@ -478,5 +478,10 @@ def test_compiled_bin_sums_equal_numpy_bincount_bit_for_bit():
     want[..., :n_bins] = ref * (n_fft / 2.0)
     want[..., 0] = ref[..., 0].real * n_fft
     got = np.zeros_like(want)
-    bin_spectrum(cell, values, n_bins, n_fft / 2.0, float(n_fft), got)
+    bin_spectrum(cell, values, n_bins, n_fft / 2.0, float(n_fft), got, got)
     np.testing.assert_array_equal(got, want)
+    # float32 series: the same float64 sums, rounded once into a complex64 spectrum
+    acc = np.zeros_like(want)
+    got32 = np.zeros(want.shape, np.complex64)
+    bin_spectrum(cell, values, n_bins, n_fft / 2.0, float(n_fft), acc, got32)
+    np.testing.assert_array_equal(got32, want.astype(np.complex64))

@@ -84,13 +84,14 @@ def numpy_complex_product_is_fused() -> bool:
 
 
 @njit(**_JIT)
-def bin_spectrum(cell, values, n_bins, scale, dc_scale, spec):
+def bin_spectrum(cell, values, n_bins, scale, dc_scale, spec, out):
     """One-sided FFT spectrum of summed components.
 
-    ``spec[l, j, b] = scale * sum_r values[r, j]`` over the components r with
-    ``cell[r] = l * n_bins + b``, summed in the order of r; the DC bin (b = 0) is
-    ``dc_scale`` times the real part of its sum. ``spec`` complex[n_lead, n_extra, >= n_bins] must
-    be zero on entry (bins from n_bins on stay zero).
+    ``out[l, j, b] = scale * sum_r values[r, j]`` over the components r with
+    ``cell[r] = l * n_bins + b``, summed in the order of r in ``spec`` (complex128, zero on
+    entry); the DC bin (b = 0) is ``dc_scale`` times the real part of its sum. ``out`` is
+    ``spec`` itself (float64 series) or a complex64 array of its shape (float32 series: the
+    sums in float64, rounded once). Bins from n_bins on stay zero in both.
     """
     n_lead, n_extra = spec.shape[0], spec.shape[1]
     for r in range(cell.shape[0]):
@@ -100,10 +101,10 @@ def bin_spectrum(cell, values, n_bins, scale, dc_scale, spec):
             spec[lead, j, b] += values[r, j]
     for lead in range(n_lead):
         for j in range(n_extra):
-            spec[lead, j, 0] = spec[lead, j, 0].real * dc_scale
+            out[lead, j, 0] = spec[lead, j, 0].real * dc_scale
             for b in range(1, n_bins):
                 s = spec[lead, j, b]
-                spec[lead, j, b] = complex(s.real * scale, s.imag * scale)
+                out[lead, j, b] = complex(s.real * scale, s.imag * scale)
 
 
 @njit(**_JIT)

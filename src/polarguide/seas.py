@@ -177,6 +177,8 @@ class ComponentSea(waves.EncounterGrid):
     dt_s : float
     n_t, n_fft : int
     speed_m_s : numpy.ndarray, (n_case,)
+    series_dtype : {"float64", "float32"}
+        Precision of the series synthesised from it (:func:`polarguide.waves._synthesise`).
     """
 
     case: np.ndarray
@@ -191,7 +193,7 @@ class ComponentSea(waves.EncounterGrid):
     n_t: int
     n_fft: int
     speed_m_s: np.ndarray
-
+    series_dtype: str = "float64"
 
     @property
     def omega_e_signed(self):
@@ -237,7 +239,7 @@ class ComponentSea(waves.EncounterGrid):
 
 
 def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spectrum="jonswap",
-                            n_components=N_COMPONENTS):
+                            n_components=N_COMPONENTS, series_dtype="float64"):
     """Realisations of multi-system, short-crested seas for a batch of cases.
 
     Parameters
@@ -254,12 +256,17 @@ def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spec
     spectrum : {"jonswap", "bretschneider"}
     n_components : int
         Components per system and case. [-]
+    series_dtype : {"float64", "float32"}
+        Precision of the series synthesised from the sea (the bin sums are float64 either way).
 
     Returns
     -------
     ComponentSea
     """
     waves._check_run(duration_s, dt_s)
+    if series_dtype not in ("float64", "float32"):
+        raise InputError("must be 'float64' or 'float32'", field="series_dtype",
+                         value=series_dtype)
     seeds = list(seeds)
     n = len(seeds)
     if n and isinstance(systems[0], WaveSystem):
@@ -304,7 +311,7 @@ def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spec
         omega, theta = np.zeros(0), np.zeros(0)
     return ComponentSea(case=case, omega=omega, k=omega**2 / G, amplitude=amp, phase=eps,
                         mu=heading + theta, system=system, n_case=n, dt_s=float(dt_s),
-                        n_t=n_t, n_fft=n_fft, speed_m_s=speed)
+                        n_t=n_t, n_fft=n_fft, speed_m_s=speed, series_dtype=series_dtype)
 
 
 def directional_moments(sea: ComponentSea, case: int = 0, system: int | None = None):

@@ -51,6 +51,15 @@ INITIAL_ROLL_REGULAR_DEG = 5.0
 INITIAL_ROLL_IRREGULAR_DEG = 1.0
 """Initial roll in irregular seas: a small seed; the sea itself keeps exciting roll. [deg]"""
 
+SERIES_DTYPE_HP = "float32"
+"""Precision of the heave-pitch model's series (:func:`hp_drive`, the cube's "hp" path). [-]
+
+The single-precision FFT takes about half the time of the double one and the kernel reads half
+the bytes (one standard-grid sea state: 8 % less CPU, issue 11). float32 resolves 6e-8 of a
+series' range, far finer than the tables' own float32 values; over one sea state's 37,180 runs
+(Hs 4 m, Tp 11 s) max roll moved by at most 0.0013 deg (median 8e-8 deg) from the float64 series.
+"""
+
 SLOPE_EFFECTIVENESS_INTERCEPT = 0.73
 SLOPE_EFFECTIVENESS_OG = 0.6
 """Effective wave slope coefficient r = 0.73 + 0.6 OG/d of the IMO weather criterion (IS Code
@@ -305,11 +314,13 @@ def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: floa
 
 
 def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seeds,
-             duration_s: float, dt_s: float = DT_S, spectrum: str = "jonswap"):
+             duration_s: float, dt_s: float = DT_S, spectrum: str = "jonswap",
+             series_dtype: str = SERIES_DTYPE_HP):
     """Relative-position series of each loading and the slope series, for a batch of seas.
 
     The sea of each case is synthesised once (:func:`polarguide.seas.short_crested_sea_batch`);
     every loading gets its own heave-pitch response to it (:func:`polarguide.heavepitch.relative_series`).
+    The series are single precision by default (:data:`SERIES_DTYPE_HP`).
 
     Parameters
     ----------
@@ -318,6 +329,8 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
         Ship length and breadth (for the hull-averaged slope). [m]
     systems, speed_m_s, seeds, duration_s, dt_s, spectrum
         As :func:`sea_drive`.
+    series_dtype : {"float32", "float64"}
+        Precision of the series (the bin sums are float64 either way).
 
     Returns
     -------
@@ -330,7 +343,7 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
     from .heavepitch import relative_series
 
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
-                                        spectrum=spectrum)
+                                        spectrum=spectrum, series_dtype=series_dtype)
     return ([relative_series(m.heave_pitch, real) for m in hp_models],
             effective_slope(real, lpp_m, breadth_m))
 

@@ -867,10 +867,13 @@ def _synthesise(real, values):
 
     The bin coefficients ``C_j`` are the sums of ``values`` over the roots of each bin; the last axis
     of ``values`` may carry extra series (e.g. points along the hull), which come out before time.
+    The series are float64, or float32 where the sea says so (``series_dtype``, the cube's
+    heave-pitch path): the bin sums are float64 either way, then one single-precision FFT.
     """
     _, cell, *_ = real._active
     # (..., n_bins); component seas (polarguide.seas) say their own
     shape = getattr(real, "cell_shape", None) or real.amplitude.shape[:-1]
+    single = getattr(real, "series_dtype", "float64") == "float32"
     values = np.asarray(values)
     extra = values.shape[1:]
     n_extra = int(np.prod(extra))
@@ -878,12 +881,13 @@ def _synthesise(real, values):
     n_bins = shape[-1]
     n_lead = int(np.prod(shape[:-1]))
     spec = np.zeros((n_lead, n_extra, real.n_fft // 2 + 1), dtype=complex)
+    out = np.zeros(spec.shape, np.complex64) if single else spec
     # the bins' sums times n / 2 (irfft divides by n and halves the pair), the DC term real times
     # n: one compiled pass instead of a bincount per series and part
     _bin_spectrum(np.ascontiguousarray(cell, dtype=np.int64), v, n_bins, real.n_fft / 2.0,
-                  float(real.n_fft), spec)
-    spec = spec.reshape(tuple(shape[:-1]) + tuple(extra) + (spec.shape[-1],))
-    return _fft.irfft(spec, n=real.n_fft, axis=-1, overwrite_x=True)[..., :real.n_t]
+                  float(real.n_fft), spec, out)
+    out = out.reshape(tuple(shape[:-1]) + tuple(extra) + (out.shape[-1],))
+    return _fft.irfft(out, n=real.n_fft, axis=-1, overwrite_x=True)[..., :real.n_t]
 
 
 def elevation(realisation, x_m):

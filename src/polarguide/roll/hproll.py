@@ -339,8 +339,15 @@ def _checked_tables(gz_tables, model: HpRollModel) -> None:
                          field="mv_table", value=model.upright_moment_m)
 
 
+def _series_array(x) -> np.ndarray:
+    """C-contiguous float64, or float32 as given (the cube's single-precision series: the
+    kernel reads them as they are instead of a float64 copy)."""
+    x = np.asarray(x)
+    return np.ascontiguousarray(x, dtype=np.float32 if x.dtype == np.float32 else np.float64)
+
+
 def _checked_rel(rel) -> np.ndarray:
-    rel = np.ascontiguousarray(np.asarray(rel, dtype=np.float64))
+    rel = _series_array(rel)
     if rel.ndim != 3 or rel.shape[2] != K.N_COEF:
         raise InputError(f"must have shape (n_case, n_t, {K.N_COEF})", field="rel",
                          value=rel.shape)
@@ -350,7 +357,7 @@ def _checked_rel(rel) -> np.ndarray:
 def _checked_moment(moment, rel: np.ndarray, n: int) -> np.ndarray:
     if moment is None:
         return np.zeros((0, 2))
-    mom = np.ascontiguousarray(np.asarray(moment, dtype=np.float64))
+    mom = _series_array(moment)
     if mom.ndim != 2 or mom.shape[0] != n or mom.shape[1] < rel.shape[1]:
         raise InputError("must have shape (n_case, n_t) like rel", field="moment",
                          value=mom.shape)
