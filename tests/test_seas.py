@@ -109,9 +109,10 @@ def test_same_seed_same_sea_and_different_seed_different_sea():
 
 def test_single_precision_series_round_the_double_ones():
     """The cube's heave-pitch path synthesises float32 series (simulate.SERIES_DTYPE_HP): the
-    same float64 bin sums, one single-precision FFT. Against the float64 series of the same sea
-    (independent of the dtype choice: numpy's float64 FFT), the error stays at float32 rounding,
-    below 1e-5 of the series' largest value, and is not zero (the path is really taken)."""
+    same float64 bin sums, one single-precision FFT. An equivalence check, not validation:
+    against the float64 series of the same sea (the path the physics tests validate), the error
+    stays at float32 rounding, below 1e-5 of the series' largest value, and is not zero (the
+    single-precision path is really taken)."""
     w = seas.WaveSystem(7.0, 13.0, 165.0, spreading_s=10.0)
     kw = dict(speed_m_s=[0.0, 6.0, 12.0], seeds=[[4, r] for r in range(3)], duration_s=5400.0,
               dt_s=0.5)

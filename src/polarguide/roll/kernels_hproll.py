@@ -326,8 +326,9 @@ def roll_hp_parallel(mv_table, curv_table, heel_step, first, step_c, kg, fsc, ac
     ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``; ``curv_table``
     float32[n0, n1, n2, n3, n_heel, 2 * N_CURV]: their second differences (:func:`curvatures`).
     Per sea c (float64[n_case] unless said): dt [s], n_steps int64, t_skip [s]; ``rel``
-    float64[n_case, n_t, 4] (c0 [m], c1 [-], c2 [m], c3 [m]) and the moment series ``moment``
-    float64[n_case, n_t] (or [0, 2] for none), sampled at dt, with n_t > n_steps.
+    float64 or float32 [n_case, n_t, 4] (c0 [m], c1 [-], c2 [m], c3 [m]) and the moment series
+    ``moment`` float64 or float32 [n_case, n_t] (or [0, 2] for none), sampled at dt, with
+    n_t > n_steps (float32 values are widened exactly; the arithmetic is float64).
     Per member (c, g) (float64[n_case, n_member] unless said): kg (solid KG) [m], fsc
     (free-surface correction) [m], active bool, inertia (with added) [kg m2], mass [kg],
     b1 [N m s], b2 [N m s2], b3 [N m s3], moment_scale [-] (the member's moment is
