@@ -532,6 +532,10 @@ class EncounterGrid:
     """Time and encounter-frequency axes of a sea synthesised on an FFT grid (``dt_s``, ``n_t``,
     ``n_fft`` attributes of the subclass)."""
 
+    #: Precision of the series synthesised from the sea, "float64" or "float32"
+    #: (:func:`_synthesise`; a component sea carries its own, :class:`polarguide.seas.ComponentSea`).
+    series_dtype = "float64"
+
     @property
     def time_s(self):
         """Sample times. [s]"""
@@ -873,7 +877,7 @@ def _synthesise(real, values):
     _, cell, *_ = real._active
     # (..., n_bins); component seas (polarguide.seas) say their own
     shape = getattr(real, "cell_shape", None) or real.amplitude.shape[:-1]
-    single = getattr(real, "series_dtype", "float64") == "float32"
+    single = real.series_dtype == "float32"
     values = np.asarray(values)
     extra = values.shape[1:]
     n_extra = int(np.prod(extra))
@@ -881,7 +885,11 @@ def _synthesise(real, values):
     n_bins = shape[-1]
     n_lead = int(np.prod(shape[:-1]))
     spec = np.zeros((n_lead, n_extra, real.n_fft // 2 + 1), dtype=complex)
-    out = np.zeros(spec.shape, np.complex64) if single else spec
+    if single:
+        out = np.empty(spec.shape, np.complex64)  # bins below n_bins: written by _bin_spectrum
+        out[..., n_bins:] = 0.0
+    else:
+        out = spec
     # the bins' sums times n / 2 (irfft divides by n and halves the pair), the DC term real times
     # n: one compiled pass instead of a bincount per series and part
     _bin_spectrum(np.ascontiguousarray(cell, dtype=np.int64), v, n_bins, real.n_fft / 2.0,
