@@ -273,13 +273,38 @@ def test_table_that_does_not_vanish_upright_is_refused(model):
 
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
+def test_ikeda_cases_give_xdyn_the_demo_ships_own_roll_damping():
+    """Wiring of the "...ikeda" validation sets: xdyn's input carries the demo ship's own roll
+    damping and roll inertia (those of ``polarguide simulate demo`` at the case's speed), not the
+    peer's b1, b2, and hp runs with the same values."""
+    sys.path.insert(0, str(REPO / "validation"))
+    import xdyn_compare as X
+
+    ship, st, rc = X.load()
+    case = [c for c in X.cases(ship, ["head44ikeda"]) if c["Te_s"] == 12.5][0]
+    p = X.demo_roll_parameters(case["U_m_s"])
+    m = X.model_values(ship, st, rc, case)
+    assert (m.b1, m.b2, m.b3) == (p.b1, p.b2, p.b3)
+    assert m.i44_kg_m2 + m.a44_kg_m2 == pytest.approx(p.inertia_kg_m2, rel=1e-12)
+    peer = ship.damping
+    assert abs(m.b1 - peer.b1_nms) > 0.5 * peer.b1_nms  # the peer's 3 % of critical is not used
+    text = X.xdyn_yaml(ship, st, m, case, 900.0)
+    assert f"{p.b1:.6e}" in text and f"{p.b2:.6e}" in text
+
+
+@pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
+                    reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 @pytest.mark.parametrize("set_name, dt_s, inside_s", [
     ("head8", 0.1, (9.75, 12.0)), ("head8", 0.5, (9.75, 12.0)), ("head44", 0.1, (12.75, 12.95)),
-    ("head44", 0.5, (12.75, 12.95))])
+    ("head44", 0.5, (12.75, 12.95)), ("head8ikeda", 0.1, (9.75, 12.0)),
+    ("head8ikeda", 0.5, (9.75, 12.0)), ("head44ikeda", 0.1, (12.25, 12.95)),
+    ("head44ikeda", 0.5, (12.25, 12.95))])
 def test_band_of_parametric_roll_against_xdyn(set_name, dt_s, inside_s):
     """Independent: xdyn's cached steady amplitudes (validation/results/xdyn_compare.csv). The
     issue's goal for the cube's model: band edges within 0.3 s of xdyn's, steady amplitude within
-    25 % inside the band, at H 8 m and Lpp/60 = 4.367 m, at dt 0.1 s and the cube's 0.5 s."""
+    25 % inside the band, at H 8 m and Lpp/60 = 4.367 m, at dt 0.1 s and the cube's 0.5 s. The
+    "...ikeda" sets give both codes the demo ship's own roll damping and inertia (simplified
+    Ikeda + BEM, what ``polarguide simulate demo`` and the cube use) instead of the peer's b1, b2."""
     import csv
 
     sys.path.insert(0, str(REPO / "validation"))

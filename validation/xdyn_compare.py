@@ -63,6 +63,11 @@ STL_STATION_STEP = 2
 CUBE_DT_S = 0.5
 #: Minimum half-breadth given to xdyn (it fails on zero-width sections, peer README). [m]
 MIN_HALF_BREADTH_M = 0.05
+#: The shipped demo ship whose own roll damping the "...ikeda" case sets use on both sides.
+DEMO_SHIP_FILE = REPO / "data" / "ships" / "demo" / "demo.toml"
+DEMO_LOADING = "full load"
+#: The demo loading's GM in those sets: the peer's GM (same hull, same draft, T 12 m). [m]
+DEMO_GM_M = 1.5
 
 
 # ---------------------------------------------------------------------------------------------
@@ -203,7 +208,9 @@ def cases(ship, sets):
             "fol": [13.5, 14.0, 14.5, 15.0, 16.0, 17.0]}
     for name in sets:
         old = name.endswith("old")  # the first round's assumed coefficients (the peer's runs)
-        name = name[:-3] if old else name
+        # the demo ship's own roll damping and inertia (simplified Ikeda + BEM) on both sides
+        ikeda = name.endswith("ikeda")
+        name = name[:-3] if old else name[:-5] if ikeda else name
         kind = "head" if name.startswith("head") else "fol"
         height = 8.0 if name.endswith("8") else round(lpp / 60, 3)
         mu = 180.0 if kind == "head" else 0.0
@@ -217,10 +224,10 @@ def cases(ship, sets):
                 continue
             if old and te not in (12.95, 12.0, 11.0, 10.0):
                 continue
-            out.append({"case": f"{kind}_H{height:g}_Te{te:g}" + ("_old" if old else ""),
-                        "kind": kind + ("_old" if old else ""), "H_m": height,
-                        "heading_deg": mu, "U_m_s": max(u, 0.0), "Te_s": te, "length_m": lpp,
-                        "old": old})
+            tail = "_old" if old else "_ikeda" if ikeda else ""
+            out.append({"case": f"{kind}_H{height:g}_Te{te:g}" + tail, "kind": kind + tail,
+                        "H_m": height, "heading_deg": mu, "U_m_s": max(u, 0.0), "Te_s": te,
+                        "length_m": lpp, "old": old, "ikeda": ikeda})
     return out
 
 
@@ -229,13 +236,41 @@ def cases(ship, sets):
 
 
 def model_values(ship, st, rc, case):
-    """Masses, added masses and damping used on both sides (the project 3-DOF's own values)."""
+    """Masses, added masses and damping used on both sides (the project 3-DOF's own values).
+
+    In an "ikeda" case the roll damping (b1, b2, b3) and the roll inertia with its added inertia
+    are instead the demo ship's own at the case's speed (:func:`demo_roll_parameters`)."""
     from polarguide.roll.threedof import build_model
 
     we = 2 * math.pi / case["Te_s"]
-    m = build_model(ship, LOADING, speed_m_s=case["U_m_s"],
-                    radiation=None if case.get("old") else rc, radiation_omega_rad_s=we)
+    kw = dict(speed_m_s=case["U_m_s"], radiation=None if case.get("old") else rc,
+              radiation_omega_rad_s=we)
+    m = build_model(ship, LOADING, **kw)
+    if case.get("ikeda"):
+        p = demo_roll_parameters(case["U_m_s"])
+        m = build_model(ship, LOADING, a44_kg_m2=p.inertia_kg_m2 - m.i44_kg_m2, b1=p.b1, b2=p.b2,
+                        b3=p.b3, **kw)
     return m
+
+
+_DEMO_CACHE = {}
+
+
+def demo_roll_parameters(speed_m_s: float):
+    """The shipped demo ship's roll parameters (:func:`polarguide.simulate.roll_parameters`) of
+    :data:`DEMO_LOADING` at :data:`DEMO_GM_M` and a speed [m s-1]: simplified Ikeda damping with
+    the BEM wave part, BEM added inertia, as ``polarguide simulate demo`` uses them. xdyn takes
+    linear and quadratic damping: this is refused if the ship's damping has a cubic term."""
+    from polarguide.ship import load_ship
+    from polarguide.simulate import loading_model, roll_parameters
+
+    if "ship" not in _DEMO_CACHE:
+        _DEMO_CACHE["ship"] = load_ship(DEMO_SHIP_FILE)
+        _DEMO_CACHE["model"] = loading_model(_DEMO_CACHE["ship"], DEMO_LOADING)
+    p = roll_parameters(_DEMO_CACHE["ship"], _DEMO_CACHE["model"], DEMO_GM_M, speed_m_s)
+    if p.b3 != 0.0:
+        raise SystemExit(f"{DEMO_SHIP_FILE}: cubic roll damping b3 {p.b3:g}, xdyn has no cubic term")
+    return p
 
 
 def xdyn_yaml(ship, st, m, case, duration_s) -> str:
@@ -437,6 +472,8 @@ def project_runs(ship, rc, case, duration_s):
 
     out = {}
     kn = case["U_m_s"] / 0.514444
+    if case.get("ikeda"):
+        return ikeda_runs(ship, rc, case, duration_s)
     r15 = simulate_regular(ship, LOADING, None, case["H_m"], kn, case["heading_deg"],
                            wave_length_m=case["length_m"], duration_s=duration_s,
                            initial_roll_deg=INITIAL_ROLL_DEG)
@@ -463,6 +500,28 @@ def project_runs(ship, rc, case, duration_s):
             t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s, dt)
             _store(out, tag, {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
                               "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
+    return out
+
+
+def ikeda_runs(ship, rc, case, duration_s):
+    """The project's side of an "ikeda" case: hp on the peer's hull with the demo ship's roll
+    damping and inertia (:func:`hp_run`, as given to xdyn), and ``polarguide simulate demo
+    --model hp`` itself (:func:`polarguide.simulate.simulate_regular_hp` on the shipped demo ship,
+    "full load" at GM 1.5 m, its own heave-pitch coefficients; column "hpdemo")."""
+    from polarguide.simulate import simulate_regular_hp
+
+    out = {}
+    for tag, dt in (("hp", 0.1), ("hp05", CUBE_DT_S)):
+        t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s, dt)
+        _store(out, tag, {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
+                          "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
+    demo = _DEMO_CACHE["ship"]
+    r = simulate_regular_hp(demo, DEMO_LOADING, DEMO_GM_M, case["H_m"], case["U_m_s"] / 0.514444,
+                            case["heading_deg"], wave_length_m=case["length_m"],
+                            duration_s=duration_s, initial_roll_deg=INITIAL_ROLL_DEG)
+    _store(out, "hpdemo", {"max_roll_rad": math.radians(r["max_roll_deg"]), "time_s": r["time_s"],
+                           "roll_rad": np.radians(r["roll_deg"]), "heave_m": r["heave_m"],
+                           "pitch_rad": np.radians(r["pitch_deg"])})
     return out
 
 
@@ -665,10 +724,18 @@ def write_outputs(rows, info, a):
              "to the surface, driven by linear heave and pitch (BEM added mass and damping at the "
              "encounter frequency, Smith-corrected Froude-Krylov force, forward-speed terms "
              "-(B33 + i we A33) U), with the 3-DOF's roll inertia and damping of the case, at dt 0.1 s "
-             f"and at the cube's dt {CUBE_DT_S:g} s.", ""]
+             f"and at the cube's dt {CUBE_DT_S:g} s. In the tables 'the demo ship's own roll "
+             "damping and inertia', both codes get instead the shipped demo ship's roll damping "
+             "(simplified Ikeda with the BEM wave part, at the case's speed: b1, b2) and roll "
+             "inertia (with the BEM added inertia) of 'full load' at GM 1.5 m, what the cube and "
+             "`polarguide simulate demo` use; 'polarguide simulate demo --model hp' is "
+             "simulate_regular_hp on the shipped demo ship itself (its own heave-pitch "
+             "coefficients), from 3 deg.", ""]
     cols = [("Te_s", "Te [s]"), ("U_m_s", "U [m/s]"), ("xdyn_max_deg", "xdyn max"),
             ("xdyn_steady_deg", "xdyn steady"), ("hp_steady_deg", "hp (cube) steady"),
             ("hp05_steady_deg", f"hp (cube) at the cube's dt {CUBE_DT_S:g} s, steady"),
+            ("hpdemo_max_deg", "polarguide simulate demo --model hp, max"),
+            ("hpdemo_steady_deg", "polarguide simulate demo --model hp, steady"),
             ("pg15_steady_deg", "1.5-DOF steady"),
             ("pg3_steady_deg", "3-DOF steady"), ("pg3old_steady_deg", "3-DOF old steady"),
             ("pg3smith_steady_deg", "3-DOF+Smith steady"),
@@ -681,20 +748,29 @@ def write_outputs(rows, info, a):
             ("pg3smith_pitch_range_deg", "3-DOF+Smith pitch [deg]"),
             ("pg3smith0_heave_range_m", "3-DOF+Smith, no speed term, heave [m]"),
             ("pg3smith0_pitch_range_deg", "3-DOF+Smith, no speed term, pitch [deg]")]
-    for (kind, h), rs in groups.items():
+    order = ["head", "head_ikeda", "head_old", "fol", "fol_ikeda", "fol_old"]
+    for (kind, h), rs in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), -g[0][1])):
         title = {"head": "head seas", "fol": "following seas",
                  "head_old": "head seas, first-round assumed coefficients (the peer's set-up)",
-                 "fol_old": "following seas, first-round assumed coefficients"}[kind]
+                 "fol_old": "following seas, first-round assumed coefficients",
+                 "head_ikeda": "head seas, the demo ship's own roll damping and inertia "
+                               "(simplified Ikeda + BEM, full load, GM 1.5 m) on both sides",
+                 "fol_ikeda": "following seas, the demo ship's own roll damping and inertia"}[kind]
+        def blank(r, k):
+            return r.get(k) is None or (isinstance(r.get(k), float) and math.isnan(r[k]))
+
+        # only the columns this group has (the "ikeda" sets run hp alone on the project's side)
+        gcols = [c for c in cols if not all(blank(r, c[0]) for r in rs)]
         lines += [f"## {title}, H {h:g} m", "",
-                  "| " + " | ".join(c[1] for c in cols) + " |",
-                  "|" + "---|" * len(cols)]
+                  "| " + " | ".join(c[1] for c in gcols) + " |",
+                  "|" + "---|" * len(gcols)]
         for r in sorted(rs, key=lambda r: -r["Te_s"]):
-            lines.append("| " + " | ".join(
-                "-" if r.get(k) is None or (isinstance(r.get(k), float) and math.isnan(r[k]))
-                else f"{r[k]:.2f}" for k, _ in cols) + " |")
+            lines.append("| " + " | ".join("-" if blank(r, k) else f"{r[k]:.2f}"
+                                           for k, _ in gcols) + " |")
         te = [r["Te_s"] for r in rs]
         edges = {k: band_edges(te, [r.get(k, float("nan")) for r in rs])
                  for k in ("xdyn_steady_deg", "hp_steady_deg", "hp05_steady_deg",
+                           "hpdemo_steady_deg",
                            "pg15_steady_deg", "pg3_steady_deg",
                            "pg3old_steady_deg", "pg3smith_steady_deg", "pg3smith0_steady_deg")
                  if all(k in r for r in rs)}
@@ -717,13 +793,20 @@ def plot(rows):
     groups = {}
     for r in rows:
         groups.setdefault((r["kind"], r["H_m"]), []).append(r)
-    fig, axes = plt.subplots(1, len(groups), figsize=(4.2 * len(groups), 3.6), squeeze=False)
-    for ax, ((kind, h), rs) in zip(axes[0], groups.items()):
+    ncol = min(4, len(groups))
+    nrow = -(-len(groups) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.6 * nrow), squeeze=False)
+    order = ["head", "head_ikeda", "head_old", "fol", "fol_ikeda", "fol_old"]
+    items = sorted(groups.items(), key=lambda g: (order.index(g[0][0]), -g[0][1]))
+    for ax in axes.flat[len(items):]:
+        ax.set_visible(False)
+    for ax, ((kind, h), rs) in zip(axes.flat, items):
         rs = sorted(rs, key=lambda r: r["Te_s"])
         te = [r["Te_s"] for r in rs]
         for key, lab, sty in (("xdyn_steady_deg", "xdyn", "k-o"),
                               ("hp_steady_deg", "hp (cube)", "C5-D"),
                               ("hp05_steady_deg", "hp (cube, dt 0.5 s)", "C6:d"),
+                              ("hpdemo_steady_deg", "simulate demo --model hp", "C7-.*"),
                               ("pg15_steady_deg", "1.5-DOF", "C0--s"),
                               ("pg3_steady_deg", "3-DOF (BEM)", "C1-^"),
                               ("pg3old_steady_deg", "3-DOF (old)", "C2:v"),
@@ -732,12 +815,16 @@ def plot(rows):
             if all(key in r for r in rs):
                 ax.plot(te, [r[key] for r in rs], sty, label=lab, ms=4)
         ax.axhline(BAND_DEG, color="0.6", lw=0.8)
-        ax.set_title(f"{kind.replace('fol', 'following').replace('_old', ' (old coeff.)')}, "
-                     f"H {h:g} m", fontsize=9)
+        label = (kind.replace("fol", "following").replace("_old", " (old coeff.)")
+                 .replace("_ikeda", " (demo damping)"))
+        ax.set_title(f"{label}, H {h:g} m", fontsize=9)
         ax.set_xlabel("Te [s]")
         ax.set_ylabel("steady roll amplitude [deg]")
         ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=7)
+    first_ikeda = next((i for i, ((kind, _), _) in enumerate(items) if kind.endswith("ikeda")), None)
+    if first_ikeda:  # its own legend: the "simulate demo" line appears in those panels only
+        axes.flat[first_ikeda].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(RESULTS / "xdyn_compare.png", dpi=120)
     plt.close(fig)
