@@ -294,6 +294,37 @@ def test_ikeda_cases_give_xdyn_the_demo_ships_own_roll_damping():
 
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
+def test_hp_on_xdyn_motions_reproduces_hp_when_given_its_own_motions(tmp_path):
+    """Wiring of the lower-edge diagnostic (``validation/xdyn_compare.hp_on_xdyn_motions``): a
+    run file in xdyn's conventions (z down at G, same pitch sign) made of hp's own linear heave
+    and pitch, in a wave whose crest is 40 m off, must give back hp's roll (the phase is
+    realigned) and motion ratios of 1. Not validation: a check of signs and phase."""
+    import math
+
+    sys.path.insert(0, str(REPO / "validation"))
+    import xdyn_compare as X
+    from polarguide.heavepitch import regular_relative_series
+    from polarguide.roll.hproll import hproll_model
+
+    ship, st, rc = X.load()
+    case = [c for c in X.cases(ship, ["head8ikeda"]) if c["Te_s"] == 10.0][0]
+    hpm = hproll_model(ship, X.LOADING, rc).heave_pitch
+    t = 0.2 * np.arange(4502)
+    lin = regular_relative_series(hpm, case["H_m"], case["length_m"], case["U_m_s"], math.pi, t,
+                                  crest_x0_m=hpm.x_ref_m + 40.0)
+    z_down = -lin[:, 0] - (st.kg_m - st.upright.draft_m)
+    run = tmp_path / "run.csv"
+    np.savetxt(run, np.column_stack([t, z_down, np.zeros_like(t), lin[:, 1]]), delimiter=",",
+               header="t,z(ship),phi(ship),theta(ship)", comments="")
+    roll, heave_ratio, pitch_ratio = X.hp_on_xdyn_motions(ship, st, rc, case, run, 900.0)
+    # 1e-3 below 1: the linear interpolation from xdyn's 0.2 s output to hp's 0.1 s steps
+    assert heave_ratio == pytest.approx(1.0, abs=2e-3) and pitch_ratio == pytest.approx(1.0, abs=2e-3)
+    assert roll == pytest.approx(X.hp_steady(ship, st, rc, case, 900.0), rel=0.02)
+    assert roll > X.BAND_DEG  # inside the band: a case where the check means something
+
+
+@pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
+                    reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 @pytest.mark.parametrize("set_name, dt_s, inside_s", [
     ("head8", 0.1, (9.75, 12.0)), ("head8", 0.5, (9.75, 12.0)), ("head44", 0.1, (12.75, 12.95)),
     ("head44", 0.5, (12.75, 12.95)), ("head8ikeda", 0.1, (9.75, 12.0)),

@@ -551,6 +551,54 @@ def hp_run(ship, st, rc, case, duration_s, dt_s=0.1):
     return res.history_time[0], res.history[0], series[:, 0], series[:, 1]
 
 
+def first_harmonic(t, y, omega):
+    """Complex amplitude of ``y`` at ``omega`` over the second half of a run (mean removed)."""
+    sel = t > t[-1] / 2
+    return 2.0 * np.mean((y[sel] - y[sel].mean()) * np.exp(-1j * omega * t[sel]))
+
+
+def hp_on_xdyn_motions(ship, st, rc, case, xdyn_csv: Path, duration_s, dt_s=0.1,
+                       use=("heave", "pitch")):
+    """hp's roll driven by xdyn's own heave and pitch instead of its linear ones (diagnostic).
+
+    The hp wave is phased so that its linear heave has xdyn's heave phase (xdyn's wave phase at
+    the ship is not in its output); then the station levels get the difference of the motions,
+    ``dr_s = -(z_x - z) + (x_G - x_s)(theta_x - theta)``, projected on the four shapes. ``use``
+    picks heave, pitch or both. Returns (steady roll [deg], xdyn/hp first-harmonic heave ratio,
+    the same for pitch)."""
+    from polarguide.heavepitch import regular_relative_series
+    from polarguide.roll.hproll import hproll_model, simulate_hproll
+
+    model = hproll_model(ship, LOADING, rc)
+    hpm = model.heave_pitch
+    m3 = model_values(ship, st, rc, case)
+    t = dt_s * np.arange(int(round(duration_s / dt_s)) + 2)
+    tx, _, zx, thx = read_xdyn(xdyn_csv)
+    z_up = -(np.interp(t, tx, zx) + (st.kg_m - st.upright.draft_m))  # xdyn z is down, at G
+    th = np.interp(t, tx, thx)
+    we = 2 * math.pi / case["Te_s"]
+    k = 2 * math.pi / case["length_m"]
+    mu = math.radians(case["heading_deg"])
+    args = (hpm, case["H_m"], case["length_m"], case["U_m_s"], mu, t)
+    lin = regular_relative_series(*args)
+    shift = np.angle(first_harmonic(t, z_up, we) / first_harmonic(t, lin[:, 0], we))
+    # the series' phase factor is exp(i s q (x0 - x_ref)), q = k cos(mu), s = sign(we) = +1 here
+    q = k * math.cos(mu) * (1.0 if k * case["U_m_s"] * math.cos(mu) < math.sqrt(G * k) else -1.0)
+    lin = regular_relative_series(*args, crest_x0_m=hpm.x_ref_m + shift / q)
+    dz = (z_up - lin[:, 0]) if "heave" in use else np.zeros_like(t)
+    dth = (th - lin[:, 1]) if "pitch" in use else np.zeros_like(t)
+    rel = lin[:, 2:] + (hpm.projection @ (-dz[None, :]
+                                          + (hpm.x_g_m - hpm.x_m)[:, None] * dth[None, :])).T
+    res = simulate_hproll(model.gz_table(m3.kg_m, m3.free_surface_correction_m), model,
+                          inertia=m3.i44_kg_m2 + m3.a44_kg_m2, mass=m3.mass_kg,
+                          capsize_angle=m3.capsize_angle_rad, dt=dt_s, duration=duration_s,
+                          rel=np.ascontiguousarray(rel[None]), b1=m3.b1, b2=m3.b2, b3=m3.b3,
+                          phi_0=math.radians(INITIAL_ROLL_DEG), record=[0])
+    ratio = [abs(first_harmonic(t, a, we) / first_harmonic(t, b, we))
+             for a, b in ((z_up, lin[:, 0]), (th, lin[:, 1]))]
+    return steady_amplitude(res.history_time[0], res.history[0]), ratio[0], ratio[1]
+
+
 def hp_steady(ship, st, rc, case, duration_s, dt_s=0.1) -> float:
     """Steady roll amplitude of the cube's model in a case (at time step ``dt_s`` [s]). [deg]"""
     t, roll, _, _ = hp_run(ship, st, rc, case, duration_s, dt_s)
@@ -583,6 +631,9 @@ def main(argv=None) -> int:
                     help="only the slow build-up at Te 12.95 s, 0 kn, H Lpp/60: xdyn with the BEM "
                          "and with the assumed coefficients and hp over 1800 s "
                          "(results/xdyn_long.md, .json)")
+    ap.add_argument("--upper-branch", action="store_true",
+                    help="only the lower band edge at H 8 m with the demo ship's damping: xdyn and "
+                         "hp from 3 and from 15 deg at Te 8.75-9.75 s (results/xdyn_upper_branch.md)")
     a = ap.parse_args(argv)
     RESULTS.mkdir(parents=True, exist_ok=True)
     ship, st, rc = load()
@@ -590,6 +641,8 @@ def main(argv=None) -> int:
     info = write_stl(ship, st, stl)
     if a.long:
         return long_runs(ship, st, rc, stl, a.dt)
+    if a.upper_branch:
+        return upper_branch_runs(ship, st, rc, stl, a.dt)
     print(f"mesh: {info['triangles']} triangles, volume {info['mesh_volume_m3']:.1f} m3 "
           f"(hydrostatics {st.volume_m3:.1f})", flush=True)
     # xdyn's figures of the last full run, for cases whose run file is not here (the runs are not
@@ -671,6 +724,70 @@ def long_runs(ship, st, rc, stl: Path, dt_s: float) -> int:
         first = f"{r['max_900_deg']:.2f}" if "max_900_deg" in r else "-"
         lines.append(f"| {r['model']} | {first} | {r['max_deg']:.2f} | {r['steady_deg']:.2f} |")
     (RESULTS / "xdyn_long.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+#: Initial roll of the large-amplitude starts near the lower band edge. [deg]
+UPPER_START_DEG = 15.0
+#: Te of the lower-edge scan (head seas, H 8 m, the demo ship's damping). [s]
+UPPER_TE_S = (9.75, 9.5, 9.25, 9.0, 8.75)
+
+
+def upper_branch_runs(ship, st, rc, stl: Path, dt_s: float) -> int:
+    """Near the lower band edge (head seas, H 8 m, 13-19 kn) a small and a large steady roll
+    coexist, so the 3-deg starts of the band scan find only the edge of the small one. Both codes
+    are run from 3 and from :data:`UPPER_START_DEG` at :data:`UPPER_TE_S` with the demo ship's
+    own damping ("head8ikeda"): the large state is the one a disturbance at sea can reach.
+    Writes ``results/xdyn_upper_branch.md`` and ``.json``."""
+    global INITIAL_ROLL_DEG
+    base = [c for c in cases(ship, ["head8ikeda"]) if c["Te_s"] == 9.0][0]
+    rows = []
+    keep = INITIAL_ROLL_DEG
+    try:
+        for te in UPPER_TE_S:
+            case0 = dict(base, Te_s=te, U_m_s=speed_for_te(te, base["length_m"], 180.0))
+            row = {"Te_s": te, "U_kn": case0["U_m_s"] / 0.514444}
+            for start in (3.0, UPPER_START_DEG):
+                INITIAL_ROLL_DEG = start
+                case = dict(case0, case=f"head_H8_Te{te:g}_ikeda" + (
+                    "" if start == 3.0 else f"_phi{start:g}"))
+                m = model_values(ship, st, rc, case)
+                t, phi, _, _ = read_xdyn(run_xdyn(case, xdyn_yaml(ship, st, m, case, 900.0), stl,
+                                                  900.0, dt_s))
+                tag = f"from{start:g}"
+                row[f"xdyn_{tag}_deg"] = steady_amplitude(t, phi)
+                row[f"hp_{tag}_deg"] = hp_steady(ship, st, rc, case, 900.0, 0.1)
+                row[f"hp05_{tag}_deg"] = hp_steady(ship, st, rc, case, 900.0, CUBE_DT_S)
+                run = RUNS / f"{case['case']}.csv"
+                row[f"hpx_{tag}_deg"], row[f"heave_ratio_{tag}"], row[f"pitch_ratio_{tag}"] = \
+                    hp_on_xdyn_motions(ship, st, rc, case, run, 900.0)
+                row[f"hpxp_{tag}_deg"] = hp_on_xdyn_motions(ship, st, rc, case, run, 900.0,
+                                                            use=("pitch",))[0]
+            rows.append(row)
+            print("  " + ", ".join(f"{k}={v:.3g}" for k, v in row.items()), flush=True)
+    finally:
+        INITIAL_ROLL_DEG = keep
+    (RESULTS / "xdyn_upper_branch.json").write_text(json.dumps(rows, indent=1))
+    lines = ["# Lower band edge, head seas, H 8 m, the demo ship's own roll damping: two starts",
+             "", f"Steady roll [deg] (mean |roll| peak over the last quarter of 900 s) from 3 deg "
+             f"and from {UPPER_START_DEG:g} deg. Generated by `python validation/xdyn_compare.py "
+             "--upper-branch`.", "",
+             "'hp on xdyn's motions': hp's roll tables driven by xdyn's own heave and pitch of "
+             "the same run (`hp_on_xdyn_motions`, dt 0.1 s; 'pitch only': xdyn's pitch, hp's "
+             "heave). Heave and pitch ratios: xdyn / hp linear, first harmonic at the encounter "
+             "frequency over the second half of the run.", "",
+             f"| Te [s] | U [kn] | start [deg] | xdyn | hp (dt 0.1 / 0.5 s) | hp on xdyn's motions "
+             f"| hp on xdyn's pitch only | heave xdyn/hp | pitch xdyn/hp |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        for start in (3.0, UPPER_START_DEG):
+            u = f"from{start:g}"
+            lines.append(f"| {r['Te_s']:g} | {r['U_kn']:.1f} | {start:g} | {r[f'xdyn_{u}_deg']:.2f}"
+                         f" | {r[f'hp_{u}_deg']:.2f} / {r[f'hp05_{u}_deg']:.2f} | "
+                         f"{r[f'hpx_{u}_deg']:.2f} | {r[f'hpxp_{u}_deg']:.2f} | "
+                         f"{r[f'heave_ratio_{u}']:.3f} | {r[f'pitch_ratio_{u}']:.3f} |")
+    (RESULTS / "xdyn_upper_branch.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
 
