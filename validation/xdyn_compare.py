@@ -19,7 +19,11 @@ are cached in ``validation/results/hydro_fair.nc``.
 Usage::
 
     python validation/xdyn_compare.py [--cases head8,head44,fol8,fol44] [--duration 900]
-        [--dt 0.1] [--jobs-file PATH] [--project-only] [--only CASE,...] [--long]
+        [--dt 0.1] [--project-only] [--only CASE,...] [--long] [--upper-branch]
+
+The "...ikeda" case sets (head8ikeda, ...) give both codes the shipped demo ship's own roll
+damping and inertia instead of the peer's; --upper-branch runs the lower band edge at H 8 m from
+3 and 15 deg and hp driven by xdyn's own heave and pitch (results/xdyn_upper_branch.md).
 
 xdyn results are cached per case in ``validation/results/xdyn_runs/<case>.csv`` (a case is rerun
 only when its YAML changes), so the script can be interrupted and restarted. Those run files are
@@ -619,7 +623,8 @@ def _store(out, tag, r3):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--cases", default="head8,head8old,fol8,head44,head44old,fol44")
+    ap.add_argument("--cases", default="head8,head8old,fol8,head44,head44old,fol44,head8ikeda,"
+                                           "head44ikeda,fol8ikeda,fol44ikeda")
     ap.add_argument("--duration", type=float, default=900.0)
     ap.add_argument("--dt", type=float, default=0.2)
     ap.add_argument("--project-only", action="store_true",
