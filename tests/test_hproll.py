@@ -292,6 +292,33 @@ def test_ikeda_cases_give_xdyn_the_demo_ships_own_roll_damping():
     assert f"{p.b1:.6e}" in text and f"{p.b2:.6e}" in text
 
 
+@pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "results.csv").exists(),
+                    reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's runs)")
+def test_peer_h44_head_cases_by_the_cli_route_against_the_peers_xdyn():
+    """Independent (another code, the peer's published runs): ``polarguide simulate`` with
+    ``--model hp`` on the peer's own ship file (the peer's inputs: assumed heave/pitch
+    coefficients, 20 % added inertia, the file's damping) in the peer's H 4.4 m head waves, from
+    xdyn's 3 deg start. Where xdyn decays (Te 12.5, 12, 11, 10 s) hp decays too; the reported 5.0-5.4
+    deg were the CLI's 5 deg start. At 0 kn the steady roll after 1800 s is within 10 % of xdyn's
+    (14.6 deg); its 900 s maximum depends on the wave phase at the start, so it is not compared."""
+    import csv
+    import math
+
+    sys.path.insert(0, str(REPO / "validation"))
+    import xdyn_compare as X
+
+    peer = {r["name"]: r for r in csv.DictReader(open(X.PEER / "results.csv"))}
+    for name in ("H4.4_head_Te12.5", "H4.4_head_Te12", "H4.4_head_Te11", "H4.4_head_Te10"):
+        assert float(peer[name]["xdyn_steady_amp_deg"]) < 0.1
+        (t, roll, *_), = X.peer_route_runs(float(peer[name]["U_m_s"]) / 0.514444,
+                                           X.INITIAL_ROLL_DEG, 900.0)
+        assert X.steady_amplitude(t, np.radians(roll)) < 0.1, name
+        assert np.abs(roll).max() <= X.INITIAL_ROLL_DEG * 1.25, name
+    (t, roll, *_), = X.peer_route_runs(0.0, X.INITIAL_ROLL_DEG, 1800.0)
+    theirs = float(peer["H4.4_head_U0_long"]["xdyn_steady_amp_deg"])
+    assert X.steady_amplitude(t, np.radians(roll)) == pytest.approx(theirs, rel=0.10)
+
+
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 def test_hp_on_xdyn_motions_reproduces_hp_when_given_its_own_motions(tmp_path):

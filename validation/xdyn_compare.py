@@ -639,6 +639,10 @@ def main(argv=None) -> int:
     ap.add_argument("--upper-branch", action="store_true",
                     help="only the lower band edge at H 8 m with the demo ship's damping: xdyn and "
                          "hp from 3 and from 15 deg at Te 8.75-9.75 s (results/xdyn_upper_branch.md)")
+    ap.add_argument("--peer-table", action="store_true",
+                    help="only the peer's H 4.4 m head-sea cases by `polarguide simulate` on the "
+                         "peer's own ship file, as reported, and from xdyn's start "
+                         "(results/xdyn_peer_table.md)")
     a = ap.parse_args(argv)
     RESULTS.mkdir(parents=True, exist_ok=True)
     ship, st, rc = load()
@@ -648,6 +652,8 @@ def main(argv=None) -> int:
         return long_runs(ship, st, rc, stl, a.dt)
     if a.upper_branch:
         return upper_branch_runs(ship, st, rc, stl, a.dt)
+    if a.peer_table:
+        return peer_table(stl, a.dt)
     print(f"mesh: {info['triangles']} triangles, volume {info['mesh_volume_m3']:.1f} m3 "
           f"(hydrostatics {st.volume_m3:.1f})", flush=True)
     # xdyn's figures of the last full run, for cases whose run file is not here (the runs are not
@@ -793,6 +799,133 @@ def upper_branch_runs(ship, st, rc, stl: Path, dt_s: float) -> int:
                          f"{r[f'hpx_{u}_deg']:.2f} | {r[f'hpxp_{u}_deg']:.2f} | "
                          f"{r[f'heave_ratio_{u}']:.3f} | {r[f'pitch_ratio_{u}']:.3f} |")
     (RESULTS / "xdyn_upper_branch.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+#: The CLI's default start of a regular-wave run (polarguide.simulate.INITIAL_ROLL_REGULAR_DEG)
+#: and duration of simulate_regular_hp, as in the reported hp column. [deg], [s]
+CLI_START_DEG = 5.0
+CLI_DURATION_S = 1800.0
+#: Crest positions of the start-phase scan (fractions of Lpp from x_ref).
+N_CREST_PHASES = 8
+
+
+def peer_route_runs(speed_kn, start_deg=CLI_START_DEG, duration_s=CLI_DURATION_S,
+                    crest_offsets_m=(None,), height_m=4.4, length_m=None, period_s=12.95):
+    """``polarguide simulate PEER/demo_fair.toml --loading fair --model hp`` in the peer's
+    H 4.4 m head wave (length Lpp): the peer's ship file read in place, so without a BEM cache
+    beside it hp takes the first round's assumed heave/pitch coefficients and 20 % added roll
+    inertia, and the file's b1, b2: the peer's own inputs. One run per crest position at t = 0
+    (None: the default, crest at x_ref); returns [(time [s], roll [deg])]."""
+    from polarguide.heavepitch import regular_relative_series
+    from polarguide.roll.hproll import hproll_model, simulate_hproll
+    from polarguide.ship import load_ship
+    from polarguide.simulate import _regular_case
+
+    ship = load_ship(SHIP_FILE)
+    model, gm, u, mu, wave, p = _regular_case(ship, LOADING, None, height_m, speed_kn, 180.0,
+                                              length_m, None if length_m else period_s)
+    hp = hproll_model(ship, LOADING)
+    dt = 0.1
+    t = dt * np.arange(int(round(duration_s / dt)) + 2)
+    fsc = model.free_surface_correction_m
+    table = hp.gz_table(p.kg_eff_m - fsc, fsc)
+    out = []
+    for x0 in crest_offsets_m:
+        ser = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t,
+                                      crest_x0_m=None if x0 is None else hp.heave_pitch.x_ref_m + x0)
+        res = simulate_hproll(table, hp, inertia=p.inertia_kg_m2, mass=p.mass_kg,
+                              capsize_angle=p.capsize_angle_rad, dt=dt, duration=duration_s,
+                              rel=np.ascontiguousarray(ser[None, :, 2:]), b1=p.b1, b2=p.b2,
+                              b3=p.b3, phi_0=math.radians(start_deg), record=[0], parallel=False)
+        out.append((res.history_time[0], np.degrees(res.history[0]), ser, hp, wave, mu))
+    return out
+
+
+def peer_table(stl: Path, dt_s: float) -> int:
+    """The peer's H 4.4 m head-sea cases (``../shared/peers/xdyn-demo/results.csv``) against hp
+    by the route of the reported figures (:func:`peer_route_runs`: 5 deg start, 1800 s), and
+    from xdyn's 3 deg over 900 s, over :data:`N_CREST_PHASES` crest positions at t = 0, and (at
+    0 kn) with the wave phased as in this set-up's own xdyn run with the same inputs (its heave
+    phase). Writes ``results/xdyn_peer_table.md`` and ``.json``."""
+    peer = {}
+    with open(PEER / "results.csv") as fh:
+        for r in csv.DictReader(fh):
+            peer[r["name"]] = r
+    lpp = 262.0
+    crest = [j * lpp / N_CREST_PHASES for j in range(N_CREST_PHASES)]
+    rows = []
+    for name in ("H4.4_head_U0", "H4.4_head_Te12.5", "H4.4_head_Te12", "H4.4_head_Te11",
+                 "H4.4_head_Te10"):
+        r = peer[name]
+        kn = float(r["U_m_s"]) / 0.514444
+        t, roll, *_ = peer_route_runs(kn)[0]
+        row = {"case": name, "Te_s": float(r["Te_s"]), "U_kn": kn,
+               "xdyn_max_deg": float(r["xdyn_max_roll_deg"]),
+               "xdyn_steady_deg": float(r["xdyn_steady_amp_deg"]),
+               "reported_route_max_deg": float(np.abs(roll).max()),
+               "reported_route_steady_deg": steady_amplitude(t, np.radians(roll))}
+        runs = peer_route_runs(kn, INITIAL_ROLL_DEG, 900.0, crest)
+        m9 = [float(np.abs(rr).max()) for _, rr, *_ in runs]
+        row.update(from3_max_deg=m9[0], from3_steady_deg=steady_amplitude(
+            runs[0][0], np.radians(runs[0][1])), from3_max_min_deg=min(m9),
+            from3_max_max_deg=max(m9))
+        rows.append(row)
+    long_name = "H4.4_head_U0_long"
+    xrun = RUNS / "head_H4.367_Te12.95_old_long1800.csv"
+    aligned = None
+    if xrun.exists():  # this set-up's xdyn with the peer's inputs (--long): its wave phase
+        tx, _, zx, _ = read_xdyn(xrun)
+        ship, st, _ = load()
+        # the wave of that run (H Lpp/60, length Lpp), so that only the start phase is matched
+        same = dict(height_m=round(lpp / 60, 3), length_m=lpp)
+        (_, _, ser, hp, wave, mu), = peer_route_runs(0.0, INITIAL_ROLL_DEG, LONG_S, **same)
+        ts = 0.1 * np.arange(ser.shape[0])  # the series' grid (peer_route_runs' dt)
+        z_up = -(np.interp(ts, tx, zx) + (st.kg_m - st.upright.draft_m))
+        we = abs(wave.omega_e_signed)
+        shift = np.angle(first_harmonic(ts, z_up, we) / first_harmonic(ts, ser[:, 0], we))
+        x0 = shift / (wave.k * math.cos(mu))
+        (t, roll, *_), = peer_route_runs(0.0, INITIAL_ROLL_DEG, LONG_S, (x0,), **same)
+        tl, rl, *_ = read_xdyn(xrun)
+        xdyn_long = _long_figures(tl, rl)
+        aligned = {"crest_offset_m": x0, **_long_figures(t, np.radians(roll))}
+        peer_long = peer[long_name]
+    (RESULTS / "xdyn_peer_table.json").write_text(json.dumps({"rows": rows, "aligned_0kn": aligned},
+                                                             indent=1))
+    lines = ["# The peer's H 4.4 m head-sea runs against hp by the reported route", "",
+             "Peer: `../shared/peers/xdyn-demo/results.csv` (xdyn, 900 s from 3 deg, first-round "
+             "assumed heave/pitch coefficients and 20 % added roll inertia, roll damping b1, b2 of "
+             "the ship file). hp: `polarguide simulate ../shared/peers/xdyn-demo/demo_fair.toml "
+             "--loading fair --heading-deg 180 --wave-height 4.4 --wave-period 12.95 --model hp "
+             "--speed-kn U` (no BEM cache beside that file: the same assumed coefficients; "
+             f"defaults: {CLI_START_DEG:g} deg start, {CLI_DURATION_S:g} s), and the same hp from "
+             f"{INITIAL_ROLL_DEG:g} deg over 900 s, with the wave crest at t = 0 at "
+             f"{N_CREST_PHASES} positions along the hull. Generated by `python "
+             "validation/xdyn_compare.py --peer-table`.", "",
+             "| case | Te [s] | U [kn] | xdyn max / steady | hp as reported (5 deg, 1800 s): max / "
+             "steady | hp from 3 deg, 900 s: max / steady | hp from 3 deg, 900 s max over the "
+             "crest positions |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['Te_s']:g} | {r['U_kn']:.2f} | {r['xdyn_max_deg']:.1f} / "
+                     f"{r['xdyn_steady_deg']:.1f} | {r['reported_route_max_deg']:.1f} / "
+                     f"{r['reported_route_steady_deg']:.1f} | {r['from3_max_deg']:.1f} / "
+                     f"{r['from3_steady_deg']:.1f} | {r['from3_max_min_deg']:.1f}-"
+                     f"{r['from3_max_max_deg']:.1f} |")
+    if aligned:
+        aligned["xdyn"] = xdyn_long
+        lines += ["", f"0 kn, H {same['height_m']:g} m, length Lpp, {LONG_S:g} s from "
+                  f"{INITIAL_ROLL_DEG:g} deg, the peer's inputs on both sides, hp's wave phased as "
+                  "this set-up's own xdyn run of that case (`--long`, its heave phase; crest "
+                  f"{aligned['crest_offset_m']:+.1f} m from x_ref): max in the first 900 s, max "
+                  "over the run, steady: "
+                  f"hp {aligned['max_900_deg']:.2f}, {aligned['max_deg']:.2f}, "
+                  f"{aligned['steady_deg']:.2f} deg; xdyn {xdyn_long['max_900_deg']:.2f}, "
+                  f"{xdyn_long['max_deg']:.2f}, {xdyn_long['steady_deg']:.2f} deg. The peer's own "
+                  f"xdyn run (H 4.4 m, finer mesh): {float(peer['H4.4_head_U0']['xdyn_max_roll_deg']):.1f}"
+                  f" in 900 s, {float(peer_long['xdyn_max_roll_deg']):.1f} and steady "
+                  f"{float(peer_long['xdyn_steady_amp_deg']):.1f} after 1800 s."]
+    (RESULTS / "xdyn_peer_table.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
 
