@@ -19,11 +19,13 @@ are cached in ``validation/results/hydro_fair.nc``.
 Usage::
 
     python validation/xdyn_compare.py [--cases head8,head44,fol8,fol44] [--duration 900]
-        [--dt 0.1] [--project-only] [--only CASE,...] [--long] [--upper-branch]
+        [--dt 0.1] [--project-only] [--only CASE,...] [--long] [--upper-branch] [--peer-table]
 
 The "...ikeda" case sets (head8ikeda, ...) give both codes the shipped demo ship's own roll
 damping and inertia instead of the peer's; --upper-branch runs the lower band edge at H 8 m from
-3 and 15 deg and hp driven by xdyn's own heave and pitch (results/xdyn_upper_branch.md).
+3 and 15 deg and hp driven by xdyn's own heave and pitch (results/xdyn_upper_branch.md);
+--peer-table runs the peer's H 4.4 m head cases the way `polarguide simulate` does on the peer's
+own ship file, and from xdyn's start (results/xdyn_peer_table.md).
 
 xdyn results are cached per case in ``validation/results/xdyn_runs/<case>.csv`` (a case is rerun
 only when its YAML changes), so the script can be interrupted and restarted. Those run files are
