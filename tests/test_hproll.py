@@ -310,11 +310,12 @@ def test_peer_h44_head_cases_by_the_cli_route_against_the_peers_xdyn():
     peer = {r["name"]: r for r in csv.DictReader(open(X.PEER / "results.csv"))}
     for name in ("H4.4_head_Te12.5", "H4.4_head_Te12", "H4.4_head_Te11", "H4.4_head_Te10"):
         assert float(peer[name]["xdyn_steady_amp_deg"]) < 0.1
-        (t, roll, *_), = X.peer_route_runs(float(peer[name]["U_m_s"]) / 0.514444,
-                                           X.INITIAL_ROLL_DEG, 900.0)
+        r, = X.peer_route_runs(float(peer[name]["U_m_s"]) / 0.514444, X.INITIAL_ROLL_DEG, 900.0)
+        t, roll = r["time_s"], r["roll_deg"]
         assert X.steady_amplitude(t, np.radians(roll)) < 0.1, name
         assert np.abs(roll).max() <= X.INITIAL_ROLL_DEG * 1.25, name
-    (t, roll, *_), = X.peer_route_runs(0.0, X.INITIAL_ROLL_DEG, 1800.0)
+    r, = X.peer_route_runs(0.0, X.INITIAL_ROLL_DEG, 1800.0)
+    t, roll = r["time_s"], r["roll_deg"]
     theirs = float(peer["H4.4_head_U0_long"]["xdyn_steady_amp_deg"])
     assert X.steady_amplitude(t, np.radians(roll)) == pytest.approx(theirs, rel=0.10)
 

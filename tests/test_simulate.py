@@ -109,3 +109,22 @@ def test_bad_input_messages(demo):
         S.simulate_case(demo, "full load", -0.5, 6.0, 13.0, 0.0, 180.0, duration_s=100)
     with pytest.raises(pg.InputError, match="'nope'"):
         S.simulate_case(demo, "nope", 1.5, 6.0, 13.0, 0.0, 180.0, duration_s=100)
+
+
+def test_regular_hp_crest_offset_is_the_start_phase_of_the_wave(demo):
+    """``simulate_regular_hp(crest_offset_m=...)``: a crest moved along the hull by the wave's
+    length along x, L / |cos(mu)|, is the same wave (the same run to rounding); half of it turns
+    the wave's phase by pi, which changes the run; the default is an offset of 0 (bit for bit).
+    Oblique seas, so that the slope moment is shifted with the rest."""
+    along = 262.0 / abs(np.cos(np.radians(150.0)))
+    kw = dict(wave_length_m=262.0, duration_s=200.0, initial_roll_deg=3.0)
+    args = (demo, "full load", 1.5, 6.0, 8.0, 150.0)
+    base = S.simulate_regular_hp(*args, **kw)
+    zero = S.simulate_regular_hp(*args, **kw, crest_offset_m=0.0)
+    np.testing.assert_array_equal(base["roll_deg"], zero["roll_deg"])
+    one = S.simulate_regular_hp(*args, **kw, crest_offset_m=along)
+    assert_allclose(one["roll_deg"], base["roll_deg"], atol=1e-6)
+    assert_allclose(one["heave_m"], base["heave_m"], atol=1e-9)
+    half = S.simulate_regular_hp(*args, **kw, crest_offset_m=along / 2)
+    assert_allclose(half["heave_m"][:-1], -base["heave_m"][:-1], atol=1e-9)  # phase turned by pi
+    assert np.abs(half["roll_deg"] - base["roll_deg"]).max() > 0.1

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import hashlib
 import json
 import math
@@ -259,7 +260,14 @@ def model_values(ship, st, rc, case):
     return m
 
 
-_DEMO_CACHE = {}
+@functools.lru_cache(maxsize=None)
+def demo_ship():
+    """The shipped demo ship and its :data:`DEMO_LOADING` model (loaded once)."""
+    from polarguide.ship import load_ship
+    from polarguide.simulate import loading_model
+
+    ship = load_ship(DEMO_SHIP_FILE)
+    return ship, loading_model(ship, DEMO_LOADING)
 
 
 def demo_roll_parameters(speed_m_s: float):
@@ -267,16 +275,18 @@ def demo_roll_parameters(speed_m_s: float):
     :data:`DEMO_LOADING` at :data:`DEMO_GM_M` and a speed [m s-1]: simplified Ikeda damping with
     the BEM wave part, BEM added inertia, as ``polarguide simulate demo`` uses them. xdyn takes
     linear and quadratic damping: this is refused if the ship's damping has a cubic term."""
-    from polarguide.ship import load_ship
-    from polarguide.simulate import loading_model, roll_parameters
+    from polarguide.simulate import roll_parameters
 
-    if "ship" not in _DEMO_CACHE:
-        _DEMO_CACHE["ship"] = load_ship(DEMO_SHIP_FILE)
-        _DEMO_CACHE["model"] = loading_model(_DEMO_CACHE["ship"], DEMO_LOADING)
-    p = roll_parameters(_DEMO_CACHE["ship"], _DEMO_CACHE["model"], DEMO_GM_M, speed_m_s)
+    p = roll_parameters(*demo_ship(), DEMO_GM_M, speed_m_s)
     if p.b3 != 0.0:
         raise SystemExit(f"{DEMO_SHIP_FILE}: cubic roll damping b3 {p.b3:g}, xdyn has no cubic term")
     return p
+
+
+def start_deg(case) -> float:
+    """Initial roll of a case on both sides: its ``initial_roll_deg``, else
+    :data:`INITIAL_ROLL_DEG`. [deg]"""
+    return case.get("initial_roll_deg", INITIAL_ROLL_DEG)
 
 
 def xdyn_yaml(ship, st, m, case, duration_s) -> str:
@@ -334,7 +344,7 @@ bodies:
         x: {{value: 0, unit: m}}
         y: {{value: 0, unit: m}}
         z: {{value: {z0:.6f}, unit: m}}
-        phi: {{value: {INITIAL_ROLL_DEG}, unit: deg}}
+        phi: {{value: {start_deg(case)}, unit: deg}}
         theta: {{value: 0, unit: rad}}
         psi: {{value: 0, unit: rad}}
     initial velocity of body frame relative to NED:
@@ -502,11 +512,16 @@ def project_runs(ship, rc, case, duration_s):
                            smith=smith, speed_coupling=coupling)
         _store(out, tag, r3)
     if not case.get("old"):
-        for tag, dt in (("hp", 0.1), ("hp05", CUBE_DT_S)):
-            t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s, dt)
-            _store(out, tag, {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
-                              "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
+        _store_hp(out, ship, rc, case, duration_s)
     return out
+
+
+def _store_hp(out, ship, rc, case, duration_s):
+    """The hp columns of a case: "hp" at dt 0.1 s and "hp05" at the cube's dt."""
+    for tag, dt in (("hp", 0.1), ("hp05", CUBE_DT_S)):
+        t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s, dt)
+        _store(out, tag, {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
+                          "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
 
 
 def ikeda_runs(ship, rc, case, duration_s):
@@ -517,11 +532,8 @@ def ikeda_runs(ship, rc, case, duration_s):
     from polarguide.simulate import simulate_regular_hp
 
     out = {}
-    for tag, dt in (("hp", 0.1), ("hp05", CUBE_DT_S)):
-        t, roll, heave, pitch = hp_run(ship, load_state(ship), rc, case, duration_s, dt)
-        _store(out, tag, {"max_roll_rad": float(np.nanmax(np.abs(roll))), "time_s": t,
-                          "roll_rad": roll, "heave_m": heave, "pitch_rad": pitch})
-    demo = _DEMO_CACHE["ship"]
+    _store_hp(out, ship, rc, case, duration_s)
+    demo, _ = demo_ship()
     r = simulate_regular_hp(demo, DEMO_LOADING, DEMO_GM_M, case["H_m"], case["U_m_s"] / 0.514444,
                             case["heading_deg"], wave_length_m=case["length_m"],
                             duration_s=duration_s, initial_roll_deg=INITIAL_ROLL_DEG)
@@ -553,7 +565,7 @@ def hp_run(ship, st, rc, case, duration_s, dt_s=0.1):
                           inertia=m3.i44_kg_m2 + m3.a44_kg_m2, mass=m3.mass_kg,
                           capsize_angle=m3.capsize_angle_rad, dt=dt_s, duration=duration_s,
                           rel=series[None, :, 2:], b1=m3.b1, b2=m3.b2, b3=m3.b3,
-                          phi_0=math.radians(INITIAL_ROLL_DEG), record=[0])
+                          phi_0=math.radians(start_deg(case)), record=[0])
     return res.history_time[0], res.history[0], series[:, 0], series[:, 1]
 
 
@@ -599,7 +611,7 @@ def hp_on_xdyn_motions(ship, st, rc, case, xdyn_csv: Path, duration_s, dt_s=0.1,
                           inertia=m3.i44_kg_m2 + m3.a44_kg_m2, mass=m3.mass_kg,
                           capsize_angle=m3.capsize_angle_rad, dt=dt_s, duration=duration_s,
                           rel=np.ascontiguousarray(rel[None]), b1=m3.b1, b2=m3.b2, b3=m3.b3,
-                          phi_0=math.radians(INITIAL_ROLL_DEG), record=[0])
+                          phi_0=math.radians(start_deg(case)), record=[0])
     ratio = [abs(first_harmonic(t, a, we) / first_harmonic(t, b, we))
              for a, b in ((z_up, lin[:, 0]), (th, lin[:, 1]))]
     return steady_amplitude(res.history_time[0], res.history[0]), ratio[0], ratio[1]
@@ -753,34 +765,28 @@ def upper_branch_runs(ship, st, rc, stl: Path, dt_s: float) -> int:
     are run from 3 and from :data:`UPPER_START_DEG` at :data:`UPPER_TE_S` with the demo ship's
     own damping ("head8ikeda"): the large state is the one a disturbance at sea can reach.
     Writes ``results/xdyn_upper_branch.md`` and ``.json``."""
-    global INITIAL_ROLL_DEG
     base = [c for c in cases(ship, ["head8ikeda"]) if c["Te_s"] == 9.0][0]
     rows = []
-    keep = INITIAL_ROLL_DEG
-    try:
-        for te in UPPER_TE_S:
-            case0 = dict(base, Te_s=te, U_m_s=speed_for_te(te, base["length_m"], 180.0))
-            row = {"Te_s": te, "U_kn": case0["U_m_s"] / 0.514444}
-            for start in (3.0, UPPER_START_DEG):
-                INITIAL_ROLL_DEG = start
-                case = dict(case0, case=f"head_H8_Te{te:g}_ikeda" + (
-                    "" if start == 3.0 else f"_phi{start:g}"))
-                m = model_values(ship, st, rc, case)
-                t, phi, _, _ = read_xdyn(run_xdyn(case, xdyn_yaml(ship, st, m, case, 900.0), stl,
-                                                  900.0, dt_s))
-                tag = f"from{start:g}"
-                row[f"xdyn_{tag}_deg"] = steady_amplitude(t, phi)
-                row[f"hp_{tag}_deg"] = hp_steady(ship, st, rc, case, 900.0, 0.1)
-                row[f"hp05_{tag}_deg"] = hp_steady(ship, st, rc, case, 900.0, CUBE_DT_S)
-                run = RUNS / f"{case['case']}.csv"
-                row[f"hpx_{tag}_deg"], row[f"heave_ratio_{tag}"], row[f"pitch_ratio_{tag}"] = \
-                    hp_on_xdyn_motions(ship, st, rc, case, run, 900.0)
-                row[f"hpxp_{tag}_deg"] = hp_on_xdyn_motions(ship, st, rc, case, run, 900.0,
-                                                            use=("pitch",))[0]
-            rows.append(row)
-            print("  " + ", ".join(f"{k}={v:.3g}" for k, v in row.items()), flush=True)
-    finally:
-        INITIAL_ROLL_DEG = keep
+    for te in UPPER_TE_S:
+        case0 = dict(base, Te_s=te, U_m_s=speed_for_te(te, base["length_m"], 180.0))
+        row = {"Te_s": te, "U_kn": case0["U_m_s"] / 0.514444}
+        for start in (INITIAL_ROLL_DEG, UPPER_START_DEG):
+            case = dict(case0, initial_roll_deg=start, case=f"head_H8_Te{te:g}_ikeda" + (
+                "" if start == INITIAL_ROLL_DEG else f"_phi{start:g}"))
+            m = model_values(ship, st, rc, case)
+            t, phi, _, _ = read_xdyn(run_xdyn(case, xdyn_yaml(ship, st, m, case, 900.0), stl,
+                                              900.0, dt_s))
+            tag = f"from{start:g}"
+            row[f"xdyn_{tag}_deg"] = steady_amplitude(t, phi)
+            row[f"hp_{tag}_deg"] = hp_steady(ship, st, rc, case, 900.0, 0.1)
+            row[f"hp05_{tag}_deg"] = hp_steady(ship, st, rc, case, 900.0, CUBE_DT_S)
+            run = RUNS / f"{case['case']}.csv"
+            row[f"hpx_{tag}_deg"], row[f"heave_ratio_{tag}"], row[f"pitch_ratio_{tag}"] = \
+                hp_on_xdyn_motions(ship, st, rc, case, run, 900.0)
+            row[f"hpxp_{tag}_deg"] = hp_on_xdyn_motions(ship, st, rc, case, run, 900.0,
+                                                        use=("pitch",))[0]
+        rows.append(row)
+        print("  " + ", ".join(f"{k}={v:.3g}" for k, v in row.items()), flush=True)
     (RESULTS / "xdyn_upper_branch.json").write_text(json.dumps(rows, indent=1))
     lines = ["# Lower band edge, head seas, H 8 m, the demo ship's own roll damping: two starts",
              "", f"Steady roll [deg] (mean |roll| peak over the last quarter of 900 s) from 3 deg "
@@ -814,35 +820,26 @@ N_CREST_PHASES = 8
 
 
 def peer_route_runs(speed_kn, start_deg=CLI_START_DEG, duration_s=CLI_DURATION_S,
-                    crest_offsets_m=(None,), height_m=4.4, length_m=None, period_s=12.95):
+                    crest_offsets_m=(0.0,), height_m=4.4, length_m=None, period_s=12.95):
     """``polarguide simulate PEER/demo_fair.toml --loading fair --model hp`` in the peer's
-    H 4.4 m head wave (length Lpp): the peer's ship file read in place, so without a BEM cache
-    beside it hp takes the first round's assumed heave/pitch coefficients and 20 % added roll
-    inertia, and the file's b1, b2: the peer's own inputs. One run per crest position at t = 0
-    (None: the default, crest at x_ref); returns [(time [s], roll [deg])]."""
-    from polarguide.heavepitch import regular_relative_series
-    from polarguide.roll.hproll import hproll_model, simulate_hproll
+    H 4.4 m head wave (:func:`polarguide.simulate.simulate_regular_hp`, what the command runs):
+    the peer's ship file read in place, so without a BEM cache beside it hp takes the first
+    round's assumed heave/pitch coefficients and 20 % added roll inertia, and the file's b1, b2:
+    the peer's own inputs. One run per crest offset at t = 0 [m]; returns the result dicts."""
     from polarguide.ship import load_ship
-    from polarguide.simulate import _regular_case
+    from polarguide.simulate import simulate_regular_hp
 
     ship = load_ship(SHIP_FILE)
-    model, gm, u, mu, wave, p = _regular_case(ship, LOADING, None, height_m, speed_kn, 180.0,
-                                              length_m, None if length_m else period_s)
-    hp = hproll_model(ship, LOADING)
-    dt = 0.1
-    t = dt * np.arange(int(round(duration_s / dt)) + 2)
-    fsc = model.free_surface_correction_m
-    table = hp.gz_table(p.kg_eff_m - fsc, fsc)
-    out = []
-    for x0 in crest_offsets_m:
-        ser = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t,
-                                      crest_x0_m=None if x0 is None else hp.heave_pitch.x_ref_m + x0)
-        res = simulate_hproll(table, hp, inertia=p.inertia_kg_m2, mass=p.mass_kg,
-                              capsize_angle=p.capsize_angle_rad, dt=dt, duration=duration_s,
-                              rel=np.ascontiguousarray(ser[None, :, 2:]), b1=p.b1, b2=p.b2,
-                              b3=p.b3, phi_0=math.radians(start_deg), record=[0], parallel=False)
-        out.append((res.history_time[0], np.degrees(res.history[0]), ser, hp, wave, mu))
-    return out
+    return [simulate_regular_hp(ship, LOADING, None, height_m, speed_kn, 180.0,
+                                wave_length_m=length_m,
+                                wave_period_s=None if length_m else period_s,
+                                duration_s=duration_s, initial_roll_deg=start_deg,
+                                crest_offset_m=x0) for x0 in crest_offsets_m]
+
+
+def _steady(r) -> float:
+    """Steady amplitude of a simulate_regular_* result. [deg]"""
+    return steady_amplitude(r["time_s"], np.radians(r["roll_deg"]))
 
 
 def peer_table(stl: Path, dt_s: float) -> int:
@@ -862,17 +859,16 @@ def peer_table(stl: Path, dt_s: float) -> int:
                  "H4.4_head_Te10"):
         r = peer[name]
         kn = float(r["U_m_s"]) / 0.514444
-        t, roll, *_ = peer_route_runs(kn)[0]
+        rep, = peer_route_runs(kn)
         row = {"case": name, "Te_s": float(r["Te_s"]), "U_kn": kn,
                "xdyn_max_deg": float(r["xdyn_max_roll_deg"]),
                "xdyn_steady_deg": float(r["xdyn_steady_amp_deg"]),
-               "reported_route_max_deg": float(np.abs(roll).max()),
-               "reported_route_steady_deg": steady_amplitude(t, np.radians(roll))}
+               "reported_route_max_deg": rep["max_roll_deg"],
+               "reported_route_steady_deg": _steady(rep)}
         runs = peer_route_runs(kn, INITIAL_ROLL_DEG, 900.0, crest)
-        m9 = [float(np.abs(rr).max()) for _, rr, *_ in runs]
-        row.update(from3_max_deg=m9[0], from3_steady_deg=steady_amplitude(
-            runs[0][0], np.radians(runs[0][1])), from3_max_min_deg=min(m9),
-            from3_max_max_deg=max(m9))
+        m9 = [rr["max_roll_deg"] for rr in runs]
+        row.update(from3_max_deg=m9[0], from3_steady_deg=_steady(runs[0]),
+                   from3_max_min_deg=min(m9), from3_max_max_deg=max(m9))
         rows.append(row)
     long_name = "H4.4_head_U0_long"
     xrun = RUNS / "head_H4.367_Te12.95_old_long1800.csv"
@@ -882,16 +878,19 @@ def peer_table(stl: Path, dt_s: float) -> int:
         ship, st, _ = load()
         # the wave of that run (H Lpp/60, length Lpp), so that only the start phase is matched
         same = dict(height_m=round(lpp / 60, 3), length_m=lpp)
-        (_, _, ser, hp, wave, mu), = peer_route_runs(0.0, INITIAL_ROLL_DEG, LONG_S, **same)
-        ts = 0.1 * np.arange(ser.shape[0])  # the series' grid (peer_route_runs' dt)
+        ref, = peer_route_runs(0.0, INITIAL_ROLL_DEG, LONG_S, **same)
+        ts = ref["time_s"]
         z_up = -(np.interp(ts, tx, zx) + (st.kg_m - st.upright.draft_m))
-        we = abs(wave.omega_e_signed)
-        shift = np.angle(first_harmonic(ts, z_up, we) / first_harmonic(ts, ser[:, 0], we))
-        x0 = shift / (wave.k * math.cos(mu))
-        (t, roll, *_), = peer_route_runs(0.0, INITIAL_ROLL_DEG, LONG_S, (x0,), **same)
+        we = 2 * math.pi / ref["encounter_period_s"]
+        shift = np.angle(first_harmonic(ts, z_up, we) / first_harmonic(ts, ref["heave_m"], we))
+        # head seas (s = +1, cos(mu) = -1): a crest offset d turns the series' phase by
+        # s k cos(mu) d = -k d
+        x0 = -shift / (2 * math.pi / lpp)
+        run, = peer_route_runs(0.0, INITIAL_ROLL_DEG, LONG_S, (x0,), **same)
         tl, rl, *_ = read_xdyn(xrun)
         xdyn_long = _long_figures(tl, rl)
-        aligned = {"crest_offset_m": x0, **_long_figures(t, np.radians(roll))}
+        aligned = {"crest_offset_m": x0,
+                   **_long_figures(run["time_s"], np.radians(run["roll_deg"]))}
         peer_long = peer[long_name]
     (RESULTS / "xdyn_peer_table.json").write_text(json.dumps({"rows": rows, "aligned_0kn": aligned},
                                                              indent=1))

@@ -650,13 +650,15 @@ def _regular_case(ship, loading, gm_m, wave_height_m, speed_kn, heading_deg, wav
     return model, gm, u, mu, wave, roll_parameters(ship, model, gm, u)
 
 
-def _regular_slope_moment(ship, model, p, gm, wave, mu, t):
+def _regular_slope_moment(ship, model, p, gm, wave, mu, t, crest_offset_m=0.0):
     """Wave roll moment of a regular wave [N m] at times t [s]: the transverse slope of
-    eta = (H/2) cos(k x cos mu - k y sin mu - w_e t) at the centre, averaged over the hull."""
+    eta = (H/2) cos(k (x - d) cos mu - k y sin mu - w_e t) at the centre, averaged over the hull
+    (d: the crest's offset at t = 0 [m])."""
     slope_amp = wave.k * 0.5 * wave.height_m * np.sin(mu) * _slope_coefficient(model, p.kg_eff_m)
     avg = np.sinc(wave.k * np.cos(mu) * ship.lpp_m / (2 * np.pi)) * np.sinc(
         wave.k * np.sin(mu) * ship.breadth_m / (2 * np.pi))
-    return model.mass_kg * G * gm * slope_amp * avg * np.sin(-wave.omega_e_signed * t)
+    phase = -wave.omega_e_signed * t - wave.k * np.cos(mu) * crest_offset_m
+    return model.mass_kg * G * gm * slope_amp * avg * np.sin(phase)
 
 
 def _regular_result(name, res, p, wave, gm):
@@ -716,11 +718,15 @@ def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: floa
 def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: float,
                         speed_kn: float, heading_deg: float, *, wave_length_m=None,
                         wave_period_s=None, duration_s: float = 1800.0, dt_s: float = 0.1,
-                        initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG):
+                        initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG,
+                        crest_offset_m: float = 0.0):
     """The cube's "hp" model in a regular wave (steady linear heave and pitch from t = 0).
 
     Same inputs and outputs as :func:`simulate_regular`, plus ``heave_m``, ``pitch_deg`` (the
     linear response) and ``radiation`` (where the heave/pitch coefficients came from).
+    ``crest_offset_m`` puts the wave crest at t = 0 that far ahead of the heave-pitch reference
+    point (default: on it) [m]: the start's wave phase, on which the build-up of parametric
+    roll from a small angle depends (its steady amplitude does not).
     """
     from .heavepitch import regular_relative_series
     from .roll.hproll import hproll_model, simulate_hproll
@@ -729,8 +735,9 @@ def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: f
                                               heading_deg, wave_length_m, wave_period_s)
     hp = hproll_model(ship, loading)
     t = np.arange(int(round(duration_s / dt_s)) + 2) * dt_s
-    series = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t)
-    moment = _regular_slope_moment(ship, model, p, gm, wave, mu, t)
+    series = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t,
+                                     crest_x0_m=hp.heave_pitch.x_ref_m + crest_offset_m)
+    moment = _regular_slope_moment(ship, model, p, gm, wave, mu, t, crest_offset_m)
     fsc = model.free_surface_correction_m
     res = simulate_hproll(hp.gz_table(p.kg_eff_m - fsc, fsc), hp, inertia=p.inertia_kg_m2,
                           mass=p.mass_kg, capsize_angle=p.capsize_angle_rad, dt=dt_s,
