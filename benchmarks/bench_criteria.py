@@ -6,8 +6,8 @@ in sinkage and trim, then 197 sea states x 7 speed/heading conditions = 1,379 ro
 the full check. JIT compilation is excluded (a warm-up call first).
 
 The baseline in the same run is the KN-table stage done with
-:func:`polarguide.hydrostatics.kn_wave_table` (every position balanced from the even-keel guess)
-instead of the heel-by-heel continuation of :func:`polarguide.criteria.kn_wave_tables`; the two
+:func:`polarguide.ship.hydrostatics.kn_wave_table` (every position balanced from the even-keel guess)
+instead of the heel-by-heel continuation of :func:`polarguide.rules.criteria.kn_wave_tables`; the two
 agree to 1e-9 m and the speed-up is printed.
 
 Run:  python benchmarks/bench_criteria.py
@@ -21,9 +21,8 @@ import time
 import numpy as np
 
 import polarguide as pg
-from polarguide import criteria as C
-from polarguide import hydrostatics as H
-
+from polarguide.rules import criteria as C
+from polarguide.ship import hydrostatics as H
 GOAL_S = 300.0
 
 

@@ -29,8 +29,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from polarguide.cube import build_cube, load_grid, local_cluster
-from polarguide.ship import data_dir, load_ship
+from polarguide.cube.build import build_cube, load_grid, local_cluster
+from polarguide.ship.model import data_dir, load_ship
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = REPO / "tests" / "data" / "grid_tiny.toml"

@@ -39,7 +39,7 @@ GOAL_READY_S = 5.0
 def make_cubes(tmp):
     from synthetic_cube import synthetic_cube
 
-    from polarguide.cubeio import write_atomic_netcdf
+    from polarguide.cube.io import write_atomic_netcdf
 
     small = synthetic_cube()
     big = small.interp(speed_kn=np.arange(0.0, 24.0 + 1e-9, 1.0),
@@ -135,12 +135,11 @@ def bench_browser(cube, label, loads=3):
 def bench_live(runs=2):
     """Wall time of 'assess this sea now' on the demo cube (the first run includes JIT)."""
     from polarguide.dashboard.app import LIVE_BUDGET_S, build_dashboard
-    from polarguide.zones import ZONE_NAMES
+    from polarguide.risk.zones import ZONE_NAMES
 
     from cube_points import point_with_options
 
-    from polarguide import guidance
-
+    from polarguide.guidance import core as guidance
     ini = point_with_options(guidance.load_guide("demo")) or {}
     dash = build_dashboard("demo", initial=ini)
     dash.swell_hs.value, dash.swell_tp.value, dash.swell_dir.value = 2.5, 16.0, 20.0

@@ -3,8 +3,8 @@
 Cases: ``--cases`` (default 200) short-crested seas (cos-2s, s = 10) of the demo ship, full load,
 GM 1.5 m: Hs 7..11 m, Tp 12..15 s, headings 150..180 deg, 0..12 kn, 1800 s at dt = 0.5 s (the
 cube's step). The driving (relative-position series of the linear heave-pitch response, slope
-moment) comes from :func:`polarguide.simulate.hp_drive`, as in the cube; its time is printed but
-not counted. Roll inertia and damping: :func:`polarguide.simulate.roll_parameters` per speed.
+moment) comes from :func:`polarguide.roll.simulate.hp_drive`, as in the cube; its time is printed but
+not counted. Roll inertia and damping: :func:`polarguide.roll.simulate.roll_parameters` per speed.
 
 Timing: the kernel is compiled (or loaded from cache) by a warm-up call on two cases, then the
 batched call is timed, best of 3, all cores (``prange``); the serial kernel (one thread, as on a
@@ -22,7 +22,7 @@ member_case_steps_per_s=M serial_member_case_steps_per_s=S max_roll_diff_deg=D``
 count the RK4 steps actually integrated, a capsized case stopping at its capsize; X compares the
 per-case kernel (Y) with the reference, XM the cube's path (M)). M and S: the cube's call
 pattern, five GMs (1.0-3.0 m) in lockstep on each sea
-(:func:`polarguide.simulate.run_irregular_hp_members`); its GM 1.5 m column must equal the
+(:func:`polarguide.roll.simulate.run_irregular_hp_members`); its GM 1.5 m column must equal the
 per-case run bit for bit (checked).
 
 Run: ``python benchmarks/bench_hproll.py [--cases 200] [--ref-cases 4] [--ref-duration-s 120]``.
@@ -50,8 +50,8 @@ LOADING = "full load"
 def setup(n_case: int, seed: int):
     import polarguide
     from polarguide.roll.hproll import hproll_model
-    from polarguide.seas import WaveSystem
-    from polarguide.simulate import hp_drive, loading_model, roll_parameters
+    from polarguide.sea.shortcrested import WaveSystem
+    from polarguide.roll.simulate import hp_drive, loading_model, roll_parameters
 
     ship = polarguide.load_ship("demo")
     model = hproll_model(ship, LOADING)
@@ -72,7 +72,7 @@ def setup(n_case: int, seed: int):
 
 
 def run_numba(model, lm, params, rel, slope, parallel, duration=DURATION):
-    from polarguide.simulate import run_irregular_hp
+    from polarguide.roll.simulate import run_irregular_hp
 
     return run_irregular_hp(model, lm, params, rel, slope, duration, DT, parallel=parallel,
                             initial_roll_deg=1.0)
@@ -86,8 +86,8 @@ def _init(seed, n_case):
 
 
 def _reference_case(c, duration):
-    from polarguide.roll.reference_hproll import reference_hproll
-    from polarguide.simulate import _slope_coefficient
+    from polarguide.roll import reference_hproll
+    from polarguide.roll.simulate import _slope_coefficient
     from polarguide.constants import G
 
     ship, model, lm, params, rel, slope, _, _ = _SHARED["setup"]
@@ -134,7 +134,7 @@ def main():
     cs_serial = done_steps / times[False]
     print(f"numba: {numba_s:.3f} s all cores, {times[False]:.3f} s one thread")
     # the cube's call pattern: the GMs of a loading in lockstep on each sea's series
-    from polarguide.simulate import roll_parameters, run_irregular_hp_members
+    from polarguide.roll.simulate import roll_parameters, run_irregular_hp_members
 
     members = [[roll_parameters(ship, lm, gm, float(v)) for gm in GMS] for v in speed]
     active = np.ones((a.cases, len(GMS)), bool)

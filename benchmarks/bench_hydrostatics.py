@@ -17,8 +17,7 @@ from pathlib import Path
 import numpy as np
 
 import polarguide as pg
-from polarguide import hydrostatics as H
-
+from polarguide.ship import hydrostatics as H
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from test_hydrostatics import _shoelace_clipped  # noqa: E402
 

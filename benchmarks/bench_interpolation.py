@@ -50,8 +50,8 @@ def build(cube: Path) -> float:
 
 def rates(full, reduced, points, rule):
     """(flagged, raised) over cells and over nodes, with the counts."""
-    from polarguide import guidance
-    from polarguide.zones import NO_DATA, SAFE
+    from polarguide.guidance import core as guidance
+    from polarguide.risk.zones import NO_DATA, SAFE
 
     reduced.interpolation = rule
     acc = {"cell": [0, 0, 0, 0], "node": [0, 0, 0, 0]}
@@ -82,9 +82,9 @@ def main(argv=None) -> int:
         print(f"building {args.cube} from {GRID} ...", flush=True)
         print(f"build_wall_time_s={build(args.cube):.0f}")
 
-    from polarguide import guidance
-    from polarguide.cubeio import open_cube
-    from polarguide.zones import Thresholds
+    from polarguide.guidance import core as guidance
+    from polarguide.cube.io import open_cube
+    from polarguide.risk.zones import Thresholds
 
     ds = open_cube(args.cube)
     gm_all = [float(v) for v in ds["gm_m"].values]

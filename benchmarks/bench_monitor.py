@@ -86,7 +86,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     from polarguide.monitor import evaluate as E
-    from polarguide.ship import load_ship
+    from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")
     t0 = time.perf_counter()

@@ -4,7 +4,7 @@ Cases: ``--cases`` (default 200) irregular-sea runs of 1800 s at dt = 0.25 s, th
 uses, for a post-Panamax container ship (the demo ship: displacement 7.68e7 kg,
 V = 74,963 m3, total roll inertia m (16.5 m)^2, GM 1.5 m, T_phi = 27 s).
 
-* KN table: from :func:`polarguide.hydrostatics.kn_wave_table` for the demo ship when available
+* KN table: from :func:`polarguide.ship.hydrostatics.kn_wave_table` for the demo ship when available
   (wave length = Lpp, crest amidships for a signed effective amplitude a > 0, trough amidships
   for a < 0, H = 2|a|), else the synthetic Mathieu-form table
   KN = GM (1 - a / 6 m) phi (1 - phi^2 / phi_v^2) + KG sin phi. The run says which.
@@ -72,7 +72,7 @@ def demo_table():
     heel_deg = np.arange(0.0, HEEL_MAX_DEG + 1e-9, HEEL_STEP_DEG)
     amp = np.linspace(-AMP_MAX, AMP_MAX, N_AMP)
     try:
-        from polarguide import hydrostatics as hs
+        from polarguide.ship import hydrostatics as hs
         from polarguide import load_ship
         ship = load_ship("demo")
         st = hs.resolve_loading(ship, ship.loadings[0].name, GM)
@@ -85,7 +85,7 @@ def demo_table():
         trough_mid = kn[:, ::-1, 0][:, :-1]     # a < 0: trough amidships (a = -6 .. -0.5)
         table = np.concatenate([trough_mid, crest_mid], axis=1)
         mass = st.volume_m3 * RHO_SEAWATER
-        source = f"polarguide.hydrostatics.kn_wave_table, ship '{ship.name}', '{st.name}'"
+        source = f"polarguide.ship.hydrostatics.kn_wave_table, ship '{ship.name}', '{st.name}'"
         kg_eff, lpp = st.kg_eff_m, ship.lpp_m
     except Exception as exc:  # hydrostatics not available: the synthetic table
         phi_v, kg_eff, lpp = 0.9, 18.0, 262.0

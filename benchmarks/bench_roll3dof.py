@@ -4,9 +4,9 @@ reference, same cases, same run.
 Cases: ``--cases`` (default 64) long-crested JONSWAP seas (Hs 7..11 m, Tp 12..15 s, gamma 3.3)
 in head seas at 0..10 kn on the demo ship, full load, GM 1.5 m, with its BEM coefficients
 (``data/ships/demo/hydro_full-load.nc``) and simplified Ikeda damping from
-:func:`polarguide.simulate.roll_parameters`, 1800 s at dt 0.25 s (the cube's step), through
+:func:`polarguide.roll.simulate.roll_parameters`, 1800 s at dt 0.25 s (the cube's step), through
 :func:`polarguide.roll.threedof.run_irregular`. The elevation at the stations comes from
-:func:`polarguide.waves.irregular_sea_batch` (not timed).
+:func:`polarguide.sea.waves.irregular_sea_batch` (not timed).
 
 Timing: a warm-up call compiles the kernels; then the batched call is timed (best of 3, all cores).
 The scipy reference (:func:`polarguide.roll.reference3dof.run_3dof_reference`, RK45,
@@ -28,12 +28,12 @@ import time
 
 import numpy as np
 
-from polarguide import simulate as S
-from polarguide import waves
+from polarguide.roll import simulate as S
+from polarguide.sea import waves
 from polarguide.constants import KNOT
 from polarguide.roll import threedof as T
 from polarguide.roll.reference3dof import run_3dof_reference
-from polarguide.ship import load_ship
+from polarguide.ship.model import load_ship
 
 DT = 0.25
 DURATION = 1800.0

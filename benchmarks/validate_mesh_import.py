@@ -75,9 +75,9 @@ def write_stl(path, verts, faces):
 
 
 def wigley_check(tmp, lpp=100.0, breadth=10.0, draft=6.25, depth=10.0):
-    from polarguide import hydrostatics as H
-    from polarguide.meshimport import import_mesh
-    from polarguide.ship import read_offsets
+    from polarguide.ship import hydrostatics as H
+    from polarguide.ship.meshimport import import_mesh
+    from polarguide.ship.model import read_offsets
 
     v, f = wigley_mesh(lpp, breadth, draft, depth)
     p = Path(tmp) / "wigley.stl"
@@ -92,9 +92,9 @@ def wigley_check(tmp, lpp=100.0, breadth=10.0, draft=6.25, depth=10.0):
 
 
 def demo_check(tmp, n_points=120):
-    from polarguide import hydrostatics as H
-    from polarguide.meshimport import import_mesh
-    from polarguide.ship import load_ship, read_offsets
+    from polarguide.ship import hydrostatics as H
+    from polarguide.ship.meshimport import import_mesh
+    from polarguide.ship.model import load_ship, read_offsets
 
     demo = load_ship("demo")
     csv = Path(demo.path).parent / "demo_offsets.csv"

@@ -2,7 +2,7 @@
 
 A first-round cube (no ``p_exceed_upper``) is classified by its own rule: the mean over
 realisations of the maximum roll against 15 / 25 deg and any capsize. A cube with exposure
-probabilities is classified by :func:`polarguide.zones.classify_probability` at its caution and
+probabilities is classified by :func:`polarguide.risk.zones.classify_probability` at its caution and
 danger angles (a loading's ``max_roll_deg`` where the cube records one).
 
 Run:  python scripts/compare_cube_zones.py OLD.nc NEW.nc
@@ -15,8 +15,8 @@ import json
 
 import numpy as np
 
-from polarguide import zones
-from polarguide.cubeio import DIMS, open_cube
+from polarguide.risk import zones
+from polarguide.cube.io import DIMS, open_cube
 
 
 def node_zones(ds):

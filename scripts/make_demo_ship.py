@@ -181,8 +181,8 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
     write_atomic(OUT / "demo_offsets.csv", offsets_csv())
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
-    from polarguide.hydrostatics import upright_particulars
-    from polarguide.ship import read_offsets
+    from polarguide.ship.hydrostatics import upright_particulars
+    from polarguide.ship.model import read_offsets
 
     hull = read_offsets(OUT / "demo_offsets.csv", LPP, D, B)
     blocks = []

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from polarguide.monitor import synthetic as Y
-from polarguide.ship import load_ship
+from polarguide.ship.model import load_ship
 
 OUT = Path(__file__).resolve().parents[1] / "data" / "monitor" / "demo_parametric_roll.csv"
 

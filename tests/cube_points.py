@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from polarguide import guidance
-from polarguide.zones import CAUTION, DANGER
+from polarguide.guidance import core as guidance
+from polarguide.risk.zones import CAUTION, DANGER
 
 
 def point_with_options(guide, n_options=2):

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from polarguide.cubeio import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
+from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
 
 G = 9.80665
 KNOT = 1852 / 3600
@@ -19,7 +19,7 @@ def synthetic_cube(ship_name="Demo post-Panamax container ship", lpp_m=262.0, *,
     """The synthetic cube; ``layout="probability"`` gives the layout of issue 10 (exceedance
     probabilities within an exposure with their Clopper-Pearson upper bounds, ``n_realizations``
     per cell, ``threshold_deg`` 10..40 deg), ``"max_roll"`` the older one."""
-    from polarguide.zones import clopper_pearson_upper
+    from polarguide.risk.zones import clopper_pearson_upper
 
     loading = np.array(["full load", "light load"])
     gm = np.array([1.0, 1.5, 2.0, 2.5] if gm is None else gm, float)

@@ -28,11 +28,11 @@ import numpy as np
 import pytest
 
 import polarguide
-from polarguide import cli_check
-from polarguide import criteria as C
+from polarguide.cli import check as cli_check
+from polarguide.rules import criteria as C
 from polarguide.constants import G
 from polarguide.errors import InputError
-from polarguide.ship import Appendages
+from polarguide.ship.model import Appendages
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"          # ../shared beside the clone
@@ -403,7 +403,7 @@ def test_demo_level1_c1_abs(demo):
     for loading in ("full load", "light load"):
         r = C.check(demo, loading, c2=False)
         l1 = r.level1
-        up = polarguide.hydrostatics.resolve_loading(demo, loading)
+        up = polarguide.ship.hydrostatics.resolve_loading(demo, loading)
         assert l1.gm_m == pytest.approx(up.gm_m)
         assert l1.method == "formula" and l1.validity_ratio > 1.0        # flared topsides
         assert l1.d_high_m - l1.draft_m == pytest.approx(262 * C.S_W / 2)
@@ -466,7 +466,7 @@ def kcs(tmp_path_factory):
     if not all(f.is_file() for f in files):
         pytest.skip(f"{KCS_DIR} not present: the KCS checks need the ../shared folder beside "
                     "the clone")
-    from polarguide.gridimport import import_grid
+    from polarguide.ship.gridimport import import_grid
 
     path = import_grid(files, 230.0, name="kcs", out_dir=tmp_path_factory.mktemp("kcs"),
                        x_aft=True, deck_z_m=19.0, service_speed_kn=24.0, draft_m=10.8,

@@ -13,8 +13,8 @@ import pytest
 import xarray as xr
 
 import polarguide as pg
-from polarguide.cube import build_cube, cube_info, load_grid
-from polarguide.cubeio import open_cube
+from polarguide.cube.build import build_cube, cube_info, load_grid
+from polarguide.cube.io import open_cube
 from polarguide.errors import CubeFileError, GridFileError
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -152,7 +152,7 @@ def test_open_cube_errors(tmp_path):
 def test_embedded_demo_cube_is_reproducible_by_its_command(tmp_path):
     """A slice of data/grids/demo.toml rebuilt now equals the shipped data/cubes/demo.nc there
     (realisation seeds are keyed by the cell's values, so a sub-grid shares them)."""
-    from polarguide.ship import data_dir
+    from polarguide.ship.model import data_dir
 
     shipped = open_cube("demo")
     text = (data_dir() / "grids" / "demo.toml").read_text()
@@ -205,8 +205,8 @@ def test_grid_new_simulation_keys(tmp_path, demo):
 def test_adaptive_effort_adds_realisations_only_where_the_verdict_is_unclear(demo):
     """run_sea_state: cells below the most realisations have a clear verdict at their count;
     cells at the most were unclear at the round before (recomputed from the stored maxima)."""
-    from polarguide import exposure
-    from polarguide.cube import Grid, _specs, run_sea_state
+    from polarguide.risk import exposure
+    from polarguide.cube.build import Grid, _specs, run_sea_state
 
     # zone angles of 1 and 2 deg make a short run hold both kinds of cell (a regression
     # of this sea state: some cells exceed both angles in every realisation, some do not)

@@ -1,4 +1,4 @@
-"""Tests of polarguide.damping: the published simplified-Ikeda sample, speed corrections, conversions."""
+"""Tests of polarguide.hydro.damping: the published simplified-Ikeda sample, speed corrections, conversions."""
 
 import warnings
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from polarguide import damping as dm
+from polarguide.hydro import damping as dm
 from polarguide.constants import G, RHO_SEAWATER
 from polarguide.errors import InputError, ValidityRangeWarning
 

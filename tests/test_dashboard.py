@@ -18,12 +18,12 @@ pn = pytest.importorskip("panel")
 
 from bokeh.document import Document  # noqa: E402
 
-from polarguide import guidance  # noqa: E402
+from polarguide.guidance import core as guidance  # noqa: E402
 from polarguide.dashboard import (add_subparser, build_dashboard, create_app,  # noqa: E402
                                   websocket_origins)
 from polarguide.dashboard.server import run_cli  # noqa: E402
 from polarguide.errors import InputError  # noqa: E402
-from polarguide.zones import PALETTES, ZONE_NAMES  # noqa: E402
+from polarguide.risk.zones import PALETTES, ZONE_NAMES  # noqa: E402
 
 from synthetic_cube import write_synthetic_cube  # noqa: E402
 
@@ -178,7 +178,7 @@ def test_what_if_two_gms_and_smallest_safe_gm(dash):
 
 
 def test_time_history_not_available(dash, monkeypatch):
-    monkeypatch.setitem(sys.modules, "polarguide.simulate", None)
+    monkeypatch.setitem(sys.modules, "polarguide.roll.simulate", None)
     res = dash.time_history()
     assert not res["ok"] and "not available" in res["message"]
     dash.build_office()
@@ -194,9 +194,9 @@ def test_time_history_one_realisation(dash, monkeypatch):
         t = np.linspace(0, duration_s, 11)
         return {"time_s": t, "roll_deg": 3 * np.sin(t / 10)}
 
-    fake = types.ModuleType("polarguide.simulate")
+    fake = types.ModuleType("polarguide.roll.simulate")
     fake.simulate_case = simulate_case
-    monkeypatch.setitem(sys.modules, "polarguide.simulate", fake)
+    monkeypatch.setitem(sys.modules, "polarguide.roll.simulate", fake)
     dash.ship = "demo"
     dash.build_office()
     # in a thread of its own: pytest-playwright's sync API keeps an event loop running in
@@ -210,12 +210,12 @@ def test_time_history_one_realisation(dash, monkeypatch):
 
 
 def test_time_history_failure_is_a_message(dash, monkeypatch):
-    fake = types.ModuleType("polarguide.simulate")
+    fake = types.ModuleType("polarguide.roll.simulate")
 
     def boom(*a, **k):
         raise RuntimeError("solver blew up")
     fake.simulate_case = boom
-    monkeypatch.setitem(sys.modules, "polarguide.simulate", fake)
+    monkeypatch.setitem(sys.modules, "polarguide.roll.simulate", fake)
     dash.ship = "demo"
     res = dash.time_history()
     assert not res["ok"] and "solver blew up" in res["message"]
@@ -282,8 +282,7 @@ def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
 # ----------------------------------------------------------------------------------------------
 # issue 12: which wave period; stale text; Hs below the cube
 def test_period_kind_is_converted_explicitly(dash):
-    from polarguide import waves
-
+    from polarguide.sea import waves
     rz, r1 = (float(v) for v in waves.spectral_period_ratios("jonswap", 3.3))
     dash.tp.value = 9.0
     assert dash.pslice.tp_s == pytest.approx(9.0)                 # a forecast Tp: as entered
@@ -344,7 +343,7 @@ def test_hs_below_cube_is_assessed_and_said(dash):
 
 def test_probability_cube_hover_shows_the_bound(tmp_path):
     from polarguide.dashboard.polar import ZONE_CODE
-    from polarguide.zones import SAFE
+    from polarguide.risk.zones import SAFE
 
     d = build_dashboard(write_synthetic_cube(tmp_path / "p.nc", layout="probability"))
     pexc, zone = d.polar.cells.data["pexc"], d.polar.cells.data["zone"]

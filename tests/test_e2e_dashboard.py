@@ -260,7 +260,7 @@ def _open(page, url):
 
 def _scenario(page, url, guide):
     """Every input kind of issue 12 against one cube; ``guide`` picks the cube's own values."""
-    from polarguide.zones import SAFE
+    from polarguide.risk.zones import SAFE
 
     errors = _open(page, url)
     _agree(page, errors, 0)
@@ -344,8 +344,8 @@ def _scenario(page, url, guide):
 def _no_safe_option_point(guide):
     """(loading, GM, Hs, Tp, course, speed, caution, danger) where the own ship is in danger
     and no change reaches safe water, searched in the cube with its lowest assessable angles."""
-    from polarguide import guidance
-    from polarguide.zones import CAPSIZE, DANGER
+    from polarguide.guidance import core as guidance
+    from polarguide.risk.zones import CAPSIZE, DANGER
 
     if guide.threshold_deg is not None:            # probability cube: its lowest thresholds
         angles = (float(guide.threshold_deg[0]), float(guide.threshold_deg[1]))
@@ -371,7 +371,7 @@ def _no_safe_option_point(guide):
 
 @pytest.fixture(scope="module")
 def served_demo():
-    from polarguide.cubeio import resolve_cube_path
+    from polarguide.cube.io import resolve_cube_path
 
     try:
         path = resolve_cube_path("demo")
@@ -381,8 +381,7 @@ def served_demo():
 
 
 def test_demo_cube_text_agrees_with_polar(page, served_demo):
-    from polarguide import guidance
-
+    from polarguide.guidance import core as guidance
     url, path = served_demo
     missing = _scenario(page, url, guidance.load_guide(path))
     if missing:   # the synthetic-cube test below exercises every case; say what this cube lacks
@@ -390,15 +389,13 @@ def test_demo_cube_text_agrees_with_polar(page, served_demo):
 
 
 def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
-    from polarguide import guidance
-
+    from polarguide.guidance import core as guidance
     cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
     assert _scenario(page, _serve(cube).url, guidance.load_guide(cube)) == []
 
 
 def test_probability_cube_text_agrees_with_polar(page, tmp_path):
-    from polarguide import guidance
-
+    from polarguide.guidance import core as guidance
     cube = write_synthetic_cube(tmp_path / "syn_prob.nc", layout="probability",
                                 hs=[1.0, 3.0, 5.0, 7.0], max_roll_by_loading={"light load": 20.0})
     missing = _scenario(page, _serve(cube).url, guidance.load_guide(cube))
@@ -409,8 +406,7 @@ def test_probability_cube_text_agrees_with_polar(page, tmp_path):
 @pytest.mark.slow
 def test_demo_swell_and_live_assessment(page, served_demo):
     """Second wave system and 'assess this sea now' in the browser, the real simulation."""
-    from polarguide import guidance
-
+    from polarguide.guidance import core as guidance
     from cube_points import point_with_options
 
     url, path = served_demo

@@ -1,4 +1,4 @@
-"""Exposure statistics (polarguide.exposure, the Clopper-Pearson bounds of polarguide.zones) and
+"""Exposure statistics (polarguide.risk.exposure, the Clopper-Pearson bounds of polarguide.risk.zones) and
 the properties the zones rely on: the sea alone rolls the ship at 180 deg, the statistics do not
 depend on the starting heel, and they converge in run length and in the number of realisations.
 
@@ -16,9 +16,11 @@ import numpy as np
 import pytest
 from scipy import optimize, stats
 
-from polarguide import exposure, zones
-from polarguide.seas import WaveSystem
-from polarguide.simulate import simulate_statistics
+from polarguide.risk import exposure
+
+from polarguide.risk import zones
+from polarguide.sea.shortcrested import WaveSystem
+from polarguide.roll.simulate import simulate_statistics
 
 
 @pytest.mark.parametrize("n", [1, 4, 9, 22, 50])

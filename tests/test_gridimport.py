@@ -18,7 +18,7 @@ import pytest
 
 import polarguide
 from polarguide.errors import InputError, ShipFileError
-from polarguide.gridimport import (add_subparser, import_grid, main, read_tecplot_points,
+from polarguide.ship.gridimport import (add_subparser, import_grid, main, read_tecplot_points,
                                    station_positions)
 
 REPO = Path(__file__).resolve().parents[1]
@@ -119,7 +119,7 @@ def test_kcs_independent_integration_matches_published(kcs_ship):
 
 
 def test_kcs_hydrostatics_module_matches_published_and_independent(kcs_ship):
-    hydro = pytest.importorskip("polarguide.hydrostatics")
+    hydro = pytest.importorskip("polarguide.ship.hydrostatics")
     ld = kcs_ship.loading("design")
     u = hydro.upright_particulars(kcs_ship.hull, ld.draft_m, ld.trim_m, lpp_m=kcs_ship.lpp_m)
     got = {k: getattr(u, k) if not isinstance(u, dict) else u[k]

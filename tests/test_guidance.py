@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from polarguide import guidance as g
+from polarguide.guidance import core as g
 from polarguide import units
 from polarguide.constants import G, KNOT
-from polarguide.zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, Thresholds
+from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, Thresholds
 
 from synthetic_cube import synthetic_cube, write_synthetic_cube  # noqa: E402  (tests/ on path)
 
@@ -451,7 +451,7 @@ def test_tuning_matched_speed_has_the_same_tuning_ratio():
 
 
 def test_probability_cube_uses_the_upper_bounds():
-    from polarguide.zones import classify_probability
+    from polarguide.risk.zones import classify_probability
 
     ds = synthetic_cube(layout="probability")
     gd = g.CubeGuide(ds)

@@ -1,4 +1,4 @@
-"""Linear heave and pitch, and the relative-level fit (polarguide.heavepitch).
+"""Linear heave and pitch, and the relative-level fit (polarguide.hydro.heavepitch).
 
 Independent checks: closed-form limits (long-wave heave and pitch follow the wave; a rigid
 motion lies in the span of the fit), the exact sums against their table, and the forward-speed
@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 import polarguide
-from polarguide import heavepitch as HP
-from polarguide.hydrodynamics import cached_coefficients
+from polarguide.hydro import heavepitch as HP
+from polarguide.hydro.bem import cached_coefficients
 from polarguide.roll.threedof import build_model
 
 
@@ -87,7 +87,7 @@ def test_speed_terms_follow_their_definition(hp):
 
 def test_component_sea_series_are_the_sum_of_their_components(hp):
     """The FFT synthesis of a 3-component sea equals the direct sum of cosines (one case)."""
-    from polarguide.seas import ComponentSea
+    from polarguide.sea.shortcrested import ComponentSea
 
     k = np.array([0.02, 0.03, 0.05])
     om = np.sqrt(9.81 * k)
@@ -111,7 +111,7 @@ def test_compiled_wave_integral_lookup_equals_numpy_bilinear_bit_for_bit():
     """heavepitch._interp_integrals reads the wave-integral table with a compiled loop
     (_wave_kernels.bilinear_complex): it must give the bits of the numpy expression it replaced,
     clipping at the table's ends included."""
-    from polarguide._wave_kernels import bilinear_complex
+    from polarguide.sea._kernels import bilinear_complex
 
     rng = np.random.default_rng(2)
     tab = rng.normal(size=(201, 11, 6)) + 1j * rng.normal(size=(201, 11, 6))
@@ -159,7 +159,7 @@ def test_compiled_heave_pitch_solve_equals_numpy_bit_for_bit(hp, speed_coupling)
     (_wave_kernels.heave_pitch_response, interp_columns): the same bits as the numpy
     expressions they replaced (numpy's complex products are fused on a CPU with FMA; the kernel
     asks numpy which), on frequencies below, inside and above the BEM range and on its nodes."""
-    from polarguide._wave_kernels import numpy_complex_product_is_fused
+    from polarguide.sea._kernels import numpy_complex_product_is_fused
 
     rng = np.random.default_rng(4)
     n = 4000

@@ -31,12 +31,12 @@ import numpy as np
 import pytest
 
 import polarguide
-from polarguide import hydrostatics as H
+from polarguide.ship import hydrostatics as H
 from polarguide.roll import hproll
 from polarguide.roll.kernels_hproll import _axis_weight
 from polarguide.roll.reference_hproll import reference_hproll, simplex_gz
 from polarguide.roll.threedof import section_tables
-from polarguide.heavepitch import fit_shapes
+from polarguide.hydro.heavepitch import fit_shapes
 
 from conftest import REPO, SHARED
 
@@ -52,7 +52,7 @@ def model(ship):
 
 
 def test_calm_water_table_is_the_calm_gz_curve(ship, model):
-    from polarguide.simulate import loading_model
+    from polarguide.roll.simulate import loading_model
 
     lm = loading_model(ship, "full load")
     zero = tuple(int(np.argmin(np.abs(model.axis(d)))) for d in range(4))
@@ -331,7 +331,7 @@ def test_hp_on_xdyn_motions_reproduces_hp_when_given_its_own_motions(tmp_path):
 
     sys.path.insert(0, str(REPO / "validation"))
     import xdyn_compare as X
-    from polarguide.heavepitch import regular_relative_series
+    from polarguide.hydro.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model
 
     ship, st, rc = X.load()

@@ -29,8 +29,8 @@ import numpy as np
 import pytest
 
 import polarguide
-from polarguide import hydrostatics as H
-from polarguide.heavepitch import fit_shapes, regular_relative_series
+from polarguide.ship import hydrostatics as H
+from polarguide.hydro.heavepitch import fit_shapes, regular_relative_series
 from polarguide.roll import hproll
 from polarguide.roll.reference_hproll import simplex_gz
 from polarguide.roll.threedof import section_tables

@@ -1,4 +1,4 @@
-"""Radiation coefficients (polarguide.hydrodynamics): the mesh from stations and the BEM route.
+"""Radiation coefficients (polarguide.hydro.bem): the mesh from stations and the BEM route.
 
 Independent references:
 
@@ -19,10 +19,10 @@ import warnings
 import numpy as np
 import pytest
 
-from polarguide import hydrodynamics as HD
+from polarguide.hydro import bem as HD
 from polarguide.errors import InputError
-from polarguide.hull import Hull
-from polarguide.ship import load_ship
+from polarguide.ship.hull import Hull
+from polarguide.ship.model import load_ship
 
 from conftest import REPO
 
@@ -222,8 +222,7 @@ def _particulars(**extra):
 
 @pytest.mark.parametrize("speed", [0.0, 5.0])
 def test_bem_wave_damping_replaces_ikeda_wave_component(speed):
-    from polarguide import damping as D
-
+    from polarguide.hydro import damping as D
     base = D.roll_damping_from_particulars(_particulars(speed_m_s=speed), check=False)
     vol = 0.6 * 262.0 * 40.0 * 12.0
     factor = float(D.wave_speed_factor(base.omega0_rad_s, speed, 12.0))

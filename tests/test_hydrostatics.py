@@ -7,8 +7,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import polarguide as pg
-from polarguide import hydrostatics as H
-from polarguide.hull import Hull, box_hull
+from polarguide.ship import hydrostatics as H
+from polarguide.ship.hull import Hull, box_hull
 
 L, B, D, T = 100.0, 20.0, 10.0, 6.0
 

@@ -10,9 +10,9 @@ import time
 import numpy as np
 import pytest
 
-from polarguide import live
+from polarguide.guidance import live
 from polarguide.errors import InputError
-from polarguide.zones import CAUTION, DANGER, NO_DATA, SAFE, Thresholds, clopper_pearson_upper
+from polarguide.risk.zones import CAUTION, DANGER, NO_DATA, SAFE, Thresholds, clopper_pearson_upper
 
 THR = Thresholds(15.0, 25.0, exposure_h=1.0)
 
@@ -130,8 +130,7 @@ def test_live_assessment_real_simulation_within_budget():
     pytest.importorskip("numba")
     from polarguide.dashboard.app import build_dashboard
 
-    from polarguide import guidance
-
+    from polarguide.guidance import core as guidance
     from cube_points import point_with_options
 
     ini = point_with_options(guidance.load_guide("demo"))
@@ -148,5 +147,5 @@ def test_live_assessment_real_simulation_within_budget():
     assert took < live.DEFAULT_BUDGET_S + 30.0, took      # one point may start near the end
     print(f"live assessment: {len(res.points)} points, {took:.1f} s; {res.message}")
     with pytest.raises(InputError):
-        from polarguide.seas import WaveSystem
+        from polarguide.sea.shortcrested import WaveSystem
         WaveSystem(1.0, 10.0, 200.0)

@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from polarguide import hydrostatics as H
+from polarguide.ship import hydrostatics as H
 from polarguide.errors import InputError
-from polarguide.meshimport import import_mesh, parse_axes
-from polarguide.ship import read_offsets
+from polarguide.ship.meshimport import import_mesh, parse_axes
+from polarguide.ship.model import read_offsets
 
 ROOT = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("validate_mesh_import",

@@ -19,7 +19,7 @@ def _run(*args, timeout=240):
 def parametric_log(tmp_path_factory):
     from polarguide.monitor import evaluate as E
     from polarguide.monitor import synthetic as Y
-    from polarguide.ship import load_ship
+    from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")
     rng = np.random.default_rng(4)

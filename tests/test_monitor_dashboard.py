@@ -30,7 +30,7 @@ def _log(path, alarm=True):
 
 def _hub(path, **kw):
     from polarguide.dashboard.monitor_pane import MonitorHub
-    from polarguide.ship import load_ship
+    from polarguide.ship.model import load_ship
 
     hub = MonitorHub(str(path), ship=load_ship("demo"), **kw).start()
     return hub

@@ -61,7 +61,7 @@ def test_features_separate_parametric_from_synchronous():
 @pytest.mark.slow
 def test_goals_on_a_reduced_set():
     """Reduced benchmark on sea seeds not used for tuning: goals >= 90 % and <= 1 / 24 h."""
-    from polarguide.ship import load_ship
+    from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")
     par = [c for c in E.PARAMETRIC_CONDITIONS if c[1] in (1.0, 1.25) and c[2] == 12.0]

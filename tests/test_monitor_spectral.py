@@ -2,7 +2,7 @@
 
 Independent checks: the period of a linear oscillator driven by white noise (its natural period
 is known in closed form); the GM relations invert the package's separate forward formulas
-(polarguide.damping.imo_roll_period and natural_roll_period). Regression: the GM check on the
+(polarguide.hydro.damping.imo_roll_period and natural_roll_period). Regression: the GM check on the
 demo ship's simulated rolling.
 """
 
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from polarguide import damping
+from polarguide.hydro import damping
 from polarguide.monitor import spectral as P
 
 
@@ -58,8 +58,8 @@ def test_gm_relations_invert_the_forward_formulas():
 
 def test_ship_roll_data_uses_the_roll_models_inertia():
     """The GM check's natural-period model is the one the roll simulations use."""
-    from polarguide import simulate as S
-    from polarguide.ship import load_ship
+    from polarguide.roll import simulate as S
+    from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")
     sd = P.ShipRollData.from_ship(ship, "full load", 2.0)
@@ -97,7 +97,7 @@ def test_forced_roll_is_flagged_not_taken_for_the_natural_period():
 def test_gm_check_on_simulated_rolling_of_the_demo_ship():
     """Regression: bow-quartering seas where the natural roll shows beside the forced roll."""
     from polarguide.monitor import synthetic as Y
-    from polarguide.ship import load_ship
+    from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")
     sd = P.ShipRollData.from_ship(ship, "full load")

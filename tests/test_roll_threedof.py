@@ -29,8 +29,8 @@ import numpy as np
 import pytest
 
 import polarguide
-import polarguide.hydrodynamics
-from polarguide import waves
+import polarguide.hydro.bem
+from polarguide.sea import waves
 from polarguide.errors import InputError
 from polarguide.roll import threedof as T
 from polarguide.roll.reference3dof import run_3dof_reference
@@ -103,7 +103,7 @@ def test_tables_symmetry_and_extent(ship):
 
 
 def test_model_rest_state_and_masses(ship, gm1):
-    st = polarguide.hydrostatics.resolve_loading(ship, "full load", 1.0)
+    st = polarguide.ship.hydrostatics.resolve_loading(ship, "full load", 1.0)
     assert gm1.level0_m == st.upright.draft_m
     assert abs(gm1.table_volume_error) < 1e-3
     assert gm1.x_g_m == pytest.approx(st.lcg_m, abs=0.05)
@@ -113,7 +113,7 @@ def test_model_rest_state_and_masses(ship, gm1):
     assert 0.5 < gm1.a55_kg_m2 / gm1.i55_kg_m2 < 2.0
     assert "BEM" in gm1.damping_source
     # A44 is taken at the natural roll frequency it gives: omega^2 (I44 + A44(omega)) = C44
-    rc = polarguide.hydrodynamics.cached_coefficients(ship, "full load")
+    rc = polarguide.hydro.bem.cached_coefficients(ship, "full load")
     om = gm1.roll_omega_rad_s
     assert gm1.a44_kg_m2 == pytest.approx(rc.added_mass("roll", "roll", om, kg_m=gm1.kg_m),
                                           rel=1e-5)
@@ -134,19 +134,18 @@ def test_model_rest_state_and_masses(ship, gm1):
 
 def test_default_roll_damping_is_the_damping_module(ship):
     """Without damping arguments the roll damping and added inertia are those of the 1.5-DOF
-    path (polarguide.damping: the demo ship has no [damping], so simplified Ikeda)."""
-    from polarguide import damping as D
-
+    path (polarguide.hydro.damping: the demo ship has no [damping], so simplified Ikeda)."""
+    from polarguide.hydro import damping as D
     model = T.build_model(ship, "full load", 1.5, speed_m_s=5.0)
-    st = polarguide.hydrostatics.resolve_loading(ship, "full load", 1.5)
+    st = polarguide.ship.hydrostatics.resolve_loading(ship, "full load", 1.5)
     up = st.upright
     d = D.ship_roll_damping(
         ship, mass_kg=model.mass_kg, kxx_m=ship.loading("full load").kxx_m, draft_m=up.draft_m,
         cb=st.volume_m3 / (ship.lpp_m * ship.breadth_m * up.draft_m),
-        cm=polarguide.hydrostatics.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m,
+        cm=polarguide.ship.hydrostatics.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m,
                                                        up.draft_m),
         gm_m=st.gm_m, kg_m=st.kg_m, speed_m_s=5.0, a44_kgm2=model.a44_kg_m2,
-        wave_b44_nms=polarguide.hydrodynamics.ship_roll_radiation(
+        wave_b44_nms=polarguide.hydro.bem.ship_roll_radiation(
             ship, "full load", model.mass_kg, ship.loading("full load").kxx_m, st.gm_m,
             st.kg_m).b44_nms)
     assert (model.b1, model.b2, model.b3) == (d.b1_nms, d.b2_nms2, d.b3_nms3)
@@ -226,8 +225,8 @@ def test_parametric_roll_in_head_seas_near_half_roll_period(ship, gm2):
     cases = [_head_wave(6.0, u) for u in speeds]
     kw = {k: [c[1][k] for c in cases] for k in cases[0][1]}
     res = T.run_3dof(gm2, dt=0.1, duration=1200.0, skip=600.0, ramp=30.0, **kw)
-    st = polarguide.hydrostatics.resolve_loading(ship, "full load", 2.0)
-    gm_wave = polarguide.hydrostatics.gm_in_waves(
+    st = polarguide.ship.hydrostatics.resolve_loading(ship, "full load", 2.0)
+    gm_wave = polarguide.ship.hydrostatics.gm_in_waves(
         ship.hull, st.volume_m3, st.lcg_m, st.kg_eff_m, 6.0, LPP,
         np.linspace(0, LPP, 20, endpoint=False)).mean()
     t_phi_wave = gm2.roll_period_s * math.sqrt(2.0 / gm_wave)
@@ -260,7 +259,7 @@ def test_quasi_static_limit_agrees_with_15dof(ship):
 
     (With the real heave/pitch inertia the head-sea band moves to higher speed: Te ~ 10-11 s lies
     near the heave and pitch periods, so the draft and trim respond dynamically.)"""
-    from polarguide import simulate as S
+    from polarguide.roll import simulate as S
     from polarguide.constants import KNOT
 
     model = T.build_model(ship, "full load", 2.0)
@@ -479,8 +478,7 @@ def test_bad_input_is_reported(ship, gm1):
 def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
     """The cube's call pattern (models per loading, per-case RollParameters) gives the same runs as
     models built at each case's GM with the same inertia and damping."""
-    from polarguide import simulate as S
-
+    from polarguide.roll import simulate as S
     lm = S.loading_model(ship, "full load")
     # heave and pitch coefficients at one frequency, so that they do not move with GM
     base = T.build_model(ship, "full load", 1.5, radiation_omega_rad_s=0.7)
@@ -508,7 +506,7 @@ def test_smith_factor_of_a_box_and_its_heave_force(box_ship_dir):
     """Wall-sided box: kappa = exp(-k T) exactly, and the heave force on a regular wave is the
     linear Froude-Krylov force rho g B exp(-k T) a int_0^L cos(k x - w t) dx (closed form)."""
     from polarguide.roll.reference3dof import loads
-    from polarguide.ship import load_ship
+    from polarguide.ship.model import load_ship
 
     from conftest import box_offsets
 

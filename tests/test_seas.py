@@ -1,4 +1,4 @@
-"""Short-crested, multi-system seas (polarguide.seas).
+"""Short-crested, multi-system seas (polarguide.sea.shortcrested).
 
 Independent checks: the cos-2s normalisation and directional moments against their closed forms
 (Gamma-function ratios), the synthesised sea's omnidirectional moments against quadrature of the
@@ -14,7 +14,9 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from polarguide import seas, waves
+from polarguide.sea import shortcrested as seas
+
+from polarguide.sea import waves
 from polarguide.constants import G
 from polarguide.errors import InputError
 

@@ -21,7 +21,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from polarguide import sheets, zones
+from polarguide.sheets import core as sheets
+
+from polarguide.risk import zones
 from polarguide.errors import CubeFileError, InputError
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -356,7 +358,7 @@ def _dashboard_cell_zones(dash):
 @pytest.mark.parametrize("layout", ["max_roll", "probability"])
 def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
     pytest.importorskip("panel")
-    from polarguide import guidance
+    from polarguide.guidance import core as guidance
     from polarguide.dashboard.app import BridgeDashboard
 
     ds = synthetic_cube(layout=layout, max_roll_by_loading={"light load": 20.0})

@@ -9,10 +9,10 @@ import shutil
 import pytest
 
 import polarguide as pg
-from polarguide.cube import build_cube, danger_angle, load_grid
-from polarguide.cubeio import open_cube
+from polarguide.cube.build import build_cube, danger_angle, load_grid
+from polarguide.cube.io import open_cube
 from polarguide.errors import ShipFileError
-from polarguide.ship import data_dir
+from polarguide.ship.model import data_dir
 
 
 @pytest.fixture()

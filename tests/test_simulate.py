@@ -8,8 +8,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 import polarguide as pg
-from polarguide import damping as D
-from polarguide import simulate as S
+from polarguide.hydro import damping as D
+from polarguide.roll import simulate as S
 from polarguide.constants import KNOT
 
 
@@ -24,8 +24,7 @@ def full(demo):
 
 
 def test_effective_wave_table_is_the_calm_curve_at_zero_amplitude(demo, full):
-    from polarguide import hydrostatics as H
-
+    from polarguide.ship import hydrostatics as H
     st = H.resolve_loading(demo, "full load")
     calm = H.stability_curve(demo.hull, st.volume_m3, st.lcg_m, 0.0, full.heel_axis_rad)
     j = int(np.argmin(np.abs(full.amp_axis_m)))
@@ -41,7 +40,7 @@ def test_effective_wave_table_is_the_calm_curve_at_zero_amplitude(demo, full):
 def test_roll_parameters_period_and_capsize_angle(demo, full):
     p = S.roll_parameters(demo, full, 1.5, 0.0)
     # added inertia from the BEM cache at the natural frequency it gives (else the 20 %)
-    from polarguide.hydrodynamics import ship_roll_radiation
+    from polarguide.hydro.bem import ship_roll_radiation
 
     rad = ship_roll_radiation(demo, full.name, full.mass_kg, full.kxx_m, 1.5,
                               float(full.kg_eff(1.5)) - full.free_surface_correction_m)

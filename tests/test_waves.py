@@ -1,4 +1,4 @@
-"""Tests of polarguide.waves against closed forms, published numbers and direct (slow) sums."""
+"""Tests of polarguide.sea.waves against closed forms, published numbers and direct (slow) sums."""
 
 import time
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.special import gamma as gamma_fn
 
-from polarguide import waves as w
+from polarguide.sea import waves as w
 from polarguide.constants import G, KNOT
 from polarguide.errors import InputError
 
@@ -440,8 +440,7 @@ def test_regular_wave_following_overtaken_and_overtaking():
 
 def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     """Independent check: average the point slope d eta/dy over a grid on the waterplane."""
-    from polarguide import waves as W
-
+    from polarguide.sea import waves as W
     L, B = 120.0, 30.0
     real = W.irregular_sea(4.0, 9.0, 3.0, np.deg2rad(60.0), 200.0, 0.5, seed=5)
     avg = W.wave_slope_hull_averaged(real, L, B)
@@ -463,7 +462,7 @@ def test_compiled_bin_sums_equal_numpy_bincount_bit_for_bit():
     """waves._synthesise sums the components into FFT bins with a compiled pass
     (_wave_kernels.bin_spectrum); it must give the bits of the numpy formulation it replaced:
     a bincount per series and part, times n / 2, the DC term real times n."""
-    from polarguide._wave_kernels import bin_spectrum
+    from polarguide.sea._kernels import bin_spectrum
 
     rng = np.random.default_rng(5)
     n_lead, n_bins, n_extra, n_comp, n_fft = 3, 40, 4, 2000, 90

@@ -12,9 +12,9 @@ from __future__ import annotations
 import argparse
 import math
 
-from polarguide import zones
-from polarguide.seas import WaveSystem
-from polarguide.simulate import simulate_statistics
+from polarguide.risk import zones
+from polarguide.sea.shortcrested import WaveSystem
+from polarguide.roll.simulate import simulate_statistics
 
 
 def line(label, r):

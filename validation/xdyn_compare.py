@@ -3,7 +3,7 @@
 xdyn (``lxdyn`` on PyPI, a CPython 3.10 wheel) runs in its own virtual environment
 (``validation/.venv-xdyn``, created here when absent); nothing in ``src/`` imports it. This script
 
-1. builds the hull mesh (STL) from the ship's own offsets (:func:`polarguide.hydrodynamics.hull_surface`,
+1. builds the hull mesh (STL) from the ship's own offsets (:func:`polarguide.hydro.bem.hull_surface`,
    closed to the deck), in xdyn's body axes (x forward, y starboard, z down, origin at G);
 2. writes xdyn's YAML inputs for each case: gravity, non-linear hydrostatics ("fast"), non-linear
    Froude-Krylov, constant added masses, linear + quadratic damping, surge / sway / yaw blocked
@@ -140,9 +140,9 @@ def local_ship_file() -> Path:
 
 
 def load():
-    from polarguide import hydrodynamics as HD
-    from polarguide.hydrostatics import resolve_loading
-    from polarguide.ship import load_ship
+    from polarguide.hydro import bem as HD
+    from polarguide.ship.hydrostatics import resolve_loading
+    from polarguide.ship.model import load_ship
 
     if not SHIP_FILE.exists():
         raise SystemExit(f"{SHIP_FILE} not found: this validation needs ../shared beside the clone")
@@ -154,8 +154,8 @@ def load():
 
 def write_stl(ship, st, path: Path) -> dict:
     """Closed hull mesh (to the deck) in xdyn's body axes about G, as an ASCII STL."""
-    from polarguide import hydrodynamics as HD
-    from polarguide.hull import Hull
+    from polarguide.hydro import bem as HD
+    from polarguide.ship.hull import Hull
 
     hull = ship.hull
     stations = []
@@ -263,19 +263,19 @@ def model_values(ship, st, rc, case):
 @functools.lru_cache(maxsize=None)
 def demo_ship():
     """The shipped demo ship and its :data:`DEMO_LOADING` model (loaded once)."""
-    from polarguide.ship import load_ship
-    from polarguide.simulate import loading_model
+    from polarguide.ship.model import load_ship
+    from polarguide.roll.simulate import loading_model
 
     ship = load_ship(DEMO_SHIP_FILE)
     return ship, loading_model(ship, DEMO_LOADING)
 
 
 def demo_roll_parameters(speed_m_s: float):
-    """The shipped demo ship's roll parameters (:func:`polarguide.simulate.roll_parameters`) of
+    """The shipped demo ship's roll parameters (:func:`polarguide.roll.simulate.roll_parameters`) of
     :data:`DEMO_LOADING` at :data:`DEMO_GM_M` and a speed [m s-1]: simplified Ikeda damping with
     the BEM wave part, BEM added inertia, as ``polarguide simulate demo`` uses them. xdyn takes
     linear and quadratic damping: this is refused if the ship's damping has a cubic term."""
-    from polarguide.simulate import roll_parameters
+    from polarguide.roll.simulate import roll_parameters
 
     p = roll_parameters(*demo_ship(), DEMO_GM_M, speed_m_s)
     if p.b3 != 0.0:
@@ -484,7 +484,7 @@ def project_runs(ship, rc, case, duration_s):
     3-DOF run has that term (the model's default), as xdyn, whose damping matrix acts on the
     body-frame velocities (w = z' - U th with surge held at U)."""
     from polarguide.roll.threedof import simulate_3dof
-    from polarguide.simulate import simulate_regular
+    from polarguide.roll.simulate import simulate_regular
 
     out = {}
     kn = case["U_m_s"] / 0.514444
@@ -527,9 +527,9 @@ def _store_hp(out, ship, rc, case, duration_s):
 def ikeda_runs(ship, rc, case, duration_s):
     """The project's side of an "ikeda" case: hp on the peer's hull with the demo ship's roll
     damping and inertia (:func:`hp_run`, as given to xdyn), and ``polarguide simulate demo
-    --model hp`` itself (:func:`polarguide.simulate.simulate_regular_hp` on the shipped demo ship,
+    --model hp`` itself (:func:`polarguide.roll.simulate.simulate_regular_hp` on the shipped demo ship,
     "full load" at GM 1.5 m, its own heave-pitch coefficients; column "hpdemo")."""
-    from polarguide.simulate import simulate_regular_hp
+    from polarguide.roll.simulate import simulate_regular_hp
 
     out = {}
     _store_hp(out, ship, rc, case, duration_s)
@@ -544,7 +544,7 @@ def ikeda_runs(ship, rc, case, duration_s):
 
 
 def load_state(ship):
-    from polarguide.hydrostatics import resolve_loading
+    from polarguide.ship.hydrostatics import resolve_loading
 
     return resolve_loading(ship, LOADING)
 
@@ -553,7 +553,7 @@ def hp_run(ship, st, rc, case, duration_s, dt_s=0.1):
     """The cube's model ("hp", :mod:`polarguide.roll.hproll`) in the case's regular wave, with the
     3-DOF's roll inertia and damping of the case (as xdyn): (time [s], roll [rad], heave [m],
     pitch [rad]). Heave and pitch are its linear steady response (from t = 0)."""
-    from polarguide.heavepitch import regular_relative_series
+    from polarguide.hydro.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model = hproll_model(ship, LOADING, rc)
@@ -584,7 +584,7 @@ def hp_on_xdyn_motions(ship, st, rc, case, xdyn_csv: Path, duration_s, dt_s=0.1,
     ``dr_s = -(z_x - z) + (x_G - x_s)(theta_x - theta)``, projected on the four shapes. ``use``
     picks heave, pitch or both. Returns (steady roll [deg], xdyn/hp first-harmonic heave ratio,
     the same for pitch)."""
-    from polarguide.heavepitch import regular_relative_series
+    from polarguide.hydro.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model = hproll_model(ship, LOADING, rc)
@@ -811,7 +811,7 @@ def upper_branch_runs(ship, st, rc, stl: Path, dt_s: float) -> int:
     return 0
 
 
-#: The CLI's default start of a regular-wave run (polarguide.simulate.INITIAL_ROLL_REGULAR_DEG)
+#: The CLI's default start of a regular-wave run (polarguide.roll.simulate.INITIAL_ROLL_REGULAR_DEG)
 #: and duration of simulate_regular_hp, as in the reported hp column. [deg], [s]
 CLI_START_DEG = 5.0
 CLI_DURATION_S = 1800.0
@@ -822,12 +822,12 @@ N_CREST_PHASES = 8
 def peer_route_runs(speed_kn, start_deg=CLI_START_DEG, duration_s=CLI_DURATION_S,
                     crest_offsets_m=(0.0,), height_m=4.4, length_m=None, period_s=12.95):
     """``polarguide simulate PEER/demo_fair.toml --loading fair --model hp`` in the peer's
-    H 4.4 m head wave (:func:`polarguide.simulate.simulate_regular_hp`, what the command runs):
+    H 4.4 m head wave (:func:`polarguide.roll.simulate.simulate_regular_hp`, what the command runs):
     the peer's ship file read in place, so without a BEM cache beside it hp takes the first
     round's assumed heave/pitch coefficients and 20 % added roll inertia, and the file's b1, b2:
     the peer's own inputs. One run per crest offset at t = 0 [m]; returns the result dicts."""
-    from polarguide.ship import load_ship
-    from polarguide.simulate import simulate_regular_hp
+    from polarguide.ship.model import load_ship
+    from polarguide.roll.simulate import simulate_regular_hp
 
     ship = load_ship(SHIP_FILE)
     return [simulate_regular_hp(ship, LOADING, None, height_m, speed_kn, 180.0,

@@ -137,7 +137,7 @@ with open(out, "w", newline="") as fh:
 
 def make_case(name: str, n: int, duration_s: float, seed: int) -> dict:
     """A case dict for ``xdyn_compare``'s helpers (``Te_s`` = peak encounter period)."""
-    from polarguide.simulate import peak_encounter_period
+    from polarguide.roll.simulate import peak_encounter_period
 
     c = dict(CASES[name])
     seed = c.pop("seed", seed)
@@ -297,8 +297,7 @@ def random_phases(comp, seed) -> dict:
 
 def project_inputs(ship, st, rc, case):
     """Models and per-case constants shared by every realisation of a case."""
-    from polarguide import simulate as S
-
+    from polarguide.roll import simulate as S
     m = XC.model_values(ship, st, rc, case)
     lm = S.loading_model(ship, XC.LOADING)
     p = S.roll_parameters(ship, lm, m.gm_m, case["U_m_s"])
@@ -314,8 +313,8 @@ def project_runs(case, inp, comp, t, x_track, models=None):
 
     Returns {model: dict(time_s, roll_rad, heave_m (up), pitch_rad (bow up))}.
     """
-    from polarguide import simulate as S
-    from polarguide import waves as W
+    from polarguide.roll import simulate as S
+    from polarguide.sea import waves as W
     from polarguide.roll import threedof as T3
 
     models = models_run() if models is None else models
@@ -351,9 +350,9 @@ def hp_run(case, inp, comp, t, x_track):
     Each component's elevation at body offset xi from x_ref is Re(C(t) e^{-i q xi}) with
     C(t) = conj(B) or B, B = -i a e^{i phase} e^{i (kc (x_track + x_ref - x_G) - omega t)},
     whichever turns with e^{+i |we| t} (q = sign(we) kc); the relative-position series are then
-    Re(T C(t)) summed over the components, T from :func:`polarguide.heavepitch.transfer`.
+    Re(T C(t)) summed over the components, T from :func:`polarguide.hydro.heavepitch.transfer`.
     """
-    from polarguide.heavepitch import transfer
+    from polarguide.hydro.heavepitch import transfer
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     m = inp["m"]

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .constants import KNOT
+from polarguide.constants import KNOT
 
 
 def kn_to_ms(speed_kn):

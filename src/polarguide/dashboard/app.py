@@ -1,6 +1,6 @@
 """The bridge dashboard as a Panel app: inputs, the polar, recommendations, status, what-ifs.
 
-No physics here: :mod:`polarguide.guidance` queries the cube, screens by Circ.1228 and finds the
+No physics here: :mod:`polarguide.guidance.core` queries the cube, screens by Circ.1228 and finds the
 recommendations; :mod:`polarguide.dashboard.polar` draws. Each browser session gets its own
 :class:`BridgeDashboard`; the cube is read once per file and shared (read-only).
 """
@@ -22,10 +22,12 @@ import panel as pn
 from bokeh.models import ColumnDataSource, Range1d
 from bokeh.plotting import figure
 
-from .. import guidance, units
-from ..errors import InputError
-from ..zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
-from .polar import PolarPlot
+from polarguide import units
+
+from polarguide.guidance import core as guidance
+from polarguide.errors import InputError
+from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+from polarguide.dashboard.polar import PolarPlot
 
 log = logging.getLogger(__name__)
 
@@ -102,12 +104,12 @@ class BridgeDashboard:
 
     Parameters
     ----------
-    guide : polarguide.guidance.CubeGuide
+    guide : polarguide.guidance.core.CubeGuide
         The cube.
-    ship : polarguide.ship.Ship, str or path, optional
+    ship : polarguide.ship.model.Ship, str or path, optional
         The ship the bridge expects; a cube built for another ship (or another version of the
         ship file) raises a warning in ``pg-status``. By default the cube's ``ship_path``.
-    thresholds : polarguide.zones.Thresholds, optional
+    thresholds : polarguide.risk.zones.Thresholds, optional
         Initial zone thresholds (caution, danger [deg]); editable on screen. By default the
         cube's rule (exposure, confidence, probability limit) with the loading's roll limit
         (``max_roll_deg`` of the ship file) as danger angle; a loading change resets the
@@ -124,7 +126,7 @@ class BridgeDashboard:
         The page.
     polar : PolarPlot
         The main polar (its sources: ``polar.cells``, ``polar.own``, ...).
-    advice : polarguide.guidance.Advice
+    advice : polarguide.guidance.core.Advice
         The latest recommendation.
     """
 
@@ -282,8 +284,7 @@ class BridgeDashboard:
         import io
         import re
 
-        from .. import sheets
-
+        from polarguide.sheets import core as sheets
         a = self.advice
         lines = [re.sub(r"<[^>]+>", " ", a.text) if a is not None else ""]
         lines += [f"{n.level}: {n.text}" for n in getattr(self, "notes", [])]
@@ -351,7 +352,7 @@ class BridgeDashboard:
 
     # ------------------------------------------------------------------------------------
     def wave_period(self):
-        """The entered period converted explicitly (:func:`polarguide.guidance.wave_period`)."""
+        """The entered period converted explicitly (:func:`polarguide.guidance.core.wave_period`)."""
         a = self.guide.attrs
         try:
             gamma = float(a.get("gamma", 3.3))
@@ -649,7 +650,7 @@ class BridgeDashboard:
 
     def _zone_rule(self, t):
         """The zone rule in words, as the sheets print it."""
-        from ..sheets import zone_rule_text
+        from polarguide.sheets.core import zone_rule_text
 
         lim = self.guide.roll_limits.get(self.loading.value)
         extra = (f" Roll limit of this loading (ship file): {lim:g} deg, the default danger "
@@ -697,9 +698,8 @@ class BridgeDashboard:
 
     def live_assessment(self, budget_s=LIVE_BUDGET_S, simulate=None, realizations=None):
         """"Assess this sea now": a live simulation at the own course and speed and at the
-        recommended alternatives (:func:`polarguide.live.assess_now`); never raises."""
-        from .. import live
-
+        recommended alternatives (:func:`polarguide.guidance.live.assess_now`); never raises."""
+        from polarguide.guidance import live
         i = self.inputs()
         sig = self.live_signature()
         ship = self.ship_reference()
@@ -732,8 +732,7 @@ class BridgeDashboard:
 
     def show_live(self, res):
         """Put a live assessment on screen (a table in words; colour never alone)."""
-        from .. import live
-
+        from polarguide.guidance import live
         if res.signature != self.live_signature():
             self.live = None
             self.live_result.object = ("<div data-live='stale'><b>LIVE ASSESSMENT DISCARDED:"
@@ -791,13 +790,13 @@ class BridgeDashboard:
         """
         i = self.inputs()
         try:  # lazy: the solver is heavy, and may be absent from an installation
-            simulate = importlib.import_module("polarguide.simulate")
+            simulate = importlib.import_module("polarguide.roll.simulate")
         except ImportError:
             return {"ok": False, "message": "Roll time history not available: the simulation "
-                    "module (polarguide.simulate) is not part of this installation."}
+                    "module (polarguide.roll.simulate) is not part of this installation."}
         if not hasattr(simulate, "simulate_case"):
             return {"ok": False, "message": "Roll time history not available: "
-                    "polarguide.simulate has no simulate_case()."}
+                    "polarguide.roll.simulate has no simulate_case()."}
         ship = self.ship_reference()
         if ship is None:
             return {"ok": False, "message": "Roll time history not available: the cube names "

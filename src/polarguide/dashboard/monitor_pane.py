@@ -39,13 +39,13 @@ class MonitorHub:
     """
 
     def __init__(self, source: str, *, ship=None, loading=None, replay: str = "realtime"):
-        from ..monitor import MotionMonitor
-        from ..monitor import spectral as P
-        from ..monitor.sources import parse_source
+        from polarguide.monitor import MotionMonitor
+        from polarguide.monitor import spectral as P
+        from polarguide.monitor.sources import parse_source
 
         kind, where, _ = parse_source(source)  # bad SOURCE: InputError before serving
         if kind == "csv" and not Path(where).is_file():
-            from ..errors import InputError
+            from polarguide.errors import InputError
 
             raise InputError("motion log not found", source=str(where), field="--monitor")
         sd = None
@@ -70,8 +70,8 @@ class MonitorHub:
         self._stop.set()
 
     def _run(self):
-        from ..errors import InputError
-        from ..monitor.engine import run_monitor
+        from polarguide.errors import InputError
+        from polarguide.monitor.engine import run_monitor
 
         try:
             run_monitor(self.source, replay=self.replay, out=None, stop=self._stop.is_set,
@@ -159,7 +159,7 @@ class MonitorPane:
 
     def _with_entered_gm(self, st: dict) -> dict:
         """The status with the GM check redone against the GM typed into the page, if any."""
-        from ..monitor import spectral as P
+        from polarguide.monitor import spectral as P
 
         w, sd = self.gm_widget, self.hub.monitor.ship_data
         pe = self.hub.monitor.period

@@ -1,7 +1,7 @@
 """The Bokeh polar diagram: speed on the radius, heading relative to the waves around, head seas up.
 
-Drawing only: every number comes from :mod:`polarguide.guidance` (which reads the cube); angles
-go through :mod:`polarguide.units` and :func:`polarguide.guidance.screen_to_math_rad`.
+Drawing only: every number comes from :mod:`polarguide.guidance.core` (which reads the cube); angles
+go through :mod:`polarguide.units` and :func:`polarguide.guidance.core.screen_to_math_rad`.
 
 Data sources carry Bokeh ``name`` s (``<prefix>-cells``, ``<prefix>-own``, ...) so that browser
 tests can find them with ``Bokeh.documents[0].get_model_by_name``.
@@ -13,8 +13,10 @@ import numpy as np
 from bokeh.models import (ColumnDataSource, HoverTool, Legend, LegendItem, Range1d)
 from bokeh.plotting import figure
 
-from .. import guidance, units
-from ..zones import (CAPSIZE, CAUTION, DANGER, HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
+from polarguide import units
+
+from polarguide.guidance import core as guidance
+from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
                      Thresholds, legend_entries)
 
 ZONE_ORDER = (SAFE, CAUTION, DANGER, CAPSIZE, NO_DATA)
@@ -67,7 +69,7 @@ class PolarPlot:
 
     Parameters
     ----------
-    guide : polarguide.guidance.CubeGuide
+    guide : polarguide.guidance.core.CubeGuide
         Gives the grid (rings, spokes, radius).
     prefix : str
         Prefix of the Bokeh model names.
@@ -246,17 +248,17 @@ class PolarPlot:
     # ------------------------------------------------------------------------------------
     def update(self, pslice, course_deg, speed_kn, wave_from_deg, advice=None, bands=None,
                title="", rev=0):
-        """Redraw from a :class:`polarguide.guidance.PolarSlice` (one data push per source).
+        """Redraw from a :class:`polarguide.guidance.core.PolarSlice` (one data push per source).
 
         Parameters
         ----------
-        pslice : polarguide.guidance.PolarSlice
+        pslice : polarguide.guidance.core.PolarSlice
         course_deg, speed_kn, wave_from_deg : float
             Own ship: true course [deg], speed [kn]; true direction the waves come from [deg].
-        advice : polarguide.guidance.Advice, optional
+        advice : polarguide.guidance.core.Advice, optional
             Its options are drawn as numbered points.
         bands : list of dict, optional
-            :func:`polarguide.guidance.circ1228_bands`; None hides the overlay.
+            :func:`polarguide.guidance.core.circ1228_bands`; None hides the overlay.
         title : str
         rev : int
             Revision of the inputs drawn, written last into ``<prefix>-meta`` (with the
@@ -347,7 +349,7 @@ class PolarPlot:
         pexc = ["-"] * z.size                  # probability cubes: the caution bound per cell
         if s.p_upper is not None:
             try:
-                from ..zones import threshold_index
+                from polarguide.risk.zones import threshold_index
 
                 k = threshold_index(s.threshold_deg, s.thresholds.caution_deg)
                 a = s.p_upper[..., k]

@@ -87,14 +87,14 @@ def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, 
     """
     import panel as pn
 
-    from .app import create_app
+    from polarguide.dashboard.app import create_app
 
     if os.environ.get("BOKEH_RESOURCES", "server") not in ("server", "server-dev"):
         # inline/cdn modes fetch CSS from CDNs (ecosystem notes §1): the ship has no internet
         os.environ["BOKEH_RESOURCES"] = "server"
 
     def factory():
-        from .monitor_pane import attach  # --monitor: live strip and alarm (monitor_pane.py)
+        from polarguide.dashboard.monitor_pane import attach  # --monitor: live strip and alarm (monitor_pane.py)
 
         return attach(create_app(cube, ship=ship), monitor)
 
@@ -174,8 +174,8 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
 
 def run_cli(args) -> int:
     """Run ``polarguide serve`` from parsed arguments; returns the exit code."""
-    from ..errors import InputError
-    from ..guidance import load_guide
+    from polarguide.errors import InputError
+    from polarguide.guidance.core import load_guide
 
     if not 0 <= args.port <= 65535:
         raise InputError("must be a TCP port 0-65535", field="--port", value=args.port)
@@ -189,8 +189,8 @@ def run_cli(args) -> int:
           file=sys.stderr)
     hub = None
     if getattr(args, "monitor", None):
-        from ..ship import load_ship
-        from .monitor_pane import MonitorHub
+        from polarguide.ship.model import load_ship
+        from polarguide.dashboard.monitor_pane import MonitorHub
 
         hub = MonitorHub(args.monitor, ship=load_ship(args.ship or "demo")).start()
     try:

@@ -9,6 +9,6 @@
 The monitor knows no cube; the dashboard draws only what :class:`MotionMonitor` returns.
 """
 
-from .engine import MotionMonitor, run_monitor  # noqa: F401
+from polarguide.monitor.engine import MotionMonitor, run_monitor  # noqa: F401
 
 __all__ = ["MotionMonitor", "run_monitor"]

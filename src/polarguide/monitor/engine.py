@@ -14,9 +14,9 @@ import threading
 
 import numpy as np
 
-from . import detector as D
-from . import spectral as P
-from .sources import Sample, SourceStats, open_source
+from polarguide.monitor import detector as D
+from polarguide.monitor import spectral as P
+from polarguide.monitor.sources import Sample, SourceStats, open_source
 
 BUFFER_S = 1200.0
 """Motion history kept. [s]"""

@@ -46,7 +46,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from urllib.parse import parse_qs, urlparse
 
-from ..errors import InputError
+from polarguide.errors import InputError
 
 GAP_S = 2.0
 """A pause longer than this between samples is counted as a gap. [s]"""

@@ -14,7 +14,7 @@ The GM implied by the period comes from two relations:
 * the IMO rolling-period relation ``T = 2 C B / sqrt(GM)`` with
   ``C = 0.373 + 0.023 (B/d) - 0.043 (L_wl/100)`` (:func:`gm_from_period_imo`; constants below,
   tagged RECALLED in the methods reference), and
-* the ship's own natural-period model of :mod:`polarguide.damping` / :mod:`polarguide.simulate`:
+* the ship's own natural-period model of :mod:`polarguide.hydro.damping` / :mod:`polarguide.roll.simulate`:
   ``T = 2 pi sqrt((Delta kxx^2 + A44) / (Delta g GM))`` with the package's added inertia
   (:func:`gm_from_period_model`).
 
@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-from ..constants import G
+from polarguide.constants import G
 
 # IMO rolling-period relation. RECALLED, UNVERIFIED (../shared/docs/methods-reference.md 12a.4:
 # "IS Code 2008 Part A 2.3.4" there; the rolling-test form of IS Code Part B 2.5 has the same
@@ -349,11 +349,11 @@ class ShipRollData:
     @classmethod
     def from_ship(cls, ship, loading: str, gm_m: float | None = None) -> "ShipRollData":
         """From a ship file's loading: upright hydrostatics, ``kxx`` and the added roll inertia
-        the roll models use (:func:`polarguide.simulate.roll_parameters`): the loading's cached
-        BEM value when there is one, else :func:`polarguide.damping.added_roll_inertia`."""
-        from .. import damping
-        from .. import hydrostatics as H
-        from ..zones import DEFAULT_DANGER_DEG
+        the roll models use (:func:`polarguide.roll.simulate.roll_parameters`): the loading's cached
+        BEM value when there is one, else :func:`polarguide.hydro.damping.added_roll_inertia`."""
+        from polarguide.hydro import damping
+        from polarguide.ship import hydrostatics as H
+        from polarguide.risk.zones import DEFAULT_DANGER_DEG
 
         st = H.resolve_loading(ship, loading, gm_m)
         ld = ship.loading(loading)
@@ -361,7 +361,7 @@ class ShipRollData:
         gm = float(st.gm_m)
         rad = None
         try:
-            from ..hydrodynamics import ship_roll_radiation
+            from polarguide.hydro.bem import ship_roll_radiation
 
             rad = ship_roll_radiation(ship, loading, mass, ld.kxx_m, gm, st.kg_m)
         except ImportError:          # pragma: no cover - older installs without the module
@@ -383,7 +383,7 @@ def gm_check(est: PeriodEstimate, ship: ShipRollData) -> GMCheck:
 
     The uncertainties propagate the period's only: ``sd(GM)/GM = 2 sd(T)/T``; the relations'
     own errors are not included (the IMO relation is an empirical fit for general cargo ships,
-    see :func:`polarguide.damping.imo_roll_period`, and runs short for container ships).
+    see :func:`polarguide.hydro.damping.imo_roll_period`, and runs short for container ships).
     """
     t, tsd = est.period_s, est.period_sd_s
     if not np.isfinite(t):

@@ -5,13 +5,13 @@ and the tests. Nothing here changes the simulation modules; it calls their publi
 
 Where the motions come from
 ---------------------------
-* **Roll**: the 1.5-DOF model (:mod:`polarguide.simulate`), regular waves or an irregular
+* **Roll**: the 1.5-DOF model (:mod:`polarguide.roll.simulate`), regular waves or an irregular
   long-crested JONSWAP sea (Grim's effective wave plus the beam-sea slope moment), exactly as the
   cube uses it.
 * **Pitch and heave** (the 1.5-DOF model gives none): *synthesised quasi-statically from the same
   wave*: heave is the mean elevation over the hull length and pitch the least-squares slope of the
-  elevation along it (bow up positive), from :func:`polarguide.waves.elevation` of the very
-  realisation that drives the roll (or :meth:`polarguide.waves.RegularWave.elevation`). They carry
+  elevation along it (bow up positive), from :func:`polarguide.sea.waves.elevation` of the very
+  realisation that drives the roll (or :meth:`polarguide.sea.waves.RegularWave.elevation`). They carry
   the encounter frequency and phase of the wave but neither the dynamic amplification near the
   heave/pitch resonance nor the Smith effect; the detector uses only their frequency and phase.
 * :func:`threedof_record` gives the 3-DOF model's own roll, pitch and heave (head and following
@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import simulate as S
-from .. import waves
-from ..constants import KNOT
+from polarguide.roll import simulate as S
+from polarguide.sea import waves
+from polarguide.constants import KNOT
 
 N_HULL_POINTS = 25
 """Points along the hull for the quasi-static pitch and heave fit."""
@@ -83,7 +83,7 @@ def irregular_records(ship, loading: str, gm_m: float | None, hs_m: float, tp_s:
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading : str
     gm_m : float or None
         GM (None: the loading's). [m]
@@ -99,8 +99,7 @@ def irregular_records(ship, loading: str, gm_m: float | None, hs_m: float, tp_s:
     warmup_s : float
         Simulated time discarded at the start (the initial roll seed dies out). [s]
     """
-    from .. import hydrostatics as H
-
+    from polarguide.ship import hydrostatics as H
     seeds = list(seeds)
     model = S.loading_model(ship, loading)
     gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
@@ -159,7 +158,7 @@ def threedof_record(ship, loading: str, gm_m: float | None, *, speed_kn: float,
                     wave_height_m: float = 0.0, wave_period_s=None, duration_s: float = 1800.0,
                     dt_s: float = 0.1, warmup_s: float = 0.0) -> MotionRecord:
     """The 3-DOF model's own roll, pitch and heave (head and following seas)."""
-    from ..roll import threedof
+    from polarguide.roll import threedof
 
     out = threedof.simulate_3dof(ship, loading, gm_m, wave_height_m=wave_height_m,
                                  wave_period_s=wave_period_s, hs_m=hs_m, tp_s=tp_s, seed=seed,

@@ -4,11 +4,11 @@ The compiled kernels live in :mod:`.kernels`; :mod:`.reference` integrates the s
 with :func:`scipy.integrate.solve_ivp`, case by case, for tests and benchmarks.
 """
 
-from .common import RollResult
-from .mathieu import floquet_multiplier, mathieu_unstable, steady_amplitude
-from .onedof import simulate_1dof
-from .onehalfdof import simulate_15dof, table_axes, wave_slope_moment
-from .threedof import simulate_3dof, simulate_forced_heave
+from polarguide.roll.common import RollResult
+from polarguide.roll.mathieu import floquet_multiplier, mathieu_unstable, steady_amplitude
+from polarguide.roll.onedof import simulate_1dof
+from polarguide.roll.onehalfdof import simulate_15dof, table_axes, wave_slope_moment
+from polarguide.roll.threedof import simulate_3dof, simulate_forced_heave
 
 __all__ = [
     "RollResult",

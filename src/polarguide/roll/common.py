@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import InputError
+from polarguide.errors import InputError
 
 #: Relative slack when checking that a driving series covers the simulated duration.
 _COVER_TOL = 1e-9

@@ -8,18 +8,18 @@ Model (per case; SI)::
 
 The restoring arm is that of the hull held at its position relative to the surface, not at a
 quasi-static balance: the section areas ``A_s`` and moments ``S_xi,s`` (about the keel point, in
-the heeled waterline frame, as the 3-DOF model's :func:`~polarguide.hydrostatics.sectional_table`)
+the heeled waterline frame, as the 3-DOF model's :func:`~polarguide.ship.hydrostatics.sectional_table`)
 are taken at the local levels
 
     lev_s = h_eq,s(phi) + c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp)
                         + c3 sin(2 pi (x_s - x_ref) / Lpp)
 
 * ``h_eq,s(phi)``: the calm-water free-floating levels at heel phi (volume and LCB = LCG
-  restored by sinkage and trim, :func:`polarguide.hydrostatics.balance`): with c = 0 the arm is
+  restored by sinkage and trim, :func:`polarguide.ship.hydrostatics.balance`): with c = 0 the arm is
   exactly the calm-water GZ curve, so the model keeps the 1.5-DOF's still-water stability; the
   heave and trim that follow the heel are quasi-static (the roll is much slower than heave);
 * ``c = (c0, c1, c2, c3)``: the wave minus the ship's LINEAR DYNAMIC heave and pitch, fitted along
-  the hull (:mod:`polarguide.heavepitch`): each wave component gets its own heave and pitch
+  the hull (:mod:`polarguide.hydro.heavepitch`): each wave component gets its own heave and pitch
   response with the BEM added mass and damping at its encounter frequency, the Smith-corrected
   Froude-Krylov force and the forward-speed term of the heave damping.
 
@@ -46,9 +46,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
-from . import kernels_hproll as K
-from .common import RollResult, case_count, history_rows, new_history, per_case, step_counts
+from polarguide.errors import InputError
+from polarguide.roll import kernels_hproll as K
+from polarguide.roll.common import RollResult, case_count, history_rows, new_history, per_case, step_counts
 
 #: Heel step of the tables; a multiple of the 3-DOF sectional table's step, so heel nodes
 #: coincide with its nodes. [deg]
@@ -72,7 +72,7 @@ class HpRollModel:
     Attributes
     ----------
     loading : str
-    heave_pitch : polarguide.heavepitch.HeavePitch
+    heave_pitch : polarguide.hydro.heavepitch.HeavePitch
         The loading's linear heave-pitch model.
     volume_m3 : float
         Rest displacement volume V0. [m3]
@@ -183,9 +183,9 @@ def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
-    radiation : "auto" or polarguide.hydrodynamics.RadiationCoefficients
+    radiation : "auto" or polarguide.hydro.bem.RadiationCoefficients
         The BEM coefficients; "auto" reads the cache beside the ship file. The model needs them.
 
     Returns
@@ -211,9 +211,9 @@ _MODELS_MAX = 3
 
 
 def _build_model(ship, loading_name, radiation):
-    from .. import hydrostatics as H
-    from ..heavepitch import fit_shapes, heave_pitch_model
-    from .threedof import _radiation, build_model, section_tables
+    from polarguide.ship import hydrostatics as H
+    from polarguide.hydro.heavepitch import fit_shapes, heave_pitch_model
+    from polarguide.roll.threedof import _radiation, build_model, section_tables
 
     # without a valid BEM cache beside the ship file the 3-DOF's assumed coefficients are used
     # as constant curves, and the model's ``heave_pitch.source`` says so

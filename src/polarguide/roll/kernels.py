@@ -33,7 +33,7 @@ import math
 
 from numba import njit, prange
 
-from ..constants import G
+from polarguide.constants import G
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 

@@ -44,7 +44,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..constants import G
+from polarguide.constants import G
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 

@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import InputError
-from . import kernels
+from polarguide.errors import InputError
+from polarguide.roll import kernels
 
 #: RK4 steps per period of the fastest motion in the Floquet integration. With 200 the
 #: multipliers are accurate to about 1e-8 (halving the steps changes the h = 4 zeta threshold

@@ -17,9 +17,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import InputError
-from . import kernels
-from .common import (RollResult, case_count, check_series_cover, driving_series,
+from polarguide.errors import InputError
+from polarguide.roll import kernels
+from polarguide.roll.common import (RollResult, case_count, check_series_cover, driving_series,
                      history_rows, new_history, per_case, step_counts)
 
 

@@ -30,10 +30,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..constants import G
-from ..errors import InputError
-from . import kernels
-from .common import (RollResult, case_count, check_series_cover, driving_series,
+from polarguide.constants import G
+from polarguide.errors import InputError
+from polarguide.roll import kernels
+from polarguide.roll.common import (RollResult, case_count, check_series_cover, driving_series,
                      history_rows, new_history, per_case, step_counts)
 
 #: Largest |KN| accepted at zero heel (a symmetric hull has exactly 0 there). [m]

@@ -25,10 +25,10 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..constants import G
-from .common import RollResult, case_count, history_rows, new_history
-from .onedof import prepare_1dof
-from .onehalfdof import prepare_15dof
+from polarguide.constants import G
+from polarguide.roll.common import RollResult, case_count, history_rows, new_history
+from polarguide.roll.onedof import prepare_1dof
+from polarguide.roll.onehalfdof import prepare_15dof
 
 RTOL = 1e-10
 ATOL = 1e-12

@@ -17,9 +17,9 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..constants import G
-from . import kernels3dof as K
-from .threedof import ThreeDofResult, prepare_3dof, sections_at
+from polarguide.constants import G
+from polarguide.roll import kernels3dof as K
+from polarguide.roll.threedof import ThreeDofResult, prepare_3dof, sections_at
 
 #: Default relative and absolute tolerances of the reference integration.
 RTOL = 1e-7

@@ -17,7 +17,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..constants import G
+from polarguide.constants import G
 
 RTOL = 1e-10
 ATOL = 1e-12

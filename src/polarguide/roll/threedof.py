@@ -3,7 +3,7 @@
 Model
 -----
 Buoyancy and Froude-Krylov forces (hydrostatic pressure on the instantaneous undisturbed wave
-profile, no Smith effect, as :mod:`polarguide.hydrostatics`) are integrated station by station
+profile, no Smith effect, as :mod:`polarguide.ship.hydrostatics`) are integrated station by station
 (trapezoid weights) by interpolating a PRECOMPUTED sectional table over heel x local water level x
 station, as the classic US Coast Guard following-sea capsize simulation did. Radiation is reduced
 to constant added masses and linear damping (+ quadratic/cubic in roll) at one frequency per
@@ -51,7 +51,7 @@ Signs and axes (interfaces section 1): x forward from the AP, z up from the keel
 * ``phi`` roll: about the longitudinal axis through G, **starboard down positive**. [rad]
 * ``A_s, S_xi,s, S_w,s``: immersed area, its horizontal moment about the section's keel point in
   the heeled frame and its earth-vertical moment, from
-  :func:`polarguide.hydrostatics.sectional_table` at heel ``|phi|`` and level ``lev_s``
+  :func:`polarguide.ship.hydrostatics.sectional_table` at heel ``|phi|`` and level ``lev_s``
   (``A(-phi) = A(phi)``, ``S_xi(-phi) = -S_xi(phi)``, ``S_w(-phi) = S_w(phi)``).
 * ``lev_s``: height of the local surface above the keel point of station s on the earth
   vertical. The keel point rises with heave, with pitch forward of G, and by ``KG (1 - cos phi)``
@@ -64,7 +64,7 @@ Signs and axes (interfaces section 1): x forward from the AP, z up from the keel
   ``GZ = KN - KG_eff sin phi`` as in the hydrostatics module (the free-surface correction enters as
   the heeling moment ``m g FSC sin phi``).
 
-Rest state: the balanced draft ``T0`` and trim of :func:`~polarguide.hydrostatics.resolve_loading`
+Rest state: the balanced draft ``T0`` and trim of :func:`~polarguide.ship.hydrostatics.resolve_loading`
 (``LCG = LCB``). The model mass and LCG are then taken as ``rho`` times the volume and the LCB
 integrated from the *interpolated* tables at that position (they differ from the exact
 hydrostatics by the interpolation error: 0 when the rest levels lie on table nodes, ~5e-5 of
@@ -74,7 +74,7 @@ of the discrete model and a calm-water run does not drift.
 Added masses and radiation damping
 ----------------------------------
 By default (``build_model(radiation="auto")``) they come from the loading's BEM coefficients
-cached beside the ship file (:mod:`polarguide.hydrodynamics`, capytaine, zero speed), constant
+cached beside the ship file (:mod:`polarguide.hydro.bem`, capytaine, zero speed), constant
 during a run: A44 at the natural roll frequency (solved with A44(omega)); A33, B33 and A55, B55
 at the uncoupled heave and pitch natural frequencies, or at the encounter frequency of a regular
 wave (:func:`simulate_3dof`), where linear heave and pitch respond. The heave and pitch damping
@@ -91,7 +91,7 @@ values below are kept (and ``damping_source`` says which were used):
   ``C_A33 = ADDED_MASS_COEFFICIENT`` = 1: no Lewis correction for the actual section shape, no
   frequency dependence and no 3-D end correction (which would lower it).
 * ``A55 = C_A33 sum_s w_s rho pi b_s^2 / 8 (x_s - x_G)^2`` (strip theory, same sections).
-* ``A44``: given by the caller or :func:`polarguide.damping.added_roll_inertia` with
+* ``A44``: given by the caller or :func:`polarguide.hydro.damping.added_roll_inertia` with
   ``ADDED_ROLL_INERTIA_FRACTION * I44`` — an engineering assumption (10-25 % of the dry inertia
   is usually quoted for monohulls), not a computed value; the same as the 1.5-DOF model.
 
@@ -100,7 +100,7 @@ Damping
 Heave and pitch: linear, ``b = 2 zeta sqrt(C M)`` with the named ratios below (order of magnitude
 of the radiation damping of a ship near its heave/pitch resonance; strip theory would give them
 properly). Roll: the caller's ``roll_zeta`` or ``b1, b2, b3``, else
-:func:`polarguide.damping.ship_roll_damping` (ship file ``[damping]``, else simplified Ikeda),
+:func:`polarguide.hydro.damping.ship_roll_damping` (ship file ``[damping]``, else simplified Ikeda),
 the same source as the 1.5-DOF model.
 """
 
@@ -114,13 +114,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..constants import G
-from ..errors import InputError, StabilityWarning
-from ..hull import Hull
-from ..hydrostatics import (full_stability_curve, hull_reference_x, resolve_loading,
+from polarguide.constants import G
+from polarguide.errors import InputError, StabilityWarning
+from polarguide.ship.hull import Hull
+from polarguide.ship.hydrostatics import (full_stability_curve, hull_reference_x, resolve_loading,
                             sectional_table, station_weights)
-from . import kernels3dof as K
-from .common import RollResult, case_count, history_rows, per_case, step_counts
+from polarguide.roll import kernels3dof as K
+from polarguide.roll.common import RollResult, case_count, history_rows, per_case, step_counts
 
 #: Heel step of the sectional tables (axis 0..180 deg). [deg]
 HEEL_STEP_DEG = 1.0
@@ -165,7 +165,7 @@ class SectionTables:
     ----------
     table : numpy.ndarray
         float64[n_stations, n_heel, n_level, 3], read-only: immersed area [m2], S_xi [m3],
-        S_w [m3] (see :func:`polarguide.hydrostatics.sectional_table`).
+        S_w [m3] (see :func:`polarguide.ship.hydrostatics.sectional_table`).
     heel_step_rad : float
         Heel nodes ``i * heel_step_rad``, i = 0..n_heel-1, from 0 to 180 deg. [rad]
     level_first_m, level_step_m : float
@@ -481,7 +481,7 @@ def forced_heave_mathieu(model: ThreeDofModel, amplitude_m: float,
     -------
     ForcedHeaveMathieu
     """
-    from ..hydrostatics import hull_integrals
+    from polarguide.ship.hydrostatics import hull_integrals
 
     psi = 2 * np.pi * np.arange(n_phase) / n_phase
     z = float(amplitude_m) * np.cos(psi)
@@ -514,19 +514,19 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
         Loading of the ship file.
     gm_m : float, optional
         GM to use instead of the loading's (KG moved, free-surface correction kept). [m]
     a44_kg_m2 : float, optional
         Added roll inertia; by default the BEM value at the natural roll frequency (see
-        ``radiation``), else :func:`polarguide.damping.added_roll_inertia` (0.20 m kxx^2). [kg m2]
+        ``radiation``), else :func:`polarguide.hydro.damping.added_roll_inertia` (0.20 m kxx^2). [kg m2]
     roll_zeta : float, optional
         Linear roll damping over critical at the calm-water natural frequency. [-]
     b1, b2, b3 : float, optional
         Roll damping coefficients [N m s], [N m s2], [N m s3] (instead of ``roll_zeta``).
-        Without either: :func:`polarguide.damping.ship_roll_damping` (the ship file's
+        Without either: :func:`polarguide.hydro.damping.ship_roll_damping` (the ship file's
         ``[damping]``, else the simplified Ikeda method at ``speed_m_s``), as the 1.5-DOF model;
         at GM <= 0 ``DEFAULT_ROLL_DAMPING_RATIO`` (or the file's zeta) applied to |GM|.
     heave_zeta, pitch_zeta : float, optional
@@ -541,9 +541,9 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         of the calm-water GZ curve by default. [rad]
     tables : SectionTables, optional
         The hull's table; :func:`section_tables` (cached) by default.
-    radiation : {"auto", None} or polarguide.hydrodynamics.RadiationCoefficients
+    radiation : {"auto", None} or polarguide.hydro.bem.RadiationCoefficients
         Radiation coefficients of the loading: ``"auto"`` reads the cache beside the ship file
-        (:func:`polarguide.hydrodynamics.cached_coefficients`; never runs the BEM), None keeps the
+        (:func:`polarguide.hydro.bem.cached_coefficients`; never runs the BEM), None keeps the
         assumed values (half-circle strips, 20 % added roll inertia, assumed heave/pitch damping),
         as do "auto" without a valid cache. With coefficients: A44 and the roll radiation
         damping at the natural roll frequency (the latter replaces Ikeda's wave part unless the
@@ -595,7 +595,7 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
     rad_b33 = rad_b55 = rad_b44 = None
     added_source = "half-circle strips, 20 % added roll inertia, assumed heave/pitch damping"
     if rc is not None:
-        from ..hydrodynamics import roll_radiation
+        from polarguide.hydro.bem import roll_radiation
 
         if c55 <= 0:
             raise InputError("longitudinal GM is not positive", field="kg_m", value=st.kg_m)
@@ -616,7 +616,7 @@ def build_model(ship, loading_name: str, gm_m: float | None = None, *,
         added_source = (f"{rr.source.split(' at omega')[0]}: A44, B44 at {rr.omega_rad_s:.3f}, "
                         f"A33, B33 at {om3:.3f}, A55, B55 at {om5:.3f} rad/s")
     if a44_kg_m2 is None:
-        from ..damping import added_roll_inertia
+        from polarguide.hydro.damping import added_roll_inertia
 
         a44 = float(added_roll_inertia(mass, ld.kxx_m, fraction=ADDED_ROLL_INERTIA_FRACTION))
     else:
@@ -714,7 +714,7 @@ def _radiation(ship, loading_name, radiation):
         if radiation != "auto":
             raise InputError("must be 'auto', None or RadiationCoefficients", field="radiation",
                              value=radiation)
-        from ..hydrodynamics import cached_coefficients
+        from polarguide.hydro.bem import cached_coefficients
 
         return cached_coefficients(ship, loading_name)
     return radiation
@@ -739,8 +739,8 @@ def _roll_damping(ship, st, roll_zeta, b1, b2, b3, c44, m44, mass, kxx, speed_m_
             raise InputError("must be finite and >= 0", field="roll_zeta", value=roll_zeta)
         source = "caller zeta"
     elif c44 > 0:
-        from .. import damping as D
-        from ..hydrostatics import midship_coefficient
+        from polarguide.hydro import damping as D
+        from polarguide.ship.hydrostatics import midship_coefficient
 
         up = st.upright
         d = D.ship_roll_damping(
@@ -807,7 +807,7 @@ def station_elevation(realisation, tables: SectionTables) -> np.ndarray:
 
     Parameters
     ----------
-    realisation : polarguide.waves.SeaRealisation
+    realisation : polarguide.sea.waves.SeaRealisation
         One realisation or a batch (n_case,).
     tables : SectionTables
 
@@ -816,8 +816,7 @@ def station_elevation(realisation, tables: SectionTables) -> np.ndarray:
     numpy.ndarray
         (n_case, n_t, n_stations), samples at ``k * realisation.dt_s``.
     """
-    from .. import waves
-
+    from polarguide.sea import waves
     eta = waves.elevation(realisation, tables.x_m - tables.x_ref_m)  # (..., n_st, n_t)
     eta = eta.reshape((-1,) + eta.shape[-2:])
     return np.ascontiguousarray(np.swapaxes(eta, 1, 2))
@@ -1009,7 +1008,7 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
         Wave number along the hull kx = k cos(mu) (negative in head seas). [rad m-1]
     omega_e : array_like
         Signed encounter frequency we = omega - k U cos(mu) (as
-        :func:`polarguide.waves.encounter_frequency_signed`). [rad s-1]
+        :func:`polarguide.sea.waves.encounter_frequency_signed`). [rad s-1]
     crest_x0 : array_like
         Crest position at t = 0, from the AP. [m]
     elevation : array_like, optional
@@ -1105,15 +1104,15 @@ def run_irregular(models, params, table_index, elevation, duration_s: float,
                   wave_number: ArrayLike | None = None, speed_m_s: ArrayLike | None = None,
                   speed_coupling: ArrayLike = True) -> ThreeDofResult:
     """A batch of 3-DOF irregular-sea runs with the call pattern of
-    :func:`polarguide.simulate.run_irregular` (the cube's 1.5-DOF batch).
+    :func:`polarguide.roll.simulate.run_irregular` (the cube's 1.5-DOF batch).
 
     Parameters
     ----------
     models : sequence of ThreeDofModel
         One per loading, all of one hull (:func:`build_model`, any GM: each case's GM enters
         through ``params``).
-    params : sequence of polarguide.simulate.RollParameters
-        One per case (:func:`polarguide.simulate.roll_parameters`): GM (as KG_eff), total roll
+    params : sequence of polarguide.roll.simulate.RollParameters
+        One per case (:func:`polarguide.roll.simulate.roll_parameters`): GM (as KG_eff), total roll
         inertia (dry + added), roll damping b1, b2, b3 and capsize angle.
     table_index : array_like of int
         Loading of each case (index into ``models``).
@@ -1208,7 +1207,7 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
     gm_m : float, optional
         GM instead of the loading's. [m]
@@ -1258,8 +1257,7 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         (None in calm water), ``gm_m``, ``capsize_angle_rad``, ``damping_source``, ``model``,
         ``smith``, ``speed_coupling``.
     """
-    from .. import waves
-
+    from polarguide.sea import waves
     mkw = {"speed_m_s": speed_m_s, **(model_kwargs or {})}
     kw = dict(dt=dt_s, duration=duration_s, roll_0=initial_roll_rad, skip=skip_s, ramp=ramp_s)
     te = None
@@ -1304,7 +1302,7 @@ def simulate_forced_heave(ship, loading_name: str, gm_m: float | None = None, *,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
     gm_m : float, optional
         GM instead of the loading's. [m]

@@ -23,10 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .constants import KNOT
-from .cubeio import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
-from .errors import GridFileError
+from polarguide import __version__
+from polarguide.constants import KNOT
+from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
+from polarguide.errors import GridFileError
 
 MODELS = ("1.5dof", "hp")
 """Roll models of a cube: "1.5dof" (roll on KN tables with heave and pitch balanced
@@ -45,7 +45,7 @@ DEFAULT_REALIZATIONS_MIN = 4
 
 DEFAULT_REALIZATIONS_MAX = 22
 """Most realisations of a cell: the fewest event-free ones whose 90 % upper bound falls below
-10 % (:func:`polarguide.zones.realizations_for_clear_safe`), so a cell can be shown safe. [-]"""
+10 % (:func:`polarguide.risk.zones.realizations_for_clear_safe`), so a cell can be shown safe. [-]"""
 
 
 @dataclass(frozen=True)
@@ -143,10 +143,10 @@ def load_grid(path_or_name, ship=None) -> Grid:
     Parameters
     ----------
     path_or_name : path-like or str
-    ship : polarguide.ship.Ship, optional
+    ship : polarguide.ship.model.Ship, optional
         When given, loading names are checked against it and ``[]`` expands to all loadings.
     """
-    from .ship import data_dir
+    from polarguide.ship.model import data_dir
 
     p = Path(path_or_name)
     if not p.exists():
@@ -207,9 +207,9 @@ def load_grid(path_or_name, ship=None) -> Grid:
                                 source=src, field=f"simulation.{key}", value=v)
         return int(v) if integer else float(v)
 
-    from . import exposure as X
-    from .seas import DEFAULT_SPREADING_S
-    from .zones import DEFAULT_EXPOSURE_H
+    from polarguide.risk import exposure as X
+    from polarguide.sea.shortcrested import DEFAULT_SPREADING_S
+    from polarguide.risk.zones import DEFAULT_EXPOSURE_H
 
     dt = num("dt_s", 0.25, 0.01)
     # exposure and warm-up: exposure_h sets the exposure (duration = warm-up + exposure); an
@@ -357,9 +357,9 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
         ``max_roll_rad`` (NaN where not simulated) and ``capsized`` of shape
         (n_loading, n_gm, n_speed, n_heading, n_max).
     """
-    from . import exposure
-    from .seas import WaveSystem
-    from .simulate import hp_drive, run_irregular, run_irregular_hp_members, sea_drive
+    from polarguide.risk import exposure
+    from polarguide.sea.shortcrested import WaveSystem
+    from polarguide.roll.simulate import hp_drive, run_irregular, run_irregular_hp_members, sea_drive
 
     cpu0 = time.process_time()
     models, params = spec["models"], spec["params"]
@@ -450,7 +450,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
 
 
 def _specs(ship, grid: Grid, parallel: bool):
-    from .simulate import loading_model, roll_parameters
+    from polarguide.roll.simulate import loading_model, roll_parameters
 
     models = [loading_model(ship, name) for name in grid.loadings]
     params = [[[roll_parameters(ship, m, gm, v * KNOT) for v in grid.speed_kn]
@@ -458,7 +458,7 @@ def _specs(ship, grid: Grid, parallel: bool):
     danger = [danger_angle(ship, name, grid) for name in grid.loadings]
     hp_models = None
     if grid.model == "hp":
-        from .roll.hproll import hproll_model
+        from polarguide.roll.hproll import hproll_model
 
         hp_models = [hproll_model(ship, name) for name in grid.loadings]
     specs = []
@@ -536,7 +536,7 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
     pathlib.Path or None
         The cube path, or None when stopped early.
     """
-    from .ship import load_ship
+    from polarguide.ship.model import load_ship
 
     ship = load_ship(ship_path_or_name)
     grid = load_grid(grid_path, ship)
@@ -628,9 +628,9 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
     """Statistics over realisations and the cube Dataset with CF attributes and provenance."""
     import xarray as xr
 
-    from . import exposure
-    from .simulate import peak_encounter_period
-    from .zones import Thresholds, zone_definition_text
+    from polarguide.risk import exposure
+    from polarguide.roll.simulate import peak_encounter_period
+    from polarguide.risk.zones import Thresholds, zone_definition_text
 
     n_ld, n_gm = len(models), grid.gm_m.size
     n_max = grid.schedule()[-1]
@@ -724,7 +724,7 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
 
 def provenance(ship, grid: Grid) -> dict:
     """Dataset attributes: CF/ACDD provenance plus what the dashboard and sheets need."""
-    from .ship import data_dir
+    from polarguide.ship.model import data_dir
 
     ship_key = ""
     try:
@@ -751,7 +751,7 @@ def provenance(ship, grid: Grid) -> dict:
 
 def cube_info(path_or_name) -> dict:
     """Summary of a cube: axes, statistics, provenance."""
-    from .cubeio import open_cube
+    from polarguide.cube.io import open_cube
 
     ds = open_cube(path_or_name)
     axes = {d: (ds[d].values.tolist() if ds[d].dtype.kind in "OUS" else

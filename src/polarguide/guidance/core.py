@@ -14,8 +14,8 @@ What it does
   Outside the cube's range otherwise nothing is extrapolated: every cell is *no data* and a
   warning says so.
 * **Zones** (:func:`node_zones`, used by the dashboard, "print this view" and the sheets): cubes
-  with exceedance probabilities by :func:`polarguide.zones.classify_probability` on their upper
-  confidence bounds, older cubes by :func:`polarguide.zones.classify` on the maximum roll.
+  with exceedance probabilities by :func:`polarguide.risk.zones.classify_probability` on their upper
+  confidence bounds, older cubes by :func:`polarguide.risk.zones.classify` on the maximum roll.
 * **Cells** of the polar: between neighbouring grid speeds and grid headings. A cell takes the
   **worst zone of its four corners** (conservative: a cell is safe only if every corner is safe;
   a corner without data makes the cell *no data* unless another corner is already danger or
@@ -52,11 +52,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import units
-from .constants import G, KNOT
-from .cubeio import DIMS, open_cube
-from .errors import CubeFileError
-from .zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds,
+from polarguide import units
+from polarguide.constants import G, KNOT
+from polarguide.cube.io import DIMS, open_cube
+from polarguide.errors import CubeFileError
+from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds,
                     classify, classify_probability, threshold_index)
 
 __all__ = [
@@ -100,7 +100,7 @@ def worst_zone(*zones):
     Parameters
     ----------
     *zones : array_like of int
-        Zone arrays of :mod:`polarguide.zones` (broadcast together).
+        Zone arrays of :mod:`polarguide.risk.zones` (broadcast together).
 
     Returns
     -------
@@ -116,9 +116,9 @@ def node_zones(max_roll_deg, p_capsize, thresholds: Thresholds = Thresholds(), *
     """THE zone of each grid node, for the dashboard, "print this view" and the sheets alike.
 
     Cubes with exceedance probabilities (``p_exceed_upper``) are classified by
-    :func:`polarguide.zones.classify_probability` on the upper bounds at the largest tabulated
-    threshold at or below the caution and danger angles (:func:`polarguide.zones.
-    threshold_index`, conservative); older cubes by :func:`polarguide.zones.classify` on their
+    :func:`polarguide.risk.zones.classify_probability` on the upper bounds at the largest tabulated
+    threshold at or below the caution and danger angles (:func:`polarguide.risk.zones.
+    threshold_index`, conservative); older cubes by :func:`polarguide.risk.zones.classify` on their
     maximum-roll statistic.
 
     Parameters
@@ -168,10 +168,9 @@ def cell_zones(node_z):
 
 def legend_entries(thresholds: Thresholds = Thresholds(), probability=False):
     """(zone, text) for the legends of the screen and the sheets: the words of
-    :func:`polarguide.zones.legend_entries` for maximum-roll cubes, the probability rule's
+    :func:`polarguide.risk.zones.legend_entries` for maximum-roll cubes, the probability rule's
     for cubes with exceedance probabilities."""
-    from . import zones
-
+    from polarguide.risk import zones
     if not probability:
         return zones.legend_entries(thresholds)
     t = thresholds
@@ -196,7 +195,7 @@ def cube_thresholds(attrs, caution_deg=None, danger_deg=None) -> Thresholds:
     attrs : dict
         Cube attributes (``exposure_s`` [s], ``confidence``, ``p_limit``; absent in old cubes).
     caution_deg, danger_deg : float, optional
-        Angles (default :mod:`polarguide.zones`'). [deg]
+        Angles (default :mod:`polarguide.risk.zones`'). [deg]
     """
     kw = {}
     if caution_deg is not None:
@@ -235,7 +234,7 @@ def loading_roll_limits(attrs, ship=None) -> dict:
             out = {}
         return out
     try:
-        from .ship import Ship, load_ship
+        from polarguide.ship.model import Ship, load_ship
 
         if ship is None:
             path = attrs.get("ship_path")
@@ -427,7 +426,7 @@ class PolarSlice:
     in_range : bool
         False when GM, Hs or Tp (or the loading) lies outside the cube, or the caution angle
         below the cube's lowest tabulated threshold: all cells are no data.
-    thresholds : polarguide.zones.Thresholds
+    thresholds : polarguide.risk.zones.Thresholds
     notes : list of Note
     p_upper : numpy.ndarray, shape (n_speed, n_heading, n_threshold), optional
         Upper confidence bounds of the exceedance probabilities (cubes that have them). [-]
@@ -549,7 +548,7 @@ class CubeGuide:
     Parameters
     ----------
     ds : xarray.Dataset
-        A cube as returned by :func:`polarguide.cubeio.open_cube`.
+        A cube as returned by :func:`polarguide.cube.io.open_cube`.
 
     Raises
     ------
@@ -826,7 +825,7 @@ def load_guide(path_or_name="demo") -> CubeGuide:
     polarguide.errors.CubeFileError
         Missing, corrupt or not a cube.
     """
-    from .cubeio import resolve_cube_path
+    from polarguide.cube.io import resolve_cube_path
 
     path = resolve_cube_path(path_or_name)
     try:
@@ -906,8 +905,7 @@ def wave_period(period_s, kind="tp", spectrum="jonswap", gamma=3.3) -> WavePerio
     ValueError
         Unknown kind.
     """
-    from . import waves
-
+    from polarguide.sea import waves
     if kind not in PERIOD_KINDS:
         raise ValueError(f"wave period kind must be one of {sorted(PERIOD_KINDS)}, got {kind!r}")
     x = float(period_s) if period_s is not None else float("nan")
@@ -932,7 +930,7 @@ def wave_period(period_s, kind="tp", spectrum="jonswap", gamma=3.3) -> WavePerio
 
 
 def encounter_period_s(tw_s, speed_kn, heading_deg):
-    """Exact deep-water encounter period of a regular wave, via :mod:`polarguide.waves`.
+    """Exact deep-water encounter period of a regular wave, via :mod:`polarguide.sea.waves`.
 
     Parameters
     ----------
@@ -948,7 +946,7 @@ def encounter_period_s(tw_s, speed_kn, heading_deg):
     numpy.ndarray
         Encounter period, inf when the ship rides with the wave. [s]
     """
-    from .waves import encounter_period
+    from polarguide.sea.waves import encounter_period
 
     return encounter_period(tw_s, units.kn_to_ms(speed_kn), np.deg2rad(heading_deg))
 
@@ -1451,7 +1449,7 @@ def check_ship(guide: CubeGuide, ship=None):
     Parameters
     ----------
     guide : CubeGuide
-    ship : polarguide.ship.Ship, str or path, optional
+    ship : polarguide.ship.model.Ship, str or path, optional
         The ship the bridge expects (a loaded Ship, a ship file or a shipped ship's name). When
         None, the cube's own ``ship_path`` attribute is checked if that file exists.
 
@@ -1459,7 +1457,7 @@ def check_ship(guide: CubeGuide, ship=None):
     -------
     list of Note
     """
-    from .ship import Ship, load_ship
+    from polarguide.ship.model import Ship, load_ship
 
     notes = []
     a = guide.attrs

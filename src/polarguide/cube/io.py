@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import CubeFileError
+from polarguide.errors import CubeFileError
 
 DIMS = ("loading", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg")
 
@@ -80,7 +80,7 @@ def write_atomic_netcdf(ds, path) -> Path:
 
 def resolve_cube_path(path_or_name) -> Path:
     """A cube file path, or the name of a cube shipped under ``data/cubes/`` (``demo``)."""
-    from .ship import data_dir
+    from polarguide.ship.model import data_dir
 
     p = Path(path_or_name)
     if p.exists():

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import nnls
 
-from .constants import G, NU_SEAWATER, RHO_SEAWATER
-from .errors import InputError, ValidityRangeWarning
+from polarguide.constants import G, NU_SEAWATER, RHO_SEAWATER
+from polarguide.errors import InputError, ValidityRangeWarning
 
 __all__ = [
     "IKEDA_VALIDITY", "check_ikeda_validity", "IkedaDamping", "ikeda_damping",
@@ -785,7 +785,7 @@ def ship_roll_damping(ship, *, mass_kg, kxx_m, draft_m, cb, cm, gm_m, kg_m, spee
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     mass_kg : float
         Displacement. [kg]
     kxx_m : float
@@ -801,7 +801,7 @@ def ship_roll_damping(ship, *, mass_kg, kxx_m, draft_m, cb, cm, gm_m, kg_m, spee
     phi_a_rad : float
         Amplitude at which ``zeta`` is quoted. [rad]
     a44_kgm2 : float, optional
-        Added roll inertia (e.g. from :mod:`polarguide.hydrodynamics`); the assumed
+        Added roll inertia (e.g. from :mod:`polarguide.hydro.bem`); the assumed
         :func:`added_roll_inertia` fraction otherwise. [kg m²]
     wave_b44_nms : float, optional
         Zero-speed roll radiation damping at the natural frequency (potential flow); replaces

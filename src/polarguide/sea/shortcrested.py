@@ -16,13 +16,13 @@ its own frequency and direction and no two share a phase relation. Each componen
 encounter-frequency bin nearest to its own signed encounter frequency
 ``omega - omega^2 U cos(mu) / g`` (mu = ship-relative direction of that component), and every
 series of the ship (effective wave, hull-averaged slope, elevation) then comes from one inverse
-FFT per series, as for the long-crested seas of :mod:`polarguide.waves`. Binning moves each
+FFT per series, as for the long-crested seas of :mod:`polarguide.sea.waves`. Binning moves each
 component's encounter frequency by at most half a bin, ``pi / (n_fft dt)``, so the record does not
 repeat within the run and the spectrum is kept to that resolution.
 
-The objects returned quack like :class:`polarguide.waves.SeaRealisation` for the functions
-:func:`polarguide.waves.effective_wave`, :func:`polarguide.waves.wave_slope_hull_averaged` and
-:func:`polarguide.waves.elevation`.
+The objects returned quack like :class:`polarguide.sea.waves.SeaRealisation` for the functions
+:func:`polarguide.sea.waves.effective_wave`, :func:`polarguide.sea.waves.wave_slope_hull_averaged` and
+:func:`polarguide.sea.waves.elevation`.
 """
 
 from __future__ import annotations
@@ -34,9 +34,9 @@ from functools import cached_property
 import numpy as np
 from scipy import special
 
-from . import waves
-from .constants import G
-from .errors import InputError
+from polarguide.sea import waves
+from polarguide.constants import G
+from polarguide.errors import InputError
 
 DEFAULT_SPREADING_S = 10.0
 """Default cos-2s spreading parameter: about 10 for a wind sea, 25-75 for swell (Mitsuyasu's
@@ -178,7 +178,7 @@ class ComponentSea(waves.EncounterGrid):
     n_t, n_fft : int
     speed_m_s : numpy.ndarray, (n_case,)
     series_dtype : {"float64", "float32"}
-        Precision of the series synthesised from it (:func:`polarguide.waves._synthesise`).
+        Precision of the series synthesised from it (:func:`polarguide.sea.waves._synthesise`).
     """
 
     case: np.ndarray

@@ -5,11 +5,11 @@ One concept: the frequency-dependent added mass ``A_ij(omega)`` and radiation da
 linear potential flow (capytaine, a Nemoh-derived BEM; deep water, zero speed). They replace the
 roll models' assumed added roll inertia, the half-circle-strip heave and pitch added masses and the
 assumed heave/pitch damping, and the roll radiation damping replaces Ikeda's wave component
-(:mod:`polarguide.damping`).
+(:mod:`polarguide.hydro.damping`).
 
 Mesh
 ----
-The panel mesh is built from the ship's own stations (:class:`polarguide.hull.Hull`): every
+The panel mesh is built from the ship's own stations (:class:`polarguide.ship.hull.Hull`): every
 section contour is clipped at its rest water level, resampled at ``n_girth`` equal girth steps
 from the keel (centre plane) to the waterline, and neighbouring sections are joined by
 quadrilaterals; an immersed transom (or bulb nose) is closed by a flat end cap. The hull is
@@ -27,7 +27,7 @@ once (offline) and cached beside the ship file as ``hydro_<loading-slug>.nc`` wi
 the sha256 of the hull stations, the loading values, the water density, the mesh parameters and
 the frequencies (``input_sha256``), capytaine's version and the mesh size. A cache whose hash
 differs from the ship's is stale and is recomputed by :func:`ensure_coefficients` (or
-``python -m polarguide.hydrodynamics SHIP``). The roll models read the cache only
+``python -m polarguide.hydro.bem SHIP``). The roll models read the cache only
 (:func:`cached_coefficients`): without a valid cache they keep the assumed values and say so in
 their damping source, so that a model never starts a BEM run by itself.
 
@@ -48,8 +48,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .constants import G
-from .errors import InputError
+from polarguide.constants import G
+from polarguide.errors import InputError
 
 #: Degrees of freedom computed, in capytaine's names, and their short names here.
 DOFS = ("Sway", "Heave", "Roll", "Pitch")
@@ -118,7 +118,7 @@ def hull_surface(hull, levels_m=None, *, n_girth: int = DEFAULT_N_GIRTH,
 
     Parameters
     ----------
-    hull : polarguide.hull.Hull
+    hull : polarguide.ship.hull.Hull
     levels_m : array_like, optional
         Water level above the keel at every hull station (the wetted surface up to it, open at
         the waterline); None for the whole hull closed by the deck. [m]
@@ -287,7 +287,7 @@ class RestState:
 
 def rest_state(ship, loading_name: str) -> RestState:
     """Rest state of a loading (balanced draft and trim, LCG = LCB). [SI]"""
-    from .hydrostatics import hull_reference_x, resolve_loading
+    from polarguide.ship.hydrostatics import hull_reference_x, resolve_loading
 
     st = resolve_loading(ship, loading_name)
     up = st.upright
@@ -546,7 +546,7 @@ def _read_cache(ship, loading_name, path):
         return None
     if not _valid(ds, digest):
         warnings.warn(f"{path}: radiation coefficients of other offsets or loading values; "
-                      "not used (recompute: python -m polarguide.hydrodynamics SHIP)",
+                      "not used (recompute: python -m polarguide.hydro.bem SHIP)",
                       StaleCoefficientsWarning, stacklevel=3)
         return None
     return RadiationCoefficients(ds)
@@ -698,7 +698,7 @@ def ship_roll_radiation(ship, loading_name: str, mass_kg: float, kxx_m: float, g
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
     mass_kg : float
         Displacement. [kg]
@@ -716,13 +716,13 @@ def ship_roll_radiation(ship, loading_name: str, mass_kg: float, kxx_m: float, g
 
 
 def main(argv=None) -> int:
-    """``python -m polarguide.hydrodynamics SHIP [--loading NAME ...] [--jobs N]``: compute (or
+    """``python -m polarguide.hydro.bem SHIP [--loading NAME ...] [--jobs N]``: compute (or
     confirm) the cached coefficients of a ship's loadings."""
     import argparse
 
-    from .ship import load_ship
+    from polarguide.ship.model import load_ship
 
-    ap = argparse.ArgumentParser(prog="python -m polarguide.hydrodynamics",
+    ap = argparse.ArgumentParser(prog="python -m polarguide.hydro.bem",
                                  description=main.__doc__)
     ap.add_argument("ship")
     ap.add_argument("--loading", action="append")

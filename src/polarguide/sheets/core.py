@@ -21,11 +21,11 @@ MSC.1/Circ.1228), which is ``180 - mu`` for the cube's wave heading ``mu``. The 
 and the left half is its mirror image. Radius: ship speed through the water [kn]. Each cell is
 a cell between neighbouring computed speeds and headings, with the worst zone of its four
 computed corners: the cell rule of the dashboard and of "print this view"
-(:func:`polarguide.guidance.node_zones` and :func:`polarguide.guidance.cell_zones`, so paper
+(:func:`polarguide.guidance.core.node_zones` and :func:`polarguide.guidance.core.cell_zones`, so paper
 equals screen). The sheets never interpolate in GM, Hs or Tp: the GMs and sea states printed
 are exactly those computed.
 
-Zones, thresholds, colours and hatches come from :mod:`polarguide.zones` (the dashboard uses the
+Zones, thresholds, colours and hatches come from :mod:`polarguide.risk.zones` (the dashboard uses the
 same module). Colour is never the only cue: every zone has its hatch pattern; ``monochrome=True``
 uses the ``print-mono`` palette (greys plus hatches) for black-and-white printers.
 
@@ -53,10 +53,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, zones
-from .cubeio import open_cube
-from .errors import InputError
-from .units import screen_angles_from_wave_heading
+from polarguide import __version__
+
+from polarguide.risk import zones
+from polarguide.cube.io import open_cube
+from polarguide.errors import InputError
+from polarguide.units import screen_angles_from_wave_heading
 
 __all__ = [
     "ANGLE_LABELS",
@@ -218,7 +220,7 @@ def select(cube, loadings=None, gms=None, hs=None, tp=None, sea_states=None) -> 
     Parameters
     ----------
     cube : xarray.Dataset
-        An opened cube (:func:`polarguide.cubeio.open_cube`).
+        An opened cube (:func:`polarguide.cube.io.open_cube`).
     loadings : str or sequence of str, optional
         Loading names; None: all.
     gms : float or sequence of float, optional
@@ -341,7 +343,7 @@ _GUIDES: dict = {}
 
 def _guide(ds):
     """The dashboard's reader of this cube (kept while the dataset lives)."""
-    from .guidance import CubeGuide
+    from polarguide.guidance.core import CubeGuide
 
     key = id(ds)
     hit = _GUIDES.get(key)
@@ -362,7 +364,7 @@ def sheet_cell_zones(ds, loading, gm, hs, tp, thresholds):
     loading : str
     gm, hs, tp : float
         Computed GM [m], Hs [m] and Tp [s] of the cube.
-    thresholds : polarguide.zones.Thresholds
+    thresholds : polarguide.risk.zones.Thresholds
 
     Returns
     -------
@@ -462,7 +464,7 @@ def polar_cells(speed_kn, heading_deg, zone):
         Cube wave headings in 0..180, increasing (0 = following, 180 = head seas). [deg]
     zone : array_like of int
         Zone per cell between neighbouring speeds and headings, shape
-        (n_speed - 1, n_heading - 1), from :func:`polarguide.guidance.cell_zones`; or, shape
+        (n_speed - 1, n_heading - 1), from :func:`polarguide.guidance.core.cell_zones`; or, shape
         (n_speed, n_heading), one zone per computed point drawn around it (older use).
 
     Returns
@@ -524,7 +526,7 @@ HATCH_DENSITY = 2
 
 
 def _hatch(z):
-    """Matplotlib hatch of a zone for print: :data:`polarguide.zones.MPL_HATCH`, denser."""
+    """Matplotlib hatch of a zone for print: :data:`polarguide.risk.zones.MPL_HATCH`, denser."""
     return (zones.MPL_HATCH[z] * HATCH_DENSITY) or None
 
 
@@ -564,7 +566,7 @@ def draw_polar(ax, speed_kn, heading_deg, zone, *, monochrome=False, fontsize=5.
     heading_deg : array_like
         Cube wave headings, 0..180 (0 = following, 180 = head seas). [deg]
     zone : array_like of int
-        Zones per (speed, heading) (:func:`polarguide.zones.classify`).
+        Zones per (speed, heading) (:func:`polarguide.risk.zones.classify`).
     monochrome : bool
         Greys and hatches for black-and-white printers (``print-mono`` palette).
     fontsize : float
@@ -662,13 +664,13 @@ def _hline(fig, y, color):
 
 
 def _legend_entries(thresholds, probability):
-    from .guidance import legend_entries
+    from polarguide.guidance.core import legend_entries
 
     return legend_entries(thresholds, probability)
 
 
 def zone_rule_text(thresholds, probability):
-    """The zone rule in words: the probability rule of :mod:`polarguide.zones` for cubes with
+    """The zone rule in words: the probability rule of :mod:`polarguide.risk.zones` for cubes with
     exceedance probabilities, else the maximum-roll thresholds (as on the dashboard)."""
     if probability:
         return "Zone rule: " + zones.zone_definition_text(thresholds) + "."
@@ -682,7 +684,7 @@ def _legend(fig, thresholds, monochrome, y_top, probability=False):
 
     pal = _palette(monochrome)
     handles, labels = [], []
-    from .guidance import legend_entries
+    from polarguide.guidance.core import legend_entries
 
     for z, text in legend_entries(thresholds, probability):
         p = Patch(facecolor=pal.zone[z], edgecolor=pal.grid, linewidth=0.4,
@@ -954,7 +956,7 @@ def _loading_thresholds(ds, loading, thresholds, info=None):
     limit, and (unless the danger angle was given) the loading's roll limit as danger angle."""
     from dataclasses import replace
 
-    from .guidance import cube_thresholds, thresholds_for_loading
+    from polarguide.guidance.core import cube_thresholds, thresholds_for_loading
 
     c = cube_thresholds(ds.attrs, thresholds.caution_deg, thresholds.danger_deg)
     t = replace(thresholds, exposure_h=c.exposure_h, confidence=c.confidence, p_limit=c.p_limit)
@@ -996,7 +998,7 @@ def _info(ds, path, date, monochrome):
 
 def _check_thresholds(thresholds):
     if not isinstance(thresholds, zones.Thresholds):
-        raise SheetsInputError("thresholds must be a polarguide.zones.Thresholds",
+        raise SheetsInputError("thresholds must be a polarguide.risk.zones.Thresholds",
                                field="thresholds", value=thresholds)
     return thresholds
 
@@ -1059,7 +1061,7 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
     ----------
     cube : str, os.PathLike or xarray.Dataset
         Cube file, name of a shipped cube (``demo``), or a Dataset from
-        :func:`polarguide.cubeio.open_cube` (its file is hashed for the provenance).
+        :func:`polarguide.cube.io.open_cube` (its file is hashed for the provenance).
     out_path : str or os.PathLike
         The PDF to write (under a temporary name first, then renamed).
     loadings : str or sequence of str, optional
@@ -1073,7 +1075,7 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
         None: all of the cube's.
     monochrome : bool
         Greys and hatches for a black-and-white printer.
-    thresholds : polarguide.zones.Thresholds
+    thresholds : polarguide.risk.zones.Thresholds
         Zone thresholds (the dashboard's defaults unless given). [deg]
     date : str, datetime.date or None
         Date printed on the pages (ISO ``YYYY-MM-DD``); None: the cube's creation date. The
@@ -1366,7 +1368,7 @@ def run_cli(args: argparse.Namespace) -> int:
 
 
 def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m polarguide.sheets``): exit 0, 2 on bad input."""
+    """Stand-alone entry point (``python -m polarguide.sheets.core``): exit 0, 2 on bad input."""
     parser = argparse.ArgumentParser(prog="polarguide")
     add_subparser(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(["sheets", *(sys.argv[1:] if argv is None else argv)])
@@ -1387,12 +1389,12 @@ def view_pdf(pslice, *, ship_name: str, lines=(), thresholds=None, monochrome=Fa
 
     Parameters
     ----------
-    pslice : polarguide.guidance.PolarSlice
+    pslice : polarguide.guidance.core.PolarSlice
         The interpolated polar (zones at the cube's speeds and headings).
     ship_name : str
     lines : sequence of str
         Text printed under the polar (recommendation, warnings).
-    thresholds : polarguide.zones.Thresholds, optional
+    thresholds : polarguide.risk.zones.Thresholds, optional
         Defaults to the slice's.
     monochrome : bool
     stamp : str

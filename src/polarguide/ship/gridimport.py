@@ -21,7 +21,7 @@ KCS files in ``../shared/ships/kcs``). The import
 4. continues the topsides vertically from the top of the grid to the deck (``--deck-z``) at every
    station whose contour ends off the centre plane;
 5. writes ``NAME_offsets.csv`` and ``NAME.toml`` atomically (temporary files, validated with
-   :func:`polarguide.load_ship` / :func:`polarguide.ship.read_offsets`, then ``os.replace``).
+   :func:`polarguide.load_ship` / :func:`polarguide.ship.model.read_offsets`, then ``os.replace``).
 
 Bad input raises :class:`polarguide.errors.InputError` naming the file, the line or field and the
 value.
@@ -41,8 +41,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, ShipFileError
-from .ship import STATION_OVERHANG_FRACTION, SCHEMA_VERSION, load_ship, read_offsets
+from polarguide.errors import InputError, ShipFileError
+from polarguide.ship.model import STATION_OVERHANG_FRACTION, SCHEMA_VERSION, load_ship, read_offsets
 
 __all__ = ["read_tecplot_points", "import_grid", "cut_sections", "station_positions",
            "add_arguments", "add_subparser", "run_cli", "main", "KNOWN_BLOCK_SIZES"]
@@ -755,7 +755,7 @@ def report_written(path, as_json: bool) -> int:
 
 
 def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m polarguide.gridimport``): exit code 0, 2 on bad input."""
+    """Stand-alone entry point (``python -m polarguide.ship.gridimport``): exit code 0, 2 on bad input."""
     parser = add_arguments(argparse.ArgumentParser(
         prog="polarguide ship import-grid",
         description="Turn a structured hull surface grid into a ship TOML and offsets CSV."))

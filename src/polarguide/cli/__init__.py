@@ -14,8 +14,8 @@ import warnings
 
 import numpy as np
 
-from . import __version__
-from .errors import InputError
+from polarguide import __version__
+from polarguide.errors import InputError
 
 EXIT_INPUT = 2
 
@@ -45,7 +45,7 @@ def _check_gm_flag(gm):
     if not math.isfinite(gm):
         raise InputError(f"must be a finite number, got {gm}", field="--gm", value=gm)
     if gm <= 0:
-        from .errors import StabilityWarning
+        from polarguide.errors import StabilityWarning
         warnings.warn(f"--gm {gm}: GM <= 0, the ship is unstable upright", StabilityWarning,
                       stacklevel=2)
 
@@ -77,8 +77,8 @@ def print_json(obj):
 
 # ----------------------------------------------------------------------------------------------
 def cmd_hydrostatics(args):
-    from . import hydrostatics as H
-    from .ship import load_ship
+    from polarguide.ship import hydrostatics as H
+    from polarguide.ship.model import load_ship
 
     ship = load_ship(args.ship)
     _check_gm_flag(args.gm)
@@ -159,8 +159,8 @@ def cmd_hydrostatics(args):
 
 
 def cmd_simulate(args):
-    from . import simulate as S
-    from .ship import load_ship
+    from polarguide.roll import simulate as S
+    from polarguide.ship.model import load_ship
 
     ship = load_ship(args.ship)
     _check_gm_flag(args.gm)
@@ -196,7 +196,7 @@ def cmd_simulate(args):
             raise InputError("expected AMP_M,OMEGA_RAD_S", field="--forced-heave",
                              value=args.forced_heave)
         amp, omega = vals
-        from .roll import threedof
+        from polarguide.roll import threedof
 
         out = threedof.simulate_forced_heave(
             ship, args.loading, args.gm, amplitude_m=_positive(amp, "--forced-heave amplitude"),
@@ -221,10 +221,10 @@ def cmd_simulate(args):
 
 def _irregular(ship, args, duration):
     """Exposure statistics of an irregular (short-crested, optionally two-system) sea."""
-    from . import exposure
-    from . import simulate as S
-    from .seas import WaveSystem
-    from .zones import DEFAULT_CONFIDENCE, DEFAULT_EXPOSURE_H
+    from polarguide.risk import exposure
+    from polarguide.roll import simulate as S
+    from polarguide.sea.shortcrested import WaveSystem
+    from polarguide.risk.zones import DEFAULT_CONFIDENCE, DEFAULT_EXPOSURE_H
 
     if args.long_crested and args.spreading_s is not None:
         raise InputError("give --spreading-s or --long-crested, not both", field="--spreading-s",
@@ -245,7 +245,7 @@ def _irregular(ship, args, duration):
     systems = [WaveSystem(_positive(args.hs, "--hs"), _positive(args.tp, "--tp"),
                           args.heading_deg, spreading_s=spreading)]
     if swell[0] is not None:
-        from .seas import DEFAULT_SWELL_SPREADING_S
+        from polarguide.sea.shortcrested import DEFAULT_SWELL_SPREADING_S
 
         systems.append(WaveSystem(_positive(args.swell_hs, "--swell-hs"),
                                   _positive(args.swell_tp, "--swell-tp"),
@@ -280,7 +280,7 @@ def _irregular(ship, args, duration):
     out["time_to_capsize_s"] = min(caps) if caps else None
     out["statistic"] = ("max_roll_deg: most probable maximum within the exposure; "
                         + out["statistic"])
-    from .constants import KNOT
+    from polarguide.constants import KNOT
 
     out["encounter_period_s"] = float(S.peak_encounter_period(
         args.tp, args.speed_kn * KNOT, math.radians(abs(args.heading_deg))))
@@ -290,17 +290,16 @@ def _irregular(ship, args, duration):
 
 
 def _regular(ship, args, duration):
-    from . import simulate as S
-
+    from polarguide.roll import simulate as S
     phi0 = {} if args.initial_roll_deg is None else {"initial_roll_deg": args.initial_roll_deg}
     if args.model == "1.5dof":
         return S.simulate_regular(ship, args.loading, args.gm, args.wave_height, args.speed_kn,
                                   args.heading_deg, wave_period_s=args.wave_period,
                                   duration_s=duration, **phi0)
     if args.model == "3dof":
-        from .roll import threedof
+        from polarguide.roll import threedof
 
-        from .constants import KNOT
+        from polarguide.constants import KNOT
 
         return _degrees(threedof.simulate_3dof(
             ship, args.loading, args.gm, wave_height_m=args.wave_height,
@@ -365,7 +364,7 @@ def _write_series(path, series, meta):
 
 
 def cmd_cube_build(args):
-    from .cube import build_cube
+    from polarguide.cube.build import build_cube
 
     out = build_cube(args.ship, args.grid, args.out, scheduler=args.scheduler,
                      workers=args.workers, progress=not args.quiet, in_process=args.in_process)
@@ -374,7 +373,7 @@ def cmd_cube_build(args):
 
 
 def cmd_cube_info(args):
-    from .cube import cube_info
+    from polarguide.cube.build import cube_info
 
     info = cube_info(args.cube)
     if args.json:
@@ -393,8 +392,7 @@ def cmd_cube_info(args):
 
 
 def cmd_import_grid(args):
-    from . import gridimport
-
+    from polarguide.ship import gridimport
     return gridimport.run_cli(args)
 
 
@@ -476,8 +474,12 @@ def build_parser() -> argparse.ArgumentParser:
     ci.add_argument("--json", action="store_true")
     ci.set_defaults(func=cmd_cube_info)
 
-    from . import cli_check, gridimport, sheets
-    from .dashboard import server
+    from polarguide.cli import check as cli_check
+
+    from polarguide.ship import gridimport
+
+    from polarguide.sheets import core as sheets
+    from polarguide.dashboard import server
 
     server.add_subparser(sub)
     sheets.add_subparser(sub)
@@ -485,8 +487,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("ship", help="ship file tools")
     ssub = s.add_subparsers(dest="ship_command", metavar="SHIPCOMMAND")
     gridimport.add_subparser(ssub)
-    from . import meshimport
-    from .monitor import cli as monitor_cli
+    from polarguide.ship import meshimport
+    from polarguide.cli import monitor as monitor_cli
 
     meshimport.add_subparser(ssub)
     monitor_cli.add_subparser(sub)

@@ -8,7 +8,7 @@ component's encounter frequency:
     [-we^2 (M + A(we)) + i we B(we) + C] X = F(k, mu),   X = (z, theta)
 
 * ``M``: mass and pitch inertia about G; ``A, B``: heave and pitch added mass and radiation
-  damping of the loading's BEM coefficients (:mod:`polarguide.hydrodynamics`), each component at
+  damping of the loading's BEM coefficients (:mod:`polarguide.hydro.bem`), each component at
   its own |we| (clipped to the computed range), couplings A35, B35 left out as in the 3-DOF;
 * ``C``: hydrostatic stiffness about G from the waterplane strips of the 3-DOF model
   (``C33 = rho g sum w b``, ``C35 = rho g sum w b (x - x_G)``,
@@ -46,7 +46,7 @@ wave is lost, and with it, at H 8 m in head seas, 4-5 % of the mean GZ in waves 
 of its variation (measured against the full strip sums; the band of parametric roll then sat
 0.3-0.4 s too high in Te against xdyn). Every operation is linear, so each component's complex
 (c0..c3) per unit wave is summed into the FFT bins of the sea
-(:func:`polarguide.waves._synthesise`): four series per sea and loading.
+(:func:`polarguide.sea.waves._synthesise`): four series per sea and loading.
 """
 
 from __future__ import annotations
@@ -57,10 +57,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._wave_kernels import (bilinear_complex, heave_pitch_response, interp_columns,
+from polarguide.sea._kernels import (bilinear_complex, heave_pitch_response, interp_columns,
                             numpy_complex_product_is_fused)
-from .constants import G
-from .errors import InputError
+from polarguide.constants import G
+from polarguide.errors import InputError
 
 #: Wave-number step of the tabulated Smith factors. [rad m-1]
 SMITH_K_STEP = 0.002
@@ -193,7 +193,7 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
     ----------
     model3 : polarguide.roll.threedof.ThreeDofModel
         The loading's 3-DOF model (rest state, sectional table, masses).
-    rc : polarguide.hydrodynamics.RadiationCoefficients
+    rc : polarguide.hydro.bem.RadiationCoefficients
         The loading's BEM coefficients.
     lpp_m : float
         Length between perpendiculars (the period of the effective-wave shape). [m]
@@ -202,7 +202,7 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
     -------
     HeavePitch
     """
-    from .roll.threedof import rest_levels, sections_at
+    from polarguide.roll.threedof import rest_levels, sections_at
 
     t = model3.tables
     x, w, b = t.x_m, t.weights_m, np.asarray(model3.waterline_breadth_m, float)
@@ -241,7 +241,7 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
                       source=(f"BEM ({rc.attrs.get('source', 'capytaine')}), Smith FK"
                               if rc is not None else "ASSUMED heave/pitch added mass and "
                               "damping (no valid BEM cache beside the ship file; "
-                              "python -m polarguide.hydrodynamics SHIP), Smith FK"))
+                              "python -m polarguide.hydro.bem SHIP), Smith FK"))
     q = np.arange(-Q_MAX, Q_MAX + Q_STEP / 2, Q_STEP)
     ky = np.arange(0.0, KY_MAX + KY_STEP / 2, KY_STEP)
     qq, yy = np.meshgrid(q, ky, indexing="ij")
@@ -335,15 +335,14 @@ def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
     Parameters
     ----------
     hp : HeavePitch
-    sea : polarguide.seas.ComponentSea or polarguide.waves.SeaRealisation
+    sea : polarguide.sea.shortcrested.ComponentSea or polarguide.sea.waves.SeaRealisation
 
     Returns
     -------
     numpy.ndarray, (n_case, n_t, 4)
         c0 [m], c1 [-], c2 [m], c3 [m] at the sea's samples, C-contiguous.
     """
-    from . import waves
-
+    from polarguide.sea import waves
     we, _, keep = sea._bins
     _, _, ph, k, s, mu = sea._active
     speed = sea.component_case_values(sea.speed_m_s)

@@ -5,7 +5,7 @@ starting heel and phase do not leak into the statistic, methods-reference 12a.2)
 realisation's outcome is its largest |roll| within the exposure and whether it capsized (a
 capsize at any time counts, and exceeds every angle). Over n realisations with k exceedances of
 an angle, p = k / n estimates the probability of exceeding it within the exposure, and the
-one-sided Clopper-Pearson bounds (:func:`polarguide.zones.clopper_pearson_upper`) bound it at a
+one-sided Clopper-Pearson bounds (:func:`polarguide.risk.zones.clopper_pearson_upper`) bound it at a
 stated confidence without any assumption on the roll process beyond independent realisations.
 
 The most probable maximum is the mode of the distribution of the exposure maximum. For maxima
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .zones import (DEFAULT_CONFIDENCE, DEFAULT_P_LIMIT, clopper_pearson_lower,
+from polarguide.risk.zones import (DEFAULT_CONFIDENCE, DEFAULT_P_LIMIT, clopper_pearson_lower,
                     clopper_pearson_upper)
 
 WARMUP_S = 1800.0

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from ..errors import InputError
+from polarguide.errors import InputError
 
 
 def add_subparser(subparsers) -> argparse.ArgumentParser:
@@ -35,8 +35,8 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
 
 
 def run_cli(args) -> int:
-    from ..ship import load_ship
-    from .engine import run_monitor
+    from polarguide.ship.model import load_ship
+    from polarguide.monitor.engine import run_monitor
 
     if (args.ship is None) != (args.loading is None):
         raise InputError("--ship and --loading go together", field="--ship/--loading",

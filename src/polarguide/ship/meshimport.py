@@ -12,7 +12,7 @@
    becomes the baseline, the mesh's y = 0 the centre plane (a mesh of both sides that is not
    centred on y = 0 is centred), and ``x = 0`` is put at ``--x-ap`` (default: the aft end of the
    mesh);
-3. cuts the triangles at stations (:func:`polarguide.gridimport.station_positions`: denser
+3. cuts the triangles at stations (:func:`polarguide.ship.gridimport.station_positions`: denser
    towards the ends) and takes the outer envelope of each cut (as ``import-grid`` does):
    horizontal faces (deck, flat bottom) drop out, both sides merge into one half-section from
    the keel to the top;
@@ -30,9 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import gridimport as GI
-from .errors import InputError
-from .ship import STATION_OVERHANG_FRACTION
+from polarguide.ship import gridimport as GI
+from polarguide.errors import InputError
+from polarguide.ship.model import STATION_OVERHANG_FRACTION
 
 __all__ = ["UNITS", "parse_axes", "read_mesh", "mesh_triangles", "cut_mesh_sections",
            "import_mesh", "add_subparser", "run_cli", "main"]
@@ -112,7 +112,7 @@ def mesh_triangles(vertices, faces, *, axes="x,y,z", units="m", scale=1.0):
 def cut_mesh_sections(tris, stations_x, deck_z_m, tol_m=1e-4, simplify_m=1e-3, top_tol_m=1e-3):
     """Half-section contours of a triangle mesh in ship axes at the given stations.
 
-    As :func:`polarguide.gridimport.cut_sections`, for triangles instead of grid blocks.
+    As :func:`polarguide.ship.gridimport.cut_sections`, for triangles instead of grid blocks.
     """
     zmin, zmax = float(tris[..., 2].min()), float(tris[..., 2].max())
     gap_tol = 2.0 * max(tol_m, 1e-3 * (zmax - zmin))
@@ -173,7 +173,7 @@ def import_mesh(path, *, name: str, out_dir, units: str = "m", scale: float = 1.
     n_stations : int
         Stations cut (the nearest ones are moved onto the AP, midship and FP).
     service_speed_kn, draft_m, kg_m, kxx_m, trim_m, loading_name, overwrite, simplify_m
-        As :func:`polarguide.gridimport.import_grid`.
+        As :func:`polarguide.ship.gridimport.import_grid`.
 
     Returns
     -------
@@ -313,7 +313,7 @@ def run_cli(args) -> int:
 
 
 def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m polarguide.meshimport``)."""
+    """Stand-alone entry point (``python -m polarguide.ship.meshimport``)."""
     parser = add_arguments(argparse.ArgumentParser(prog="polarguide ship import-mesh"))
     args = parser.parse_args(argv)
     try:

@@ -1,7 +1,7 @@
 """Hydrostatics of a hull on a flat sea and on a longitudinal regular wave.
 
 Everything is computed from the section polygons by the compiled kernel in
-:mod:`polarguide._section_kernel`, vectorised over cases (heel x wave height x crest position x
+:mod:`polarguide.ship._section_kernel`, vectorised over cases (heel x wave height x crest position x
 ...): immersed volume, centre of buoyancy, waterplane, KB, BM, KM, GM; the free-trim equilibrium
 (sinkage and trim that carry a displacement with its LCG at a fixed heel); KN and GZ curves; the
 same on a wave profile with Froude-Krylov hydrostatic pressure (no Smith effect).
@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _section_kernel as K
-from .errors import InputError
-from .hull import Hull
+from polarguide.ship import _section_kernel as K
+from polarguide.errors import InputError
+from polarguide.ship.hull import Hull
 
 _NEWTON_MAX_ITER = 40
 _VOLUME_RTOL = 1e-10
@@ -339,7 +339,7 @@ def resolve_loading(ship, loading_name: str, gm_m: float | None = None) -> Loadi
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
         Name of the loading in the ship file.
     gm_m : float, optional
@@ -545,7 +545,7 @@ def gz_wave_table(ship, loading_name: str, heel_deg, wave_height_m, crest,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading_name : str
     heel_deg : array_like
         Heels. [deg]

@@ -1,6 +1,6 @@
 """Command line of ``polarguide check``: argument parsing and printing, on the CLI side.
 
-:mod:`polarguide.criteria` holds the regulatory checks and knows nothing of the command line
+:mod:`polarguide.rules.criteria` holds the regulatory checks and knows nothing of the command line
 (no regulatory or physics module imports :mod:`polarguide.cli`).
 """
 
@@ -9,8 +9,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from . import criteria as C
-from .errors import InputError
+from polarguide.rules import criteria as C
+from polarguide.errors import InputError
 
 
 def run_check(args) -> int:
@@ -18,7 +18,7 @@ def run_check(args) -> int:
 
     Bad input raises :class:`~polarguide.errors.InputError` (the CLI prints it and exits 2).
     """
-    from .ship import load_ship
+    from polarguide.ship.model import load_ship
 
     gm = getattr(args, "gm", None)
     if gm is not None and not math.isfinite(gm):
@@ -26,7 +26,7 @@ def run_check(args) -> int:
     ship = load_ship(args.ship)
     res = C.check(ship, args.loading, gm_m=gm, c2=not getattr(args, "no_c2", False))
     if args.json:
-        from .cli import print_json
+        from polarguide.cli import print_json
 
         print_json(res.to_dict())
     else:

@@ -36,9 +36,9 @@ import numpy as np
 from scipy import fft as _fft
 from scipy.special import gamma as _gamma_fn
 
-from ._wave_kernels import bin_spectrum as _bin_spectrum
-from .constants import G
-from .errors import InputError
+from polarguide.sea._kernels import bin_spectrum as _bin_spectrum
+from polarguide.constants import G
+from polarguide.errors import InputError
 
 __all__ = [
     "wave_number", "wave_length", "wave_period", "wave_omega",
@@ -533,7 +533,7 @@ class EncounterGrid:
     ``n_fft`` attributes of the subclass)."""
 
     #: Precision of the series synthesised from the sea, "float64" or "float32"
-    #: (:func:`_synthesise`; a component sea carries its own, :class:`polarguide.seas.ComponentSea`).
+    #: (:func:`_synthesise`; a component sea carries its own, :class:`polarguide.sea.shortcrested.ComponentSea`).
     series_dtype = "float64"
 
     @property
@@ -875,7 +875,7 @@ def _synthesise(real, values):
     heave-pitch path): the bin sums are float64 either way, then one single-precision FFT.
     """
     _, cell, *_ = real._active
-    # (..., n_bins); component seas (polarguide.seas) say their own
+    # (..., n_bins); component seas (polarguide.sea.shortcrested) say their own
     shape = getattr(real, "cell_shape", None) or real.amplitude.shape[:-1]
     single = real.series_dtype == "float32"
     values = np.asarray(values)

@@ -2,10 +2,10 @@
 
 The cube holds one wave system per sea state. Accident reports of container losses name a long
 swell under a modest wind sea, so the bridge can enter a second system and ask for an
-assessment *now*: :func:`assess_now` runs :func:`polarguide.simulate.simulate_statistics` (the
+assessment *now*: :func:`assess_now` runs :func:`polarguide.roll.simulate.simulate_statistics` (the
 cube's own roll model, named by its ``model`` attribute, its exposure, its spreading and its
 confidence bounds) at the current course and speed and at the recommended alternatives, and
-classifies each point with the cube's zone rule (:func:`polarguide.zones.classify_probability` on the upper confidence bounds).
+classifies each point with the cube's zone rule (:func:`polarguide.risk.zones.classify_probability` on the upper confidence bounds).
 
 Every result says that it is a live simulation, how many realisations of how long, when it was
 made and for which inputs; the dashboard marks it out of date as soon as any input changes.
@@ -19,16 +19,16 @@ import math
 import time
 from dataclasses import dataclass, field
 
-from . import units
-from .errors import InputError
-from .zones import NO_DATA, ZONE_NAMES, Thresholds, classify_probability
+from polarguide import units
+from polarguide.errors import InputError
+from polarguide.risk.zones import NO_DATA, ZONE_NAMES, Thresholds, classify_probability
 
 __all__ = ["LivePoint", "LiveResult", "assess_now", "signed_wave_heading_deg",
            "DEFAULT_REALIZATIONS", "DEFAULT_BUDGET_S", "cube_spreading_s"]
 
 DEFAULT_REALIZATIONS = 22
 """Realisations per point: the fewest with which a point without any exceedance can be shown
-safe at 90 % confidence and a 10 % limit (:func:`polarguide.zones.realizations_for_clear_safe`),
+safe at 90 % confidence and a 10 % limit (:func:`polarguide.risk.zones.realizations_for_clear_safe`),
 the cube's largest adaptive effort. [-]"""
 
 DEFAULT_BUDGET_S = 90.0
@@ -39,7 +39,7 @@ not assessed. [s]"""
 def signed_wave_heading_deg(course_deg, wave_from_deg):
     """Wave heading relative to the ship, signed: 180 = head seas, 0 = following, positive
     when the waves come from the starboard side (the convention of
-    :class:`polarguide.seas.WaveSystem`). [deg]"""
+    :class:`polarguide.sea.shortcrested.WaveSystem`). [deg]"""
     rel = float(units.relative_wave_bearing(course_deg, wave_from_deg))   # 0 ahead, 90 stbd
     return 180.0 - rel if rel <= 180.0 else -(rel - 180.0)
 
@@ -131,7 +131,7 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship or str
+    ship : polarguide.ship.model.Ship or str
         The ship (file or shipped name).
     loading : str
     gm_m : float
@@ -156,7 +156,7 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
     signature : tuple
         Stored in the result.
     simulate : callable, optional
-        Stand-in for :func:`polarguide.simulate.simulate_statistics` (tests).
+        Stand-in for :func:`polarguide.roll.simulate.simulate_statistics` (tests).
     model : {"1.5dof", "hp"}
         Roll model: the cube's own (its ``model`` attribute), so that the live zones and the
         cube's come from the same physics.
@@ -168,7 +168,7 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
     LiveResult
         Never raises for bad sea input: ``ok`` False with the message naming the field.
     """
-    from .seas import WaveSystem
+    from polarguide.sea.shortcrested import WaveSystem
 
     t0 = clock()
     exp_h = float(thresholds.exposure_h if exposure_h is None else exposure_h)
@@ -178,7 +178,7 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
         f"Hs {h:g} m, Tp {t:g} s from {units.wrap360(d):03.0f}° true" for h, t, d in systems_true)
     if simulate is None:
         try:
-            from .simulate import simulate_statistics as simulate
+            from polarguide.roll.simulate import simulate_statistics as simulate
         except ImportError as exc:
             res.ok = False
             res.message = f"live assessment not available: {exc}"

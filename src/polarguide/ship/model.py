@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import ShipFileError, StabilityWarning
-from .hull import Hull
+from polarguide.errors import ShipFileError, StabilityWarning
+from polarguide.ship.hull import Hull
 
 SCHEMA_VERSION = 1
 
@@ -36,7 +36,7 @@ def data_dir() -> Path:
     env = os.environ.get("POLARGUIDE_DATA")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2] / "data"
+    return Path(__file__).resolve().parents[3] / "data"
 
 
 @dataclass(frozen=True)

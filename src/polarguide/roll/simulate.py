@@ -22,10 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import hydrostatics as H
-from . import waves
-from .constants import G, KNOT
-from .errors import InputError
+from polarguide.ship import hydrostatics as H
+from polarguide.sea import waves
+from polarguide.constants import G, KNOT
+from polarguide.errors import InputError
 
 HEEL_STEP_DEG = 2.0
 """Heel spacing of the KN tables (uniform from 0; cubic Hermite interpolation in the solver)."""
@@ -182,11 +182,11 @@ def roll_parameters(ship, model: LoadingModel, gm_m: float, speed_m_s: float = 0
     Damping comes from the ship file's ``[damping]`` (``zeta`` at the natural frequency, or
     ``b1, b2, b3``), else from the simplified Ikeda method at this speed and GM. The added roll
     inertia and the wave part of Ikeda's damping come from the loading's cached BEM coefficients
-    (:func:`polarguide.hydrodynamics.ship_roll_radiation`, at the natural roll frequency) when
+    (:func:`polarguide.hydro.bem.ship_roll_radiation`, at the natural roll frequency) when
     they exist, else the assumed 20 % added inertia and Ikeda's B_W are kept.
     """
-    from . import damping as D
-    from .hydrodynamics import ship_roll_radiation
+    from polarguide.hydro import damping as D
+    from polarguide.hydro.bem import ship_roll_radiation
 
     if not np.isfinite(gm_m) or gm_m <= 0:
         raise InputError("GM must be positive for a roll simulation", field="gm_m", value=gm_m)
@@ -244,7 +244,7 @@ def sea_drive(lpp_m: float, breadth_m: float, systems, speed_m_s, seeds, duratio
         Ship length and breadth. [m]
     systems : sequence of WaveSystem or sequence of sequences of WaveSystem
         The wave systems (one list for all cases, or one list per case); see
-        :class:`polarguide.seas.WaveSystem`.
+        :class:`polarguide.sea.shortcrested.WaveSystem`.
     speed_m_s : array_like
         Ship speed per case (or one). [m s⁻¹]
     seeds : sequence
@@ -257,8 +257,7 @@ def sea_drive(lpp_m: float, breadth_m: float, systems, speed_m_s, seeds, duratio
     zeta_eff, slope : numpy.ndarray, (n_case, n_t)
         As :func:`irregular_drive`. [m], [rad]
     """
-    from . import seas
-
+    from polarguide.sea import shortcrested as seas
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum)
     return waves.effective_wave(real, lpp_m), effective_slope(real, lpp_m, breadth_m)
@@ -293,7 +292,7 @@ def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: floa
     -------
     polarguide.roll.common.RollResult
     """
-    from .roll.onehalfdof import simulate_15dof
+    from polarguide.roll.onehalfdof import simulate_15dof
 
     amp = models[0].amp_axis_m
     for m in models:
@@ -319,8 +318,8 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
              series_dtype: str = SERIES_DTYPE_HP):
     """Relative-position series of each loading and the slope series, for a batch of seas.
 
-    The sea of each case is synthesised once (:func:`polarguide.seas.short_crested_sea_batch`);
-    every loading gets its own heave-pitch response to it (:func:`polarguide.heavepitch.relative_series`).
+    The sea of each case is synthesised once (:func:`polarguide.sea.shortcrested.short_crested_sea_batch`);
+    every loading gets its own heave-pitch response to it (:func:`polarguide.hydro.heavepitch.relative_series`).
     The series are single precision by default (:data:`SERIES_DTYPE_HP`).
 
     Parameters
@@ -340,8 +339,8 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
     slope : numpy.ndarray, (n_case, n_t)
         Hull-averaged wave slope. [rad]
     """
-    from . import seas
-    from .heavepitch import relative_series
+    from polarguide.sea import shortcrested as seas
+    from polarguide.hydro.heavepitch import relative_series
 
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum, series_dtype=series_dtype)
@@ -375,7 +374,7 @@ def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, durati
     -------
     polarguide.roll.common.RollResult
     """
-    from .roll.hproll import simulate_hproll
+    from polarguide.roll.hproll import simulate_hproll
 
     tab, ti, vals, scale = _hp_member_arrays(hp_model, loading, [[p] for p in params],
                                              np.ones((len(params), 1), bool))
@@ -446,7 +445,7 @@ def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, re
     time_to_capsize : numpy.ndarray, (n_case, n_member)
         [s], NaN where no capsize.
     """
-    from .roll.hproll import simulate_hproll_members
+    from polarguide.roll.hproll import simulate_hproll_members
 
     active = np.asarray(active, bool)
     tab, ti, vals, scale = _hp_member_arrays(hp_model, loading, params, active)
@@ -496,7 +495,7 @@ def simulate_case(ship_or_path, loading: str, gm_m: float | None, hs_m: float, t
         ``time_s``, ``roll_deg`` arrays, ``max_roll_deg``, ``capsized``, ``time_to_capsize_s``,
         ``natural_roll_period_s``, ``encounter_period_s``, ``model``, ``damping``.
     """
-    from .ship import Ship, load_ship
+    from polarguide.ship.model import Ship, load_ship
 
     ship = ship_or_path if isinstance(ship_or_path, Ship) else load_ship(ship_or_path)
     _check_sea(hs_m, tp_s, speed_kn, heading_deg, duration_s)
@@ -534,7 +533,7 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
     loading : str
     gm_m : float or None
         GM (None: the loading's). [m]
-    systems : sequence of polarguide.seas.WaveSystem
+    systems : sequence of polarguide.sea.shortcrested.WaveSystem
         The wave systems, directions relative to the ship (180 = head seas).
     speed_kn : float
         Ship speed. [kn]
@@ -543,7 +542,7 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
     exposure_h : float
         Exposure time after the warm-up. [h]
     warmup_s : float, optional
-        Discarded warm-up (default :data:`polarguide.exposure.WARMUP_S`). [s]
+        Discarded warm-up (default :data:`polarguide.risk.exposure.WARMUP_S`). [s]
     initial_roll_deg : float
         Heel at the start, at rest (0: the sea alone starts the roll). [deg]
     seed : int
@@ -567,8 +566,8 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
         ``natural_roll_period_s``, ``gm_m``, ``damping``, and ``time_s``/``roll_deg`` of the
         recorded realisations.
     """
-    from . import exposure
-    from .ship import Ship, load_ship
+    from polarguide.risk import exposure
+    from polarguide.ship.model import Ship, load_ship
 
     ship = ship_or_path if isinstance(ship_or_path, Ship) else load_ship(ship_or_path)
     systems = list(systems)
@@ -595,7 +594,7 @@ def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
     seeds = [[int(seed), r] for r in range(n)]
     rec = list(range(min(int(record), n)))
     if roll_model == "hp":
-        from .roll.hproll import hproll_model
+        from polarguide.roll.hproll import hproll_model
 
         hp = hproll_model(ship, loading)
         rel, slope = hp_drive([hp], ship.lpp_m, ship.breadth_m, systems, u, seeds, duration,
@@ -685,7 +684,7 @@ def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: floa
     dict
         As :func:`simulate_case`, plus ``wave_length_m``, ``wave_period_s``.
     """
-    from .roll.onehalfdof import simulate_15dof
+    from polarguide.roll.onehalfdof import simulate_15dof
 
     model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,
                                               heading_deg, wave_length_m, wave_period_s)
@@ -728,8 +727,8 @@ def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: f
     point (default: on it) [m]: the start's wave phase, on which the build-up of parametric
     roll from a small angle depends (its steady amplitude does not).
     """
-    from .heavepitch import regular_relative_series
-    from .roll.hproll import hproll_model, simulate_hproll
+    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,
                                               heading_deg, wave_length_m, wave_period_s)
@@ -759,7 +758,7 @@ def simulate_regular_1dof(ship, loading: str, gm_m: float | None, wave_height_m:
     = 0`` with the mean GM and the GM amplitude over the crest positions of the wave (balanced in
     sinkage and trim), w_m from the mean GM in waves and phi_v the angle of vanishing stability.
     """
-    from .roll.onedof import simulate_1dof
+    from polarguide.roll.onedof import simulate_1dof
 
     model = loading_model(ship, loading)
     gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)

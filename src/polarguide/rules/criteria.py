@@ -32,11 +32,11 @@ Project choices and limits (not regulation text):
   consistent reading of the recalled text; the exact and/or wording is unverified. Level 2 is
   passed when C1 <= R_PR1 or C2 <= R_PR2.
 * The natural roll period uses the ship file's kxx plus the added inertia of the loading's
-  cached BEM coefficients at the natural roll frequency (:mod:`polarguide.hydrodynamics`; without
-  a valid cache, :func:`polarguide.damping.added_roll_inertia`: an assumed 20 % of the dry
+  cached BEM coefficients at the natural roll frequency (:mod:`polarguide.hydro.bem`; without
+  a valid cache, :func:`polarguide.hydro.damping.added_roll_inertia`: an assumed 20 % of the dry
   inertia), and the damping is the ship file's ``[damping]`` or the simplified Ikeda method at
   each speed (``b1 + b2 p|p|`` fitted over 2-40 deg) with its wave part from the same BEM
-  coefficients; as the roll models (:func:`polarguide.simulate.roll_parameters`); see
+  coefficients; as the roll models (:func:`polarguide.roll.simulate.roll_parameters`); see
   :func:`roll_properties`.
 * Hydrostatics in waves are Froude-Krylov (no Smith effect), balanced quasi-statically in sinkage
   and trim; in C2 each sea state is represented by one regular wave (the effective wave height,
@@ -55,9 +55,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import hydrostatics as H
-from .constants import G, KNOT
-from .errors import InputError
+from polarguide.ship import hydrostatics as H
+from polarguide.constants import G, KNOT
+from polarguide.errors import InputError
 
 # ----------------------------------------------------------------------------------------------
 # Regulatory constants
@@ -197,7 +197,7 @@ MATHIEU_ROLL_AMPLITUDE_DEG = 5.0
 
 def tables_dir() -> Path:
     """Folder of the shipped reference tables (``data/tables``)."""
-    from .ship import data_dir
+    from polarguide.ship.model import data_dir
 
     return data_dir() / "tables"
 
@@ -381,8 +381,8 @@ def gm_on_waves(ship, state, wave_length_m, wave_height_m, n_crest: int,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
-    state : polarguide.hydrostatics.LoadingState
+    ship : polarguide.ship.model.Ship
+    state : polarguide.ship.hydrostatics.LoadingState
     wave_length_m, wave_height_m : array_like
         Wave lengths and heights (same shape, one wave each). [m]
     n_crest : int
@@ -446,7 +446,7 @@ def level1(ship, loading: str, *, gm_m: float | None = None, d_full_m: float | N
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading : str
         Loading name in the ship file.
     gm_m : float, optional
@@ -508,7 +508,7 @@ def level1(ship, loading: str, *, gm_m: float | None = None, d_full_m: float | N
 
 
 # ----------------------------------------------------------------------------------------------
-# Roll inertia and damping: the one place that talks to polarguide.damping
+# Roll inertia and damping: the one place that talks to polarguide.hydro.damping
 
 @dataclass(frozen=True)
 class RollProperties:
@@ -525,7 +525,7 @@ class RollProperties:
 
 def _inertia_and_period(ship, state) -> tuple[float, float, float]:
     """(I_xx + A44 [kg m²], calm-water natural roll period [s], A44 [kg m²]) of a loading."""
-    from . import damping as DMP  # noqa: N812
+    from polarguide.hydro import damping as DMP  # noqa: N812
 
     gm = state.gm_m
     if not (math.isfinite(gm) and gm > 0):
@@ -543,7 +543,7 @@ def _inertia_and_period(ship, state) -> tuple[float, float, float]:
 def _radiation(ship, state, mass_kg, kxx_m):
     """The loading's BEM roll radiation (added inertia, wave damping) at the state's GM, or None
     without a valid cache (then the assumed 20 % added inertia and Ikeda's wave damping)."""
-    from .hydrodynamics import ship_roll_radiation
+    from polarguide.hydro.bem import ship_roll_radiation
 
     if not (math.isfinite(state.gm_m) and state.gm_m > 0):
         return None
@@ -551,7 +551,7 @@ def _radiation(ship, state, mass_kg, kxx_m):
 
 
 def natural_roll_period(ship, state) -> float:
-    """Calm-water natural roll period with added inertia (:mod:`polarguide.damping`). [s]"""
+    """Calm-water natural roll period with added inertia (:mod:`polarguide.hydro.damping`). [s]"""
     return _inertia_and_period(ship, state)[1]
 
 
@@ -560,13 +560,13 @@ def roll_properties(ship, state, speed_m_s: float = 0.0, *,
                     ) -> RollProperties:
     """Roll inertia (with added inertia), calm-water natural period and damping at a speed.
 
-    Delegates to :mod:`polarguide.damping` (the ship file's ``[damping]`` when given, the
+    Delegates to :mod:`polarguide.hydro.damping` (the ship file's ``[damping]`` when given, the
     simplified Ikeda method otherwise); this function only adapts its results.
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
-    state : polarguide.hydrostatics.LoadingState
+    ship : polarguide.ship.model.Ship
+    state : polarguide.ship.hydrostatics.LoadingState
     speed_m_s : float
         Ship speed. [m s⁻¹]
     roll_amplitude_rad : float
@@ -579,7 +579,7 @@ def roll_properties(ship, state, speed_m_s: float = 0.0, *,
         ``b1`` [N m s], ``b2`` [N m s²], ``b3`` [N m s³] and the equivalent linear damping
         ratio ``zeta`` at ``roll_amplitude_rad`` [-].
     """
-    from . import damping as DMP  # noqa: N812
+    from polarguide.hydro import damping as DMP  # noqa: N812
 
     up = state.upright
     mass = state.displacement_t * 1000.0
@@ -660,7 +660,7 @@ def level2_c1(ship, loading: str, *, gm_m: float | None = None, r_pr_value: floa
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading : str
     gm_m : float, optional
         GM instead of the loading's. [m]
@@ -704,10 +704,9 @@ def effective_wave_heights(lpp_m: float, hs_m, tz_s) -> np.ndarray:
     """Regular-wave height of Grim's effective wave for sea states (Bretschneider in Hs, Tz). [m]
 
     ``C2_EFFECTIVE_WAVE_FACTOR * 4 sigma_eff``, sigma_eff from
-    :func:`polarguide.waves.effective_wave_std` (length L, head or following seas).
+    :func:`polarguide.sea.waves.effective_wave_std` (length L, head or following seas).
     """
-    from . import waves as W
-
+    from polarguide.sea import waves as W
     sig = W.effective_wave_std(lpp_m, hs_m, tz_s=tz_s, spectrum="bretschneider",
                                heading_rad=np.pi)
     return C2_EFFECTIVE_WAVE_FACTOR * 4.0 * np.asarray(sig, float)
@@ -764,7 +763,7 @@ def crest_phase_rate(lpp_m: float, speed_m_s, heading_rad):
 def kn_wave_tables(ship, state, heel_rad, wave_height_m, crest) -> np.ndarray:
     """KN over heel x wave height x crest phase on waves of length L, balanced in sinkage and trim.
 
-    The same quantity as :func:`polarguide.hydrostatics.kn_wave_table`, balanced heel by heel
+    The same quantity as :func:`polarguide.ship.hydrostatics.kn_wave_table`, balanced heel by heel
     with the previous heel's sinkage and trim as the starting point (a continuation that needs a
     few Newton steps per heel instead of many for the large heels and waves).
 
@@ -815,7 +814,7 @@ def level2_c2(ship, loading: str, *, gm_m: float | None = None, cells=None,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading : str
     gm_m : float, optional
         GM instead of the loading's. [m]
@@ -834,7 +833,7 @@ def level2_c2(ship, loading: str, *, gm_m: float | None = None, cells=None,
     -------
     C2Result
     """
-    from .roll import simulate_15dof
+    from polarguide.roll import simulate_15dof
 
     st = _state(ship, loading, gm_m)
     L = ship.lpp_m
@@ -962,7 +961,7 @@ def abs_susceptibility(ship, loading: str, *, gm_m: float | None = None,
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship
+    ship : polarguide.ship.model.Ship
     loading : str
     gm_m : float, optional
         GM instead of the loading's. [m]
@@ -973,8 +972,8 @@ def abs_susceptibility(ship, loading: str, *, gm_m: float | None = None,
     -------
     ABSResult
     """
-    from .roll import mathieu_unstable
-    from .waves import encounter_frequency
+    from polarguide.roll import mathieu_unstable
+    from polarguide.sea.waves import encounter_frequency
 
     st = _state(ship, loading, gm_m)
     L = ship.lpp_m
@@ -1081,7 +1080,7 @@ def check(ship, loading: str, *, gm_m: float | None = None, c2: bool = True) -> 
 
     Parameters
     ----------
-    ship : polarguide.ship.Ship or str or os.PathLike
+    ship : polarguide.ship.model.Ship or str or os.PathLike
         A loaded ship, a ship file or a shipped ship's name.
     loading : str
     gm_m : float, optional
@@ -1094,7 +1093,7 @@ def check(ship, loading: str, *, gm_m: float | None = None, c2: bool = True) -> 
     CheckResult
     """
     if not hasattr(ship, "hull"):
-        from .ship import load_ship
+        from polarguide.ship.model import load_ship
 
         ship = load_ship(ship)
     l1 = level1(ship, loading, gm_m=gm_m)
