@@ -139,8 +139,8 @@ def bench_live(runs=2):
 
     from cube_points import point_with_options
 
-    from polarguide.guidance import core as guidance
-    ini = point_with_options(guidance.load_guide("demo")) or {}
+    from polarguide.cube import query as query_mod
+    ini = point_with_options(query_mod.load_guide("demo")) or {}
     dash = build_dashboard("demo", initial=ini)
     dash.swell_hs.value, dash.swell_tp.value, dash.swell_dir.value = 2.5, 16.0, 20.0
     took = []

@@ -32,7 +32,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 
 HERE = Path(__file__).resolve().parent
 GRID = HERE / "data" / "interp_grid.toml"
@@ -50,7 +49,7 @@ def build(cube: Path) -> float:
 
 def rates(full, reduced, points, rule):
     """(flagged, raised) over cells and over nodes, with the counts."""
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query as query_mod
     from polarguide.risk.zones import NO_DATA, SAFE
 
     reduced.interpolation = rule
@@ -62,8 +61,8 @@ def rates(full, reduced, points, rule):
                 p_node = reduced.query(ld, gm, hs, tp, full._thr).node_zones
                 assert not (p_node == NO_DATA).any(), (gm, tp, hs)
                 for key, t, p in (("node", t_node, p_node),
-                                  ("cell", guidance.cell_zones(t_node),
-                                   guidance.cell_zones(p_node))):
+                                  ("cell", query_mod.cell_zones(t_node),
+                                   query_mod.cell_zones(p_node))):
                     bad = t != SAFE
                     a = acc[key]
                     a[0] += int((bad & (p != SAFE)).sum())
@@ -82,7 +81,7 @@ def main(argv=None) -> int:
         print(f"building {args.cube} from {GRID} ...", flush=True)
         print(f"build_wall_time_s={build(args.cube):.0f}")
 
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query as query_mod
     from polarguide.cube.io import open_cube
     from polarguide.risk.zones import Thresholds
 
@@ -91,8 +90,8 @@ def main(argv=None) -> int:
     tp_all = [float(v) for v in ds["tp_s"].values]
     keep_gm = [g for g in gm_all if not any(abs(g - e) < 1e-9 for e in EXTRA_GM)]
     keep_tp = [t for t in tp_all if not any(abs(t - e) < 1e-9 for e in EXTRA_TP)]
-    full = guidance.CubeGuide(ds)
-    reduced = guidance.CubeGuide(ds.sel(gm_m=keep_gm, tp_s=keep_tp))
+    full = query_mod.CubeGuide(ds)
+    reduced = query_mod.CubeGuide(ds.sel(gm_m=keep_gm, tp_s=keep_tp))
     points = ([(g, t) for g in EXTRA_GM for t in keep_tp]            # extra GM, grid Tp
               + [(g, t) for g in keep_gm for t in EXTRA_TP]          # grid GM, extra Tp
               + [(g, t) for g in EXTRA_GM for t in EXTRA_TP])        # both between nodes
@@ -105,8 +104,8 @@ def main(argv=None) -> int:
     rule_sets.append(("max-roll rule on " + str(full.statistic)[:40], None))
     for title, thr in rule_sets:
         if thr is None:          # the maximum-roll rule: drop the probabilities
-            full_m = guidance.CubeGuide(ds.drop_vars(["p_exceed_upper"], errors="ignore"))
-            red_m = guidance.CubeGuide(ds.sel(gm_m=keep_gm, tp_s=keep_tp).drop_vars(
+            full_m = query_mod.CubeGuide(ds.drop_vars(["p_exceed_upper"], errors="ignore"))
+            red_m = query_mod.CubeGuide(ds.sel(gm_m=keep_gm, tp_s=keep_tp).drop_vars(
                 ["p_exceed_upper"], errors="ignore"))
             f, r, thr = full_m, red_m, Thresholds()
         else:

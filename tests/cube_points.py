@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from polarguide.guidance import core as guidance
+from polarguide.guidance import advice
 from polarguide.risk.zones import CAUTION, DANGER
 
 
@@ -18,7 +18,7 @@ def point_with_options(guide, n_options=2):
                 s = guide.query(ld, gm, hs, tp, thr)
                 for course in range(0, 360, 45):
                     for v in (lo, 0.5 * (lo + hi), hi):
-                        a = guidance.recommend(s, course, v, 0.0, min_speed_kn=lo,
+                        a = advice.recommend(s, course, v, 0.0, min_speed_kn=lo,
                                                max_speed_kn=hi)
                         if a.zone in (CAUTION, DANGER) and len(a.options) >= n_options:
                             return {"loading": ld, "gm_m": float(gm), "hs_m": float(hs),

@@ -18,7 +18,8 @@ pn = pytest.importorskip("panel")
 
 from bokeh.document import Document  # noqa: E402
 
-from polarguide.guidance import core as guidance  # noqa: E402
+from polarguide.guidance import loading as loading_office
+from polarguide.rules import circ1228
 from polarguide.dashboard import (add_subparser, build_dashboard, create_app,  # noqa: E402
                                   websocket_origins)
 from polarguide.dashboard.server import run_cli  # noqa: E402
@@ -171,7 +172,7 @@ def test_what_if_two_gms_and_smallest_safe_gm(dash):
     b = dash.polar_b.cells.data["roll"]
     assert a != b
     assert "GM 1.20 m" in _text(dash.whatif_text_a) and "GM 2.50 m" in _text(dash.whatif_text_b)
-    res = guidance.minimum_safe_gm(dash.guide, "full load", 7.0, 11.0, 6.0, 0.0)
+    res = loading_office.minimum_safe_gm(dash.guide, "full load", 7.0, 11.0, 6.0, 0.0)
     assert _text(dash.min_gm_text) == res.text
     dash.gm_b.value = 3.5
     assert "outside the cube" in _text(dash.whatif_text_b)
@@ -295,9 +296,9 @@ def test_period_kind_is_converted_explicitly(dash):
     assert "TW is the mean period an observer times" in _text(dash.method)
     # the screening bands are those of TW = 9 s, not of the peak period
     tr = dash.pslice.roll_period_s
-    want = guidance.circ1228_bands(9.0, tr, dash.guide.lpp_m, 7.0, 0.10)
+    want = circ1228.circ1228_bands(9.0, tr, dash.guide.lpp_m, 7.0, 0.10)
     assert dash.polar.screen.data["ys"] == dash.polar._screen_data(want)["ys"]
-    other = guidance.circ1228_bands(9.0 / rz, tr, dash.guide.lpp_m, 7.0, 0.10)
+    other = circ1228.circ1228_bands(9.0 / rz, tr, dash.guide.lpp_m, 7.0, 0.10)
     assert dash.polar.screen.data["ys"] != dash.polar._screen_data(other)["ys"]
     dash.period_kind.value = "t1"
     assert dash.pslice.tp_s == pytest.approx(9.0 / r1)

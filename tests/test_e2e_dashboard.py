@@ -344,7 +344,7 @@ def _scenario(page, url, guide):
 def _no_safe_option_point(guide):
     """(loading, GM, Hs, Tp, course, speed, caution, danger) where the own ship is in danger
     and no change reaches safe water, searched in the cube with its lowest assessable angles."""
-    from polarguide.guidance import core as guidance
+    from polarguide.guidance import advice as advice_mod
     from polarguide.risk.zones import CAPSIZE, DANGER
 
     if guide.threshold_deg is not None:            # probability cube: its lowest thresholds
@@ -361,7 +361,7 @@ def _no_safe_option_point(guide):
                     if (s.cell_zones() == 0).any():
                         continue
                     for course in (0.0, 180.0):
-                        a = guidance.recommend(s, course, 0.5 * (lo + hi), 0.0,
+                        a = advice_mod.recommend(s, course, 0.5 * (lo + hi), 0.0,
                                                min_speed_kn=lo, max_speed_kn=hi)
                         if a.status == "no_safe_option" and a.zone in (DANGER, CAPSIZE):
                             return (ld, float(gm), float(hs), float(tp), course,
@@ -381,24 +381,24 @@ def served_demo():
 
 
 def test_demo_cube_text_agrees_with_polar(page, served_demo):
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query as query_mod
     url, path = served_demo
-    missing = _scenario(page, url, guidance.load_guide(path))
+    missing = _scenario(page, url, query_mod.load_guide(path))
     if missing:   # the synthetic-cube test below exercises every case; say what this cube lacks
         warnings.warn("demo cube: " + "; ".join(missing))
 
 
 def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query as query_mod
     cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
-    assert _scenario(page, _serve(cube).url, guidance.load_guide(cube)) == []
+    assert _scenario(page, _serve(cube).url, query_mod.load_guide(cube)) == []
 
 
 def test_probability_cube_text_agrees_with_polar(page, tmp_path):
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query as query_mod
     cube = write_synthetic_cube(tmp_path / "syn_prob.nc", layout="probability",
                                 hs=[1.0, 3.0, 5.0, 7.0], max_roll_by_loading={"light load": 20.0})
-    missing = _scenario(page, _serve(cube).url, guidance.load_guide(cube))
+    missing = _scenario(page, _serve(cube).url, query_mod.load_guide(cube))
     # beam seas stay below every tabulated angle in this cube: no polar without a safe cell
     assert missing in ([], ["no point with danger and no safe option in this cube"])
 
@@ -406,11 +406,11 @@ def test_probability_cube_text_agrees_with_polar(page, tmp_path):
 @pytest.mark.slow
 def test_demo_swell_and_live_assessment(page, served_demo):
     """Second wave system and 'assess this sea now' in the browser, the real simulation."""
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query as query_mod
     from cube_points import point_with_options
 
     url, path = served_demo
-    ini = point_with_options(guidance.load_guide(path))
+    ini = point_with_options(query_mod.load_guide(path))
     if ini is None:
         pytest.skip("the demo cube has no point in caution or danger with two safe changes")
     errors = _open(page, url)

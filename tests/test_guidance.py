@@ -8,7 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from polarguide.guidance import core as g
+from polarguide.cube import query as query_mod
+from polarguide.guidance import advice
+from polarguide.guidance import checks as checks_mod
+from polarguide.guidance import loading as loading_office
+from polarguide.rules import circ1228 as circ1228_mod
+from polarguide import units as units_mod
 from polarguide import units
 from polarguide.constants import G, KNOT
 from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, Thresholds
@@ -25,14 +30,14 @@ def cube_path(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def guide(cube_path):
-    return g.load_guide(cube_path)
+    return query_mod.load_guide(cube_path)
 
 
 def make_slice(roll, speeds=(0.0, 10.0, 20.0), headings=(0.0, 45.0, 90.0, 135.0, 180.0),
                pcap=None, in_range=True):
     roll = np.asarray(roll, float)
     pc = np.zeros_like(roll) if pcap is None else np.asarray(pcap, float)
-    return g.PolarSlice("test", 1.5, 5.0, 11.0, np.asarray(speeds, float),
+    return query_mod.PolarSlice("test", 1.5, 5.0, 11.0, np.asarray(speeds, float),
                         np.asarray(headings, float), roll, pc, 25.0, in_range)
 
 
@@ -55,14 +60,14 @@ def test_angle_conventions(course, wave_from, mu, rel, screen):
     assert float(units.wave_heading_from_screen(th)) == pytest.approx(mu)
     assert float(units.course_from_screen(th, wave_from)) == pytest.approx(course % 360)
     # the screen point: y is the speed component into the waves, V cos(alpha), alpha = 180 - mu
-    x, y = g.polar_xy(10.0, th)
+    x, y = units_mod.polar_xy(10.0, th)
     assert float(y) == pytest.approx(10.0 * math.cos(math.radians(180.0 - mu)))
     assert float(x) == pytest.approx(10.0 * math.sin(math.radians(th)))
 
 
 def test_screen_to_math_angle():
     # up = +y = pi/2 anticlockwise from +x; right (90 on the compass) = 0; left = pi
-    np.testing.assert_allclose(g.screen_to_math_rad([0, 90, 180, 270]),
+    np.testing.assert_allclose(units_mod.screen_to_math_rad([0, 90, 180, 270]),
                                [np.pi / 2, 0, -np.pi / 2, -np.pi])
 
 
@@ -78,26 +83,26 @@ def test_both_screen_halves_of_a_wave_heading():
     (315, 0, "bow seas from starboard"), (90, 0, "beam seas from port"),
     (150, 0, "quartering seas from port"), (210, 0, "quartering seas from starboard")])
 def test_sea_description(course, wave_from, words):
-    assert g.sea_description(course, wave_from) == words
+    assert advice.sea_description(course, wave_from) == words
 
 
 # ----------------------------------------------------------------------------------------------
 # Circ.1228 against methods-reference §2.3
 def test_resonance_line_circ1228_form_hand_examples():
     # TW = 12 s, TR = 25 s: V cos(alpha) = 3 TW (TW / (k TR) - 1)
-    assert g.resonance_line_kn(12.0, 25.0, 0.5, form="circ1228") == pytest.approx(-1.44)
-    assert g.resonance_line_kn(12.0, 25.0, 1.0, form="circ1228") == pytest.approx(-18.72)
+    assert circ1228_mod.resonance_line_kn(12.0, 25.0, 0.5, form="circ1228") == pytest.approx(-1.44)
+    assert circ1228_mod.resonance_line_kn(12.0, 25.0, 1.0, form="circ1228") == pytest.approx(-18.72)
 
 
 def test_resonance_line_exact_form():
     # exact deep water: the factor 3 becomes g / (2 pi KNOT) = 3.034 -> -1.456 kn
     c = G / (2 * math.pi * KNOT)
     assert c == pytest.approx(3.034, abs=1e-3)
-    v = g.resonance_line_kn(12.0, 25.0, 0.5)
+    v = circ1228_mod.resonance_line_kn(12.0, 25.0, 0.5)
     assert v == pytest.approx(c * 12.0 * (12.0 / 12.5 - 1.0))
     assert v == pytest.approx(-1.456, abs=1e-3)
     # on that line the exact encounter period is TR/2: following seas (mu = 0), V = 1.456 kn
-    assert float(g.encounter_period_s(12.0, -v, 0.0)) == pytest.approx(12.5, rel=1e-9)
+    assert float(circ1228_mod.encounter_period_s(12.0, -v, 0.0)) == pytest.approx(12.5, rel=1e-9)
 
 
 @pytest.mark.parametrize("tw, v, alpha, te_exact", [
@@ -106,30 +111,30 @@ def test_encounter_period_table(tw, v, alpha, te_exact):
     # methods-reference §2.3 "exact" column; it was computed with g = 9.81 (the code uses the
     # standard 9.80665), hence differences up to 0.005 s
     mu = 180.0 - alpha               # Circ.1228's alpha = 0 in head seas
-    assert float(g.encounter_period_s(tw, v, mu)) == pytest.approx(te_exact, abs=6e-3)
+    assert float(circ1228_mod.encounter_period_s(tw, v, mu)) == pytest.approx(te_exact, abs=6e-3)
     # and the Circ.1228 form is within 1 % of the exact value
     te_1228 = 3 * tw**2 / (3 * tw + v * math.cos(math.radians(alpha)))
-    assert te_1228 == pytest.approx(float(g.encounter_period_s(tw, v, mu)), rel=0.01)
+    assert te_1228 == pytest.approx(float(circ1228_mod.encounter_period_s(tw, v, mu)), rel=0.01)
 
 
 def test_parametric_zone_and_tolerance():
     tw, tr = 12.0, 25.0
-    v_line = -g.resonance_line_kn(tw, tr, 0.5)            # following-seas speed on the line
-    z = g.circ1228_zones(tw, [v_line, 10.0], [0.0, 0.0], tr, LPP, 5.0, tolerance=0.1)
+    v_line = -circ1228_mod.resonance_line_kn(tw, tr, 0.5)            # following-seas speed on the line
+    z = circ1228_mod.circ1228_zones(tw, [v_line, 10.0], [0.0, 0.0], tr, LPP, 5.0, tolerance=0.1)
     assert z["parametric"].tolist() == [True, False]     # 10 kn following: TE = 16.3 s
-    z = g.circ1228_zones(tw, 0.0, 0.0, tr, LPP, 5.0, tolerance=0.1)
+    z = circ1228_mod.circ1228_zones(tw, 0.0, 0.0, tr, LPP, 5.0, tolerance=0.1)
     assert bool(z["parametric"])                          # at rest TE = TW = 12 s: 4 % off
-    z = g.circ1228_zones(tw, 0.0, 0.0, tr, LPP, 5.0, tolerance=0.05)
+    z = circ1228_mod.circ1228_zones(tw, 0.0, 0.0, tr, LPP, 5.0, tolerance=0.05)
     assert bool(z["parametric"])                          # ... inside a 5 % band
-    z = g.circ1228_zones(tw, 0.0, 0.0, tr, LPP, 5.0, tolerance=0.03)
+    z = circ1228_mod.circ1228_zones(tw, 0.0, 0.0, tr, LPP, 5.0, tolerance=0.03)
     assert not bool(z["parametric"])
     # synchronous line at 18.9 kn in following seas (TE = TR = 25 s)
-    v_sync = -g.resonance_line_kn(tw, tr, 1.0)
+    v_sync = -circ1228_mod.resonance_line_kn(tw, tr, 1.0)
     assert v_sync == pytest.approx(3.034 * 12 * 0.52, abs=0.01)      # 18.93 (1228 form: 18.72)
-    z = g.circ1228_zones(tw, v_sync, 0.0, tr, LPP, 5.0)
+    z = circ1228_mod.circ1228_zones(tw, v_sync, 0.0, tr, LPP, 5.0)
     assert bool(z["synchronous"]) and not bool(z["parametric"])
     # no roll period (GM outside the cube): the TR zones are not claimed
-    z = g.circ1228_zones(tw, v_sync, 0.0, float("nan"), LPP, 5.0)
+    z = circ1228_mod.circ1228_zones(tw, v_sync, 0.0, float("nan"), LPP, 5.0)
     assert not bool(z["synchronous"])
 
 
@@ -138,17 +143,17 @@ def test_successive_high_waves_conditions():
     assert G * tw**2 / (2 * math.pi) > 0.8 * LPP
     # 4/3 <= V cos(180 - alpha) / TW <= 2 (Circ.1228 form); exact: 1.349..2.023 TW
     v = np.array([10.0, 17.0, 20.0, 24.0, 26.0])
-    z = g.circ1228_zones(tw, v, 0.0, 25.0, LPP, 11.0)      # Hs 11 m > 0.04 L = 10.48 m
+    z = circ1228_mod.circ1228_zones(tw, v, 0.0, 25.0, LPP, 11.0)      # Hs 11 m > 0.04 L = 10.48 m
     assert z["high_waves"].tolist() == [False, True, True, True, False]
-    z = g.circ1228_zones(tw, v, 0.0, 25.0, LPP, 10.0)      # Hs below 0.04 L: not applicable
+    z = circ1228_mod.circ1228_zones(tw, v, 0.0, 25.0, LPP, 10.0)      # Hs below 0.04 L: not applicable
     assert not z["high_waves"].any()
-    z = g.circ1228_zones(10.0, v, 0.0, 25.0, LPP, 11.0)    # lambda = 156 m < 0.8 L
+    z = circ1228_mod.circ1228_zones(10.0, v, 0.0, 25.0, LPP, 11.0)    # lambda = 156 m < 0.8 L
     assert not z["high_waves"].any()
 
 
 def test_surf_riding():
     vmin = 1.8 * math.sqrt(LPP)                             # 29.1 kn in following seas
-    z = g.circ1228_zones(12.0, [30.0, 28.0, 35.0, 33.0, 40.0], [0.0, 0.0, 30.0, 30.0, 50.0],
+    z = circ1228_mod.circ1228_zones(12.0, [30.0, 28.0, 35.0, 33.0, 40.0], [0.0, 0.0, 30.0, 30.0, 50.0],
                          25.0, LPP, 5.0)
     assert vmin == pytest.approx(29.14, abs=0.01)
     # 35 cos 30 = 30.3 > 29.1; 33 cos 30 = 28.6 < 29.1; mu = 50 is outside 135 < alpha < 225
@@ -158,11 +163,11 @@ def test_surf_riding():
 def test_bands_match_point_zones():
     """The drawn bands (y = V cos alpha intervals) agree with the point-wise zones."""
     tw, tr, hs = 12.0, 25.0, 11.0
-    bands = g.circ1228_bands(tw, tr, LPP, hs, tolerance=0.1)
+    bands = circ1228_mod.circ1228_bands(tw, tr, LPP, hs, tolerance=0.1)
     keys = {b["key"] for b in bands}
     assert keys == {"parametric", "synchronous", "high_waves", "surf_riding"}
     v, mu = np.meshgrid(np.linspace(0, 40, 81), np.linspace(0, 180, 73))
-    zones = g.circ1228_zones(tw, v, mu, tr, LPP, hs, tolerance=0.1)
+    zones = circ1228_mod.circ1228_zones(tw, v, mu, tr, LPP, hs, tolerance=0.1)
     y = -v * np.cos(np.deg2rad(mu))
     x = v * np.sin(np.deg2rad(mu))
     for key in keys:
@@ -183,7 +188,7 @@ def test_bands_match_point_zones():
 # interpolation, cells, zones
 def test_interpolation_linear_in_gm_hs_tp(guide):
     ds = synthetic_cube()
-    guide = g.CubeGuide(ds)
+    guide = query_mod.CubeGuide(ds)
     guide.interpolation = "linear"            # the comparison rule
     roll = ds["max_roll_deg"].sel(loading="full load")
     s = guide.query("full load", 1.75, 5.0, 11.0)         # midway between GM 1.5 and 2.0
@@ -213,7 +218,7 @@ def test_out_of_range_is_no_data_never_safe(guide, gm, hs, tp, code):
     assert np.isnan(s.max_roll_deg).all()
     assert (s.cell_zones() == NO_DATA).all()
     assert (s.zone_at([0, 8, 16], [0, 90, 180]) == NO_DATA).all()
-    a = g.recommend(s, 0.0, 10.0, 0.0, min_speed_kn=5, max_speed_kn=24)
+    a = advice.recommend(s, 0.0, 10.0, 0.0, min_speed_kn=5, max_speed_kn=24)
     assert a.status == "no_data" and a.options == []
     assert "safe" not in a.text.lower()
     text = " ".join(n.text for n in s.notes)
@@ -226,10 +231,10 @@ def test_unknown_loading(guide):
 
 
 def test_worst_zone_order():
-    assert int(g.worst_zone(SAFE, CAUTION)) == CAUTION
-    assert int(g.worst_zone(CAUTION, NO_DATA)) == NO_DATA     # unknown may hide danger
-    assert int(g.worst_zone(NO_DATA, DANGER)) == DANGER       # a known danger is said as such
-    assert int(g.worst_zone(DANGER, CAPSIZE, SAFE)) == CAPSIZE
+    assert int(query_mod.worst_zone(SAFE, CAUTION)) == CAUTION
+    assert int(query_mod.worst_zone(CAUTION, NO_DATA)) == NO_DATA     # unknown may hide danger
+    assert int(query_mod.worst_zone(NO_DATA, DANGER)) == DANGER       # a known danger is said as such
+    assert int(query_mod.worst_zone(DANGER, CAPSIZE, SAFE)) == CAPSIZE
 
 
 def test_cells_take_the_worst_corner_and_borders_the_worst_cell():
@@ -269,7 +274,7 @@ def test_course_change_hand_example():
     roll = np.full((3, 5), 5.0)
     roll[:, :2] = 30.0
     s = make_slice(roll)
-    a = g.recommend(s, 180.0, 8.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
+    a = advice.recommend(s, 180.0, 8.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
     assert a.status == "change" and a.zone == DANGER
     by_kind = {o.kind: o for o in a.options}
     assert set(by_kind) == {"port", "starboard"}
@@ -278,7 +283,7 @@ def test_course_change_hand_example():
     assert by_kind["port"].distance_kn == pytest.approx(2 * 8 * math.sin(math.radians(48)))
     assert "no safe speed" in a.text and "alter course 96° to starboard, to 276°" in a.text
     # without the margin the first safe course is just past the border (D = 91)
-    a = g.recommend(s, 180.0, 8.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0,
+    a = advice.recommend(s, 180.0, 8.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0,
                     course_margin_deg=0.0, speed_margin_kn=0.0)
     assert {o.kind: o.change for o in a.options} == {"port": 91, "starboard": 91}
 
@@ -289,7 +294,7 @@ def test_speed_change_hand_example():
     roll = np.full((3, 5), 5.0)
     roll[0, :] = 30.0
     s = make_slice(roll)
-    a = g.recommend(s, 30.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
+    a = advice.recommend(s, 30.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
     assert [o.kind for o in a.options] == ["faster"]
     o = a.options[0]
     assert o.speed_kn == 11.0 and o.change == 5.0 and o.course_deg == 30.0
@@ -297,7 +302,7 @@ def test_speed_change_hand_example():
     assert any("no safe speed down to the minimum (steerage) speed 5 kn" in m
                for m in a.missing)
     # faster capped by the service speed: none if the service speed is 10 kn
-    a = g.recommend(s, 30.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=10.0)
+    a = advice.recommend(s, 30.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=10.0)
     assert a.status == "no_safe_option" and a.options == []
 
 
@@ -305,19 +310,19 @@ def test_slower_never_below_minimum_speed():
     roll = np.full((3, 5), 5.0)
     roll[1:, :] = 30.0                     # fast is dangerous, below 10 kn half-safe
     s = make_slice(roll)
-    a = g.recommend(s, 0.0, 16.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
+    a = advice.recommend(s, 0.0, 16.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
     assert all(o.speed_kn >= 5.0 for o in a.options)
-    a = g.recommend(s, 0.0, 16.0, 0.0, min_speed_kn=12.0, max_speed_kn=20.0)
+    a = advice.recommend(s, 0.0, 16.0, 0.0, min_speed_kn=12.0, max_speed_kn=20.0)
     assert not any(o.kind == "slower" for o in a.options)
 
 
 def test_no_change_needed_when_safe_and_ranked_options(guide):
     s = guide.query("full load", 1.5, 5.0, 11.0)
-    a = g.recommend(s, 0.0, 14.5, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
+    a = advice.recommend(s, 0.0, 14.5, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
     assert a.status == "no_change" and a.options == []
     assert a.text.startswith("No change needed")
     s = guide.query("full load", 1.2, 7.0, 11.0)
-    a = g.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
+    a = advice.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
     assert a.status == "change" and a.zone in (DANGER, CAPSIZE)
     d = [o.distance_kn for o in a.options]
     assert d == sorted(d) and len(a.options) >= 2
@@ -329,7 +334,7 @@ def test_no_change_needed_when_safe_and_ranked_options(guide):
 def test_screening_named_in_advice(guide):
     s = guide.query("full load", 1.5, 7.0, 11.0)
     scr = lambda v, mu: {"parametric": np.ones(np.shape(v), bool)}  # noqa: E731
-    a = g.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0, screening=scr)
+    a = advice.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0, screening=scr)
     assert a.options and all(o.screening == ("parametric",) for o in a.options)
     assert "still inside the Circ.1228 zone" in a.text
 
@@ -338,7 +343,7 @@ def test_screening_named_in_advice(guide):
 # what-if and honesty
 def test_minimum_safe_gm_matches_brute_force(guide):
     for hs, tp, v, mu in [(7.0, 13.0, 8.0, 0.0), (7.0, 11.0, 8.0, 10.0), (5.0, 11.0, 16.0, 180.0)]:
-        res = g.minimum_safe_gm(guide, "full load", hs, tp, v, mu)
+        res = loading_office.minimum_safe_gm(guide, "full load", hs, tp, v, mu)
         gms = np.unique(np.concatenate([np.linspace(1.0, 2.5, 151), guide.gm_m]))
         safe = [int(guide.query("full load", x, hs, tp).zone_at(v, mu)) == SAFE for x in gms]
         assert res.gm_m == pytest.approx(gms[int(np.argmax(safe))])
@@ -346,44 +351,44 @@ def test_minimum_safe_gm_matches_brute_force(guide):
 
 
 def test_minimum_safe_gm_none_and_out_of_range(guide):
-    res = g.minimum_safe_gm(guide, "full load", 7.0, 11.0, 6.0, 0.0, Thresholds(1.0, 2.0))
+    res = loading_office.minimum_safe_gm(guide, "full load", 7.0, 11.0, 6.0, 0.0, Thresholds(1.0, 2.0))
     assert res.gm_m is None and "No GM" in res.text
-    res = g.minimum_safe_gm(guide, "full load", 9.0, 11.0, 6.0, 0.0)
+    res = loading_office.minimum_safe_gm(guide, "full load", 9.0, 11.0, 6.0, 0.0)
     assert res.gm_m is None and "not assessed" in res.text
 
 
 def test_check_inputs(guide):
-    codes = {n.code for n in g.check_inputs(guide, "full load", 1.5, 5.0, 11.0, 14.0)}
+    codes = {n.code for n in checks_mod.check_inputs(guide, "full load", 1.5, 5.0, 11.0, 14.0)}
     assert codes == set()
-    codes = {n.code for n in g.check_inputs(guide, "full load", 3.0, 8.0, 11.0, 30.0)}
+    codes = {n.code for n in checks_mod.check_inputs(guide, "full load", 3.0, 8.0, 11.0, 30.0)}
     assert codes == {"gm_m_out_of_range", "hs_m_out_of_range", "speed_out_of_range"}
-    codes = {n.code for n in g.check_inputs(guide, "full load", 1.5, 5.0, 11.0, 3.0)}
+    codes = {n.code for n in checks_mod.check_inputs(guide, "full load", 1.5, 5.0, 11.0, 3.0)}
     assert codes == {"speed_below_minimum"}
-    codes = {n.code for n in g.check_inputs(guide, "full load", -0.2, 5.0, 11.0)}
+    codes = {n.code for n in checks_mod.check_inputs(guide, "full load", -0.2, 5.0, 11.0)}
     assert codes == {"gm_m_out_of_range", "gm_not_positive"}
 
 
 def test_check_ship_detects_another_ship(tmp_path, guide):
-    assert g.check_ship(guide) == []              # no ship_path in the synthetic cube
+    assert checks_mod.check_ship(guide) == []              # no ship_path in the synthetic cube
     # same name as the demo ship, but a different ship file hash
-    notes = g.check_ship(guide, "demo")
+    notes = checks_mod.check_ship(guide, "demo")
     assert [n.code for n in notes] == ["ship_file_changed"]
-    other = g.load_guide(write_synthetic_cube(tmp_path / "other.nc", ship_name="Other ship",
+    other = query_mod.load_guide(write_synthetic_cube(tmp_path / "other.nc", ship_name="Other ship",
                                               lpp_m=200.0))
-    codes = {n.code for n in g.check_ship(other, "demo")}
+    codes = {n.code for n in checks_mod.check_ship(other, "demo")}
     assert codes == {"other_ship", "other_ship_lpp"}
-    assert "Other ship" in g.check_ship(other, "demo")[0].text
+    assert "Other ship" in checks_mod.check_ship(other, "demo")[0].text
 
 
 def test_load_guide_errors(tmp_path):
     from polarguide.errors import CubeFileError
 
     with pytest.raises(CubeFileError, match="not found"):
-        g.load_guide(tmp_path / "missing.nc")
+        query_mod.load_guide(tmp_path / "missing.nc")
     bad = tmp_path / "bad.nc"
     bad.write_bytes(b"this is not netCDF")
     with pytest.raises(CubeFileError, match="not a readable netCDF"):
-        g.load_guide(bad)
+        query_mod.load_guide(bad)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -410,9 +415,9 @@ def _flag_rates(full, reduced, gms, tps):
 
 @pytest.mark.parametrize("layout", ["max_roll", "probability"])
 def test_tuning_interpolation_follows_the_resonance(layout):
-    full = g.CubeGuide(synthetic_cube(gm=[1.0, 1.25, 1.5, 1.75, 2.0, 2.5],
+    full = query_mod.CubeGuide(synthetic_cube(gm=[1.0, 1.25, 1.5, 1.75, 2.0, 2.5],
                                       tp=[9.0, 10.0, 11.0, 12.0, 13.0, 15.0], layout=layout))
-    reduced = g.CubeGuide(synthetic_cube(layout=layout))          # GM 1, 1.5, 2, 2.5; Tp 9..15
+    reduced = query_mod.CubeGuide(synthetic_cube(layout=layout))          # GM 1, 1.5, 2, 2.5; Tp 9..15
     gms, tps = (1.25, 1.75, 1.5), (10.0, 12.0, 11.0)              # extra nodes and mixes
     flagged, raised = _flag_rates(full, reduced, gms, tps)
     reduced.interpolation = "linear"
@@ -435,7 +440,7 @@ def test_tuning_interpolation_exact_at_nodes_and_no_lower_than_neighbours(guide)
 
 
 def test_tuning_matched_speed_has_the_same_tuning_ratio():
-    gd = g.CubeGuide(synthetic_cube())
+    gd = query_mod.CubeGuide(synthetic_cube())
     tp, tr, tpn, trn = 11.0, 30.0, 13.0, 26.0
     sp, hd = gd.speed_kn, gd.heading_deg
     # a polar whose value is its own speed: reading it returns the matched speed v'
@@ -445,8 +450,8 @@ def test_tuning_matched_speed_has_the_same_tuning_ratio():
     vv = np.broadcast_to(sp[:, None], v2.shape)
     ok = np.isfinite(v2)
     assert ok.sum() > 10
-    te = g.encounter_period_s(tp, vv[ok], mu[ok])
-    te2 = g.encounter_period_s(tpn, v2[ok], mu[ok])
+    te = circ1228_mod.encounter_period_s(tp, vv[ok], mu[ok])
+    te2 = circ1228_mod.encounter_period_s(tpn, v2[ok], mu[ok])
     np.testing.assert_allclose(te / tr, te2 / trn, rtol=1e-9)
 
 
@@ -454,7 +459,7 @@ def test_probability_cube_uses_the_upper_bounds():
     from polarguide.risk.zones import classify_probability
 
     ds = synthetic_cube(layout="probability")
-    gd = g.CubeGuide(ds)
+    gd = query_mod.CubeGuide(ds)
     assert gd.layout == "probability"
     thr = gd.thresholds("full load", 15.0, 25.0)
     assert thr.exposure_h == pytest.approx(3.0) and thr.p_limit == pytest.approx(0.1)
@@ -473,7 +478,7 @@ def test_probability_cube_uses_the_upper_bounds():
     s5 = gd.query("full load", 1.5, 5.0, 11.0, Thresholds(5.0, 25.0))
     assert (s5.node_zones == NO_DATA).all() and not s5.in_range
     assert any(n.code == "threshold_below_cube" for n in s5.notes)
-    a = g.recommend(s5, 0.0, 12.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
+    a = advice.recommend(s5, 0.0, 12.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
     assert a.status == "no_data" and "lowest tabulated roll angle 10 deg" in a.text
 
 
@@ -488,19 +493,19 @@ def test_hs_below_the_cube_is_assessed_at_the_lowest_height(guide):
 
 
 def test_loading_roll_limit_is_the_default_danger_angle():
-    gd = g.CubeGuide(synthetic_cube(max_roll_by_loading={"full load": 22.0}))
+    gd = query_mod.CubeGuide(synthetic_cube(max_roll_by_loading={"full load": 22.0}))
     assert gd.thresholds("full load").danger_deg == 22.0
     assert gd.thresholds("light load").danger_deg == 25.0
     assert gd.thresholds("full load", danger_deg=30.0).danger_deg == 30.0
-    t = g.thresholds_for_loading(Thresholds(15.0, 25.0), "full load", {"full load": 12.0})
+    t = query_mod.thresholds_for_loading(Thresholds(15.0, 25.0), "full load", {"full load": 12.0})
     assert t.danger_deg == 12.0 and t.caution_deg < 12.0
 
 
 def test_probability_cube_advice_speaks_in_chances():
-    gd = g.CubeGuide(synthetic_cube(layout="probability"))
+    gd = query_mod.CubeGuide(synthetic_cube(layout="probability"))
     thr = gd.thresholds("full load")
     s = gd.query("full load", 1.2, 7.0, 11.0, thr)
-    a = g.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
+    a = advice.recommend(s, 180.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
     assert a.zone != SAFE and "chance of roll > 15° within 3 h at most" in a.text
     pu = s.p_upper_at(6.0, 0.0, 15.0)
     assert f"{100 * pu:.3g} %" in a.text.split("\n")[0]

@@ -130,10 +130,10 @@ def test_live_assessment_real_simulation_within_budget():
     pytest.importorskip("numba")
     from polarguide.dashboard.app import build_dashboard
 
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query
     from cube_points import point_with_options
 
-    ini = point_with_options(guidance.load_guide("demo"))
+    ini = point_with_options(query.load_guide("demo"))
     if ini is None:
         pytest.skip("the demo cube has no point in caution or danger with two safe changes")
     dash = build_dashboard("demo", initial=ini)

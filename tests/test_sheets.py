@@ -358,13 +358,13 @@ def _dashboard_cell_zones(dash):
 @pytest.mark.parametrize("layout", ["max_roll", "probability"])
 def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
     pytest.importorskip("panel")
-    from polarguide.guidance import core as guidance
+    from polarguide.cube import query
     from polarguide.dashboard.app import BridgeDashboard
 
     ds = synthetic_cube(layout=layout, max_roll_by_loading={"light load": 20.0})
     path = write_synthetic_cube(tmp_path / "c.nc", layout=layout,
                                 max_roll_by_loading={"light load": 20.0})
-    guide = guidance.load_guide(path)
+    guide = query.load_guide(path)
     cube = sheets._open(path)[0]
     checked = 0
     for ld, gm, hs, tp in (("full load", 1.5, 7.0, 11.0), ("full load", 1.0, 5.0, 15.0),

@@ -121,3 +121,40 @@ def screen_angles_from_wave_heading(heading_deg):
     """
     right = 180.0 - np.asarray(heading_deg, dtype=float)
     return right, wrap360(-right)
+
+# ----------------------------------------------------------------------------------------------
+# screen geometry for plotting libraries
+def screen_to_math_rad(screen_deg):
+    """Screen angle (0 = up, clockwise) [deg] -> plotting angle (0 = +x, anticlockwise) [rad].
+
+    Parameters
+    ----------
+    screen_deg : array_like
+        Screen angle as returned by :func:`polarguide.units.screen_angle_from_true`. [deg]
+
+    Returns
+    -------
+    numpy.ndarray
+        Angle anticlockwise from the +x axis. [rad]
+    """
+    return np.deg2rad(90.0 - np.asarray(screen_deg, dtype=float))
+
+
+def polar_xy(speed_kn, screen_deg):
+    """Cartesian position of a speed vector's tip on the polar (head seas up).
+
+    Parameters
+    ----------
+    speed_kn : array_like
+        Radius: ship speed. [kn]
+    screen_deg : array_like
+        Screen angle, 0 = up, clockwise. [deg]
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(x, y)``; ``y`` is the speed component into the waves, ``V cos(alpha)``. [kn]
+    """
+    th = np.deg2rad(np.asarray(screen_deg, dtype=float))
+    v = np.asarray(speed_kn, dtype=float)
+    return v * np.sin(th), v * np.cos(th)

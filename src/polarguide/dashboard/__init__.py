@@ -2,7 +2,7 @@
 
 ``create_app(cube_path=None, ...)`` builds one session's page; ``serve(...)`` serves it;
 ``add_subparser(subparsers)`` registers ``polarguide serve``. The logic lives in
-:mod:`polarguide.guidance.core`; this package only draws.
+:mod:`polarguide.guidance`; this package only draws.
 
 Panel and Bokeh are imported on first use, so that registering the CLI command stays cheap.
 """

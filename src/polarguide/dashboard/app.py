@@ -1,6 +1,6 @@
 """The bridge dashboard as a Panel app: inputs, the polar, recommendations, status, what-ifs.
 
-No physics here: :mod:`polarguide.guidance.core` queries the cube, screens by Circ.1228 and finds the
+No physics here: :mod:`polarguide.guidance` queries the cube, screens by Circ.1228 and finds the
 recommendations; :mod:`polarguide.dashboard.polar` draws. Each browser session gets its own
 :class:`BridgeDashboard`; the cube is read once per file and shared (read-only).
 """
@@ -24,7 +24,12 @@ from bokeh.plotting import figure
 
 from polarguide import units
 
-from polarguide.guidance import core as guidance
+from polarguide.cube import query as query_mod
+from polarguide.guidance import advice as advice_mod
+from polarguide.guidance import checks
+from polarguide.guidance import loading as loading_office
+from polarguide.rules import circ1228
+from polarguide.sea import periods
 from polarguide.errors import InputError
 from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
 from polarguide.dashboard.polar import PolarPlot
@@ -65,13 +70,13 @@ def _plot(fig, css):
 
 @lru_cache(maxsize=16)
 def _ship_notes_cached(source_path, mtime, ship_key):
-    guide = guidance.load_guide(source_path)
-    return tuple(guidance.check_ship(guide, ship_key))
+    guide = query_mod.load_guide(source_path)
+    return tuple(checks.check_ship(guide, ship_key))
 
 
 def _ship_notes(guide, ship):
     if ship is not None and not isinstance(ship, (str, os.PathLike)):
-        return list(guidance.check_ship(guide, ship))
+        return list(checks.check_ship(guide, ship))
     try:
         mtime = os.stat(guide.source_path).st_mtime
     except OSError:
@@ -104,7 +109,7 @@ class BridgeDashboard:
 
     Parameters
     ----------
-    guide : polarguide.guidance.core.CubeGuide
+    guide : polarguide.cube.query.CubeGuide
         The cube.
     ship : polarguide.ship.model.Ship, str or path, optional
         The ship the bridge expects; a cube built for another ship (or another version of the
@@ -126,7 +131,7 @@ class BridgeDashboard:
         The page.
     polar : PolarPlot
         The main polar (its sources: ``polar.cells``, ``polar.own``, ...).
-    advice : polarguide.guidance.core.Advice
+    advice : polarguide.guidance.advice.Advice
         The latest recommendation.
     """
 
@@ -135,11 +140,11 @@ class BridgeDashboard:
         self.guide = guide
         self.ship = ship
         self.ship_notes = _ship_notes(guide, ship)
-        tol = guidance.DEFAULT_TOLERANCE if tolerance is None else tolerance
+        tol = circ1228.DEFAULT_TOLERANCE if tolerance is None else tolerance
         ini = self._defaults()
         ini.update(initial or {})
         if not guide.roll_limits and ship is not None:
-            guide.roll_limits = guidance.loading_roll_limits({}, ship) or guide.roll_limits
+            guide.roll_limits = query_mod.loading_roll_limits({}, ship) or guide.roll_limits
         if thresholds is None:
             thresholds = guide.thresholds(ini["loading"])
         self.thresholds = thresholds
@@ -156,7 +161,7 @@ class BridgeDashboard:
                                         value=ini.get("period_s", ini["tp_s"]), step=0.5,
                                         width=W, css_classes=["pg-tp-input"])
         self.period_kind = pn.widgets.Select(
-            label="The wave period is", options={v: k for k, v in guidance.PERIOD_KINDS.items()},
+            label="The wave period is", options={v: k for k, v in periods.PERIOD_KINDS.items()},
             value=ini.get("period_kind", "tp"), width=2 * W + 10,
             css_classes=["pg-period-kind"])
         self.wave_dir = pn.widgets.FloatInput(label="Waves from, true [deg]",
@@ -352,13 +357,13 @@ class BridgeDashboard:
 
     # ------------------------------------------------------------------------------------
     def wave_period(self):
-        """The entered period converted explicitly (:func:`polarguide.guidance.core.wave_period`)."""
+        """The entered period converted explicitly (:func:`polarguide.sea.periods.wave_period`)."""
         a = self.guide.attrs
         try:
             gamma = float(a.get("gamma", 3.3))
         except (TypeError, ValueError):
             gamma = 3.3
-        return guidance.wave_period(_num(self.tp.value), self.period_kind.value or "tp",
+        return periods.wave_period(_num(self.tp.value), self.period_kind.value or "tp",
                                     str(a.get("spectrum", "jonswap")), gamma)
 
     def inputs(self):
@@ -376,7 +381,7 @@ class BridgeDashboard:
         try:
             self.thresholds = dataclasses.replace(self.thresholds, caution_deg=c, danger_deg=d)
         except (ValueError, TypeError):
-            notes.append(guidance.Note(
+            notes.append(query_mod.Note(
                 "warning", "bad_thresholds",
                 f"thresholds must satisfy 0 < caution < danger (got caution {c:g}, danger "
                 f"{d:g} deg): keeping caution {self.thresholds.caution_deg:g}, danger "
@@ -386,10 +391,10 @@ class BridgeDashboard:
     def _current_tolerance(self, notes):
         t = _num(self.tolerance.value)
         if not (0 <= t <= 50):
-            notes.append(guidance.Note("warning", "bad_tolerance",
+            notes.append(query_mod.Note("warning", "bad_tolerance",
                                        "Circ.1228 tolerance must lie in 0-50 %: using "
-                                       f"{100 * guidance.DEFAULT_TOLERANCE:g} %"))
-            return guidance.DEFAULT_TOLERANCE
+                                       f"{100 * circ1228.DEFAULT_TOLERANCE:g} %"))
+            return circ1228.DEFAULT_TOLERANCE
         return t / 100.0
 
     def _on_change(self, event=None):
@@ -456,9 +461,9 @@ class BridgeDashboard:
             err = f"the assessment failed ({type(exc).__name__}: {exc}): NOT ASSESSED"
         with pn.io.hold():                    # message 1: the words
             if view is None:
-                self.advice = guidance.Advice("no_data", NO_DATA, float("nan"),
+                self.advice = advice_mod.Advice("no_data", NO_DATA, float("nan"),
                                               text="NOT ASSESSED: " + err)
-                self.notes = [guidance.Note("error", "update_failed", err)]
+                self.notes = [query_mod.Note("error", "update_failed", err)]
                 self.recommendation.object = self._advice_html(self.advice)
                 self.status.object = self._status_html(self.notes, None)
             else:
@@ -475,7 +480,7 @@ class BridgeDashboard:
             except Exception:  # the words above stay right; say the picture is not current
                 log.exception("polar update failed")
                 self.status.object = self._status_html(
-                    list(self.notes) + [guidance.Note(
+                    list(self.notes) + [query_mod.Note(
                         "error", "polar_failed", "the polar could not be redrawn: it may show "
                         "earlier inputs; rely on the text")], self.pslice)
 
@@ -492,36 +497,36 @@ class BridgeDashboard:
         g = self.guide
         s = g.query(i["loading"], i["gm_m"], i["hs_m"], i["tp_s"], thr)
         self.pslice = s
-        notes += guidance.check_inputs(g, i["loading"], i["gm_m"], i["hs_m"], i["tp_s"],
+        notes += checks.check_inputs(g, i["loading"], i["gm_m"], i["hs_m"], i["tp_s"],
                                        i["speed_kn"] if np.isfinite(i["speed_kn"]) else None)
         notes += [n for n in s.notes if n.code == "threshold_below_cube"]
         own_ok = all(np.isfinite(i[k]) for k in ("wave_from_deg", "course_deg", "speed_kn"))
         if not own_ok:
-            notes.append(guidance.Note("warning", "own_ship_missing",
+            notes.append(query_mod.Note("warning", "own_ship_missing",
                                        "enter the waves' direction, own course and speed: own "
                                        "ship is not assessed"))
         if i["period_kind"] != "tp" and np.isfinite(i["tp_s"]):
-            notes.append(guidance.Note("info", "period_converted",
+            notes.append(query_mod.Note("info", "period_converted",
                                        "wave period: " + i["period_text"]))
         tw = i["tw_s"]
         screen_ok = np.isfinite(tw) and tw > 0 and np.isfinite(i["hs_m"]) and np.isfinite(g.lpp_m)
-        screening = (partial(guidance.circ1228_zones, tw, roll_period_s=s.roll_period_s,
+        screening = (partial(circ1228.circ1228_zones, tw, roll_period_s=s.roll_period_s,
                              lpp_m=g.lpp_m, hs_m=i["hs_m"], tolerance=tol)
                      if screen_ok else None)
         if own_ok:
             lo, hi = g.speed_limits()
-            advice = guidance.recommend(
+            advice = advice_mod.recommend(
                 s, i["course_deg"], i["speed_kn"], i["wave_from_deg"], min_speed_kn=lo,
                 max_speed_kn=hi, screening=(None if screening is None else
                                             lambda v, mu: screening(v, mu)))
         else:
-            advice = guidance.Advice("no_data", NO_DATA, float("nan"),
+            advice = advice_mod.Advice("no_data", NO_DATA, float("nan"),
                                      text="NOT ASSESSED: enter the waves' direction, own "
                                           "course and speed.")
         self.advice = advice
         bands = None
         if screen_ok and self.show_screening.value:
-            bands = guidance.circ1228_bands(tw, s.roll_period_s, g.lpp_m, i["hs_m"], tol)
+            bands = circ1228.circ1228_bands(tw, s.roll_period_s, g.lpp_m, i["hs_m"], tol)
         title = (f"{i['loading']}: GM {i['gm_m']:.2f} m, Hs {i['hs_m']:g} m, Tp {i['tp_s']:.3g} s"
                  + ("" if s.in_range else "  -  OUTSIDE THE CUBE: NOT ASSESSED"))
         own_flags = []
@@ -530,15 +535,15 @@ class BridgeDashboard:
             flags = screening(np.asarray([i["speed_kn"]]), np.asarray([mu]))
             own_flags = [k for k, a in flags.items() if bool(a[0])]
         for k in own_flags:
-            notes.append(guidance.Note("warning", f"circ1228_{k}",
+            notes.append(query_mod.Note("warning", f"circ1228_{k}",
                                        f"own ship inside the Circ.1228 zone: "
-                                       f"{guidance.CIRC1228_LABELS[k]}"))
+                                       f"{circ1228.CIRC1228_LABELS[k]}"))
         swell = self.swell_inputs()
         if swell is not None:
-            notes.append(guidance.Note(
+            notes.append(query_mod.Note(
                 "warning", "second_system",
                 f"a second wave system is entered ({swell[0]:g} m, {swell[1]:g} s from "
-                f"{guidance._deg(swell[2])} true): the polar and the advice are for the first "
+                f"{advice_mod._deg(swell[2])} true): the polar and the advice are for the first "
                 f"system alone (the cube holds one); press 'Assess this sea now' for the "
                 f"combined sea"))
         elif any(np.isfinite(_num(w.value)) for w in (self.swell_hs, self.swell_tp,
@@ -546,7 +551,7 @@ class BridgeDashboard:
             bad = [f"{name} {_num(w.value):g}" for name, w in (("swell Hs", self.swell_hs),
                                                                ("swell Tp", self.swell_tp))
                    if np.isfinite(_num(w.value)) and _num(w.value) <= 0]
-            notes.append(guidance.Note(
+            notes.append(query_mod.Note(
                 "warning", "second_system_incomplete",
                 ("second wave system not used: " + ", ".join(bad) + " must be > 0") if bad else
                 "second wave system incomplete: give its Hs, Tp and direction (all three), or "
@@ -599,7 +604,7 @@ class BridgeDashboard:
         own_ok = all(np.isfinite(i[k]) for k in ("wave_from_deg", "course_deg", "speed_kn"))
         if own_ok:
             mu = float(units.wave_heading_from_true(i["course_deg"], i["wave_from_deg"]))
-            res = guidance.minimum_safe_gm(g, i["loading"], i["hs_m"], i["tp_s"], i["speed_kn"],
+            res = loading_office.minimum_safe_gm(g, i["loading"], i["hs_m"], i["tp_s"], i["speed_kn"],
                                            mu, thr)
             self.min_gm = res
             self.min_gm_text.object = _esc(res.text)
@@ -618,7 +623,7 @@ class BridgeDashboard:
 
     def _legend_html(self, pal):
         rows = []
-        for z, text in guidance.legend_entries(self.thresholds,
+        for z, text in query_mod.legend_entries(self.thresholds,
                                                self.guide.layout == "probability"):
             rows.append(
                 f"<span style='display:inline-block;margin:1px 8px 1px 0'>"
@@ -673,7 +678,7 @@ class BridgeDashboard:
                if screen_ok else "Circ.1228 screening: not drawn (sea state missing).")
         return ("<div style='font-size:0.85em'>"
                 f"<div class='pg-zone-rule'>{_esc(self._zone_rule(t))}</div>"
-                f"<div>Interpolation: {_esc(guidance.INTERPOLATION_TEXT)}.</div>"
+                f"<div>Interpolation: {_esc(query_mod.INTERPOLATION_TEXT)}.</div>"
                 f"<div>{_esc(scr)}</div>"
                 "<div>Polar: speed on the radius, heading relative to the waves around, head "
                 "seas at the top; ring labels are true courses. Cell letters: C caution, "
@@ -743,7 +748,7 @@ class BridgeDashboard:
             self.live_result.object = f"<div data-live='error'>{_esc(res.message)}</div>"
             return
         rows = "".join(
-            f"<tr><td>{_esc(lb)}</td><td>{guidance._deg(c)}</td><td>{v:.1f} kn</td>"
+            f"<tr><td>{_esc(lb)}</td><td>{advice_mod._deg(c)}</td><td>{v:.1f} kn</td>"
             f"<td class='{_ZONE_CSS.get(live.ZONE_CODES.get(z, NO_DATA), '')}'><b>{_esc(z)}"
             f"</b></td><td>{_esc(t)}</td></tr>" for lb, c, v, z, t in live.result_rows(res))
         self.live_result.object = (
@@ -874,7 +879,7 @@ def build_dashboard(cube_path=None, **kw):
     polarguide.errors.CubeFileError
         Missing, corrupt or not a cube.
     """
-    guide = guidance.load_guide(DEFAULT_CUBE if cube_path is None else cube_path)
+    guide = query_mod.load_guide(DEFAULT_CUBE if cube_path is None else cube_path)
     return BridgeDashboard(guide, **kw)
 
 

@@ -1,7 +1,7 @@
 """The Bokeh polar diagram: speed on the radius, heading relative to the waves around, head seas up.
 
-Drawing only: every number comes from :mod:`polarguide.guidance.core` (which reads the cube); angles
-go through :mod:`polarguide.units` and :func:`polarguide.guidance.core.screen_to_math_rad`.
+Drawing only: every number comes from :mod:`polarguide.guidance` (which reads the cube); angles
+go through :mod:`polarguide.units` and :func:`polarguide.units.screen_to_math_rad`.
 
 Data sources carry Bokeh ``name`` s (``<prefix>-cells``, ``<prefix>-own``, ...) so that browser
 tests can find them with ``Bokeh.documents[0].get_model_by_name``.
@@ -15,7 +15,9 @@ from bokeh.plotting import figure
 
 from polarguide import units
 
-from polarguide.guidance import core as guidance
+from polarguide.guidance import advice as advice_mod
+from polarguide.rules import circ1228
+from polarguide import units as units_mod
 from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
                      Thresholds, legend_entries)
 
@@ -69,7 +71,7 @@ class PolarPlot:
 
     Parameters
     ----------
-    guide : polarguide.guidance.core.CubeGuide
+    guide : polarguide.cube.query.CubeGuide
         Gives the grid (rings, spokes, radius).
     prefix : str
         Prefix of the Bokeh model names.
@@ -248,17 +250,17 @@ class PolarPlot:
     # ------------------------------------------------------------------------------------
     def update(self, pslice, course_deg, speed_kn, wave_from_deg, advice=None, bands=None,
                title="", rev=0):
-        """Redraw from a :class:`polarguide.guidance.core.PolarSlice` (one data push per source).
+        """Redraw from a :class:`polarguide.cube.query.PolarSlice` (one data push per source).
 
         Parameters
         ----------
-        pslice : polarguide.guidance.core.PolarSlice
+        pslice : polarguide.cube.query.PolarSlice
         course_deg, speed_kn, wave_from_deg : float
             Own ship: true course [deg], speed [kn]; true direction the waves come from [deg].
-        advice : polarguide.guidance.core.Advice, optional
+        advice : polarguide.guidance.advice.Advice, optional
             Its options are drawn as numbered points.
         bands : list of dict, optional
-            :func:`polarguide.guidance.core.circ1228_bands`; None hides the overlay.
+            :func:`polarguide.rules.circ1228.circ1228_bands`; None hides the overlay.
         title : str
         rev : int
             Revision of the inputs drawn, written last into ``<prefix>-meta`` (with the
@@ -279,10 +281,10 @@ class PolarPlot:
         ok = all(np.isfinite(v) for v in (course_deg, speed_kn, wave_from_deg))
         if ok:
             th = float(units.screen_angle_from_true(course_deg, wave_from_deg))
-            x, y = guidance.polar_xy(speed_kn, th)
+            x, y = units_mod.polar_xy(speed_kn, th)
             own = {"x0": [0.0], "y0": [0.0], "x": [float(x)], "y": [float(y)],
                    "angle": [float(-np.deg2rad(th))],
-                   "text": [f"own ship {guidance._deg(course_deg)} {speed_kn:.1f} kn"]}
+                   "text": [f"own ship {advice_mod._deg(course_deg)} {speed_kn:.1f} kn"]}
         else:
             own = {k: [] for k in ("x0", "y0", "x", "y", "angle", "text")}
         _push(self.own, own)
@@ -291,7 +293,7 @@ class PolarPlot:
             x0, y0 = own["x"][0], own["y"][0]
             for n, o in enumerate(advice.options, 1):
                 th = float(units.screen_angle_from_true(o.course_deg, wave_from_deg))
-                x, y = guidance.polar_xy(o.speed_kn, th)
+                x, y = units_mod.polar_xy(o.speed_kn, th)
                 opts["x"].append(float(x))
                 opts["y"].append(float(y))
                 opts["xo"].append(x0)
@@ -319,7 +321,7 @@ class PolarPlot:
         tw = s.tp_s
         vm, mum = 0.5 * (inner + outer), 0.5 * (mu_lo + mu_hi)
         if np.isfinite(tw) and tw > 0:
-            te = guidance.encounter_period_s(tw, vm, mum)
+            te = circ1228.encounter_period_s(tw, vm, mum)
         else:
             te = np.full(vm.shape, np.nan)
         # right half: screen angle 180 - mu (mu_hi -> smaller screen angle); left half mirrored
@@ -328,8 +330,8 @@ class PolarPlot:
         left_hi = np.where(left_hi == 0.0, 360.0, left_hi)
         halves = ((right_lo, right_hi), (left_lo, left_hi))
         # a screen sector [lo, hi] clockwise == anticlockwise from angle(hi) to angle(lo)
-        start = np.concatenate([guidance.screen_to_math_rad(hi) for lo, hi in halves])
-        end = np.concatenate([guidance.screen_to_math_rad(lo) for lo, hi in halves])
+        start = np.concatenate([units_mod.screen_to_math_rad(hi) for lo, hi in halves])
+        end = np.concatenate([units_mod.screen_to_math_rad(lo) for lo, hi in halves])
         zone_col = [ZONE_NAMES[q] for q in z]
         color = [pal.zone[q] for q in z]
         hatch = [_hatch(q) for q in z]
@@ -340,7 +342,7 @@ class PolarPlot:
             for lo, hi in halves:
                 c_lo = units.course_from_screen(lo, wave_from_deg)
                 c_hi = units.course_from_screen(hi, wave_from_deg)
-                course += [f"{guidance._deg(a)}-{guidance._deg(b)}" for a, b in zip(c_lo, c_hi)]
+                course += [f"{advice_mod._deg(a)}-{advice_mod._deg(b)}" for a, b in zip(c_lo, c_hi)]
         else:
             course = ["-"] * (2 * z.size)
         rtxt = ["no data" if not np.isfinite(v) else f"{v:.1f} deg" for v in roll.ravel()]
@@ -372,7 +374,7 @@ class PolarPlot:
         pick = (i % ki == 0) & (j % kj == 0) & (z != SAFE)
         lx, ly, text = [], [], []
         for lo, hi in halves:
-            x, y = guidance.polar_xy(vm[pick], 0.5 * (lo + hi)[pick])
+            x, y = units_mod.polar_xy(vm[pick], 0.5 * (lo + hi)[pick])
             lx.append(x)
             ly.append(y)
             text += [LABEL[q] for q in z[pick]]
@@ -384,11 +386,11 @@ class PolarPlot:
         d = {"x0": [], "y0": [], "x1": [], "y1": [], "lx": [], "ly": [], "text": [], "align": []}
         words = {0: "head seas", 90: "beam", 180: "following seas", 270: "beam"}
         for th in range(0, 360, 30):
-            x1, y1 = guidance.polar_xy(R, th)
-            lx, ly = guidance.polar_xy(R * 1.1, th)
+            x1, y1 = units_mod.polar_xy(R, th)
+            lx, ly = units_mod.polar_xy(R * 1.1, th)
             parts = []
             if np.isfinite(wave_from_deg):
-                parts.append(guidance._deg(units.course_from_screen(th, wave_from_deg)))
+                parts.append(advice_mod._deg(units.course_from_screen(th, wave_from_deg)))
             if th in words:
                 parts.append(("\n" if th in (90, 270) else " ") + words[th])
             d["x0"].append(0.0)
@@ -406,7 +408,7 @@ class PolarPlot:
             d["y1"].append(R)
             d["lx"].append(0.0)
             d["ly"].append(R * 1.22)
-            d["text"].append(f"\u25bc waves from {guidance._deg(wave_from_deg)}")
+            d["text"].append(f"\u25bc waves from {advice_mod._deg(wave_from_deg)}")
             d["align"].append("center")
         return d
 

@@ -175,7 +175,7 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
 def run_cli(args) -> int:
     """Run ``polarguide serve`` from parsed arguments; returns the exit code."""
     from polarguide.errors import InputError
-    from polarguide.guidance.core import load_guide
+    from polarguide.cube.query import load_guide
 
     if not 0 <= args.port <= 65535:
         raise InputError("must be a TCP port 0-65535", field="--port", value=args.port)

@@ -21,7 +21,7 @@ MSC.1/Circ.1228), which is ``180 - mu`` for the cube's wave heading ``mu``. The 
 and the left half is its mirror image. Radius: ship speed through the water [kn]. Each cell is
 a cell between neighbouring computed speeds and headings, with the worst zone of its four
 computed corners: the cell rule of the dashboard and of "print this view"
-(:func:`polarguide.guidance.core.node_zones` and :func:`polarguide.guidance.core.cell_zones`, so paper
+(:func:`polarguide.cube.query.node_zones` and :func:`polarguide.cube.query.cell_zones`, so paper
 equals screen). The sheets never interpolate in GM, Hs or Tp: the GMs and sea states printed
 are exactly those computed.
 
@@ -343,7 +343,7 @@ _GUIDES: dict = {}
 
 def _guide(ds):
     """The dashboard's reader of this cube (kept while the dataset lives)."""
-    from polarguide.guidance.core import CubeGuide
+    from polarguide.cube.query import CubeGuide
 
     key = id(ds)
     hit = _GUIDES.get(key)
@@ -464,7 +464,7 @@ def polar_cells(speed_kn, heading_deg, zone):
         Cube wave headings in 0..180, increasing (0 = following, 180 = head seas). [deg]
     zone : array_like of int
         Zone per cell between neighbouring speeds and headings, shape
-        (n_speed - 1, n_heading - 1), from :func:`polarguide.guidance.core.cell_zones`; or, shape
+        (n_speed - 1, n_heading - 1), from :func:`polarguide.cube.query.cell_zones`; or, shape
         (n_speed, n_heading), one zone per computed point drawn around it (older use).
 
     Returns
@@ -664,7 +664,7 @@ def _hline(fig, y, color):
 
 
 def _legend_entries(thresholds, probability):
-    from polarguide.guidance.core import legend_entries
+    from polarguide.cube.query import legend_entries
 
     return legend_entries(thresholds, probability)
 
@@ -684,7 +684,7 @@ def _legend(fig, thresholds, monochrome, y_top, probability=False):
 
     pal = _palette(monochrome)
     handles, labels = [], []
-    from polarguide.guidance.core import legend_entries
+    from polarguide.cube.query import legend_entries
 
     for z, text in legend_entries(thresholds, probability):
         p = Patch(facecolor=pal.zone[z], edgecolor=pal.grid, linewidth=0.4,
@@ -956,7 +956,7 @@ def _loading_thresholds(ds, loading, thresholds, info=None):
     limit, and (unless the danger angle was given) the loading's roll limit as danger angle."""
     from dataclasses import replace
 
-    from polarguide.guidance.core import cube_thresholds, thresholds_for_loading
+    from polarguide.cube.query import cube_thresholds, thresholds_for_loading
 
     c = cube_thresholds(ds.attrs, thresholds.caution_deg, thresholds.danger_deg)
     t = replace(thresholds, exposure_h=c.exposure_h, confidence=c.confidence, p_limit=c.p_limit)
@@ -1389,7 +1389,7 @@ def view_pdf(pslice, *, ship_name: str, lines=(), thresholds=None, monochrome=Fa
 
     Parameters
     ----------
-    pslice : polarguide.guidance.core.PolarSlice
+    pslice : polarguide.cube.query.PolarSlice
         The interpolated polar (zones at the cube's speeds and headings).
     ship_name : str
     lines : sequence of str
