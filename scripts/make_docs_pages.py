@@ -166,14 +166,33 @@ def first_doc_line(nodeid: str, cache: dict) -> str:
     return " ".join(doc.strip().split("\n\n")[0].split())
 
 
-def collect(marker: str) -> list[str]:
-    """Node ids of the tests carrying ``marker`` (``pytest --collect-only -q -m MARKER``)."""
-    proc = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", marker,
-                           "-p", "no:cacheprovider"],
-                          cwd=ROOT, capture_output=True, text=True)
-    if proc.returncode not in (0, 5):          # 5: nothing selected
-        raise SystemExit(f"pytest --collect-only -m {marker} failed:\n{proc.stdout}\n{proc.stderr}")
-    return [ln.strip() for ln in proc.stdout.splitlines() if "::" in ln and not ln.startswith(" ")]
+NODE = re.compile(r"^[\w./-]+\.py::\S+$")
+
+
+def collect_all(markers=MARKERS) -> dict[str, list[str]]:
+    """Node ids of the tests carrying each marker: ``python -m pytest --collect-only -q -m M``,
+    the markers' collections run side by side."""
+    procs = {m: subprocess.Popen([sys.executable, "-m", "pytest", "--collect-only", "-q", "-m", m,
+                                  "-p", "no:cacheprovider"],
+                                 cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                 text=True)
+             for m in markers}
+    found = {}
+    for m, proc in procs.items():
+        out, err = proc.communicate()
+        if proc.returncode not in (0, 5):          # 5: nothing selected
+            raise SystemExit(f"pytest --collect-only -m {m} failed:\n{out}\n{err}")
+        found[m] = [ln.strip() for ln in out.splitlines() if NODE.match(ln.strip())]
+    return found
+
+
+def by_function(nodeids: list[str]) -> dict[str, int]:
+    """Test functions (node ids without their parameter ids) and their collected cases."""
+    count: dict[str, int] = {}
+    for nid in nodeids:
+        base = re.sub(r"\[.*\]$", "", nid)
+        count[base] = count.get(base, 0) + 1
+    return count
 
 
 def checks_page(found: dict[str, list[str]]) -> str:
@@ -192,15 +211,17 @@ def checks_page(found: dict[str, list[str]]) -> str:
               "regression": "Regression checks (`-m regression`)",
               "equivalence": "Equivalence checks (`-m equivalence`)"}
     for marker in MARKERS:
-        ids = found.get(marker, [])
+        tests = by_function(found.get(marker, []))
         parts.append(f"## {titles[marker]}\n\n")
-        if not ids:
+        if not tests:
             parts.append("None marked.\n\n")
             continue
-        parts.append(f"{len(ids)} tests.\n\n| test | what it checks |\n|---|---|\n")
-        for nid in ids:
-            doc = first_doc_line(nid, cache).replace("|", "\\|")
-            parts.append(f"| `{nid}` | {doc} |\n")
+        parts.append(f"{len(tests)} tests ({sum(tests.values())} collected cases).\n\n"
+                     "| test | what it checks |\n|---|---|\n")
+        for nid, n in tests.items():
+            doc = first_doc_line(nid, cache).replace("|", "\\|") or "*(no docstring)*"
+            cases = f" ({n} cases)" if n > 1 else ""
+            parts.append(f"| `{nid}`{cases} | {doc} |\n")
         parts.append("\n")
     return "".join(parts)
 
@@ -244,7 +265,7 @@ def generate(out: Path, with_markers: bool = True) -> list[Path]:
             written.append(out / img)
     if with_markers:
         path = out / "independent-checks.md"
-        path.write_text(checks_page({m: collect(m) for m in MARKERS}))
+        path.write_text(checks_page(collect_all()))
         written.append(path)
     path = out / "index.md"
     path.write_text(index_page(with_markers))

@@ -1,0 +1,91 @@
+site_name: polarguide
+site_description: Onboard operator guidance against parametric roll
+docs_dir: docs
+site_dir: site
+# file:// browsing of the built site on a ship's computer, without a web server
+use_directory_urls: false
+strict: true
+
+theme:
+  name: material
+  font: false            # no web fonts: the site is read offline
+  palette:
+    - scheme: default
+      toggle:
+        icon: material/weather-night
+        name: Dark
+    - scheme: slate
+      toggle:
+        icon: material/weather-sunny
+        name: Light
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+
+extra:
+  generator: false       # no link out in the footer
+
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: true
+            members_order: source
+            filters: ["!^_"]
+            show_if_no_docstring: false
+            merge_init_into_class: true
+            heading_level: 2
+
+markdown_extensions:
+  - admonition
+  - attr_list
+  - def_list
+  - footnotes
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.details
+  - pymdownx.superfences
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
+
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
+
+nav:
+  - Home: index.md
+  - Guides:
+      - The master on the bridge: master.md
+      - The loading office: loading-office.md
+      - The naval architect: naval-architect.md
+  - Method: method.md
+  - Validation:
+      - validation/index.md
+      - validation/xdyn-regular.md
+      - validation/xdyn-long.md
+      - validation/xdyn-upper-branch.md
+      - validation/xdyn-peer-table.md
+      - validation/xdyn-irregular.md
+      - validation/hp-table-bias.md
+      - validation/exposure-checks.md
+      - validation/interpolation.md
+      - validation/independent-checks.md
+  - Reference:
+      - Interfaces: reference/interfaces.md
+      - File formats: reference/file-formats.md
+      - Python API: reference/api.md
+  - Changelog: changelog.md
