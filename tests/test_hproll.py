@@ -384,3 +384,78 @@ def test_band_of_parametric_roll_against_xdyn(set_name, dt_s, inside_s):
     assert inside.any() and np.all(theirs[inside] > X.BAND_DEG)
     ratio = ours[inside] / theirs[inside]
     assert np.all(np.abs(ratio - 1) <= 0.25), ratio
+
+
+# ---------------------------------------------------------------------------------------------
+# disk cache of the tables
+
+
+def _small(ship, tmp_path, **kw):
+    """Tables to 10 deg heel only (6 heel nodes: the code path of the full tables in ~1/8 of
+    the time)."""
+    return hproll._build_model(ship, "full load", "auto", 2.0, 10.0, cache_dir=tmp_path, **kw)
+
+
+@pytest.mark.equivalence
+def test_cached_tables_are_the_built_ones_bit_for_bit(ship, tmp_path):
+    built = _small(ship, tmp_path, cache=False)
+    assert not list(tmp_path.iterdir())
+    written = _small(ship, tmp_path)  # builds and writes
+    stem = hproll.table_cache_path(ship, "full load", tmp_path, 2.0, 10.0)
+    assert {p.name[len(stem.name):] for p in tmp_path.iterdir() if p.name.startswith(
+        stem.name)} == {".json", ".mv.npy", ".curv.npy"}
+    assert not [p for p in tmp_path.iterdir() if p.suffix == ".tmp"]
+    read = _small(ship, tmp_path)  # reads (memory-mapped)
+    for m in (written, read):
+        np.testing.assert_array_equal(m.mv_table, built.mv_table)
+        np.testing.assert_array_equal(m.curv_table, built.curv_table)
+        assert not m.mv_table.flags.writeable and not m.curv_table.flags.writeable
+        np.testing.assert_array_equal(m.heave_pitch.wave_integrals,
+                                      built.heave_pitch.wave_integrals)
+    assert isinstance(read.mv_table, np.ndarray) and not isinstance(read.mv_table, np.memmap)
+
+
+@pytest.mark.regression
+def test_stale_or_broken_cache_warns_and_is_made_again(ship, tmp_path):
+    import json
+
+    good = _small(ship, tmp_path)
+    stem = hproll.table_cache_path(ship, "full load", tmp_path, 2.0, 10.0)
+    meta_path = stem.with_name(stem.name + ".json")
+    meta = json.loads(meta_path.read_text())
+    digest = meta["input_sha256"]
+    meta["input_sha256"] = "0" * 64
+    meta_path.write_text(json.dumps(meta))
+    with pytest.warns(hproll.StaleTablesWarning, match="other inputs"):
+        again = _small(ship, tmp_path)
+    np.testing.assert_array_equal(again.mv_table, good.mv_table)
+    assert json.loads(meta_path.read_text())["input_sha256"] == digest  # replaced
+    stem.with_name(stem.name + ".mv.npy").write_bytes(b"not an array")
+    with pytest.warns(hproll.StaleTablesWarning, match="unreadable"):
+        again = _small(ship, tmp_path)
+    np.testing.assert_array_equal(again.mv_table, good.mv_table)
+
+
+@pytest.mark.regression
+def test_table_hash_follows_the_inputs(ship):
+    h = hproll.table_input_hash(ship, "full load")
+    assert h == hproll.table_input_hash(ship, "full load")
+    assert h != hproll.table_input_hash(ship, "light load")
+    assert h != hproll.table_input_hash(ship, "full load", heel_step_deg=1.0)
+    assert h != hproll.table_input_hash(ship, "full load", heel_max_deg=60.0)
+    assert (hproll.table_cache_path(ship, "full load")
+            != hproll.table_cache_path(ship, "full load", heel_step_deg=1.0))
+    with pytest.raises(polarguide.InputError):
+        hproll.table_input_hash(ship, "full load", heel_step_deg=0.7)
+
+
+@pytest.mark.regression
+def test_hp_run_is_unchanged_by_the_table_cache(ship):
+    """The figure of this run with the tables built in the process before the disk cache
+    existed (polarguide simulate demo --loading "full load" --model hp --wave-height 8
+    --wave-period 12.95 --speed-kn 5 --heading-deg 180 --duration 600)."""
+    from polarguide.roll.simulate import simulate_regular_hp
+
+    out = simulate_regular_hp(ship, "full load", None, 8.0, 5.0, 180.0, wave_period_s=12.95,
+                              duration_s=600.0)
+    assert out["max_roll_deg"] == 17.519458501217315

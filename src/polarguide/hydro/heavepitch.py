@@ -52,8 +52,14 @@ of its variation (measured against the full strip sums; the band of parametric r
 from __future__ import annotations
 
 import functools
+import hashlib
+import inspect
 import math
+import os
+import tempfile
+import warnings
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -186,7 +192,7 @@ def fit_shapes(xi_m, lpp_m: float) -> np.ndarray:
     return np.stack([np.ones_like(xi), xi, np.cos(arg), np.sin(arg)], axis=1)
 
 
-def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
+def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None) -> HeavePitch:
     """Linear heave-pitch model of a loading.
 
     Parameters
@@ -197,6 +203,12 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
         The loading's BEM coefficients.
     lpp_m : float
         Length between perpendiculars (the period of the effective-wave shape). [m]
+    cache_dir : path-like, optional
+        Directory where the wave integrals (:func:`_wave_integrals` on the (q, ky) grid, a few
+        seconds of sums) are kept as ``wave_integrals_<sha256>.npy``, named by the sha256 of
+        everything they are computed from (the stations' positions, weights, breadths, Smith
+        table, fit projection, density, grid and the code's source): same name, same values.
+        None: computed in memory.
 
     Returns
     -------
@@ -244,11 +256,52 @@ def heave_pitch_model(model3, rc, lpp_m: float) -> HeavePitch:
                               "python -m polarguide.hydro.bem SHIP), Smith FK"))
     q = np.arange(-Q_MAX, Q_MAX + Q_STEP / 2, Q_STEP)
     ky = np.arange(0.0, KY_MAX + KY_STEP / 2, KY_STEP)
+    path = None
+    if cache_dir is not None:
+        path = Path(cache_dir) / f"wave_integrals_{_integrals_digest(hp, q, ky)}.npy"
+        if path.exists():
+            try:
+                ints = np.load(path, allow_pickle=False)
+                if ints.shape == (q.size, ky.size, 6) and ints.dtype == complex:
+                    object.__setattr__(hp, "wave_integrals", ints)
+                    return hp
+            except (OSError, ValueError):
+                pass
     qq, yy = np.meshgrid(q, ky, indexing="ij")
     kk = np.hypot(qq, yy).ravel()
-    ints = _wave_integrals(hp, kk, qq.ravel(), yy.ravel())
-    object.__setattr__(hp, "wave_integrals", ints.reshape(q.size, ky.size, 6))
+    ints = _wave_integrals(hp, kk, qq.ravel(), yy.ravel()).reshape(q.size, ky.size, 6)
+    object.__setattr__(hp, "wave_integrals", ints)
+    if path is not None:
+        _save_atomic(path, ints)
     return hp
+
+
+def _integrals_digest(hp: HeavePitch, q, ky) -> str:
+    """sha256 of the inputs of :func:`_wave_integrals` on the grid (q, ky) and of its code."""
+    h = hashlib.sha256()
+    for a in (hp.x_m, hp.weights_m, hp.breadth_m, hp.smith_k, hp.smith_table, hp.projection,
+              q, ky, [hp.x_ref_m, hp.x_g_m, hp.rho_kg_m3, G, BLOCK]):
+        h.update(np.ascontiguousarray(a, float).tobytes())
+    for f in (_wave_integrals, HeavePitch.smith):
+        h.update(inspect.getsource(f).encode())
+    return h.hexdigest()
+
+
+def _save_atomic(path: Path, arr: np.ndarray) -> None:
+    """np.save to a temporary file beside ``path``, then rename (a failure only warns)."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.save(fh, arr, allow_pickle=False)
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    except OSError as exc:
+        warnings.warn(f"{path}: wave integrals not cached ({exc})", stacklevel=3)
 
 
 def _wave_integrals(hp: HeavePitch, k, q, ky):

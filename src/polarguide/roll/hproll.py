@@ -36,13 +36,30 @@ traffic of the kernel), with their second differences; every GM (KG) of the load
 same tables (``GZ = M - KG sin(phi) V - FSC sin(phi)``). Interpolation is linear in heel and, in
 c, on the Kuhn simplex with its second-order error removed (:mod:`.kernels_hproll`): exact for
 quadratics. The error against the direct strip sums at random off-node points is a test.
+
+Disk cache: the M and V tables of a loading take 20-60 s of compiled sums, so
+:func:`hproll_model` keeps them in a file (:func:`table_cache_path`: the directory of
+``POLARGUIDE_CACHE_DIR``, else ``$XDG_CACHE_HOME/polarguide/hproll``, else
+``~/.cache/polarguide/hproll``) with the sha256 of everything they are made from
+(:func:`table_input_hash`: hull stations, the loading's volume and LCG, Lpp, the table axes, the
+sectional table's steps, the polarguide version and the source of the code that makes them).
+A file whose hash differs is stale: a :class:`StaleTablesWarning`, the tables made again and
+the file replaced. Files are written to a temporary name and renamed (atomic on POSIX), so a
+reader never sees half a file.
 """
 
 from __future__ import annotations
 
 import functools
+import hashlib
+import inspect
+import json
 import math
+import os
+import tempfile
+import warnings
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -63,6 +80,12 @@ C1_MAX, C1_STEP = 0.12, 0.02
 C2_MAX_LPP = 0.035
 #: Nodes of the c2 and c3 axes. [-]
 N_C2 = 25
+#: Format of the table cache file (part of its hash).
+TABLE_CACHE_VERSION = 1
+
+
+class StaleTablesWarning(UserWarning):
+    """A cached GZ table file was made from other inputs or code; the tables are made again."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -178,27 +201,41 @@ class GzTables:
         return mt - (self.kg_m[k] * s) * self.model.volume_table - self.fsc_m[k] * s
 
 
-def hproll_model(ship, loading_name: str, radiation="auto") -> HpRollModel:
-    """Build the tables of a loading (a few seconds of compiled sums).
+def hproll_model(ship, loading_name: str, radiation="auto", *, heel_step_deg: float | None = None,
+                 heel_max_deg: float | None = None, cache: bool = True,
+                 cache_dir=None) -> HpRollModel:
+    """The tables of a loading: from this process's memory, else the disk cache, else built
+    (20-60 s of compiled sums, then written to the cache).
 
     Parameters
     ----------
     ship : polarguide.ship.model.Ship
     loading_name : str
     radiation : "auto" or polarguide.hydro.bem.RadiationCoefficients
-        The BEM coefficients; "auto" reads the cache beside the ship file. The model needs them.
+        The BEM coefficients of the heave-pitch model; "auto" reads the cache beside the ship
+        file (without one the 3-DOF's assumed coefficients, said in ``heave_pitch.source``).
+        The tables do not depend on them.
+    heel_step_deg, heel_max_deg : float, optional
+        Heel step and largest heel of the tables (default :data:`HEEL_STEP_DEG`,
+        :data:`HEEL_MAX_DEG`); the step divides 1 deg or is a whole multiple of it. [deg]
+    cache : bool
+        Read and write the disk cache (False: build in memory only).
+    cache_dir : path-like, optional
+        Directory of the cache files instead of :func:`default_cache_dir`.
 
     Returns
     -------
     HpRollModel
     """
+    step, hmax = _heel_axis(heel_step_deg, heel_max_deg)
     # keyed by the ship file's content, not the Ship object: callers that load the ship again
     # (the dashboard's live assessment, the CLI) find the tables already built
     key = (str(getattr(ship, "path", None)), getattr(ship, "sha256", id(ship)), loading_name,
-           radiation if isinstance(radiation, str) or radiation is None else id(radiation))
+           radiation if isinstance(radiation, str) or radiation is None else id(radiation),
+           step, hmax)
     model = _MODELS.get(key)
     if model is None:
-        model = _build_model(ship, loading_name, radiation)
+        model = _build_model(ship, loading_name, radiation, step, hmax, cache, cache_dir)
         if len(_MODELS) >= _MODELS_MAX:
             _MODELS.pop(next(iter(_MODELS)))
         _MODELS[key] = model
@@ -210,46 +247,233 @@ _MODELS: dict = {}
 _MODELS_MAX = 3
 
 
-def _build_model(ship, loading_name, radiation):
+def _heel_axis(heel_step_deg, heel_max_deg):
+    step = HEEL_STEP_DEG if heel_step_deg is None else float(heel_step_deg)
+    hmax = HEEL_MAX_DEG if heel_max_deg is None else float(heel_max_deg)
+    n = hmax / step if step > 0 else math.nan
+    fine = 1.0 / step if step > 0 else math.nan
+    if not (step > 0 and abs(n - round(n)) < 1e-9 and 0 < hmax <= 90.0
+            and (abs(step - round(step)) < 1e-9 or abs(fine - round(fine)) < 1e-9)):
+        raise InputError("heel step must divide the largest heel (at most 90 deg) and be a "
+                         "whole multiple or divisor of 1 deg", field="heel_step_deg",
+                         value=(heel_step_deg, heel_max_deg))
+    return step, hmax
+
+
+def default_cache_dir() -> Path:
+    """Directory of the GZ table cache: ``$POLARGUIDE_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/polarguide/hproll``, else ``~/.cache/polarguide/hproll``."""
+    env = os.environ.get("POLARGUIDE_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "polarguide" / "hproll"
+
+
+def _slug(text: str) -> str:
+    import re
+
+    return re.sub(r"[^a-z0-9]+", "-", str(text).lower()).strip("-") or "x"
+
+
+def table_cache_path(ship, loading_name: str, cache_dir=None, heel_step_deg: float | None = None,
+                     heel_max_deg: float | None = None) -> Path:
+    """Cache of a loading's tables: ``<path>.json`` (provenance, with the input hash) beside
+    ``<path>.mv.npy`` (M, V) and ``<path>.curv.npy`` (their second differences); one per ship
+    file (or ship content when it has no file), loading and heel axis, so that a changed ship
+    file replaces its own stale files. Returns the common stem."""
+    step, hmax = _heel_axis(heel_step_deg, heel_max_deg)
+    where = str(Path(ship.path).resolve()) if getattr(ship, "path", None) else ship.sha256
+    tag = hashlib.sha256(where.encode()).hexdigest()[:12]
+    axis = "" if (step, hmax) == (HEEL_STEP_DEG, HEEL_MAX_DEG) else f"_heel{step:g}-{hmax:g}"
+    name = f"{_slug(getattr(ship, 'name', 'ship'))[:40]}-{tag}_{_slug(loading_name)}{axis}"
+    return Path(cache_dir if cache_dir is not None else default_cache_dir()) / name
+
+
+def _part(stem: Path, kind: str) -> Path:
+    return stem.with_name(stem.name + kind)
+
+
+@functools.lru_cache(maxsize=1)
+def _code_digest() -> str:
+    """sha256 of the source of the functions that make the tables."""
+    from polarguide.hydro import heavepitch
     from polarguide.ship import hydrostatics as H
-    from polarguide.hydro.heavepitch import fit_shapes, heave_pitch_model
+    from polarguide.roll import threedof
+
+    h = hashlib.sha256()
+    for f in (K.relative_sums.py_func, K._axis_weight.py_func, K.curvatures.py_func,
+              _table_values, table_axes, H.balance, H.sectional_table, threedof.section_tables,
+              threedof.station_weights, threedof.hull_reference_x, heavepitch.fit_shapes):
+        h.update(inspect.getsource(f).encode())
+    return h.hexdigest()
+
+
+def table_input_hash(ship, loading_name: str, heel_step_deg: float | None = None,
+                     heel_max_deg: float | None = None) -> str:
+    """sha256 of what a loading's tables are made from: the hull stations, the loading's volume
+    and LCG, Lpp, the table axes, the sectional table's steps, the cache format, the polarguide
+    version and the source of the table code (:func:`_code_digest`)."""
+    import polarguide
+    from polarguide.ship import hydrostatics as H
+    from polarguide.roll import threedof
+
+    step, hmax = _heel_axis(heel_step_deg, heel_max_deg)
+    h = hashlib.sha256()
+    hull = ship.hull
+    h.update(np.asarray(hull.x, float).tobytes())
+    for y, z in zip(hull.half_y, hull.half_z):
+        h.update(np.asarray(y, float).tobytes())
+        h.update(np.asarray(z, float).tobytes())
+    st = H.resolve_loading(ship, loading_name)
+    vals = {"volume_m3": float(st.volume_m3), "lcg_m": float(st.lcg_m),
+            "lpp_m": float(ship.lpp_m), "heel": [step, hmax],
+            "c0": [C0_MAX_M, C0_STEP_M], "c1": [C1_MAX, C1_STEP], "c2": [C2_MAX_LPP, N_C2],
+            "sections": [threedof.HEEL_STEP_DEG, threedof.LEVEL_STEP_M],
+            "format": TABLE_CACHE_VERSION, "polarguide": polarguide.__version__,
+            "code": _code_digest()}
+    h.update(json.dumps(vals, sort_keys=True).encode())
+    return h.hexdigest()
+
+
+def _read_tables(stem: Path, digest: str, shape: tuple):
+    """(mv_table, curv_table or None) of a valid cache, memory-mapped read-only, else None (a
+    stale or unreadable cache warns). Without its curvature file the tables are still used."""
+    meta_path = _part(stem, ".json")
+    if not meta_path.exists():
+        return None
+    try:
+        meta = json.loads(meta_path.read_text())
+        if meta.get("input_sha256") != digest:
+            warnings.warn(f"{meta_path}: GZ tables of other inputs or table code; made again",
+                          StaleTablesWarning, stacklevel=4)
+            return None
+        mv = np.asarray(np.load(_part(stem, ".mv.npy"), mmap_mode="r"))
+        if mv.dtype != np.float32 or mv.shape != shape:
+            raise ValueError(f"tables of shape {mv.shape} {mv.dtype}, not {shape} float32")
+        curv = None
+        cp = _part(stem, ".curv.npy")
+        if cp.exists():
+            curv = np.asarray(np.load(cp, mmap_mode="r"))
+            if curv.dtype != np.float32 or curv.shape != shape[:-1] + (2 * K.N_CURV,):
+                curv = None
+    except (OSError, ValueError, KeyError) as exc:
+        warnings.warn(f"{stem}: unreadable GZ tables ({exc}); made again", StaleTablesWarning,
+                      stacklevel=4)
+        return None
+    return mv, curv
+
+
+def _write_array(path: Path, arr: np.ndarray) -> None:
+    """np.save to a temporary file in the same directory, then rename over ``path``."""
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.save(fh, arr, allow_pickle=False)
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600; readers of other accounts share the file
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def _write_tables(stem: Path, mv: np.ndarray, curv: np.ndarray, meta: dict) -> None:
+    """The tables, then their curvatures, then the provenance (each written to a temporary
+    file and renamed): a reader that finds the provenance with the current hash finds the
+    tables of that hash."""
+    try:
+        stem.parent.mkdir(parents=True, exist_ok=True)
+        _write_array(_part(stem, ".mv.npy"), mv)
+        _write_array(_part(stem, ".curv.npy"), curv)
+        meta_path = _part(stem, ".json")
+        fd, tmp = tempfile.mkstemp(prefix=meta_path.name + ".", suffix=".tmp", dir=stem.parent)
+        try:
+            with os.fdopen(fd, "w") as fh:
+                json.dump(meta, fh, indent=1)
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, meta_path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    except OSError as exc:
+        warnings.warn(f"{stem}: GZ tables not cached ({exc})", StaleTablesWarning, stacklevel=4)
+
+
+def _table_values(ship, tables, st, heel_deg, lpp_m, out):
+    """Fill ``out`` (float32[n0, n1, n2, n3, n_heel, 2]) with the M and V tables at heels
+    ``heel_deg`` (nodes of ``tables``' heel axis); returns the c axes."""
+    from polarguide.ship import hydrostatics as H
+    from polarguide.hydro.heavepitch import fit_shapes
+
+    heel = np.radians(heel_deg)
+    eq = H.balance(ship.hull, st.volume_m3, st.lcg_m, heel, x_ref_m=tables.x_ref_m)
+    if not eq.converged.all():
+        raise InputError("calm-water equilibrium at heel not found for every heel",
+                         source=str(getattr(ship, "path", "")), field=f"loading {st.name!r}")
+    xi = tables.x_m - tables.x_ref_m
+    h_eq = eq.level_m[:, None] - xi[None, :] * eq.tan_trim[:, None]
+    axes = table_axes(lpp_m)
+    shapes = np.ascontiguousarray(fit_shapes(xi, lpp_m)[:, 2:].T)
+    idx = np.rint(np.asarray(heel_deg) / math.degrees(tables.heel_step_rad)).astype(np.int64)
+    sections = np.ascontiguousarray(tables.table[:, idx])
+    K.relative_sums(sections, tables.level_first_m, 1.0 / tables.level_step_m,
+                    tables.weights_m, np.ascontiguousarray(h_eq), xi, shapes, *axes,
+                    float(st.volume_m3), out)
+    out[..., 0, 0] = 0.0  # S_xi vanishes upright on a symmetric hull (checked by section_tables)
+    return axes
+
+
+def table_axes(lpp_m: float):
+    """The c0 [m], c1 [-], c2 [m], c3 [m] axes of the tables of a ship of length Lpp [m]."""
+    c2_max = C2_MAX_LPP * lpp_m
+    wave_axis = np.linspace(-c2_max, c2_max, N_C2)
+    return [np.arange(-C0_MAX_M, C0_MAX_M + C0_STEP_M / 2, C0_STEP_M),
+            np.arange(-C1_MAX, C1_MAX + C1_STEP / 2, C1_STEP), wave_axis, wave_axis]
+
+
+def _build_model(ship, loading_name, radiation, heel_step_deg=HEEL_STEP_DEG,
+                 heel_max_deg=HEEL_MAX_DEG, cache=True, cache_dir=None):
+    from polarguide.ship import hydrostatics as H
+    from polarguide.hydro.heavepitch import heave_pitch_model
     from polarguide.roll.threedof import _radiation, build_model, section_tables
 
     # without a valid BEM cache beside the ship file the 3-DOF's assumed coefficients are used
     # as constant curves, and the model's ``heave_pitch.source`` says so
     rc = _radiation(ship, loading_name, radiation)
     tables = section_tables(ship.hull)
-    ratio = HEEL_STEP_DEG / math.degrees(tables.heel_step_rad)
-    if abs(ratio - round(ratio)) > 1e-9:
-        raise InputError("the heel step must be a multiple of the sectional table's",
-                         field="heel_step_deg", value=HEEL_STEP_DEG)
     m3 = build_model(ship, loading_name, radiation=rc, tables=tables)
-    hp = heave_pitch_model(m3, rc, lpp_m=ship.lpp_m)
+    hp = heave_pitch_model(m3, rc, lpp_m=ship.lpp_m, cache_dir=(
+        (default_cache_dir() if cache_dir is None else cache_dir) if cache else None))
     st = H.resolve_loading(ship, loading_name)
-    n_heel = int(round(HEEL_MAX_DEG / HEEL_STEP_DEG)) + 1
-    heel = np.radians(HEEL_STEP_DEG) * np.arange(n_heel)
-    eq = H.balance(ship.hull, st.volume_m3, st.lcg_m, heel, x_ref_m=tables.x_ref_m)
-    if not eq.converged.all():
-        raise InputError("calm-water equilibrium at heel not found for every heel",
-                         source=str(getattr(ship, "path", "")), field=f"loading {loading_name!r}")
-    xi = tables.x_m - tables.x_ref_m
-    h_eq = eq.level_m[:, None] - xi[None, :] * eq.tan_trim[:, None]
-    c2_max = C2_MAX_LPP * ship.lpp_m
-    wave_axis = np.linspace(-c2_max, c2_max, N_C2)
-    axes = [np.arange(-C0_MAX_M, C0_MAX_M + C0_STEP_M / 2, C0_STEP_M),
-            np.arange(-C1_MAX, C1_MAX + C1_STEP / 2, C1_STEP), wave_axis, wave_axis]
-    shapes = np.ascontiguousarray(fit_shapes(xi, ship.lpp_m)[:, 2:].T)
-    mv = np.empty(tuple(a.size for a in axes) + (n_heel, 2), np.float32)
-    sections = np.ascontiguousarray(tables.table[:, ::int(round(ratio))])
-    K.relative_sums(sections, tables.level_first_m, 1.0 / tables.level_step_m,
-                    tables.weights_m, np.ascontiguousarray(h_eq), xi, shapes, *axes,
-                    float(st.volume_m3), mv)
-    mv[..., 0, 0] = 0.0  # S_xi vanishes upright on a symmetric hull (checked by section_tables)
+    n_heel = int(round(heel_max_deg / heel_step_deg)) + 1
+    heel_deg = heel_step_deg * np.arange(n_heel)
+    axes = table_axes(ship.lpp_m)
+    shape = tuple(a.size for a in axes) + (n_heel, 2)
+    mv = curv = None
+    if cache:
+        stem = table_cache_path(ship, loading_name, cache_dir, heel_step_deg, heel_max_deg)
+        digest = table_input_hash(ship, loading_name, heel_step_deg, heel_max_deg)
+        got = _read_tables(stem, digest, shape)
+        if got is not None:
+            mv, curv = got
+    if mv is None:
+        if heel_step_deg < math.degrees(tables.heel_step_rad) - 1e-12:
+            tables = section_tables(ship.hull, heel_step_deg=heel_step_deg)
+        mv = np.empty(shape, np.float32)
+        _table_values(ship, tables, st, heel_deg, ship.lpp_m, mv)
+    model = HpRollModel(loading=st.name, heave_pitch=hp, volume_m3=float(st.volume_m3),
+                        heel_step_rad=math.radians(heel_step_deg),
+                        first=np.array([a[0] for a in axes]),
+                        step=np.array([a[1] - a[0] for a in axes]), mv_table=mv)
+    if curv is not None:
+        object.__setattr__(model, "curv_table", curv)  # the cached_property's slot
+    elif cache:
+        _write_tables(stem, mv, model.curv_table,
+                      {"input_sha256": digest, "ship": str(ship.name), "loading": st.name,
+                       "shape": list(shape), "heel_step_deg": heel_step_deg,
+                       "heel_max_deg": heel_max_deg})
     mv.setflags(write=False)
-    return HpRollModel(loading=st.name, heave_pitch=hp, volume_m3=float(st.volume_m3),
-                       heel_step_rad=math.radians(HEEL_STEP_DEG),
-                       first=np.array([a[0] for a in axes]),
-                       step=np.array([a[1] - a[0] for a in axes]), mv_table=mv)
+    return model
 
 
 def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_angle, dt,
