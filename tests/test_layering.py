@@ -65,6 +65,6 @@ def test_scanner_sees_an_import_of_the_cli(tmp_path):
 
 
 def test_criteria_imports_without_the_cli():
-    code = ("import sys, polarguide.rules.criteria, polarguide.guidance, polarguide.sheets.core; "
+    code = ("import sys, polarguide.rules.criteria, polarguide.guidance, polarguide.sheets; "
             "sys.exit(int('polarguide.cli' in sys.modules))")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0

@@ -21,7 +21,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from polarguide.sheets import core as sheets
+from polarguide.cli import sheets as sheets_cli
+from polarguide.sheets import manual as manual_mod
+from polarguide.sheets import polar as sheet_polar
+from polarguide.sheets import selection
+from polarguide.sheets import style
+from polarguide.sheets import view as print_view
 
 from polarguide.risk import zones
 from polarguide.errors import CubeFileError, InputError
@@ -75,13 +80,13 @@ def cube_path(tmp_path_factory):
 def manual(cube_path, tmp_path_factory):
     """Both loadings, two GMs (2 x 2 sheets), two sea-state pairs on each, colour."""
     out = tmp_path_factory.mktemp("manual") / "manual.pdf"
-    return sheets.make_manual(cube_path, out, gms=[1.0, 2.5], sea_states=PAIRS)
+    return manual_mod.make_manual(cube_path, out, gms=[1.0, 2.5], sea_states=PAIRS)
 
 
 @pytest.fixture(scope="module")
 def mono(cube_path, tmp_path_factory):
     out = tmp_path_factory.mktemp("mono") / "mono.pdf"
-    return sheets.make_manual(cube_path, out, loadings=["full load"], gms=[1.0],
+    return manual_mod.make_manual(cube_path, out, loadings=["full load"], gms=[1.0],
                               monochrome=True, date="2027-02-03", **SMALL)
 
 
@@ -110,8 +115,8 @@ def test_text_content(manual, cube_path):
                    "Hs 7 m, Tp 9 s not selected"):
         assert needle in flat, needle
     # the supporting-tool statement of MSC.1/Circ.1228 on the cover, and the footer of every page
-    assert _words(sheets.SUPPORTING_TOOL) in flat
-    assert flat.count(sheets.FOOTER_NOTE) == 6
+    assert _words(style.SUPPORTING_TOOL) in flat
+    assert flat.count(style.FOOTER_NOTE) == 6
     # provenance: the cube file's own SHA-256 and the ship hash from the attrs
     assert hashlib.sha256(Path(cube_path).read_bytes()).hexdigest() in flat
     assert "0" * 64 in flat
@@ -140,8 +145,8 @@ def test_byte_identical_for_same_input(cube_path, tmp_path):
     """Same cube and options -> same bytes: in this process and in a fresh one with another
     hash seed (no date, producer or id from the environment)."""
     args = dict(loadings=["light load"], gms=[2.0], sea_states=[(7.0, 15.0)])
-    a = sheets.make_manual(cube_path, tmp_path / "a.pdf", **args)
-    b = sheets.make_manual(cube_path, tmp_path / "b.pdf", **args)
+    a = manual_mod.make_manual(cube_path, tmp_path / "a.pdf", **args)
+    b = manual_mod.make_manual(cube_path, tmp_path / "b.pdf", **args)
     code = ("import sys; from polarguide import sheets; "
             f"sheets.make_manual({str(cube_path)!r}, sys.argv[1], loadings=['light load'], "
             "gms=[2.0], sea_states=[(7.0, 15.0)])")
@@ -178,7 +183,7 @@ def test_monochrome_is_grey_with_hatches(manual, mono):
 
 
 def test_selection_reduces_pages(cube_path, tmp_path):
-    one = sheets.make_manual(cube_path, tmp_path / "one.pdf", loadings="light load", gms=[1.5],
+    one = manual_mod.make_manual(cube_path, tmp_path / "one.pdf", loadings="light load", gms=[1.5],
                              sea_states=[(7.0, 15.0)])
     assert one.pages == 3 and _page_count(one.path) == 3
     assert one.sheets == (("light load", 1.5, 3),)
@@ -190,21 +195,21 @@ def test_selection_reduces_pages(cube_path, tmp_path):
 
 def test_many_sea_states_continue_on_further_pages(cube_path, monkeypatch):
     ds = synthetic_cube()
-    sel = sheets.select(ds, ["full load"], [1.0])
-    n_index, plan = sheets._plan(sel)
+    sel = selection.select(ds, ["full load"], [1.0])
+    n_index, plan = manual_mod._plan(sel)
     assert n_index == 1 and len(plan) == 1                     # 3 Hs x 4 Tp fit on one page
-    monkeypatch.setattr(sheets, "MAX_ROWS", 2)
-    n_index, plan = sheets._plan(sel)
+    monkeypatch.setattr(manual_mod, "MAX_ROWS", 2)
+    n_index, plan = manual_mod._plan(sel)
     assert [(p[4], p[5]) for p in plan] == [(1, 2), (2, 2)]    # part 1 of 2, part 2 of 2
     assert plan[0][3] == (9.0, 11.0) and plan[1][3] == (13.0, 15.0)
 
 
 # ---- geometry: head seas up, port half mirrored --------------------------------------------
 def test_screen_intervals_head_up_and_mirrored():
-    assert sheets.screen_intervals(172.5, 180.0) == [(-7.5, 7.5)]        # head seas: top
-    assert sheets.screen_intervals(0.0, 7.5) == [(172.5, 187.5)]         # following: bottom
-    assert sheets.screen_intervals(82.5, 97.5) == [(82.5, 97.5), (262.5, 277.5)]   # beam
-    assert sheets.screen_intervals(0.0, 180.0) == [(0.0, 360.0)]
+    assert sheet_polar.screen_intervals(172.5, 180.0) == [(-7.5, 7.5)]        # head seas: top
+    assert sheet_polar.screen_intervals(0.0, 7.5) == [(172.5, 187.5)]         # following: bottom
+    assert sheet_polar.screen_intervals(82.5, 97.5) == [(82.5, 97.5), (262.5, 277.5)]   # beam
+    assert sheet_polar.screen_intervals(0.0, 180.0) == [(0.0, 360.0)]
 
 
 def test_polar_cells_place_zones_where_the_cube_says():
@@ -213,7 +218,7 @@ def test_polar_cells_place_zones_where_the_cube_says():
     z = np.zeros((speed.size, heading.size), dtype=np.int8)
     z[3, -1] = zones.DANGER          # 12 kn in head seas
     z[5, 6] = zones.CAUTION          # 20 kn in beam seas (mu = 90)
-    cells, r_max = sheets.polar_cells(speed, heading, z)
+    cells, r_max = sheet_polar.polar_cells(speed, heading, z)
     assert r_max == pytest.approx(26.0)
     (danger,) = cells[zones.DANGER]
     th = np.rad2deg(danger.vertices[:, 0])
@@ -224,9 +229,9 @@ def test_polar_cells_place_zones_where_the_cube_says():
     centres = sorted(float(np.rad2deg(p.vertices[:2, 0]).mean()) for p in caution)
     assert centres == pytest.approx([90.0, 270.0])
     # a cube covering only part of 0..180 leaves NO_DATA, never a blank looking safe
-    cells, _ = sheets.polar_cells(speed, heading[6:], z[:, 6:])
+    cells, _ = sheet_polar.polar_cells(speed, heading[6:], z[:, 6:])
     assert zones.NO_DATA in cells
-    cells, _ = sheets.polar_cells(speed[1:], heading, z[1:])    # lowest speed 4 kn
+    cells, _ = sheet_polar.polar_cells(speed[1:], heading, z[1:])    # lowest speed 4 kn
     (disc,) = cells[zones.NO_DATA]
     assert set(np.round(disc.vertices[:, 1], 6)) == {0.0, 2.0}
 
@@ -243,8 +248,8 @@ def test_polar_cells_place_zones_where_the_cube_says():
     (dict(date="2026-13-40"), "--date", "2026-13-40"),
 ])
 def test_bad_selection_raises_input_error(cube_path, tmp_path, kw, field, value):
-    with pytest.raises(sheets.SheetsInputError) as exc:
-        sheets.make_manual(cube_path, tmp_path / "x.pdf", **kw)
+    with pytest.raises(selection.SheetsInputError) as exc:
+        manual_mod.make_manual(cube_path, tmp_path / "x.pdf", **kw)
     assert isinstance(exc.value, InputError)
     msg = str(exc.value)
     assert field in msg and value in msg, msg
@@ -253,20 +258,20 @@ def test_bad_selection_raises_input_error(cube_path, tmp_path, kw, field, value)
 
 def test_missing_or_corrupt_cube(tmp_path):
     with pytest.raises(CubeFileError, match="not found"):
-        sheets.make_manual(tmp_path / "nope.nc", tmp_path / "x.pdf")
+        manual_mod.make_manual(tmp_path / "nope.nc", tmp_path / "x.pdf")
     bad = tmp_path / "bad.nc"
     bad.write_bytes(b"not netcdf")
     with pytest.raises(CubeFileError, match="bad.nc"):
-        sheets.make_manual(bad, tmp_path / "x.pdf")
+        manual_mod.make_manual(bad, tmp_path / "x.pdf")
 
 
 def test_atomic_write_leaves_nothing_on_failure(cube_path, tmp_path, monkeypatch):
     def boom(*a, **k):
         raise RuntimeError("drawing failed")
 
-    monkeypatch.setattr(sheets, "_draw_cover", boom)
+    monkeypatch.setattr(manual_mod, "_draw_cover", boom)
     with pytest.raises(RuntimeError):
-        sheets.make_manual(cube_path, tmp_path / "x.pdf", gms=[1.0], loadings=["full load"])
+        manual_mod.make_manual(cube_path, tmp_path / "x.pdf", gms=[1.0], loadings=["full load"])
     assert list(tmp_path.iterdir()) == []
 
 
@@ -278,29 +283,29 @@ def _png_size(path):
 
 
 def test_png_export(cube_path, tmp_path):
-    (png,) = sheets.make_sheet_png(cube_path, "full load", 2.0, tmp_path / "s.png", dpi=40,
+    (png,) = manual_mod.make_sheet_png(cube_path, "full load", 2.0, tmp_path / "s.png", dpi=40,
                                    monochrome=True, **SMALL)
     w, h = _png_size(png)
     assert (w, h) == (int(8.27 * 40), int(11.69 * 40))
-    with pytest.raises(sheets.SheetsInputError, match="--gm"):
-        sheets.make_sheet_png(cube_path, "full load", 2.2, tmp_path / "t.png")
+    with pytest.raises(selection.SheetsInputError, match="--gm"):
+        manual_mod.make_sheet_png(cube_path, "full load", 2.2, tmp_path / "t.png")
 
 
 def _cli(argv):
     parser = argparse.ArgumentParser(prog="polarguide")
-    sheets.add_subparser(parser.add_subparsers(dest="command"))
+    sheets_cli.add_subparser(parser.add_subparsers(dest="command"))
     args = parser.parse_args(argv)
     return args.func(args)
 
 
 def test_cli_list_forms():
     parser = argparse.ArgumentParser(prog="polarguide")
-    sheets.add_subparser(parser.add_subparsers(dest="command"))
+    sheets_cli.add_subparser(parser.add_subparsers(dest="command"))
     a = parser.parse_args(["sheets", "c.nc", "--loading", "full load", "light load",
                            "--gm", "1.5,2", "--gm", "2.5", "--hs", "3", "5", "--out", "m.pdf"])
     assert a.loading == ["full load", "light load"]
-    assert sheets._joined(a.gm, "--gm") == [1.5, 2.0, 2.5]
-    assert sheets._joined(a.hs, "--hs") == [3.0, 5.0]
+    assert sheets_cli._joined(a.gm, "--gm") == [1.5, 2.0, 2.5]
+    assert sheets_cli._joined(a.hs, "--hs") == [3.0, 5.0]
     assert a.tp is None and a.cube == "c.nc"
 
 
@@ -329,7 +334,7 @@ def test_cli_writes_pdf_and_pngs(cube_path, tmp_path, capsys):
 ])
 def test_cli_bad_input_one_message_exit_2(cube_path, tmp_path, capsys, argv, needle):
     out = ["--out", str(tmp_path / "m.pdf")] if argv else []     # [] -> the missing --out
-    rc = sheets.main([str(cube_path), *argv, *out])
+    rc = sheets_cli.main([str(cube_path), *argv, *out])
     err = capsys.readouterr().err
     assert rc == 2
     assert needle in err and "Traceback" not in err
@@ -337,7 +342,7 @@ def test_cli_bad_input_one_message_exit_2(cube_path, tmp_path, capsys, argv, nee
 
 
 def test_cli_missing_cube(tmp_path, capsys):
-    rc = sheets.main([str(tmp_path / "none.nc"), "--out", str(tmp_path / "m.pdf")])
+    rc = sheets_cli.main([str(tmp_path / "none.nc"), "--out", str(tmp_path / "m.pdf")])
     err = capsys.readouterr().err
     assert rc == 2 and "not found" in err and "Traceback" not in err
 
@@ -365,7 +370,7 @@ def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
     path = write_synthetic_cube(tmp_path / "c.nc", layout=layout,
                                 max_roll_by_loading={"light load": 20.0})
     guide = query.load_guide(path)
-    cube = sheets._open(path)[0]
+    cube = selection._open(path)[0]
     checked = 0
     for ld, gm, hs, tp in (("full load", 1.5, 7.0, 11.0), ("full load", 1.0, 5.0, 15.0),
                            ("light load", 2.0, 7.0, 13.0), ("light load", 2.5, 3.0, 9.0)):
@@ -373,12 +378,12 @@ def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
                                                "tp_s": tp, "course_deg": 0.0,
                                                "wave_from_deg": 0.0, "speed_kn": 8.0})
         screen = _dashboard_cell_zones(dash)
-        thr = sheets._loading_thresholds(cube, ld, zones.Thresholds())
-        paper = sheets.sheet_cell_zones(cube, ld, gm, hs, tp, thr)
+        thr = selection._loading_thresholds(cube, ld, zones.Thresholds())
+        paper = selection.sheet_cell_zones(cube, ld, gm, hs, tp, thr)
         np.testing.assert_array_equal(paper, screen, err_msg=f"{ld} {gm} {hs} {tp}")
         assert dash.thresholds.danger_deg == thr.danger_deg
         # and the sheet draws each cell in that zone: the zone path holding the cell centre
-        paths, _ = sheets.polar_cells(guide.speed_kn, guide.heading_deg, paper)
+        paths, _ = sheet_polar.polar_cells(guide.speed_kn, guide.heading_deg, paper)
         sp, hd = guide.speed_kn, guide.heading_deg
         for i in range(sp.size - 1):
             for j in range(hd.size - 1):
@@ -389,12 +394,12 @@ def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
                 assert drawn == [int(paper[i, j])], (i, j, drawn, paper[i, j])
         # "print this view" draws the same cells
         seen = {}
-        real = sheets.draw_polar
-        monkeypatch.setattr(sheets, "draw_polar", lambda ax, s_, h_, z, **kw: (
+        real = sheet_polar.draw_polar
+        monkeypatch.setattr(print_view, "draw_polar", lambda ax, s_, h_, z, **kw: (
             seen.setdefault("z", np.asarray(z)), real(ax, s_, h_, z, **kw))[-1])
         dash._print_view_pdf()
         np.testing.assert_array_equal(seen["z"], screen)
-        monkeypatch.setattr(sheets, "draw_polar", real)
+        monkeypatch.setattr(print_view, "draw_polar", real)
         checked += int((screen != zones.SAFE).sum())
     assert checked > 20                      # the comparison saw zones other than safe
     assert ds.attrs.get("max_roll_deg_by_loading")

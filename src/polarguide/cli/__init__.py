@@ -478,11 +478,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     from polarguide.ship import gridimport
 
-    from polarguide.sheets import core as sheets
+    from polarguide.cli import sheets as sheets_cli
     from polarguide.dashboard import server
 
     server.add_subparser(sub)
-    sheets.add_subparser(sub)
+    sheets_cli.add_subparser(sub)
     cli_check.add_subparser(sub)
     s = sub.add_parser("ship", help="ship file tools")
     ssub = s.add_subparsers(dest="ship_command", metavar="SHIPCOMMAND")

@@ -1,0 +1,472 @@
+"""The operating manual: a cover, a sea-state index and the polar sheets, as a byte-reproducible
+A4 vector PDF (or single sheets as PNG).
+"""
+
+from __future__ import annotations
+
+
+import math
+import textwrap
+from dataclasses import dataclass
+from pathlib import Path
+
+
+from polarguide import __version__
+
+from polarguide.risk import zones
+from polarguide.sheets.polar import draw_polar
+from polarguide.sheets.selection import Selection, SheetsInputError, _attr, _check_thresholds, _fmt_list, _info, _loading_thresholds, _natural_period, _open, _selection_args, _sheet_data, _sheet_stats, _text, select
+from polarguide.sheets.style import A4_PORTRAIT_IN, COVER_WRAP, MODEL_WORDS, RC_PARAMS, SUPPORTING_TOOL, _PDF_METADATA, _atomic, _figure, _footer, _hline, _legend, _legend_entries, _palette, _wrap_lines, zone_rule_text
+
+__all__ = ["ManualResult", "make_manual", "make_sheet_png", "sheet_figures"]
+
+MAX_COLS = 3
+"""Hs columns per page; more Hs values continue on another page."""
+MAX_ROWS = 4
+"""Tp rows per page; more Tp values continue on another page."""
+INDEX_ROWS_PER_PAGE = 40
+
+
+# ----------------------------------------------------------------------------------------------
+# page layout
+def _chunks(seq, n):
+    return [tuple(seq[i:i + n]) for i in range(0, len(seq), n)] or [()]
+
+
+def _parts(sel: Selection):
+    """Pages of one sheet: (hs values, tp values) blocks of at most MAX_COLS x MAX_ROWS."""
+    out = []
+    for tps in _chunks(list(sel.tp_s), MAX_ROWS):
+        for hss in _chunks(list(sel.hs_m), MAX_COLS):
+            if any(sel.drawn(h, t) for h in hss for t in tps):
+                out.append((hss, tps))
+    return out
+
+
+def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome, info,
+                     part, n_parts, sheet_no):
+    pal = _palette(monochrome)
+    fig.patch.set_facecolor(pal.background)
+    thresholds = _loading_thresholds(ds, loading, thresholds, info)
+    tr = _natural_period(ds, loading, gm)
+    title = f"Sheet {sheet_no}: {loading}, GM {gm:.2f} m"
+    if n_parts > 1:
+        title += f" (part {part} of {n_parts})"
+    _text(fig, 0.06, 0.965, "Parametric roll polar sheet", fontsize=8, color=pal.foreground)
+    _text(fig, 0.94, 0.965, info["ship"], fontsize=8, ha="right", color=pal.foreground)
+    _text(fig, 0.06, 0.945, title, fontsize=13, weight="bold", color=pal.foreground)
+    tr_txt = f"natural roll period {tr:.1f} s" if math.isfinite(tr) else \
+        "natural roll period not in the cube"
+    _text(fig, 0.06, 0.928, f"Loading: {loading}.  GM {gm:.2f} m (free-surface corrected, "
+          f"as computed).  Calm-water {tr_txt}.", fontsize=7.5, color=pal.foreground)
+    key = ("Angle: direction the waves come from, off the bow: 0° up = head seas (waves from "
+           "ahead), 90° = beam seas, 180° down = following seas; the left half mirrors the "
+           "right (symmetric hull). Radius: ship speed through the water [kn], rings at the computed "
+           "speeds, labelled on the left half. "
+           "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell lies "
+           "between neighbouring computed speeds and headings and shows the worst zone of its "
+           "four corners, as the bridge dashboard does (no interpolation in GM, Hs or Tp). "
+           + zone_rule_text(thresholds, "p_exceed_upper" in ds))
+    key_lines = textwrap.wrap(key, 150)
+    for k, line in enumerate(key_lines):
+        _text(fig, 0.06, 0.913 - 0.0115 * k, line, fontsize=6.5, color=pal.foreground)
+    # the grid of polars, fixed cell size on every page (below the key)
+    left, right, bottom = 0.06, 0.94, 0.115
+    top = min(0.885, 0.913 - 0.0115 * len(key_lines) - 0.005)
+    cw, ch = (right - left) / MAX_COLS, (top - bottom) / MAX_ROWS
+    fw, fh = A4_PORTRAIT_IN
+    diam_in = min(cw * fw - 0.95, ch * fh - 0.72)
+    dw, dh = diam_in / fw, diam_in / fh
+    x0 = left + 0.5 * (right - left - cw * len(hss))
+    for r, tp in enumerate(tps):
+        for c, hs in enumerate(hss):
+            cx = x0 + cw * (c + 0.5)
+            cy = top - ch * (r + 0.5) - 0.004
+            if not sel.drawn(hs, tp):
+                _text(fig, cx, cy, f"Hs {hs:g} m, Tp {tp:g} s\nnot selected", ha="center",
+                      va="center", fontsize=6.5, color=pal.grid)
+                continue
+            sp, hd, z, _ = _sheet_data(ds, loading, gm, hs, tp, thresholds)
+            ax = fig.add_axes((cx - dw / 2, cy - dh / 2, dw, dh), projection="polar")
+            draw_polar(ax, sp, hd, z, monochrome=monochrome)
+            _text(fig, cx, cy + dh / 2 + 0.024, f"Hs {hs:g} m, Tp {tp:g} s", ha="center",
+                  va="bottom", fontsize=7.5, weight="bold", color=pal.foreground)
+    _legend(fig, thresholds, monochrome, bottom - 0.002, probability="p_exceed_upper" in ds)
+
+
+def _sheet_list(sel):
+    return [(ld, gm) for ld in sel.loadings for gm in sel.gm_m]
+
+
+def _plan(sel):
+    """Pages: cover, index pages, then (loading, gm, hss, tps, part, n_parts, sheet_no)."""
+    sheets = []
+    parts = _parts(sel)
+    for k, (ld, gm) in enumerate(_sheet_list(sel), start=1):
+        for p, (hss, tps) in enumerate(parts, start=1):
+            sheets.append((ld, gm, hss, tps, p, len(parts), k))
+    n_index = max(1, math.ceil(len(_sheet_list(sel)) / INDEX_ROWS_PER_PAGE))
+    return n_index, sheets
+
+
+def _cover_sections(ds, sel, thresholds, info):
+    a = ds.attrs
+    ship_bits = []
+    for key, label, unit in [("lpp_m", "length between perpendiculars Lpp", "m"),
+                             ("breadth_m", "breadth (moulded)", "m"),
+                             ("depth_m", "depth (moulded)", "m"),
+                             ("service_speed_kn", "service speed", "kn"),
+                             ("minimum_speed_kn", "minimum manoeuvring speed", "kn")]:
+        if a.get(key) is not None:
+            ship_bits.append(f"{label} {float(a[key]):g} {unit}")
+    load_lines = []
+    for ld in sel.loadings:
+        trs = [_natural_period(ds, ld, gm) for gm in sel.gm_m]
+        trs = [t for t in trs if math.isfinite(t)]
+        if not trs:
+            tr = ""
+        elif f"{min(trs):.1f}" == f"{max(trs):.1f}":
+            tr = f"; calm-water natural roll period {min(trs):.1f} s"
+        else:
+            tr = f"; calm-water natural roll period {min(trs):.1f} to {max(trs):.1f} s"
+        gm_txt = ", ".join(f"{g:.2f}" for g in sel.gm_m)
+        load_lines.append(f"- {ld}: GM {gm_txt} m{tr}")
+    if sel.pairs is None:
+        seas = (f"Significant wave height Hs {_fmt_list(sel.hs_m, 'm')} with peak period Tp "
+                f"{_fmt_list(sel.tp_s, 's')}: {sel.n_sea_states} sea states per sheet.")
+    else:
+        seas = ("Selected sea states (Hs, Tp): "
+                + "; ".join(f"{h:g} m, {t:g} s" for h, t in sel.pairs)
+                + f": {sel.n_sea_states} per sheet.")
+    sp = ds["speed_kn"].values
+    hd = ds["heading_deg"].values
+    seas += (f" Ship speeds {sp.min():g} to {sp.max():g} kn ({sp.size} values); wave headings "
+             f"{hd.size} values from {180 - hd.max():g}° to {180 - hd.min():g}° off the bow.")
+    model = str(a.get("model", "")).strip()
+    model_words = MODEL_WORDS.get(model, f"the roll model '{model}'" if model else
+                                  "a roll model not recorded in the cube")
+    stat = ds["max_roll_deg"].attrs.get("long_name", "maximum roll angle")
+    spectrum = a.get("spectrum")
+    waves = (f"irregular long-crested waves ({spectrum})" if spectrum else
+             "irregular long-crested waves of the given Hs and Tp")
+    nreal = _attr(ds, "realizations")
+    runs = (f"{nreal} realisation{'' if nreal == '1' else 's'} of "
+            f"{_attr(ds, 'duration_s', '{:g}')} s each, random seed {_attr(ds, 'seed')}")
+    if model in MODEL_WORDS:
+        runs = f"model {model}; {runs}"
+    method = (
+        f"For every loading, GM, sea state, ship speed and wave direction in the tables the "
+        f"ship's roll was simulated in {waves} with {model_words} ({runs}). "
+        f"Each cell shows the zone of the statistic '{stat}' and of capsizing. Zones: "
+        f"{'; '.join(t for _, t in _legend_entries(thresholds, 'p_exceed_upper' in ds))}.")
+    limits = "\n".join([
+        "- Only the loadings and GMs listed were computed. Use the sheet of the actual, "
+        "free-surface corrected GM; if it lies between two sheets, read both and follow the "
+        "more severe. A GM outside the range covered is not assessed.",
+        "- Real seas differ from the idealised ones: they are short-crested, may hold swell "
+        "and wind sea from different directions, and Hs and Tp estimated on board are "
+        "uncertain. Between two sea states, read both polars and follow the more severe.",
+        "- Zone boundaries are approximate: each cell shows the worst of its four computed speed and "
+        "heading, and the statistics come from a limited number of simulated realisations. "
+        "Keep a margin from caution and danger cells.",
+        "- Not modelled: wind, cargo shift, green water, water on deck, flooding, "
+        "manoeuvring, shallow water, and changes of GM during the voyage (consumption, "
+        "free surfaces, ice). Surf-riding, broaching and synchronous roll need the other "
+        "checks of MSC.1/Circ.1228.",
+        "- A safe cell does not mean that large roll cannot occur; a danger cell means that "
+        "large roll was predicted for those conditions.",
+    ])
+    use = "\n".join([
+        "1. Choose the sheet of the loading and the actual GM (index page).",
+        "2. Choose the polar of the observed or forecast sea state (Hs, Tp).",
+        "3. Find the ship's speed (radius) and the direction the dominant waves come from, off "
+        "the bow (angle; head seas at the top). The cell shows the zone.",
+        "4. In a caution or danger cell, consider a change of course and/or speed into a safe "
+        "region, and watch the roll: the actual motion of the ship overrides these sheets.",
+    ])
+    prov = "\n".join([
+        f"- Ship file and offsets SHA-256: {_attr(ds, 'ship_sha256')}",
+        f"- Cube file: {info['cube_name']}, SHA-256: {info['cube_sha']}",
+        f"- Cube created {_attr(ds, 'created')} by polarguide "
+        f"{_attr(ds, 'polarguide_version')}; grid: {_short(_attr(ds, 'grid'), 70)}",
+        f"- Sheets made by polarguide {__version__} (matplotlib {info['mpl']}); "
+        f"{'monochrome' if info['monochrome'] else 'colour'} print.",
+    ])
+    return [
+        ("Ship", f"{info['ship']}." + (" Particulars: " + "; ".join(ship_bits) + "."
+                                       if ship_bits else "")),
+        ("Loadings and GMs covered", "\n".join(load_lines)),
+        ("Sea states", seas),
+        ("Method", method),
+        ("Limits", limits),
+        ("How to use the sheets", use),
+        ("Provenance", prov),
+    ]
+
+
+def _short(text, n):
+    text = " ".join(str(text).split())
+    return text if len(text) <= n else text[: n - 3] + "..."
+
+
+def _draw_cover(fig, ds, sel, thresholds, info, n_pages):
+    from matplotlib.patches import FancyBboxPatch
+
+    pal = _palette(False)
+    _text(fig, 0.08, 0.93, "Parametric roll guidance", fontsize=22, weight="bold")
+    _text(fig, 0.08, 0.905, "Polar sheets for the ship's operating manual", fontsize=13)
+    _text(fig, 0.08, 0.875, info["ship"], fontsize=16, weight="bold")
+    note = "  (cube creation date)" if info["date_from_cube"] else ""
+    _text(fig, 0.08, 0.855, f"Date: {info['date']}{note}", fontsize=9)
+    # the statement first, boxed: the master reads it before any polar
+    lines = textwrap.wrap(SUPPORTING_TOOL, 96)
+    h = 0.016 * len(lines) + 0.016
+    y_box = 0.835 - h
+    fig.add_artist(FancyBboxPatch((0.08, y_box), 0.84, h, boxstyle="square,pad=0.0",
+                                  transform=fig.transFigure, facecolor="#f2f2f2",
+                                  edgecolor="#000000", linewidth=1.0))
+    for k, line in enumerate(lines):
+        _text(fig, 0.1, y_box + h - 0.02 - 0.016 * k, line, fontsize=9, weight="bold")
+    # the sections, shrunk to fit when a cube covers many loadings
+    sections = [(head, _wrap_lines(body, COVER_WRAP)) for head, body in
+                _cover_sections(ds, sel, thresholds, info)]
+    need = sum(0.022 + 0.0128 * len(body) for _, body in sections)
+    top, bottom = y_box - 0.02, 0.06
+    scale = min(1.0, (top - bottom) / need)
+    y = top
+    for head, body in sections:
+        _text(fig, 0.08, y, head, fontsize=9.5 * max(scale, 0.7), weight="bold")
+        y -= 0.015 * scale
+        for line in body:
+            _text(fig, 0.08, y, line, fontsize=7.8 * scale)
+            y -= 0.0128 * scale
+        y -= 0.007 * scale
+    _footer(fig, ds, info, 1, n_pages, pal)
+
+
+def _draw_index(fig, ds, sel, thresholds, info, rows, page, n_pages, first_sheet_no,
+                n_index):
+    pal = _palette(False)
+    _text(fig, 0.08, 0.93, "Index of sheets", fontsize=16, weight="bold")
+    if n_index > 1:
+        _text(fig, 0.92, 0.93, f"index page {page - 1} of {n_index}", fontsize=8, ha="right")
+    _text(fig, 0.08, 0.905, f"{info['ship']}.  Sea states on every sheet: "
+          f"{sel.n_sea_states}; thresholds: caution {thresholds.caution_deg:g} deg, danger "
+          f"{thresholds.danger_deg:g} deg.", fontsize=8)
+    cols = [(0.08, "sheet", "left"), (0.16, "page", "left"), (0.23, "loading", "left"),
+            (0.47, "GM [m]", "right"), (0.62, "roll period [s]", "right"),
+            (0.79, "highest roll [deg]", "right"), (0.93, "danger cells", "right")]
+    y = 0.875
+    for x, t, ha in cols:
+        _text(fig, x, y, t, fontsize=8, weight="bold", ha=ha)
+    fig.add_artist(_hline(fig, y - 0.005, pal.grid))
+    y -= 0.02
+    for k, (ld, gm, first_page, n_parts, worst, danger_share) in enumerate(rows):
+        tr = _natural_period(ds, ld, gm)
+        pages = f"{first_page}" if n_parts == 1 else f"{first_page}-{first_page + n_parts - 1}"
+        vals = [f"{first_sheet_no + k}", pages, _short(ld, 40), f"{gm:.2f}",
+                f"{tr:.1f}" if math.isfinite(tr) else "-",
+                f"{worst:.1f}" if math.isfinite(worst) else "no data",
+                f"{100 * danger_share:.0f} %"]
+        for (x, _, ha), v in zip(cols, vals):
+            _text(fig, x, y, v, fontsize=8, ha=ha)
+        y -= 0.018
+    note = ("Roll period: calm-water natural roll period of the loading at that GM. Highest "
+            "roll: the largest value of the cube's maximum-roll statistic on the sheet. Danger "
+            "cells: share of the sheet's cells (all its sea states, speeds and headings) in the "
+            "danger or capsize zone. Where the actual GM lies between two sheets, read both and "
+            "follow the more severe.")
+    for k, line in enumerate(textwrap.wrap(note, 130)):
+        _text(fig, 0.08, y - 0.01 - 0.012 * k, line, fontsize=6.5)
+    _footer(fig, ds, info, page, n_pages, pal)
+
+
+@dataclass(frozen=True)
+class ManualResult:
+    """What :func:`make_manual` wrote.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+    pages : int
+    bytes : int
+        File size. [byte]
+    sheets : tuple of (str, float, int)
+        (loading, GM [m], first page) of every sheet.
+    selection : Selection
+    """
+
+    path: Path
+    pages: int
+    bytes: int
+    sheets: tuple
+    selection: Selection
+
+
+def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=None, tp=None,
+                monochrome=False, thresholds=zones.Thresholds(), date=None,
+                loading_limits=True) -> ManualResult:
+    """Write the polar sheets of a cube as a multi-page A4 vector PDF.
+
+    Parameters
+    ----------
+    cube : str, os.PathLike or xarray.Dataset
+        Cube file, name of a shipped cube (``demo``), or a Dataset from
+        :func:`polarguide.cube.io.open_cube` (its file is hashed for the provenance).
+    out_path : str or os.PathLike
+        The PDF to write (under a temporary name first, then renamed).
+    loadings : str or sequence of str, optional
+        Loading names to print; None: all of the cube's.
+    gms : float or sequence of float, optional
+        GMs to print; each must be one of the cube's ``gm_m`` values. None: all. [m]
+    sea_states : sequence of (float, float), optional
+        (Hs [m], Tp [s]) pairs to print; the alternative to ``hs``/``tp``.
+    hs, tp : float or sequence of float, optional
+        Significant wave heights [m] and peak periods [s]; every Hs is printed with every Tp.
+        None: all of the cube's.
+    monochrome : bool
+        Greys and hatches for a black-and-white printer.
+    thresholds : polarguide.risk.zones.Thresholds
+        Zone thresholds (the dashboard's defaults unless given). [deg]
+    date : str, datetime.date or None
+        Date printed on the pages (ISO ``YYYY-MM-DD``); None: the cube's creation date. The
+        wall clock is never used, so the same cube gives the same bytes.
+    loading_limits : bool
+        A loading with a roll limit (``max_roll_deg`` in the ship file, the cube's
+        ``max_roll_deg_by_loading``) takes it as its danger angle (the default); False: the
+        ``thresholds``' danger angle for every loading.
+
+    Returns
+    -------
+    ManualResult
+
+    Raises
+    ------
+    polarguide.errors.CubeFileError
+        Missing or corrupt cube.
+    SheetsInputError
+        A loading, GM or sea state not in the cube, a bad date or output path.
+    """
+    import matplotlib
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    ds, path = _open(cube)
+    thresholds = _check_thresholds(thresholds)
+    sel = select(ds, loadings, gms, **_selection_args(hs, tp, sea_states))
+    info = _info(ds, path, date, monochrome)
+    n_index, plan = _plan(sel)
+    n_pages = 1 + n_index + len(plan)
+    first_page = {}
+    for k, (ld, gm, *_rest) in enumerate(plan):
+        first_page.setdefault((ld, gm), 2 + n_index + k)
+    n_parts = len(_parts(sel))
+    info["loading_limits"] = bool(loading_limits)
+    rows = [(ld, gm, first_page[(ld, gm)], n_parts,
+             *_sheet_stats(ds, sel, ld, gm, _loading_thresholds(ds, ld, thresholds, info)))
+            for ld, gm in _sheet_list(sel)]
+    meta = {"Title": f"Parametric roll polar sheets: {info['ship']}",
+            "Subject": "Parametric roll guidance to the master (supporting tool only, "
+                       "MSC.1/Circ.1228)",
+            "Keywords": "parametric roll; polar diagram; operating manual",
+            "Creator": f"polarguide {__version__}", **_PDF_METADATA}
+
+    def write(tmp):
+        with matplotlib.rc_context(RC_PARAMS), PdfPages(tmp, metadata=meta) as pdf:
+            fig = _figure()
+            _draw_cover(fig, ds, sel, thresholds, info, n_pages)
+            pdf.savefig(fig)
+            for i in range(n_index):
+                fig = _figure()
+                chunk = rows[i * INDEX_ROWS_PER_PAGE:(i + 1) * INDEX_ROWS_PER_PAGE]
+                _draw_index(fig, ds, sel, thresholds, info, chunk, 2 + i, n_pages,
+                            1 + i * INDEX_ROWS_PER_PAGE, n_index)
+                pdf.savefig(fig)
+            for k, (ld, gm, hss, tps, part, nparts, sheet_no) in enumerate(plan):
+                fig = _figure()
+                _draw_sheet_page(fig, ds, sel, ld, gm, hss, tps, thresholds, monochrome, info,
+                                 part, nparts, sheet_no)
+                _footer(fig, ds, info, 2 + n_index + k, n_pages, _palette(monochrome))
+                pdf.savefig(fig)
+
+    out = _atomic(out_path, write, ".pdf.part")
+    return ManualResult(out, n_pages, out.stat().st_size,
+                        tuple((ld, gm, first_page[(ld, gm)]) for ld, gm in _sheet_list(sel)),
+                        sel)
+
+
+def sheet_figures(cube, loading, gm, *, hs=None, tp=None, sea_states=None, monochrome=False,
+                  thresholds=zones.Thresholds(), date=None, loading_limits=True):
+    """The page figures of one sheet (one per part), without cover and index.
+
+    Parameters
+    ----------
+    cube : str, os.PathLike or xarray.Dataset
+    loading : str
+        Loading name.
+    gm : float
+        GM, one of the cube's values. [m]
+    hs, tp, sea_states, monochrome, thresholds, date
+        As for :func:`make_manual`.
+
+    Returns
+    -------
+    list of matplotlib.figure.Figure
+        A4 portrait figures; draw or save them inside ``matplotlib.rc_context(sheets.RC_PARAMS)``
+        for the sheets' fonts.
+    """
+    ds, path = _open(cube)
+    thresholds = _check_thresholds(thresholds)
+    sel = select(ds, [loading], [gm], **_selection_args(hs, tp, sea_states))
+    info = _info(ds, path, date, monochrome)
+    info["loading_limits"] = bool(loading_limits)
+    _, plan = _plan(sel)
+    figs = []
+    for ld, g, hss, tps, part, nparts, _ in plan:
+        fig = _figure()
+        _draw_sheet_page(fig, ds, sel, ld, g, hss, tps, thresholds, monochrome, info, part,
+                         nparts, 1)
+        _footer(fig, ds, info, part, nparts, _palette(monochrome))
+        figs.append(fig)
+    return figs
+
+
+def make_sheet_png(cube, loading, gm, out_png, *, hs=None, tp=None, sea_states=None,
+                   monochrome=False, thresholds=zones.Thresholds(), date=None,
+                   dpi=150, loading_limits=True) -> list[Path]:
+    """Export one sheet (one loading and GM) as PNG.
+
+    Parameters
+    ----------
+    cube : str, os.PathLike or xarray.Dataset
+    loading : str
+        Loading name.
+    gm : float
+        GM, one of the cube's values. [m]
+    out_png : str or os.PathLike
+        The PNG to write. A sheet with more sea states than fit on a page gives further
+        files ``NAME-2.png``, ``NAME-3.png``...
+    hs, tp, sea_states, monochrome, thresholds, date
+        As for :func:`make_manual`.
+    dpi : float
+        Resolution. [dots per inch]
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    import matplotlib
+
+    if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and 20 <= dpi <= 1200):
+        raise SheetsInputError("dpi must lie in 20..1200", field="dpi (--png-dpi)", value=dpi)
+    out = Path(out_png)
+    with matplotlib.rc_context(RC_PARAMS):
+        figs = sheet_figures(cube, loading, gm, hs=hs, tp=tp, sea_states=sea_states,
+                             loading_limits=loading_limits,
+                             monochrome=monochrome, thresholds=thresholds, date=date)
+        written = []
+        for k, fig in enumerate(figs, start=1):
+            target = out if k == 1 else out.with_name(f"{out.stem}-{k}{out.suffix or '.png'}")
+            written.append(_atomic(target, lambda tmp, f=fig: f.savefig(
+                tmp, format="png", dpi=dpi, metadata={"Software": None}), ".png.part"))
+    return written
