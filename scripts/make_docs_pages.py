@@ -226,7 +226,7 @@ def checks_page(found: dict[str, list[str]]) -> str:
     return "".join(parts)
 
 
-def index_page(with_markers: bool) -> str:
+def index_page() -> str:
     parts = [HEADER, "# Validation\n\n",
              "What the models have been checked against, and the stored results behind every "
              "figure. Each page shows one stored result file of the repository and the command "
@@ -237,9 +237,8 @@ def index_page(with_markers: bool) -> str:
     for p in PAGES:
         parts.append(f"| [{p.title}]({p.name}.md) | " + ", ".join(f"`{s}`" for s in p.sources)
                      + f" | `{p.commands[0].split('  #')[0].strip()}` |\n")
-    if with_markers:
-        parts.append("| [Independent checks](independent-checks.md) | the test markers | "
-                     "`python -m pytest --collect-only -q -m independent` |\n")
+    parts.append("| [Independent checks](independent-checks.md) | the test markers | "
+                 "`python -m pytest --collect-only -q -m independent` |\n")
     parts.append(
         "\nThe xdyn comparisons need the peer code (`lxdyn`, installed by the script into its "
         "own virtual environment `validation/.venv-xdyn`; nothing in the package imports it) and "
@@ -268,7 +267,7 @@ def generate(out: Path, with_markers: bool = True) -> list[Path]:
         path.write_text(checks_page(collect_all()))
         written.append(path)
     path = out / "index.md"
-    path.write_text(index_page(with_markers))
+    path.write_text(index_page())
     written.append(path)
     return written
 
