@@ -185,6 +185,15 @@ def test_master_guide_quotes_the_zone_rule_as_the_code_words_it():
     assert f"> {zone_definition_text()}\n" in text
 
 
+@pytest.mark.parametrize("guide", ["loading-office.md", "naval-architect.md", "master.md"])
+def test_python_examples_of_the_guides_run(guide):
+    """Every ``python`` block of a guide runs as written against the installed package."""
+    blocks = re.findall(r"^```python\n(.*?)^```", (REPO / "docs" / guide).read_text(),
+                        flags=re.M | re.S)
+    for code in blocks:
+        exec(compile(code, f"docs/{guide}", "exec"), {"__name__": "__docs__"})
+
+
 def test_readme_is_a_front_page():
     """README.md: at most about 150 lines, the two commands CI and users run, links into docs/."""
     text = (REPO / "README.md").read_text()
