@@ -451,8 +451,8 @@ def test_table_hash_follows_the_inputs(ship):
 
 @pytest.mark.regression
 def test_hp_run_is_unchanged_by_the_table_cache(ship):
-    """The figure of this run with the tables built in the process before the disk cache
-    existed (polarguide simulate demo --loading "full load" --model hp --wave-height 8
+    """The figure of this run with the tables built in the process, without a disk cache
+    (polarguide simulate demo --loading "full load" --model hp --wave-height 8
     --wave-period 12.95 --speed-kn 5 --heading-deg 180 --duration 600)."""
     from polarguide.roll.simulate import simulate_regular_hp
 

@@ -127,3 +127,77 @@ def test_regular_hp_crest_offset_is_the_start_phase_of_the_wave(demo):
     half = S.simulate_regular_hp(*args, **kw, crest_offset_m=along / 2)
     assert_allclose(half["heave_m"][:-1], -base["heave_m"][:-1], atol=1e-9)  # phase turned by pi
     assert np.abs(half["roll_deg"] - base["roll_deg"]).max() > 0.1
+
+
+# ---------------------------------------------------------------------------------------------
+# the model a user gets, its start angle and its own roll period
+
+
+@pytest.mark.regression
+def test_default_model_is_the_cubes_where_bem_coefficients_exist(demo, tmp_path):
+    import shutil
+
+    model, why = S.default_model(demo, "full load")
+    assert model == "hp" and "BEM" in why and "hydro_full-load.nc" in why
+    # the same ship without its BEM cache: the 1.5-DOF, and the reason says how to get hp
+    for f in ("demo.toml", "demo_offsets.csv"):
+        shutil.copy(demo.path.parent / f, tmp_path / f)
+    bare = pg.load_ship(tmp_path / "demo.toml")
+    model, why = S.default_model(bare, "full load")
+    assert model == "1.5dof" and "bem SHIP" in why
+
+
+@pytest.mark.regression
+@pytest.mark.parametrize("start_deg", [2.0, 8.0])
+def test_3dof_front_end_starts_at_the_initial_roll_given(demo, start_deg):
+    out = S.simulate_regular_3dof(demo, "full load", None, 0.0, 0.0, 180.0, duration_s=5.0,
+                                  initial_roll_deg=start_deg)
+    assert out["roll_deg"][0] == pytest.approx(start_deg, abs=1e-12)
+    assert out["initial_roll_deg"] == start_deg
+    assert "roll_rad" not in out and "max_roll_deg" in out
+
+
+@pytest.mark.independent
+def test_hp_decay_period_is_that_of_its_tables_slope_at_the_first_heel_node(demo, full):
+    """Within the first heel node (2 deg) the hp tables are linear in heel, GZ = GZ(h) phi / h,
+    so a decay from 1 deg is a linear oscillator: T = 2 pi / sqrt(w0^2 - (b1 / 2 I)^2) with
+    w0^2 = m g GZ(h) / (h I) (closed form; quadratic damping is below 1e-4 of the restoring
+    there)."""
+    from polarguide.constants import G
+    from polarguide.ship import hydrostatics as H
+    from polarguide.roll.hproll import hproll_model
+
+    gm = H.resolve_loading(demo, "full load").gm_m
+    p = S.roll_parameters(demo, full, gm, 0.0)
+    hp = hproll_model(demo, "full load")
+    fsc = full.free_surface_correction_m
+    gz = hp.gz_table(p.kg_eff_m - fsc, fsc).values(0)
+    zero = tuple(int(np.argmin(np.abs(hp.axis(d)))) for d in range(4))
+    w0sq = p.mass_kg * G * gz[zero][1] / hp.heel_step_rad / p.inertia_kg_m2
+    want = 2 * np.pi / np.sqrt(w0sq - (p.b1 / (2 * p.inertia_kg_m2)) ** 2)
+    got = S.calm_decay_period(demo, "full load", None, "hp")
+    assert got == pytest.approx(want, rel=2e-4)
+
+
+@pytest.mark.independent
+def test_1dof_decay_period_is_the_linear_period(demo, full):
+    """The 1-DOF restores with GM (closed form 2 pi sqrt(I / (m g GM)), damped)."""
+    from polarguide.ship import hydrostatics as H
+
+    gm = H.resolve_loading(demo, "full load").gm_m
+    p = S.roll_parameters(demo, full, gm, 0.0)
+    zeta = p.b1 * p.natural_period_s / (4 * np.pi * p.inertia_kg_m2)
+    want = p.natural_period_s / np.sqrt(1 - zeta ** 2)
+    assert S.calm_decay_period(demo, "full load", None, "1dof") == pytest.approx(want, rel=1e-3)
+
+
+@pytest.mark.regression
+def test_reported_period_is_the_models_own_with_the_linear_one_beside(demo):
+    out = S.add_model_periods({"natural_roll_period_s": 27.5}, demo, "full load", None, "hp",
+                              0.0)
+    assert out["natural_roll_period_linear_s"] == 27.5
+    assert out["natural_roll_period_s"] == pytest.approx(
+        S.calm_decay_period(demo, "full load", None, "hp"), rel=1e-12)
+    assert out["natural_roll_period_s"] != 27.5
+    with pytest.raises(pg.InputError):
+        S.calm_decay_period(demo, "full load", None, "6dof")

@@ -253,7 +253,7 @@ def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None) -> HeavePitch:
                       source=(f"BEM ({rc.attrs.get('source', 'capytaine')}), Smith FK"
                               if rc is not None else "ASSUMED heave/pitch added mass and "
                               "damping (no valid BEM cache beside the ship file; "
-                              "python -m polarguide.hydro.bem SHIP), Smith FK"))
+                              "polarguide ship bem SHIP), Smith FK"))
     q = np.arange(-Q_MAX, Q_MAX + Q_STEP / 2, Q_STEP)
     ky = np.arange(0.0, KY_MAX + KY_STEP / 2, KY_STEP)
     path = None

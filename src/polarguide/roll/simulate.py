@@ -791,6 +791,172 @@ def simulate_regular_1dof(ship, loading: str, gm_m: float | None, wave_height_m:
     }
 
 
+#: Roll models of :func:`calm_decay_period` and ``polarguide simulate``.
+ROLL_MODELS = ("1dof", "1.5dof", "3dof", "hp")
+
+#: Start of the calm decay that gives a model's own small-amplitude roll period. [deg]
+DECAY_START_DEG = 1.0
+
+#: Roll cycles over which the decay period is averaged. [-]
+DECAY_CYCLES = 4
+
+
+def default_model(ship, loading: str) -> tuple[str, str]:
+    """The roll model a cube of this ship would use, and why.
+
+    The shipped grids build their cubes with "hp", which rests on the loading's BEM heave and
+    pitch coefficients: with a valid BEM cache beside the ship file the answer is "hp", else the
+    1.5-DOF (hp would run on assumed coefficients).
+
+    Returns
+    -------
+    model : str
+        "hp" or "1.5dof".
+    reason : str
+        One line for the user.
+    """
+    from polarguide.hydro.bem import cache_path, cached_coefficients
+
+    if cached_coefficients(ship, loading) is not None:
+        return "hp", (f"hp, the cube's model (BEM coefficients of loading {loading!r} in "
+                      f"{cache_path(ship, loading)}); --model chooses another")
+    return "1.5dof", (f"1.5dof: no valid BEM coefficients for loading {loading!r} "
+                      f"(polarguide ship bem SHIP makes them; the cube's model hp "
+                      f"needs them); --model chooses another")
+
+
+def _period_from_crossings(t, roll, cycles: int) -> float:
+    """Mean roll period [s] over the first ``cycles`` cycles: twice the mean interval of the
+    zero crossings (linearly interpolated) of ``roll`` [any unit] at times ``t`` [s]."""
+    t = np.asarray(t, float)
+    r = np.asarray(roll, float)
+    k = np.flatnonzero(np.signbit(r[:-1]) != np.signbit(r[1:]))
+    tc = t[k] - r[k] * (t[k + 1] - t[k]) / (r[k + 1] - r[k])
+    if tc.size < 3:
+        raise InputError("the calm decay crossed zero fewer than 3 times", field="roll",
+                         value=int(tc.size))
+    tc = tc[:2 * cycles + 1]
+    return float(2.0 * (tc[-1] - tc[0]) / (tc.size - 1))
+
+
+def calm_decay_period(ship, loading: str, gm_m: float | None = None, model: str = "hp", *,
+                      speed_kn: float = 0.0, initial_roll_deg: float = DECAY_START_DEG,
+                      cycles: int = DECAY_CYCLES, dt_s: float = 0.05) -> float:
+    """A roll model's own small-amplitude roll period from a calm-water decay. [s]
+
+    The model is released at rest from ``initial_roll_deg`` in calm water, with its own
+    restoring (the hp tables and the 1.5-DOF's KN table with their heel interpolation, the
+    1-DOF's GM, the 3-DOF's strips) and damping, and the period is the mean over the first
+    ``cycles`` cycles of the roll's zero crossings: what a decay test of the ship measures
+    (the damped period; with 3 % of critical 0.05 % above the undamped one).
+
+    Parameters
+    ----------
+    ship : polarguide.ship.model.Ship
+    loading : str
+    gm_m : float, optional
+        GM instead of the loading's. [m]
+    model : {"1dof", "1.5dof", "3dof", "hp"}
+    speed_kn : float
+        Ship speed of the damping. [kn]
+    initial_roll_deg : float
+        Start of the decay. [deg]
+    cycles : int
+        Cycles averaged. [-]
+    dt_s : float
+        Time step. [s]
+
+    Returns
+    -------
+    float
+        Period. [s]
+    """
+    if model not in ROLL_MODELS:
+        raise InputError(f"unknown model ({', '.join(ROLL_MODELS)})", field="model", value=model)
+    lm = loading_model(ship, loading)
+    gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
+    u = speed_kn * KNOT
+    p = roll_parameters(ship, lm, gm, u)
+    duration = (cycles + 1.5) * 1.4 * p.natural_period_s
+    n_t = int(round(duration / dt_s)) + 2
+    phi0 = np.deg2rad(initial_roll_deg)
+    if model == "3dof":
+        from polarguide.roll import threedof
+
+        out = threedof.simulate_3dof(ship, loading, gm_m, wave_height_m=0.0, speed_m_s=u,
+                                     duration_s=duration, dt_s=dt_s, initial_roll_rad=phi0)
+        return _period_from_crossings(out["time_s"], out["roll_rad"], cycles)
+    if model == "hp":
+        from polarguide.roll.hproll import hproll_model, simulate_hproll
+
+        hp = hproll_model(ship, loading)
+        fsc = lm.free_surface_correction_m
+        res = simulate_hproll(hp.gz_table(p.kg_eff_m - fsc, fsc), hp, inertia=p.inertia_kg_m2,
+                              mass=p.mass_kg, capsize_angle=p.capsize_angle_rad, dt=dt_s,
+                              duration=duration, rel=np.zeros((1, n_t, 4)), b1=p.b1, b2=p.b2,
+                              b3=p.b3, phi_0=phi0, record=[0], parallel=False)
+    elif model == "1.5dof":
+        from polarguide.roll.onehalfdof import simulate_15dof
+
+        j = int(np.argmin(np.abs(lm.amp_axis_m)))
+        table = np.repeat(lm.kn_effective[:, j:j + 1], 2, axis=1)
+        res = simulate_15dof(table, lm.heel_axis_rad, np.array([0.0, 1.0]),
+                             inertia=p.inertia_kg_m2, mass=p.mass_kg, kg_eff=p.kg_eff_m,
+                             capsize_angle=p.capsize_angle_rad, dt=dt_s, duration=duration,
+                             b1=p.b1, b2=p.b2, b3=p.b3, phi_0=phi0, s_series=np.zeros(n_t),
+                             series_dt=dt_s, record=[0])
+    else:
+        from polarguide.roll.onedof import simulate_1dof
+
+        w0 = np.sqrt(p.mass_kg * G * gm / p.inertia_kg_m2)
+        res = simulate_1dof(w0, p.b1 / (2 * p.inertia_kg_m2 * w0), 0.0, 1.0, dt=dt_s,
+                            duration=duration, phi_v=p.capsize_angle_rad,
+                            quadratic_damping=p.b2 / p.inertia_kg_m2, phi_0=phi0, record=[0])
+    return _period_from_crossings(res.history_time[0], res.history[0], cycles)
+
+
+def add_model_periods(out: dict, ship, loading: str, gm_m, model: str, speed_kn: float) -> dict:
+    """A result with ``natural_roll_period_s`` the model's own calm-decay period
+    (:func:`calm_decay_period`) and the linear estimate ``2 pi sqrt((I44 + A44) / (m g GM))``
+    (the result's former ``natural_roll_period_s``) beside it as
+    ``natural_roll_period_linear_s``. [s]"""
+    out = dict(out)
+    linear = out.get("natural_roll_period_s")
+    out["natural_roll_period_s"] = calm_decay_period(ship, loading, gm_m, model,
+                                                     speed_kn=speed_kn)
+    out["natural_roll_period_linear_s"] = linear
+    out["natural_roll_period_method"] = (
+        f"{model} model's calm-water decay from {DECAY_START_DEG:g} deg (mean of "
+        f"{DECAY_CYCLES} cycles); linear: 2 pi sqrt((I44 + A44) / (m g GM))")
+    return out
+
+
+def simulate_regular_3dof(ship, loading: str, gm_m: float | None, wave_height_m: float,
+                          speed_kn: float, heading_deg: float, *, wave_period_s=None,
+                          wave_length_m=None, duration_s: float = 1200.0, dt_s: float = 0.1,
+                          initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG) -> dict:
+    """The 3-DOF model (:func:`polarguide.roll.threedof.simulate_3dof`) in a regular wave, in
+    the units of the other ``simulate_regular*`` front ends (degrees, knots).
+
+    Returns
+    -------
+    dict
+        As :func:`polarguide.roll.threedof.simulate_3dof`, with its ``*_rad`` fields in degrees
+        (``*_deg``).
+    """
+    from polarguide.roll import threedof
+
+    out = threedof.simulate_3dof(ship, loading, gm_m, wave_height_m=wave_height_m,
+                                 wave_period_s=wave_period_s, wave_length_m=wave_length_m,
+                                 speed_m_s=speed_kn * KNOT, heading_rad=np.deg2rad(heading_deg),
+                                 duration_s=duration_s, dt_s=dt_s,
+                                 initial_roll_rad=np.deg2rad(initial_roll_deg))
+    for k in [k for k in out if k.endswith("_rad")]:
+        out[k[:-4] + "_deg"] = np.rad2deg(out.pop(k))
+    out["initial_roll_deg"] = float(initial_roll_deg)
+    return out
+
+
 def _check_sea(hs_m, tp_s, speed_kn, heading_deg, duration_s):
     for name, v, lo in (("hs_m", hs_m, 0.0), ("tp_s", tp_s, 0.0), ("duration_s", duration_s, 0.0)):
         if not np.isfinite(v) or v <= lo:
@@ -802,6 +968,7 @@ def _check_sea(hs_m, tp_s, speed_kn, heading_deg, duration_s):
                          field="heading_deg", value=heading_deg)
 
 
-__all__ = ["LoadingModel", "RollParameters", "loading_model", "roll_parameters",
+__all__ = ["ROLL_MODELS", "add_model_periods", "calm_decay_period", "default_model", "simulate_regular_3dof",
+           "LoadingModel", "RollParameters", "loading_model", "roll_parameters",
            "irregular_drive", "sea_drive", "simulate_statistics", "run_irregular", "simulate_case", "simulate_regular",
            "peak_encounter_period", "effective_slope", "simulate_regular_1dof"]
