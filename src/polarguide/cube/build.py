@@ -26,7 +26,7 @@ import numpy as np
 from polarguide import __version__
 from polarguide.constants import KNOT
 from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
-from polarguide.errors import GridFileError
+from polarguide.errors import GridFileError, InputError
 
 MODELS = ("1.5dof", "hp")
 """Roll models of a cube: "1.5dof" (roll on KN tables with heave and pitch balanced
@@ -362,6 +362,12 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
     from polarguide.roll.simulate import hp_drive, run_irregular, run_irregular_hp_members, sea_drive
 
     cpu0 = time.process_time()
+    mine = worker_polarguide_version()
+    if spec.get("polarguide_version", mine) != mine:
+        # a worker that joined after the check at connect
+        raise ClusterError(f"worker {_worker_address()} runs polarguide {mine}, this build runs "
+                           f"polarguide {spec['polarguide_version']}: install the same version "
+                           "on every worker")
     models, params = spec["models"], spec["params"]
     hp_models = hp_models if hp_models is not None else spec.get("hp_models")
     speeds, headings = spec["speed_kn"], spec["heading_deg"]
@@ -449,7 +455,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
             "cpu_s": time.process_time() - cpu0}
 
 
-def _specs(ship, grid: Grid, parallel: bool):
+def _specs(ship, grid: Grid, parallel: bool, with_hp: bool = True):
     from polarguide.roll.simulate import loading_model, roll_parameters
 
     models = [loading_model(ship, name) for name in grid.loadings]
@@ -457,7 +463,7 @@ def _specs(ship, grid: Grid, parallel: bool):
                for gm in grid.gm_m] for m in models]
     danger = [danger_angle(ship, name, grid) for name in grid.loadings]
     hp_models = None
-    if grid.model == "hp":
+    if grid.model == "hp" and with_hp:
         from polarguide.roll.hproll import hproll_model
 
         hp_models = [hproll_model(ship, name) for name in grid.loadings]
@@ -472,7 +478,8 @@ def _specs(ship, grid: Grid, parallel: bool):
                           "warmup_s": grid.warmup_s, "spreading_s": grid.spreading_s,
                           "spectrum": grid.spectrum, "gamma": grid.gamma, "parallel": parallel,
                           "caution_deg": grid.caution_deg, "danger_deg_by_loading": danger,
-                          "p_limit": grid.p_limit, "confidence": grid.confidence})
+                          "p_limit": grid.p_limit, "confidence": grid.confidence,
+                          "polarguide_version": __version__})
     return models, params, specs
 
 
@@ -508,6 +515,79 @@ def local_cluster(n_workers: int):
                             dashboard_address=None)
 
 
+class ClusterError(InputError):
+    """The Dask cluster of a build cannot be used: the scheduler is unreachable or was lost,
+    no worker joined, or a worker runs another polarguide version."""
+
+
+#: How long a build waits for the scheduler to answer and for its first worker. [s]
+CONNECT_TIMEOUT_S = 30.0
+WORKER_WAIT_S = 60.0
+
+
+def worker_polarguide_version() -> str:
+    """The polarguide version of the process that runs this (a Dask worker)."""
+    import polarguide
+
+    return polarguide.__version__
+
+
+def _worker_address() -> str:
+    try:
+        from dask.distributed import get_worker
+
+        return get_worker().address
+    except (ImportError, ValueError):
+        return f"pid {os.getpid()}"
+
+
+def check_worker_versions(client) -> dict:
+    """Each worker's polarguide version; raises :class:`ClusterError` naming the first worker
+    (by address) whose version differs from this process's, or that cannot import polarguide.
+
+    Returns
+    -------
+    dict
+        Worker address -> version.
+    """
+    import polarguide
+
+    mine = polarguide.__version__
+    found = client.run(worker_polarguide_version, on_error="return")
+    for addr, v in sorted(found.items()):
+        if isinstance(v, BaseException):
+            raise ClusterError(f"worker {addr} cannot report its polarguide version "
+                               f"({type(v).__name__}: {v}); install polarguide {mine} there")
+        if v != mine:
+            raise ClusterError(f"worker {addr} runs polarguide {v}, this build runs polarguide "
+                               f"{mine}: install the same version on every worker")
+    return found
+
+
+def connect(scheduler: str):
+    """A client of the scheduler at ``scheduler`` with at least one worker, every worker
+    running this polarguide version (:func:`check_worker_versions`)."""
+    from dask.distributed import Client
+
+    try:
+        client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ClusterError(f"cannot reach the Dask scheduler within {CONNECT_TIMEOUT_S:g} s "
+                           f"({type(exc).__name__}: {exc})", field="--scheduler",
+                           value=scheduler) from None
+    try:
+        try:
+            client.wait_for_workers(1, timeout=WORKER_WAIT_S)
+        except TimeoutError:
+            raise ClusterError(f"no Dask worker joined within {WORKER_WAIT_S:g} s",
+                               field="--scheduler", value=scheduler) from None
+        check_worker_versions(client)
+    except BaseException:
+        client.close(timeout=10)
+        raise
+    return client
+
+
 def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = None,
                workers: int | None = None, progress: bool = True, in_process: bool = False,
                stop_after: int | None = None):
@@ -523,7 +603,8 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
         The cube to write; finished sea states go to ``OUT.parts/`` until the end, so an
         interrupted build resumes there.
     scheduler : str, optional
-        Address of an existing Dask scheduler (``tcp://HOST:8786``).
+        Address of an existing Dask scheduler (``tcp://HOST:8786``). Its workers must run this
+        polarguide version (checked before any task runs).
     workers : int, optional
         Local cluster workers (all cores by default).
     in_process : bool
@@ -535,7 +616,16 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
     -------
     pathlib.Path or None
         The cube path, or None when stopped early.
+
+    Raises
+    ------
+    ClusterError
+        The scheduler is unreachable or lost, no worker joins, or a worker runs another
+        polarguide version (before any task runs). The finished sea states stay in the parts
+        folder: the same command resumes there.
     """
+    import sys
+
     from polarguide.ship.model import load_ship
 
     ship = load_ship(ship_path_or_name)
@@ -544,68 +634,132 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
     parts = out.with_name(out.name + ".parts")
     manifest = {"grid_sha256": grid.digest(), "ship_sha256": ship.sha256,
                 "polarguide_version": __version__}
-    parts.mkdir(parents=True, exist_ok=True)
     mpath = parts / "manifest.json"
     if mpath.exists():
         old = json.loads(mpath.read_text())
         if old != manifest:
             raise GridFileError(f"{parts} holds parts of a different build (grid, ship or "
                                 "version changed); remove it to start again", source=str(parts))
-    else:
-        mpath.write_text(json.dumps(manifest))
-    models, params, specs = _specs(ship, grid, parallel=in_process)
-    todo = [s for s in specs if not (parts / _part_name(s["i_hs"], s["i_tp"])).exists()]
-    # the highest seas first: their rolls reach more heel nodes and cost up to 1.7 times the
-    # calmest ones, so the workers' last tasks are short and finish close together (each sea
-    # state is seeded by its own values: the order changes no result)
-    todo.sort(key=lambda s: -s["hs"])
-    t0 = time.perf_counter()
-    n_new = 0
-    bar = _progress(len(specs), len(specs) - len(todo), progress)
-    if in_process or not todo:
-        for s in todo:
-            _save_part(parts, run_sea_state(s))
-            n_new += 1
-            bar.update(1)
-            if stop_after is not None and n_new >= stop_after:
-                bar.close()
-                return None
-    else:
-        from dask.distributed import Client, as_completed
-
-        cluster = None
-        if scheduler:
-            client = Client(scheduler)
-        else:
-            cluster = local_cluster(workers or os.cpu_count() or 1)
-            client = Client(cluster)
-        try:
-            hp = todo[0].get("hp_models")
-            if hp:
-                # the M, V tables (about 100 MB per loading) go to each worker once, not with every
-                # task; a worker makes their second differences (1 GB) itself on first use
-                hp = client.scatter(hp, broadcast=True)
-                todo = [dict(s, hp_models=None) for s in todo]
-            futs = client.map(run_sea_state, todo, pure=False, hp_models=hp)
-            for fut in as_completed(futs):
-                _save_part(parts, fut.result())
-                n_new += 1
+    n_sea = grid.hs_m.size * grid.tp_s.size
+    todo_ij = [(i, j) for i in range(grid.hs_m.size) for j in range(grid.tp_s.size)
+               if not (parts / _part_name(i, j)).exists()]
+    client = cluster = None
+    quiet = _QuietDistributed().__enter__()
+    try:
+        if todo_ij and not in_process:
+            # the workers are checked before anything is computed or written
+            if scheduler:
+                client = connect(scheduler)
+            else:
+                cluster = local_cluster(workers or os.cpu_count() or 1)
+                client = connect(cluster.scheduler_address)
+        parts.mkdir(parents=True, exist_ok=True)
+        if not mpath.exists():
+            mpath.write_text(json.dumps(manifest))
+        if todo_ij and n_sea > len(todo_ij):
+            print(f"resuming: {n_sea - len(todo_ij)} of {n_sea} sea states already in {parts}",
+                  file=sys.stderr)
+        models, params, specs = _specs(ship, grid, parallel=in_process,
+                                       with_hp=bool(todo_ij))
+        todo = [s for s in specs if (s["i_hs"], s["i_tp"]) in set(todo_ij)]
+        # the highest seas first: their rolls reach more heel nodes and cost up to 1.7 times the
+        # calmest ones, so the workers' last tasks are short and finish close together (each sea
+        # state is seeded by its own values: the order changes no result)
+        todo.sort(key=lambda s: -s["hs"])
+        t0 = time.perf_counter()
+        bar = _progress(n_sea, n_sea - len(todo), progress)
+        if client is None:
+            for n_new, s in enumerate(todo, 1):
+                _save_part(parts, run_sea_state(s))
                 bar.update(1)
                 if stop_after is not None and n_new >= stop_after:
-                    for f in futs:
-                        f.cancel()
                     bar.close()
                     return None
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+        elif not _run_on_cluster(client, todo, parts, bar, stop_after,
+                                 scheduler or "the local cluster"):
+            return None
+    finally:
+        if client is not None:
+            client.close(timeout=10)
+        if cluster is not None:
+            cluster.close(timeout=10)
+        quiet.__exit__(None, None, None)
     bar.close()
     ds = assemble(ship, grid, models, params, parts)
     ds.attrs["build_wall_time_s"] = round(time.perf_counter() - t0, 3)
     write_atomic_netcdf(ds, out)
     shutil.rmtree(parts, ignore_errors=True)
     return out
+
+
+def _run_on_cluster(client, todo, parts, bar, stop_after, where) -> bool:
+    """The sea states ``todo`` on the client's workers, each written to ``parts`` as it
+    finishes; False when stopped by ``stop_after``. A worker lost mid-task costs only its
+    task, which Dask runs again on another worker; a lost scheduler stops the build with a
+    :class:`ClusterError` (the parts written so far stay)."""
+    from concurrent.futures import CancelledError
+
+    from dask.distributed import as_completed
+    from distributed import KilledWorker
+
+    hp = todo[0].get("hp_models")
+    if hp:
+        # the M, V tables (about 100 MB per loading) go to each worker once, not with every
+        # task; a worker makes their second differences (1 GB) itself on first use
+        hp = client.scatter(hp, broadcast=True)
+        todo = [dict(s, hp_models=None) for s in todo]
+    futs = client.map(run_sea_state, todo, pure=False, hp_models=hp)
+    n_new = 0
+    try:
+        for fut in as_completed(futs):
+            try:
+                res = fut.result()
+            except KilledWorker as exc:
+                raise ClusterError(f"a sea state's task ended its workers more than the "
+                                   f"scheduler allows ({exc}); {_kept(parts)}") from None
+            except (CancelledError, OSError, TimeoutError) as exc:
+                raise ClusterError(f"lost the Dask scheduler at {where} ({type(exc).__name__}"
+                                   f"); {_kept(parts)}") from None
+            _save_part(parts, res)
+            n_new += 1
+            bar.update(1)
+            if stop_after is not None and n_new >= stop_after:
+                bar.close()
+                return False
+    finally:
+        for f in futs:
+            if not f.done():
+                f.cancel()
+    return True
+
+
+def _kept(parts: Path) -> str:
+    n = len(list(parts.glob("seastate_*.npz")))
+    return (f"{n} finished sea state{'' if n == 1 else 's'} kept in {parts}: run the same "
+            "command to resume")
+
+
+class _QuietDistributed:
+    """The client's own log records off while a build talks to a cluster: a lost scheduler
+    is reported by one :class:`ClusterError` instead of the client's reconnect tracebacks."""
+
+    NAMES = ("distributed", "distributed.client", "distributed.core", "distributed.comm",
+             "distributed.batched")
+
+    def __enter__(self):
+        import logging
+
+        self._levels = {n: logging.getLogger(n).level for n in self.NAMES}
+        for n in self.NAMES:
+            logging.getLogger(n).setLevel(logging.CRITICAL + 1)
+        return self
+
+    def __exit__(self, *exc):
+        import logging
+
+        for n, level in self._levels.items():
+            logging.getLogger(n).setLevel(level)
+        return False
 
 
 class _NoBar:
