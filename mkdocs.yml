@@ -87,5 +87,19 @@ nav:
   - Reference:
       - Interfaces: reference/interfaces.md
       - File formats: reference/file-formats.md
-      - Python API: reference/api.md
+      - Python API:
+          - reference/api.md
+          - reference/api/ship.md
+          - reference/api/sea.md
+          - reference/api/hydro.md
+          - reference/api/roll.md
+          - reference/api/risk.md
+          - reference/api/cube.md
+          - reference/api/rules.md
+          - reference/api/guidance.md
+          - reference/api/monitor.md
+          - reference/api/sheets.md
+          - reference/api/dashboard.md
+          - reference/api/cli.md
+          - reference/api/modules.md
   - Changelog: changelog.md

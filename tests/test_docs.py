@@ -125,6 +125,23 @@ def test_generated_validation_pages_follow_the_stored_results(tmp_path):
             assert (REPO / src).is_file(), src
 
 
+def test_api_pages_follow_the_package_layout():
+    """docs/reference/api.md and api/*.md name every public module that exists, and only those
+    (rerun scripts/make_docs_pages.py --api after moving a module; add a new subpackage's page
+    to the nav of mkdocs.yml)."""
+    gen = _load_generator()
+    ref = REPO / "docs" / "reference"
+    pages = gen.api_pages()
+    stale = [rel for rel, text in pages.items()
+             if not (ref / rel).is_file() or (ref / rel).read_text() != text]
+    extra = sorted(p.name for p in (ref / "api").glob("*.md") if f"api/{p.name}" not in pages)
+    assert not stale and not extra, (f"out of date: {stale}, left over: {extra}; run "
+                                     "python scripts/make_docs_pages.py --api")
+    nav = (REPO / "mkdocs.yml").read_text()
+    missing = [rel for rel in pages if f"reference/{rel}" not in nav]
+    assert not missing, f"API pages missing from the nav of mkdocs.yml: {missing}"
+
+
 def _static_marked(marker):
     """Test functions carrying ``marker`` by decorator, class or module ``pytestmark``, or a
     ``pytest.param(..., marks=...)``: read from the sources, nothing imported."""
