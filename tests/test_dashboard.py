@@ -20,9 +20,8 @@ from bokeh.document import Document  # noqa: E402
 
 from polarguide.guidance import loading as loading_office
 from polarguide.rules import circ1228
-from polarguide.dashboard import (add_subparser, build_dashboard, create_app,  # noqa: E402
-                                  websocket_origins)
-from polarguide.dashboard.server import run_cli  # noqa: E402
+from polarguide.cli.serve import add_subparser, run_cli  # noqa: E402
+from polarguide.dashboard import build_dashboard, create_app, websocket_origins  # noqa: E402
 from polarguide.errors import InputError  # noqa: E402
 from polarguide.risk.zones import PALETTES, ZONE_NAMES  # noqa: E402
 

@@ -18,7 +18,9 @@ import pytest
 
 import polarguide
 from polarguide.errors import InputError, ShipFileError
-from polarguide.ship.gridimport import (add_subparser, import_grid, main, read_tecplot_points,
+from polarguide.cli import main as cli_main
+from polarguide.cli.ship import add_subparser as add_ship_subparser
+from polarguide.ship.gridimport import (import_grid, read_tecplot_points,
                                    station_positions)
 
 REPO = Path(__file__).resolve().parents[1]
@@ -367,7 +369,7 @@ def test_without_speed_and_loading_the_file_says_what_is_missing(tmp_path):
 
 def test_cli_main_kcs(tmp_path, capsys):
     files = [str(p) for p in kcs_files("kcs_bow2.dat", "kcs_stn2.dat")]
-    rc = main([*files, "--scale", "230", "--x-aft", "--deck-z", "19.0", "--name", "kcs",
+    rc = cli_main(["ship", "import-grid", *files, "--scale", "230", "--x-aft", "--deck-z", "19.0", "--name", "kcs",
                "--out", str(tmp_path), "--service-speed-kn", "24", "--draft", "10.8",
                "--kg", "14.35", "--kxx", "13.36", "--json"])
     assert rc == 0
@@ -381,7 +383,7 @@ def test_cli_main_kcs(tmp_path, capsys):
 def test_cli_bad_input_is_one_message(tmp_path, capsys):
     f = tmp_path / "broken.dat"
     f.write_text("0.1 0.2 0.3\n0.4 0.5\n")
-    rc = main([str(f), "--scale", "230", "--name", "b", "--out", str(tmp_path)])
+    rc = cli_main(["ship", "import-grid", str(f), "--scale", "230", "--name", "b", "--out", str(tmp_path)])
     assert rc == 2
     err = capsys.readouterr().err
     assert "broken.dat" in err and "line 2" in err and "Traceback" not in err
@@ -391,8 +393,7 @@ def test_cli_bad_input_is_one_message(tmp_path, capsys):
 def test_add_subparser_wires_into_argparse(tmp_path, capsys):
     f = wigley_grid(tmp_path / "w.dat")
     parser = argparse.ArgumentParser(prog="polarguide")
-    ship = parser.add_subparsers(dest="command").add_parser("ship").add_subparsers(dest="sub")
-    add_subparser(ship)
+    add_ship_subparser(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["ship", "import-grid", str(f), "--scale", "100", "--deck-z", "8",
                               "--name", "w", "--out", str(tmp_path / "o")])
     assert args.func(args) == 0

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from polarguide.cli import main as cli_main
 from polarguide.cli import sheets as sheets_cli
 from polarguide.sheets import manual as manual_mod
 from polarguide.sheets import polar as sheet_polar
@@ -334,7 +335,7 @@ def test_cli_writes_pdf_and_pngs(cube_path, tmp_path, capsys):
 ])
 def test_cli_bad_input_one_message_exit_2(cube_path, tmp_path, capsys, argv, needle):
     out = ["--out", str(tmp_path / "m.pdf")] if argv else []     # [] -> the missing --out
-    rc = sheets_cli.main([str(cube_path), *argv, *out])
+    rc = cli_main(["sheets", str(cube_path), *argv, *out])
     err = capsys.readouterr().err
     assert rc == 2
     assert needle in err and "Traceback" not in err
@@ -342,7 +343,7 @@ def test_cli_bad_input_one_message_exit_2(cube_path, tmp_path, capsys, argv, nee
 
 
 def test_cli_missing_cube(tmp_path, capsys):
-    rc = sheets_cli.main([str(tmp_path / "none.nc"), "--out", str(tmp_path / "m.pdf")])
+    rc = cli_main(["sheets", str(tmp_path / "none.nc"), "--out", str(tmp_path / "m.pdf")])
     err = capsys.readouterr().err
     assert rc == 2 and "not found" in err and "Traceback" not in err
 

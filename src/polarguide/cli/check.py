@@ -26,7 +26,7 @@ def run_check(args) -> int:
     ship = load_ship(args.ship)
     res = C.check(ship, args.loading, gm_m=gm, c2=not getattr(args, "no_c2", False))
     if args.json:
-        from polarguide.cli import print_json
+        from polarguide.cli.common import print_json
 
         print_json(res.to_dict())
     else:

@@ -7,14 +7,12 @@ from __future__ import annotations
 import argparse
 import json
 import re
-import sys
 from pathlib import Path
 
 
 
 from polarguide.risk import zones
 from polarguide.cube.io import open_cube
-from polarguide.errors import InputError
 from polarguide.sheets.manual import make_manual, make_sheet_png
 from polarguide.sheets.selection import SheetsInputError, _NUM, _manual_date, select
 
@@ -165,19 +163,3 @@ def run_cli(args: argparse.Namespace) -> int:
         for p in report.get("png", []):
             print(f"wrote {p}")
     return 0
-
-
-def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m polarguide.sheets``): exit 0, 2 on bad input."""
-    parser = argparse.ArgumentParser(prog="polarguide")
-    add_subparser(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(["sheets", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        return run_cli(args)
-    except InputError as exc:
-        print(f"polarguide: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

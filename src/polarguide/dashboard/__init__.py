@@ -1,8 +1,8 @@
 """The bridge dashboard (Panel + Bokeh): polar danger zones and recommended changes, offline.
 
-``create_app(cube_path=None, ...)`` builds one session's page; ``serve(...)`` serves it;
-``add_subparser(subparsers)`` registers ``polarguide serve``. The logic lives in
-:mod:`polarguide.guidance`; this package only draws.
+``create_app(cube_path=None, ...)`` builds one page; ``serve(...)`` serves it
+(``polarguide serve`` is :mod:`polarguide.cli.serve`). The logic lives in :mod:`polarguide.cube`
+and :mod:`polarguide.guidance`; this package only draws.
 
 Panel and Bokeh are imported on first use, so that registering the CLI command stays cheap.
 """
@@ -13,7 +13,7 @@ import importlib
 
 _EXPORTS = {
     "BridgeDashboard": "app", "build_dashboard": "app", "create_app": "app",
-    "error_page": "app", "serve": "server", "add_subparser": "server", "run_cli": "server",
+    "error_page": "app", "serve": "server",
     "websocket_origins": "server",
 }
 

@@ -27,7 +27,7 @@ once (offline) and cached beside the ship file as ``hydro_<loading-slug>.nc`` wi
 the sha256 of the hull stations, the loading values, the water density, the mesh parameters and
 the frequencies (``input_sha256``), capytaine's version and the mesh size. A cache whose hash
 differs from the ship's is stale and is recomputed by :func:`ensure_coefficients` (or
-``python -m polarguide.hydro.bem SHIP``). The roll models read the cache only
+``polarguide ship bem SHIP``). The roll models read the cache only
 (:func:`cached_coefficients`): without a valid cache they keep the assumed values and say so in
 their damping source, so that a model never starts a BEM run by itself.
 
@@ -546,7 +546,7 @@ def _read_cache(ship, loading_name, path):
         return None
     if not _valid(ds, digest):
         warnings.warn(f"{path}: radiation coefficients of other offsets or loading values; "
-                      "not used (recompute: python -m polarguide.hydro.bem SHIP)",
+                      "not used (recompute: polarguide ship bem SHIP)",
                       StaleCoefficientsWarning, stacklevel=3)
         return None
     return RadiationCoefficients(ds)
@@ -713,32 +713,3 @@ def ship_roll_radiation(ship, loading_name: str, mass_kg: float, kxx_m: float, g
     if rc is None:
         return None
     return roll_radiation(rc, mass_kg * kxx_m ** 2, mass_kg * G * gm_m, kg_m)
-
-
-def main(argv=None) -> int:
-    """``python -m polarguide.hydro.bem SHIP [--loading NAME ...] [--jobs N]``: compute (or
-    confirm) the cached coefficients of a ship's loadings."""
-    import argparse
-
-    from polarguide.ship.model import load_ship
-
-    ap = argparse.ArgumentParser(prog="python -m polarguide.hydro.bem",
-                                 description=main.__doc__)
-    ap.add_argument("ship")
-    ap.add_argument("--loading", action="append")
-    ap.add_argument("--jobs", type=int, default=1)
-    a = ap.parse_args(argv)
-    try:
-        ship = load_ship(a.ship)
-        for name in a.loading or [ld.name for ld in ship.loadings]:
-            rc = ensure_coefficients(ship, name, n_jobs=a.jobs)
-            print(f"{name}: {cache_path(ship, name)} ({rc.attrs['n_panels']} panels, "
-                  f"capytaine {rc.attrs['capytaine_version']})")
-    except InputError as exc:
-        print(f"error: {exc}")
-        return 2
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())

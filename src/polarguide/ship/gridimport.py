@@ -29,13 +29,11 @@ value.
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
 import re
 import shutil
-import sys
 import tempfile
 from pathlib import Path
 
@@ -670,102 +668,3 @@ def write_ship_files(out_dir, name: str, stations, *, tool: str, description: st
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return toml_path
-
-# ----------------------------------------------------------------------------------------------
-# command line
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Add the ``import-grid`` options to a parser."""
-    parser.add_argument("files", metavar="FILE", nargs="+",
-                        help="grid files of 'x y z' lines (Tecplot POINT order); all are merged")
-    parser.add_argument("--scale", metavar="LPP", type=float, required=True,
-                        help="Lpp in m; grid coordinates are multiplied by it (grids divided by "
-                             "Lpp, such as KCS: 230)")
-    parser.add_argument("--x-aft", action="store_true",
-                        help="the grid's x is positive aft (KCS: FP at -0.5, AP at +0.5)")
-    parser.add_argument("--x-origin", choices=("midship", "ap"), default="midship",
-                        help="where the grid's x = 0 is (default: midship)")
-    parser.add_argument("--deck-z", metavar="M", type=float, default=None,
-                        help="deck height above the keel; topsides continued vertically from the "
-                             "top of the grid (default: the top of the grid)")
-    parser.add_argument("--name", required=True, help="ship name and file stem")
-    parser.add_argument("--out", metavar="DIR", required=True, help="output folder")
-    parser.add_argument("--stations", metavar="N", type=int, default=DEFAULT_STATIONS,
-                        help=f"number of stations (default {DEFAULT_STATIONS})")
-    parser.add_argument("--service-speed-kn", metavar="V", type=float, default=None,
-                        help="service speed written to the ship file (else a placeholder)")
-    parser.add_argument("--draft", metavar="M", type=float, default=None,
-                        help="add a [[loading]]: draft at midship (with --kg and --kxx)")
-    parser.add_argument("--trim", metavar="M", type=float, default=0.0,
-                        help="trim of that loading, by the stern positive (default 0)")
-    parser.add_argument("--kg", metavar="M", type=float, default=None, help="KG of that loading")
-    parser.add_argument("--kxx", metavar="M", type=float, default=None,
-                        help="roll radius of gyration of that loading")
-    parser.add_argument("--loading-name", default="design",
-                        help="name of that loading (default 'design')")
-    parser.add_argument("--force", action="store_true", help="replace an existing NAME.toml")
-    parser.add_argument("--json", action="store_true",
-                        help="print one JSON object with the written files and particulars")
-    return parser
-
-
-def add_subparser(subparsers) -> argparse.ArgumentParser:
-    """Register ``import-grid`` on the ``ship`` command's subparsers; sets ``func=run_cli``."""
-    p = subparsers.add_parser(
-        "import-grid", help="turn a structured hull surface grid into a ship TOML and offsets CSV",
-        description="Cut a structured hull surface grid (Tecplot POINT 'x y z' triples, such as "
-                    "the KCS files) at stations, continue the topsides to the deck and write "
-                    "NAME.toml and NAME_offsets.csv.")
-    add_arguments(p)
-    p.set_defaults(func=run_cli)
-    return p
-
-
-def run_cli(args: argparse.Namespace) -> int:
-    """Run an ``import-grid`` command from parsed arguments; InputError propagates."""
-    path = import_grid(args.files, args.scale, name=args.name, out_dir=args.out,
-                       x_aft=args.x_aft, deck_z_m=args.deck_z, x_origin=args.x_origin,
-                       n_stations=args.stations, service_speed_kn=args.service_speed_kn,
-                       draft_m=args.draft, kg_m=args.kg, kxx_m=args.kxx, trim_m=args.trim,
-                       loading_name=args.loading_name, overwrite=args.force)
-    return report_written(path, args.json)
-
-
-def report_written(path, as_json: bool) -> int:
-    """Print what an importer wrote (one JSON object with ``as_json``); returns 0."""
-    import tomllib
-
-    doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    csv_path = Path(path).parent / doc["hull"]["offsets"]
-    n_st = len({ln.split(",", 1)[0] for ln in csv_path.read_text().splitlines()[1:]})
-    info = {"toml": str(path), "offsets": str(csv_path), "n_stations": n_st,
-            "lpp_m": doc["ship"]["lpp_m"], "breadth_m": doc["ship"]["breadth_m"],
-            "depth_m": doc["ship"]["depth_m"],
-            "complete": "service_speed_kn" in doc["ship"] and "loading" in doc}
-    if as_json:
-        print(json.dumps(info))
-    else:
-        print(f"wrote {path} and {csv_path.name}: {n_st} stations, Lpp {info['lpp_m']} m, "
-              f"B {info['breadth_m']} m, D {info['depth_m']} m")
-        if not info["complete"]:
-            print("note: add service_speed_kn and at least one [[loading]] before use",
-                  file=sys.stderr)
-    return 0
-
-
-def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m polarguide.ship.gridimport``): exit code 0, 2 on bad input."""
-    parser = add_arguments(argparse.ArgumentParser(
-        prog="polarguide ship import-grid",
-        description="Turn a structured hull surface grid into a ship TOML and offsets CSV."))
-    args = parser.parse_args(argv)
-    try:
-        return run_cli(args)
-    except InputError as exc:
-        print(f"polarguide ship import-grid: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

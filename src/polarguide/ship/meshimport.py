@@ -22,10 +22,8 @@
 
 from __future__ import annotations
 
-import argparse
 import math
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -256,72 +254,3 @@ def import_mesh(path, *, name: str, out_dir, units: str = "m", scale: float = 1.
                                loading=(dict(name=loading_name, draft_m=draft_m, trim_m=trim_m,
                                              kg_m=kg_m, kxx_m=kxx_m) if with_loading else None),
                                overwrite=overwrite, source=src)
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Add the ``import-mesh`` options to a parser."""
-    parser.add_argument("mesh", metavar="HULL.stl", help="hull mesh (STL, OBJ, PLY, OFF, ...)")
-    parser.add_argument("--name", required=True, help="ship name and file stem")
-    parser.add_argument("--out", metavar="DIR", required=True, help="output folder")
-    parser.add_argument("--units", choices=tuple(UNITS), default="m",
-                        help="unit of the mesh coordinates (default m)")
-    parser.add_argument("--scale", type=float, default=1.0,
-                        help="further factor on the coordinates, e.g. a model scale (default 1)")
-    parser.add_argument("--axes", default="x,y,z",
-                        help="signed mesh axes along ship x (forward), y (port), z (up); "
-                             "default x,y,z; e.g. -x,y,z (x aft) or x,-z,y (y up)")
-    parser.add_argument("--lpp", type=float, default=None, metavar="M",
-                        help="length between perpendiculars (default: the mesh's length)")
-    parser.add_argument("--x-ap", type=float, default=None, metavar="M",
-                        help="AP position on the converted mesh x (default: its aft end)")
-    parser.add_argument("--deck-z", type=float, default=None, metavar="M",
-                        help="deck height above the keel (default: the top of the mesh)")
-    parser.add_argument("--stations", type=int, default=DEFAULT_STATIONS, metavar="N",
-                        help=f"number of stations (default {DEFAULT_STATIONS})")
-    parser.add_argument("--service-speed-kn", type=float, default=None, metavar="V")
-    parser.add_argument("--draft", type=float, default=None, metavar="M",
-                        help="add a [[loading]]: draft at midship (with --kg and --kxx)")
-    parser.add_argument("--trim", type=float, default=0.0, metavar="M")
-    parser.add_argument("--kg", type=float, default=None, metavar="M")
-    parser.add_argument("--kxx", type=float, default=None, metavar="M")
-    parser.add_argument("--loading-name", default="design")
-    parser.add_argument("--force", action="store_true", help="replace an existing NAME.toml")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    return parser
-
-
-def add_subparser(subparsers) -> argparse.ArgumentParser:
-    """Register ``import-mesh`` on the ``ship`` command's subparsers."""
-    p = subparsers.add_parser(
-        "import-mesh", help="turn a hull mesh (STL, OBJ, ...) into a ship TOML and offsets CSV",
-        description="Cut a hull surface mesh at stations and write NAME.toml and "
-                    "NAME_offsets.csv (loadings are added to the TOML after, as import-grid).")
-    add_arguments(p)
-    p.set_defaults(func=run_cli)
-    return p
-
-
-def run_cli(args) -> int:
-    """Run an ``import-mesh`` command from parsed arguments; InputError propagates."""
-    path = import_mesh(args.mesh, name=args.name, out_dir=args.out, units=args.units,
-                       scale=args.scale, axes=args.axes, lpp_m=args.lpp, x_ap_m=args.x_ap,
-                       deck_z_m=args.deck_z, n_stations=args.stations,
-                       service_speed_kn=args.service_speed_kn, draft_m=args.draft, kg_m=args.kg,
-                       kxx_m=args.kxx, trim_m=args.trim, loading_name=args.loading_name,
-                       overwrite=args.force)
-    return GI.report_written(path, args.json)
-
-
-def main(argv=None) -> int:
-    """Stand-alone entry point (``python -m polarguide.ship.meshimport``)."""
-    parser = add_arguments(argparse.ArgumentParser(prog="polarguide ship import-mesh"))
-    args = parser.parse_args(argv)
-    try:
-        return run_cli(args)
-    except InputError as exc:
-        print(f"polarguide ship import-mesh: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
