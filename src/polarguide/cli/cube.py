@@ -5,6 +5,7 @@ from __future__ import annotations
 
 
 import argparse
+import textwrap
 import sys
 
 
@@ -30,6 +31,7 @@ def cmd_cube_info(args):
         print_json(info)
         return 0
     print(f"cube {info['path']}: {info['ship_name']}, {info['cells']} cells")
+    print(textwrap.fill(info["method"], width=96, initial_indent="  ", subsequent_indent="  "))
     for k, v in info["axes"].items():
         print(f"  {k:14s} {v}")
     m = info["max_roll_deg"]

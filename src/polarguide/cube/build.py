@@ -25,7 +25,7 @@ import numpy as np
 
 from polarguide import __version__
 from polarguide.constants import KNOT
-from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, write_atomic_netcdf
+from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, portable_provenance, write_atomic_netcdf
 from polarguide.errors import GridFileError, InputError
 
 MODELS = ("1.5dof", "hp")
@@ -687,6 +687,11 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
     bar.close()
     ds = assemble(ship, grid, models, params, parts)
     ds.attrs["build_wall_time_s"] = round(time.perf_counter() - t0, 3)
+    # no absolute path of the building machine in the file: the shipped ship's name, or paths
+    # relative to the cube's folder
+    where = portable_provenance(ship.path, ds.attrs.get("ship_key", ""), grid.source, out)
+    ds.attrs["ship_path"] = where["ship_path"]
+    ds.attrs["history"] = f"{ds.attrs['created']} {where['history_command']}"
     write_atomic_netcdf(ds, out)
     shutil.rmtree(parts, ignore_errors=True)
     return out
@@ -905,7 +910,7 @@ def provenance(ship, grid: Grid) -> dict:
 
 def cube_info(path_or_name) -> dict:
     """Summary of a cube: axes, statistics, provenance."""
-    from polarguide.cube.io import open_cube
+    from polarguide.cube.io import describe_cube, open_cube
 
     ds = open_cube(path_or_name)
     axes = {d: (ds[d].values.tolist() if ds[d].dtype.kind in "OUS" else
@@ -918,6 +923,7 @@ def cube_info(path_or_name) -> dict:
         "max_roll_deg": {"min": float(np.nanmin(mr)), "max": float(np.nanmax(mr)),
                          "mean": float(np.nanmean(mr))},
         "p_capsize_max": float(np.nanmax(ds["p_capsize"].values)),
+        "method": describe_cube(ds),
         "attrs": {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()
                   if k != "grid"},
     }

@@ -19,7 +19,7 @@ import numpy as np
 
 from polarguide import units
 from polarguide.constants import G, KNOT
-from polarguide.cube.io import DIMS, open_cube
+from polarguide.cube.io import DIMS, cube_ship_reference, open_cube
 from polarguide.errors import CubeFileError
 from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, Thresholds,
                     classify, classify_probability, threshold_index)
@@ -191,10 +191,9 @@ def loading_roll_limits(attrs, ship=None) -> dict:
         from polarguide.ship.model import Ship, load_ship
 
         if ship is None:
-            path = attrs.get("ship_path")
-            if not path or not Path(str(path)).exists():
+            ship = cube_ship_reference(attrs)
+            if ship is None:
                 return {}
-            ship = path
         if not isinstance(ship, Ship):
             ship = load_ship(ship)
         for ld in ship.loadings:

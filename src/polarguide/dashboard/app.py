@@ -778,12 +778,9 @@ class BridgeDashboard:
         a = self.guide.attrs
         if self.ship is not None:
             return self.ship
-        p = a.get("ship_path")
-        if p and Path(str(p)).exists():
-            return str(p)
-        if a.get("ship_key"):
-            return str(a["ship_key"])
-        return None
+        from polarguide.cube.io import cube_ship_reference
+
+        return cube_ship_reference(a)
 
     def time_history(self, duration_s=HISTORY_DURATION_S, seed=HISTORY_SEED):
         """One realisation of roll at the current point and exact GM, computed live.

@@ -5,10 +5,10 @@ cubes built for another ship.
 from __future__ import annotations
 
 
-from pathlib import Path
 
 import numpy as np
 
+from polarguide.cube.io import cube_ship_reference
 from polarguide.cube.query import CubeGuide, Note, _EPS
 
 __all__ = ["check_inputs", "check_ship"]
@@ -74,10 +74,9 @@ def check_ship(guide: CubeGuide, ship=None):
     notes = []
     a = guide.attrs
     if ship is None:
-        path = a.get("ship_path")
-        if not path or not Path(str(path)).exists():
+        ship = cube_ship_reference(a)
+        if ship is None:
             return notes
-        ship = path
     if not isinstance(ship, Ship):
         try:
             ship = load_ship(ship)

@@ -14,9 +14,10 @@ from pathlib import Path
 from polarguide import __version__
 
 from polarguide.risk import zones
+from polarguide.cube.io import describe_cube
 from polarguide.sheets.polar import draw_polar
 from polarguide.sheets.selection import Selection, SheetsInputError, _attr, _check_thresholds, _fmt_list, _info, _loading_thresholds, _natural_period, _open, _selection_args, _sheet_data, _sheet_stats, _text, select
-from polarguide.sheets.style import A4_PORTRAIT_IN, COVER_WRAP, MODEL_WORDS, RC_PARAMS, SUPPORTING_TOOL, _PDF_METADATA, _atomic, _figure, _footer, _hline, _legend, _legend_entries, _palette, _wrap_lines, zone_rule_text
+from polarguide.sheets.style import A4_PORTRAIT_IN, COVER_WRAP, RC_PARAMS, SUPPORTING_TOOL, _PDF_METADATA, _atomic, _figure, _footer, _hline, _legend, _legend_entries, _palette, _wrap_lines, zone_rule_text
 
 __all__ = ["ManualResult", "make_manual", "make_sheet_png", "sheet_figures"]
 
@@ -66,7 +67,7 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
            "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell lies "
            "between neighbouring computed speeds and headings and shows the worst zone of its "
            "four corners, as the bridge dashboard does (no interpolation in GM, Hs or Tp). "
-           + zone_rule_text(thresholds, "p_exceed_upper" in ds))
+           + zone_rule_text(thresholds, "p_exceed_upper" in ds) + " " + describe_cube(ds))
     key_lines = textwrap.wrap(key, 150)
     for k, line in enumerate(key_lines):
         _text(fig, 0.06, 0.913 - 0.0115 * k, line, fontsize=6.5, color=pal.foreground)
@@ -142,22 +143,10 @@ def _cover_sections(ds, sel, thresholds, info):
     hd = ds["heading_deg"].values
     seas += (f" Ship speeds {sp.min():g} to {sp.max():g} kn ({sp.size} values); wave headings "
              f"{hd.size} values from {180 - hd.max():g}° to {180 - hd.min():g}° off the bow.")
-    model = str(a.get("model", "")).strip()
-    model_words = MODEL_WORDS.get(model, f"the roll model '{model}'" if model else
-                                  "a roll model not recorded in the cube")
-    stat = ds["max_roll_deg"].attrs.get("long_name", "maximum roll angle")
-    spectrum = a.get("spectrum")
-    waves = (f"irregular long-crested waves ({spectrum})" if spectrum else
-             "irregular long-crested waves of the given Hs and Tp")
-    nreal = _attr(ds, "realizations")
-    runs = (f"{nreal} realisation{'' if nreal == '1' else 's'} of "
-            f"{_attr(ds, 'duration_s', '{:g}')} s each, random seed {_attr(ds, 'seed')}")
-    if model in MODEL_WORDS:
-        runs = f"model {model}; {runs}"
     method = (
         f"For every loading, GM, sea state, ship speed and wave direction in the tables the "
-        f"ship's roll was simulated in {waves} with {model_words} ({runs}). "
-        f"Each cell shows the zone of the statistic '{stat}' and of capsizing. Zones: "
+        f"ship's roll was simulated. {describe_cube(ds)} Each cell shows the zone of "
+        f"that statistic and of capsizing. Zones: "
         f"{'; '.join(t for _, t in _legend_entries(thresholds, 'p_exceed_upper' in ds))}.")
     limits = "\n".join([
         "- Only the loadings and GMs listed were computed. Use the sheet of the actual, "

@@ -29,14 +29,6 @@ SUPPORTING_TOOL = (
 
 FOOTER_NOTE = "A supporting tool only: the master's judgement decides (MSC.1/Circ.1228, 1.3)."
 
-MODEL_WORDS = {
-    "1dof": "roll alone (one degree of freedom), the restoring moment varying in the waves as in "
-            "the damped Mathieu equation",
-    "1.5dof": "roll in the time domain on righting levers computed from the hull lines on the "
-              "passing waves, with heave and pitch balanced quasi-statically",
-    "3dof": "coupled heave, roll and pitch in the time domain",
-}
-
 RC_PARAMS = {
     "pdf.fonttype": 42,           # TrueType (CID) fonts, embedded and searchable
     "ps.fonttype": 42,
