@@ -312,12 +312,16 @@ class BridgeDashboard:
 
     def _header_html(self):
         g, a = self.guide, self.guide.attrs
-        prov = ", ".join(f"{k} {_esc(a[k])}" for k in ("model", "realizations", "duration_s",
-                                                      "created") if k in a)
+        from polarguide.cube.io import describe_cube
+
+        ds = getattr(g, "ds", None)
+        prov = (_esc(describe_cube(ds)) if ds is not None else
+                ", ".join(f"{k} {_esc(a[k])}" for k in ("model", "created") if k in a))
         return (f"<div style='font-size:1.15em'><b>polarguide bridge dashboard</b> - "
                 f"{_esc(g.ship_name)} (Lpp {g.lpp_m:g} m, service speed "
                 f"{g.service_speed_kn:g} kn, minimum speed {g.minimum_speed_kn:g} kn)</div>"
-                f"<div style='font-size:0.85em'>cube {_esc(g.source_path)}; {prov}. "
+                f"<div class='pg-cube-description' style='font-size:0.85em'>cube "
+                f"{_esc(g.source_path)}. {prov} "
                 f"A supporting tool for the master's decision (MSC.1/Circ.1228 §1.3), "
                 f"not a substitute for seamanship.</div>")
 
