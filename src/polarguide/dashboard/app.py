@@ -15,7 +15,6 @@ import logging
 import math
 import os
 from functools import lru_cache, partial
-from pathlib import Path
 
 import numpy as np
 import panel as pn
@@ -33,6 +32,7 @@ from polarguide.sea import periods
 from polarguide.errors import InputError
 from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
 from polarguide.dashboard.polar import PolarPlot
+from polarguide.dashboard.theme import COMPONENT_CSS, THEMES, page_css
 
 log = logging.getLogger(__name__)
 
@@ -44,6 +44,8 @@ HISTORY_SEED = 1
 LIVE_BUDGET_S = 90.0
 """Time budget of "assess this sea now" (own ship first, then the options). [s]"""
 LIVE_MAX_OPTIONS = 4
+POLAR_PX = 480
+"""Frame size of the bridge polar: the page fits 1280 px without a horizontal scroll. [px]"""
 
 _LEVEL_WORD = {"error": "ERROR", "warning": "WARNING", "info": "NOTE"}
 _ZONE_CSS = {SAFE: "pg-zone-safe", CAUTION: "pg-zone-caution", DANGER: "pg-zone-danger",
@@ -85,23 +87,21 @@ def _ship_notes(guide, ship):
                                    None if ship is None else str(ship)))
 
 
-def _page_css(pal):
+def _page_css(name):
     """The palette as CSS custom properties on the page (they inherit into every widget)."""
-    return (f":host {{ --pg-bg: {pal.background}; --pg-fg: {pal.foreground}; "
-            f"--pg-grid: {pal.grid}; background-color: {pal.background}; "
-            f"color: {pal.foreground}; min-height: 100vh; accent-color: {pal.grid}; }}")
+    return page_css(THEMES[name])
 
 
-WIDGET_CSS = (
-    "input, select, .bk-input, .bk-btn { background-color: var(--pg-bg, #ffffff) !important; "
-    "color: var(--pg-fg, #111111) !important; border-color: var(--pg-grid, #888888) !important; } "
-    "label, .bk-input-group, .bk-input-group label, .bk-header, .bk-tab { "
-    "color: var(--pg-fg, #111111); } "
-    ".bk-tab.bk-active { background-color: var(--pg-bg, #ffffff); "
-    "border-color: var(--pg-grid, #888888); } "
-    ".bk-btn.bk-active { outline: 2px solid var(--pg-fg, #111111); font-weight: bold; } "
-    ".bk-header, .bk-tab, :host { border-color: var(--pg-grid, #888888) !important; }")
-"""Input styling that follows the palette through the custom properties of :func:`_page_css`."""
+WIDGET_CSS = COMPONENT_CSS
+"""Component styling that follows the palette (:mod:`polarguide.dashboard.theme`)."""
+
+
+def style_all(viewable):
+    """Give every pane, widget and layout of ``viewable`` the palette-following styling."""
+    for obj in viewable.select():
+        if "stylesheets" in obj.param and COMPONENT_CSS not in (obj.stylesheets or []):
+            obj.stylesheets = list(obj.stylesheets or []) + [COMPONENT_CSS]
+    return viewable
 
 
 class BridgeDashboard:
@@ -149,7 +149,7 @@ class BridgeDashboard:
             thresholds = guide.thresholds(ini["loading"])
         self.thresholds = thresholds
         self._muted = False
-        W = 170
+        W = 150
         self.loading = pn.widgets.Select(label="Loading condition", options=guide.loadings,
                                          value=ini["loading"], width=2 * W + 10,
                                          css_classes=["pg-loading-select"])
@@ -214,7 +214,7 @@ class BridgeDashboard:
             callback=self._print_view_pdf, filename="polarguide_view.pdf",
             label="Print this view (PDF)", width=2 * W + 10,
             css_classes=["pg-print-view"])
-        self.polar = PolarPlot(guide, "polar", size=540, legend=False)
+        self.polar = PolarPlot(guide, "polar", size=POLAR_PX, legend=False)
         # the loading-office tab (two more polars, the time history) is built when first opened
         self.polar_a = self.polar_b = self.history_fig = None
         self.history_src = ColumnDataSource({"t": [], "roll": []}, name="history-src")
@@ -252,9 +252,9 @@ class BridgeDashboard:
         bridge = pn.Row(
             inputs,
             pn.Column(_plot(self.polar.fig, "pg-polar"), self.legend,
-                      width=660),
+                      width=POLAR_PX + 60),
             pn.Column(self.recommendation, self.status, self.live_result, self.method,
-                      min_width=320,
+                      min_width=300,
                       sizing_mode="stretch_width"),
             sizing_mode="stretch_width")
         self.office = pn.Column(pn.Row(self.gm_a, self.gm_b), self.min_gm_text,
@@ -263,10 +263,9 @@ class BridgeDashboard:
                             dynamic=False, sizing_mode="stretch_width")
         self.tabs.param.watch(self._on_tab, "active")
         self.view = pn.Column(self.header, self.tabs, sizing_mode="stretch_width",
-                              css_classes=["pg-app"], stylesheets=[_page_css(PALETTES["day"])])
+                              css_classes=["pg-app"], stylesheets=[_page_css("day")])
 
-        for w in self.widgets + [self.tabs]:
-            w.stylesheets = [WIDGET_CSS]
+        style_all(self.view)
         for w in (self.loading, self.gm, self.hs, self.tp, self.period_kind, self.wave_dir,
                   self.course, self.speed, self.caution, self.danger, self.tolerance,
                   self.show_screening):
@@ -277,9 +276,7 @@ class BridgeDashboard:
         self.history_button.on_click(self._on_history)
         self.assess_button.on_click(self._on_assess)
         for w in (self.swell_hs, self.swell_tp, self.swell_dir):
-            w.stylesheets = [WIDGET_CSS]
             w.param.watch(self._on_change, "value")
-        self.assess_button.stylesheets = [WIDGET_CSS]
         self.apply_palette(palette)
         self.update()
 
@@ -289,14 +286,14 @@ class BridgeDashboard:
         import io
         import re
 
-        from polarguide.sheets import core as sheets
+        from polarguide.sheets import view as print_view_mod
         a = self.advice
         lines = [re.sub(r"<[^>]+>", " ", a.text) if a is not None else ""]
         lines += [f"{n.level}: {n.text}" for n in getattr(self, "notes", [])]
         i = self.inputs()
         lines.append(f"own course {i['course_deg']:g} deg true, speed {i['speed_kn']:g} kn, "
                      f"waves from {i['wave_from_deg']:g} deg true")
-        pdf = sheets.view_pdf(self.pslice, ship_name=self.guide.ship_name, lines=lines,
+        pdf = print_view_mod.view_pdf(self.pslice, ship_name=self.guide.ship_name, lines=lines,
                               monochrome=False)
         return io.BytesIO(pdf)
 
@@ -310,20 +307,35 @@ class BridgeDashboard:
                 "tp_s": mid(g.tp_s), "wave_from_deg": 0.0, "course_deg": 0.0,
                 "speed_kn": float(round(max(lo, min(hi, 0.6 * hi)) * 2) / 2)}
 
-    def _header_html(self):
+    def _cube_line(self):
+        """One line on the cube (file, model, effort): the cube's own description when the
+        cube module offers one (``describe_cube(ds)``), else the provenance attributes."""
         g, a = self.guide, self.guide.attrs
-        from polarguide.cube.io import describe_cube
-
+        describe = None
+        try:
+            from polarguide.cube import io as cube_io
+            describe = getattr(cube_io, "describe_cube", None)
+        except ImportError:
+            describe = None
         ds = getattr(g, "ds", None)
-        prov = (_esc(describe_cube(ds)) if ds is not None else
-                ", ".join(f"{k} {_esc(a[k])}" for k in ("model", "created") if k in a))
+        if describe is not None and ds is not None:
+            try:
+                return _esc(describe(ds))
+            except Exception:  # the header never fails the page
+                log.exception("describe_cube failed")
+        prov = ", ".join(f"{k} {_esc(a[k])}" for k in ("model", "realizations", "duration_s",
+                                                      "created") if k in a)
+        return f"cube {_esc(g.source_path)}; {prov}"
+
+    def _header_html(self):
+        g = self.guide
         return (f"<div style='font-size:1.15em'><b>polarguide bridge dashboard</b> - "
                 f"{_esc(g.ship_name)} (Lpp {g.lpp_m:g} m, service speed "
                 f"{g.service_speed_kn:g} kn, minimum speed {g.minimum_speed_kn:g} kn)</div>"
-                f"<div class='pg-cube-description' style='font-size:0.85em'>cube "
-                f"{_esc(g.source_path)}. {prov} "
-                f"A supporting tool for the master's decision (MSC.1/Circ.1228 §1.3), "
-                f"not a substitute for seamanship.</div>")
+                f"<div class='pg-cube-description' style='font-size:0.85em'>"
+                f"{self._cube_line()}</div>"
+                f"<div style='font-size:0.85em'>A supporting tool for the master's decision "
+                f"(MSC.1/Circ.1228 §1.3), not a substitute for seamanship.</div>")
 
     def _history_figure(self):
         p = figure(name="history-figure", height=240, sizing_mode="stretch_width",
@@ -357,6 +369,7 @@ class BridgeDashboard:
                              self.whatif_text_b)),
             self.min_gm_text, self.history_button, self.history_note,
             _plot(self.history_fig, "pg-history")]
+        style_all(self.office)
         self.apply_palette(self.palette.value)
 
     # ------------------------------------------------------------------------------------
@@ -443,7 +456,7 @@ class BridgeDashboard:
             f.title.text_color = pal.foreground
             f.renderers[0].glyph.line_color = pal.foreground
         self.legend.object = self._legend_html(pal)
-        self.view.stylesheets = [_page_css(pal)]
+        self.view.stylesheets = [_page_css(name)]
         if self.pslice is not None:
             self.update()
 
@@ -620,24 +633,28 @@ class BridgeDashboard:
     def _advice_html(self, a):
         css = _ZONE_CSS.get(a.zone, "")
         lines = a.text.split("\n")
-        head = f"<div class='{css}' style='font-size:1.1em'><b>{_esc(lines[0])}</b></div>"
+        head = (f"<div class='pg-headline {css}' style='font-size:1.35em;line-height:1.3'>"
+                f"<b>{_esc(lines[0])}</b></div>")
         rest = "".join(f"<div>{_esc(x)}</div>" for x in lines[1:])
         return (f"<div role='status' data-status='{a.status}' data-rev='{self.rev}' "
                 f"data-zone='{_esc(ZONE_NAMES[a.zone])}'>{head}{rest}</div>")
 
     def _legend_html(self, pal):
+        """The zone key: a colour chip (with the cell's letter beside it, never on the fill,
+        so that the letter keeps its contrast in every palette) and the zone in words."""
         rows = []
         for z, text in query_mod.legend_entries(self.thresholds,
                                                self.guide.layout == "probability"):
             rows.append(
-                f"<span style='display:inline-block;margin:1px 8px 1px 0'>"
-                f"<span style='display:inline-block;width:1.6em;text-align:center;"
-                f"background:{pal.zone[z]};color:{pal.foreground};border:1px solid {pal.grid};"
-                f"font-weight:bold'>{LABEL[z] or '&nbsp;'}</span> {_esc(text)}</span>")
+                f"<span style='display:inline-block;margin:1px 10px 1px 0'>"
+                f"<span style='display:inline-block;width:1.4em;height:0.9em;"
+                f"vertical-align:middle;background:{pal.zone[z]};border:1px solid "
+                f"{THEMES[pal.name].border}'></span> <b>{LABEL[z] or '&nbsp;'}</b> "
+                f"{_esc(text)}</span>")
         rows.append("<span style='display:inline-block'>outlined bands: Circ.1228 screening "
                     "(dashed TE≈TR/2, dash-dot TE≈TR, dotted successive high waves, solid "
                     "surf-riding); numbered points: recommended changes</span>")
-        return f"<div class='pg-legend-body' style='font-size:0.85em'>{''.join(rows)}</div>"
+        return f"<div class='pg-legend-body' style='font-size:0.9em'>{''.join(rows)}</div>"
 
     def _status_html(self, notes, s):
         g = self.guide
@@ -659,7 +676,7 @@ class BridgeDashboard:
 
     def _zone_rule(self, t):
         """The zone rule in words, as the sheets print it."""
-        from polarguide.sheets.core import zone_rule_text
+        from polarguide.sheets.style import zone_rule_text
 
         lim = self.guide.roll_limits.get(self.loading.value)
         extra = (f" Roll limit of this loading (ship file): {lim:g} deg, the default danger "

@@ -18,6 +18,7 @@ from polarguide import units
 from polarguide.guidance import advice as advice_mod
 from polarguide.rules import circ1228
 from polarguide import units as units_mod
+from polarguide.dashboard.theme import THEMES
 from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
                      Thresholds, legend_entries)
 
@@ -33,9 +34,10 @@ SCREEN_STYLE = {
     "high_waves": {"dash": "dotted", "hatch": "-", "short": "high waves"},
     "surf_riding": {"dash": "solid", "hatch": "v", "short": "surf-riding"},
 }
-OVERLAY = {"day": "#1f4e99", "dusk": "#5b7bb0", "night": "#2e3f5c"}
-OWN = {"day": "#000000", "dusk": "#d0d0d0", "night": "#7a7a7a"}
-OPTION = {"day": "#1b7a1b", "dusk": "#4f9a4f", "night": "#2f5a2f"}
+OVERLAY = {k: t.overlay for k, t in THEMES.items()}
+OWN = {k: t.own for k, t in THEMES.items()}
+OPTION = {k: t.option for k, t in THEMES.items()}
+TEXT = {k: t.text for k, t in THEMES.items()}
 
 SCREEN_SLOTS = 8
 """Rows of the Circ.1228 overlay source, always all present: two branches each of TE near TR/2,
@@ -209,11 +211,13 @@ class PolarPlot:
         p.border_fill_color = pal.background
         p.styles = {"background-color": pal.background}     # no light seam round the canvas
         p.outline_line_color = pal.grid
-        p.title.text_color = pal.foreground
+        text = TEXT.get(name, pal.foreground)
+        p.title.text_color = text
         for g in (self.ring_glyph, self.spokes):
             g.glyph.line_color = pal.grid
-        for t in (self.ring_text, self.compass_text, self.own_text, self.cell_text):
-            t.glyph.text_color = pal.foreground
+        for t in (self.ring_text, self.compass_text, self.own_text):
+            t.glyph.text_color = text
+        self.cell_text.glyph.text_color = "#000000" if name == "day" else text
         self.wedges.glyph.line_color = pal.background
         for r in self.hatch_renderers.values():
             r.glyph.hatch_color = pal.foreground
@@ -234,7 +238,7 @@ class PolarPlot:
         if self.legend is not None:
             self.legend.background_fill_color = pal.background
             self.legend.border_line_color = pal.grid
-            self.legend.label_text_color = pal.foreground
+            self.legend.label_text_color = text
             for z, r in self.legend_renderers.items():
                 r.glyph.fill_color = pal.zone[z]
                 r.glyph.hatch_color = pal.foreground

@@ -1,0 +1,183 @@
+"""The bridge page in day, dusk and night, measured in Debian chromium on the shipped demo cube.
+
+Every visible text element has a contrast of at least 7:1 against the background it is rendered
+on (computed in the browser from the computed styles, the shadow roots included; for the text
+Bokeh draws on its canvases, the figure's configured text colours against its background); the
+night page has no large light area; the headline is coloured by its zone; at 1280 x 800 nothing
+is cut off and there is no horizontal scroll, and 1920 x 1080 gives the text the extra width.
+Any page error and any request beyond the page's own server fail a test.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from pathlib import Path
+from urllib.parse import urlparse
+
+import pytest
+
+CHROMIUM = Path("/usr/bin/chromium")
+pytestmark = [pytest.mark.e2e, pytest.mark.independent,
+              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+
+if not CHROMIUM.exists():
+    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium",
+                allow_module_level=True)
+pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
+pn = pytest.importorskip("panel")
+
+from polarguide.dashboard import audit, serve  # noqa: E402
+from polarguide.dashboard.theme import THEMES  # noqa: E402
+
+LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
+JS_READY = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
+            "Bokeh.documents[0].get_model_by_name('polar-cells') && "
+            "Bokeh.documents[0].get_model_by_name('polar-meta').data.rev[0] > 0")
+
+
+@pytest.fixture(scope="session")
+def browser_type_launch_args(browser_type_launch_args):
+    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
+            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _stop_servers():
+    yield
+    pn.state.kill_all_servers()
+
+
+@pytest.fixture(scope="module")
+def demo_url():
+    from polarguide.cube.io import resolve_cube_path
+
+    try:
+        path = resolve_cube_path("demo")
+    except Exception as exc:  # pragma: no cover - installation without the demo cube
+        pytest.skip(f"the shipped demo cube is not available: {exc}")
+    return serve(path, port=0, address="127.0.0.1", threaded=True).url
+
+
+def open_page(browser, url, width, height):
+    """A page at ``width`` x ``height`` that records page errors and non-local requests."""
+    page = browser.new_page(viewport={"width": width, "height": height})
+    errors, external = [], []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+
+    def on_request(req):
+        if not req.url.startswith(("data:", "blob:")) and \
+                urlparse(req.url).hostname not in LOCAL_HOSTS:
+            external.append(req.url)
+    page.on("request", on_request)
+    page.goto(url)
+    page.wait_for_function(JS_READY)
+    return page, errors, external
+
+
+def set_palette(page, name):
+    page.locator(f".pg-palette button:has-text('{name}')").click()
+    want = THEMES[name].background
+    page.wait_for_function(
+        "(bg) => { const f = Bokeh.documents[0].get_model_by_name('polar-figure'); "
+        "return f && f.background_fill_color === bg; }", arg=want)
+    time.sleep(0.5)                           # the page stylesheet follows in the same patch
+
+
+def enter(page, css, value):
+    box = page.locator(f".{css} input")
+    box.fill(str(value))
+    box.press("Enter")
+
+
+@functools.lru_cache(maxsize=1)
+def _danger_point():
+    """Inputs (GM, Hs, Tp, course, speed; waves from 000) with the own ship in danger."""
+    from polarguide.cube.query import load_guide
+    from polarguide.risk.zones import DANGER
+
+    g = load_guide("demo")
+    ld = g.loadings[0]
+    thr = g.thresholds(ld)
+    for gm in g.gm_m[:3]:
+        for hs in g.hs_m[len(g.hs_m) // 2:]:
+            for tp in g.tp_s:
+                s = g.query(ld, gm, hs, tp, thr)
+                for v in (6.0, 9.0, 12.0):
+                    for mu in (180.0, 0.0):
+                        if int(s.zone_at(v, mu)) == DANGER:
+                            course = 0.0 if mu == 180.0 else 180.0
+                            return float(gm), float(hs), float(tp), course, v
+    return None
+
+
+@pytest.fixture(scope="module")
+def danger_page(browser, demo_url):
+    """One page at 1280 x 800 with the own ship in danger (the most colours on screen)."""
+    page, errors, external = open_page(browser, demo_url, 1280, 800)
+    pt = _danger_point()
+    assert pt is not None, "the demo cube has no danger point"
+    for css, v in zip(("pg-gm-input", "pg-hs-input", "pg-tp-input", "pg-course-input",
+                       "pg-speed-input"), pt):
+        enter(page, css, v)
+    page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('polar-meta').data"
+                           ".own_zone[0] === 'danger'")
+    time.sleep(0.5)
+    yield page, errors, external
+    page.close()
+
+
+@pytest.mark.parametrize("palette", ["day", "dusk", "night"])
+def test_every_text_has_7_to_1_contrast(danger_page, palette):
+    page, errors, external = danger_page
+    set_palette(page, palette)
+    items = page.evaluate(audit.JS_CONTRAST)
+    assert len([d for d in items if d["where"] == "dom"]) > 30     # the walk saw the page
+    assert any(d["where"] == "canvas" for d in items)
+    assert any("DANGER" in d["text"] for d in items)
+    bad = [d for d in items if d["ratio"] < audit.MIN_CONTRAST]
+    assert not bad, f"{palette}: text below {audit.MIN_CONTRAST:g}:1: {audit.worst(bad, 8)}"
+    assert errors == [] and external == [], (errors, external)
+
+
+def test_night_is_dim_and_headline_coloured_by_zone(danger_page):
+    page, errors, external = danger_page
+    set_palette(page, "night")
+    light = page.evaluate(audit.JS_LIGHT_AREAS)
+    assert light == [], f"light areas on the night page: {light[:5]}"
+    head = page.locator(".pg-recommendation .pg-headline").first
+    head.wait_for()
+    colour_js = "e => getComputedStyle(e.querySelector('b') || e).color"
+    body_js = "e => getComputedStyle(e).color"
+    want = page.evaluate("(c) => { const s = document.createElement('span'); "
+                         "s.style.color = c; document.body.appendChild(s); "
+                         "const v = getComputedStyle(s).color; s.remove(); return v; }",
+                         THEMES["night"].zone_text[2])
+    colour = head.evaluate(colour_js)
+    body = page.locator(".pg-status [data-rev]").first.evaluate(body_js)
+    assert colour == want and colour != body, (colour, want, body)
+    for name in ("day", "dusk"):
+        set_palette(page, name)
+        c = head.evaluate(colour_js)
+        b = page.locator(".pg-status [data-rev]").first.evaluate(body_js)
+        assert c != b, (name, c, b)
+    assert errors == [] and external == [], (errors, external)
+
+
+@pytest.mark.parametrize("size", [(1280, 800), (1920, 1080)])
+def test_layout_fits_the_screen(danger_page, size):
+    page, errors, external = danger_page
+    w, h = size
+    page.set_viewport_size({"width": w, "height": h})
+    time.sleep(1.0)
+    lay = page.evaluate(audit.JS_LAYOUT)
+    assert lay["scroll_width"] <= lay["client_width"], lay
+    assert lay["cut"] == [], lay["cut"][:5]
+    rec = page.locator(".pg-recommendation").first.bounding_box()
+    polar = page.locator(".pg-polar").first.bounding_box()
+    assert rec["x"] + rec["width"] <= w
+    assert polar["width"] >= 400
+    if w >= 1920:         # the extra width goes to the advice, not to empty margins
+        assert rec["width"] >= 700, rec
+        assert rec["x"] + rec["width"] >= 0.95 * w, rec
+    assert errors == [] and external == [], (errors, external)
