@@ -549,14 +549,16 @@ def load_state(ship):
     return resolve_loading(ship, LOADING)
 
 
-def hp_run(ship, st, rc, case, duration_s, dt_s=0.1):
+def hp_run(ship, st, rc, case, duration_s, dt_s=0.1, model=None):
     """The cube's model ("hp", :mod:`polarguide.roll.hproll`) in the case's regular wave, with the
     3-DOF's roll inertia and damping of the case (as xdyn): (time [s], roll [rad], heave [m],
-    pitch [rad]). Heave and pitch are its linear steady response (from t = 0)."""
+    pitch [rad]). Heave and pitch are its linear steady response (from t = 0). ``model``: the
+    loading's hp tables instead of :func:`~polarguide.roll.hproll.hproll_model`'s (another
+    heel axis)."""
     from polarguide.hydro.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
-    model = hproll_model(ship, LOADING, rc)
+    model = hproll_model(ship, LOADING, rc) if model is None else model
     m3 = model_values(ship, st, rc, case)
     t = dt_s * np.arange(int(round(duration_s / dt_s)) + 2)
     series = regular_relative_series(model.heave_pitch, case["H_m"], case["length_m"],
