@@ -73,6 +73,7 @@ class Page:
     sources: list[str]
     images: list[str] = field(default_factory=list)
     code_block: bool = False
+    image_dir: Path = RESULTS
 
 
 PAGES = [
@@ -131,6 +132,44 @@ PAGES = [
 ]
 
 
+MADE_BY = re.compile(r"(?:Made|Generated) by `((?:python |NUMBA_NUM_THREADS=1 python )?"
+                     r"(?:validation|benchmarks)/[\w./-]+\.py[^`]*)`")
+
+
+def discovered_pages() -> list[Page]:
+    """Pages for stored result files (``validation/results/**/*.md``) that no entry of PAGES
+    shows: title from the file's heading, command from its "Made by `...`" line. A result file
+    that does not say what made it stops the script (give it an entry in PAGES)."""
+    shown = {src for p in PAGES for src in p.sources}
+    names = {p.name for p in PAGES}
+    found = []
+    for path in sorted(RESULTS.rglob("*.md")):
+        src = path.relative_to(ROOT).as_posix()
+        if src in shown or "xdyn_runs" in path.parts:
+            continue
+        text = path.read_text()
+        m = MADE_BY.search(text)
+        if not m:
+            raise SystemExit(f"{src}: no 'Made by `python ...`' line; add an entry to PAGES in "
+                             f"{Path(__file__).name}")
+        cmd = m.group(1) if " python " in f" {m.group(1)}" else "python " + m.group(1)
+        heading = next((ln[2:].strip() for ln in text.splitlines() if ln.startswith("# ")),
+                       path.stem)
+        name = path.relative_to(RESULTS).with_suffix("").as_posix().replace("/", "-")
+        name = name.replace("_", "-")
+        while name in names:
+            name += "-results"
+        names.add(name)
+        images = [img.name for img in sorted(path.parent.glob(path.stem + "*.png"))]
+        found.append(Page(name, heading[:1].upper() + heading[1:], "", [cmd], [src],
+                          images=images, image_dir=path.parent))
+    return found
+
+
+def all_pages() -> list[Page]:
+    return PAGES + discovered_pages()
+
+
 def reword(text: str) -> str:
     for old, new in WORDING.items():
         text = text.replace(old, new)
@@ -146,7 +185,7 @@ def demote_headings(text: str) -> str:
 
 
 def render(page: Page) -> str:
-    parts = [HEADER, f"# {page.title}\n\n", page.intro, "\n\n"]
+    parts = [HEADER, f"# {page.title}\n\n"] + ([page.intro, "\n\n"] if page.intro else [])
     parts.append("**Made by** (from the repository root):\n\n```bash\n")
     parts.append("\n".join(page.commands) + "\n```\n\n")
     parts.append("**Shown here:** " + ", ".join(f"`{s}`" for s in page.sources) + "\n\n")
@@ -251,7 +290,7 @@ def index_page() -> str:
              "`python scripts/make_docs_pages.py` to refresh these pages. A figure that no "
              "script in the repository reproduces is not quoted in this documentation.\n\n",
              "| page | stored result | made by |\n|---|---|---|\n"]
-    for p in PAGES:
+    for p in all_pages():
         parts.append(f"| [{p.title}]({p.name}.md) | " + ", ".join(f"`{s}`" for s in p.sources)
                      + f" | `{p.commands[0].split('  #')[0].strip()}` |\n")
     parts.append("| [Independent checks](independent-checks.md) | the test markers | "
@@ -350,12 +389,12 @@ def generate(out: Path, with_markers: bool = True) -> list[Path]:
     """Write every page (and the images they show) into ``out``; return the files written."""
     out.mkdir(parents=True, exist_ok=True)
     written = []
-    for p in PAGES:
+    for p in all_pages():
         path = out / f"{p.name}.md"
         path.write_text(render(p))
         written.append(path)
         for img in p.images:
-            shutil.copyfile(RESULTS / img, out / img)
+            shutil.copyfile(p.image_dir / img, out / img)
             written.append(out / img)
     if with_markers:
         path = out / "independent-checks.md"

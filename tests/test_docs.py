@@ -113,16 +113,21 @@ def test_generated_validation_pages_follow_the_stored_results(tmp_path):
     (rerun the script after a validation run)."""
     gen = _load_generator()
     written = gen.generate(tmp_path, with_markers=False)
+    docs = REPO / "docs" / "validation"
     stale = [p.name for p in written
-             if not (REPO / "docs" / "validation" / p.name).is_file()
-             or (REPO / "docs" / "validation" / p.name).read_bytes() != p.read_bytes()]
-    assert not stale, (f"out of date: {stale}; run python scripts/make_docs_pages.py")
+             if not (docs / p.name).is_file() or (docs / p.name).read_bytes() != p.read_bytes()]
+    names = {p.name for p in written} | {"independent-checks.md"}
+    left = sorted(p.name for p in docs.iterdir() if p.name not in names)
+    assert not stale and not left, (f"out of date: {stale}, left over: {left}; run "
+                                    "python scripts/make_docs_pages.py")
     # every figure shown is a stored file's, and every page names the command that makes it
-    for page in gen.PAGES:
+    nav = (REPO / "mkdocs.yml").read_text()
+    for page in gen.all_pages():
         text = (tmp_path / f"{page.name}.md").read_text()
         assert "**Made by**" in text and page.commands[0] in text, page.name
         for src in page.sources:
             assert (REPO / src).is_file(), src
+        assert f"validation/{page.name}.md" in nav, f"validation/{page.name}.md not in the nav"
 
 
 def test_api_pages_follow_the_package_layout():
