@@ -81,6 +81,7 @@ nav:
       - validation/xdyn-peer-table.md
       - validation/xdyn-irregular.md
       - validation/hp-table-bias.md
+      - validation/heel-convergence.md
       - validation/exposure-checks.md
       - validation/interpolation.md
       - validation/independent-checks.md

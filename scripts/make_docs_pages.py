@@ -112,6 +112,12 @@ PAGES = [
          "interpolation.",
          ["NUMBA_NUM_THREADS=1 python validation/hp_table_bias.py"],
          ["validation/results/hp_table_bias.md"]),
+    Page("heel-convergence", "GZ tables of the hp model: the heel step",
+         "The hp model's band edges and steady roll against the heel step and the heel range "
+         "of its GZ tables, on the demo ship's own roll damping, against xdyn's stored runs.",
+         ["python validation/heel_convergence.py",
+          "python validation/heel_convergence.py --steps 2,1,0.5 --heel-max 60"],
+         ["validation/results/heel_convergence.md"]),
     Page("exposure-checks", "Exposure statistics: start, warm-up, time step",
          "The demo ship, full load, GM 1.0 m, Hs 9 m, Tp 14 s, 0 kn, head seas, cos-2s s = 10, "
          "40 realisations of a 1 h exposure per line (the long-crested line: 4). p(A) is the "
