@@ -160,7 +160,11 @@ def test_thresholds_and_tolerance_on_screen(dash):
     assert dash.polar.cells.data["zone"].count("safe") < n_safe
     assert "caution: max roll 10-25 deg" in _text(dash.legend)
     dash.caution.value = 30.0                              # caution above danger: refused
-    assert "thresholds must satisfy" in _text(dash.status)
+    assert "caution must be below danger" in _text(dash.status)
+    assert dash.caution.value == 10.0 and dash.caution.box.value == "30"   # marked, not used
+    assert "pg-invalid" in dash.caution.box.css_classes
+    assert "using 10 deg" in _text(dash.status)
+    dash.caution.value = 15.0
 
 
 def test_what_if_two_gms_and_smallest_safe_gm(dash):

@@ -31,6 +31,7 @@ from polarguide.rules import circ1228
 from polarguide.sea import periods
 from polarguide.errors import InputError
 from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+from polarguide.dashboard.fields import NumberField
 from polarguide.dashboard.polar import PolarPlot
 from polarguide.dashboard.theme import COMPONENT_CSS, THEMES, page_css
 
@@ -153,51 +154,45 @@ class BridgeDashboard:
         self.loading = pn.widgets.Select(label="Loading condition", options=guide.loadings,
                                          value=ini["loading"], width=2 * W + 10,
                                          css_classes=["pg-loading-select"])
-        self.gm = pn.widgets.FloatInput(label="GM, corrected [m]", value=ini["gm_m"], step=0.05,
-                                        width=W, css_classes=["pg-gm-input"])
-        self.hs = pn.widgets.FloatInput(label="Hs [m]", value=ini["hs_m"], step=0.5, width=W,
-                                        css_classes=["pg-hs-input"])
-        self.tp = pn.widgets.FloatInput(label="Wave period [s] (kind below)",
-                                        value=ini.get("period_s", ini["tp_s"]), step=0.5,
-                                        width=W, css_classes=["pg-tp-input"])
+        F = partial(NumberField, width=W)
+        self.gm = F(label="GM, corrected [m]", value=ini["gm_m"], lo=0.01, hi=10.0,
+                    decimals=2, unit="m", css="pg-gm-input")
+        self.hs = F(label="Hs [m]", value=ini["hs_m"], lo=0.01, hi=25.0, decimals=2, unit="m",
+                    css="pg-hs-input")
+        self.tp = F(label="Wave period [s] (kind below)", value=ini.get("period_s", ini["tp_s"]),
+                    lo=2.0, hi=30.0, decimals=2, unit="s", css="pg-tp-input")
         self.period_kind = pn.widgets.Select(
             label="The wave period is", options={v: k for k, v in periods.PERIOD_KINDS.items()},
             value=ini.get("period_kind", "tp"), width=2 * W + 10,
             css_classes=["pg-period-kind"])
-        self.wave_dir = pn.widgets.FloatInput(label="Waves from, true [deg]",
-                                              value=ini["wave_from_deg"], step=5, width=W,
-                                              css_classes=["pg-wave-dir-input"])
-        self.course = pn.widgets.FloatInput(label="Own course, true [deg]",
-                                            value=ini["course_deg"], step=5, width=W,
-                                            css_classes=["pg-course-input"])
-        self.speed = pn.widgets.FloatInput(label="Own speed [kn]", value=ini["speed_kn"],
-                                           step=0.5, width=W, css_classes=["pg-speed-input"])
+        self.wave_dir = F(label="Waves from, true [deg]", value=ini["wave_from_deg"], lo=0.0,
+                          hi=360.0, decimals=1, unit="deg", css="pg-wave-dir-input")
+        self.course = F(label="Own course, true [deg]", value=ini["course_deg"], lo=0.0,
+                        hi=360.0, decimals=1, unit="deg", css="pg-course-input")
+        self.speed = F(label="Own speed [kn]", value=ini["speed_kn"], lo=0.0, hi=40.0,
+                       decimals=1, unit="kn", css="pg-speed-input")
         self.palette = pn.widgets.RadioButtonGroup(options=["day", "dusk", "night"],
                                                    value=palette, width=2 * W + 10,
                                                    css_classes=["pg-palette"])
-        self.caution = pn.widgets.FloatInput(label="Caution from [deg roll]",
-                                             value=thresholds.caution_deg, step=1, width=W,
-                                             css_classes=["pg-caution-input"])
-        self.danger = pn.widgets.FloatInput(label="Danger from [deg roll]",
-                                            value=thresholds.danger_deg, step=1, width=W,
-                                            css_classes=["pg-danger-input"])
-        self.tolerance = pn.widgets.FloatInput(label="Circ.1228 tolerance [%]",
-                                               value=round(100 * tol, 3), step=1, start=0,
-                                               end=50, width=W,
-                                               css_classes=["pg-tolerance-input"])
+        self.caution = F(label="Caution from [deg roll]", value=thresholds.caution_deg,
+                         lo=0.5, hi=90.0, decimals=1, unit="deg", css="pg-caution-input")
+        self.danger = F(label="Danger from [deg roll]", value=thresholds.danger_deg, lo=0.5,
+                        hi=90.0, decimals=1, unit="deg", css="pg-danger-input")
+        self.tolerance = F(label="Circ.1228 tolerance [%]", value=round(100 * tol, 3), lo=0.0,
+                           hi=50.0, decimals=1, unit="%", css="pg-tolerance-input")
         self.show_screening = pn.widgets.Checkbox(label="Show Circ.1228 zones", value=True,
                                                   width=W, css_classes=["pg-screening-toggle"])
-        self.gm_a = pn.widgets.FloatInput(label="What-if GM A [m]", value=ini["gm_m"], step=0.05,
-                                          width=W, css_classes=["pg-gm-a-input"])
+        self.gm_a = F(label="What-if GM A [m]", value=ini["gm_m"], lo=0.01, hi=10.0,
+                      decimals=2, unit="m", css="pg-gm-a-input")
         gb = min(float(guide.gm_m[-1]), round(ini["gm_m"] + 0.3, 2))
-        self.gm_b = pn.widgets.FloatInput(label="What-if GM B [m]", value=gb, step=0.05,
-                                          width=W, css_classes=["pg-gm-b-input"])
-        self.swell_hs = pn.widgets.FloatInput(label="Swell Hs [m] (optional)", value=None,
-                                              step=0.5, width=W, css_classes=["pg-swell-hs-input"])
-        self.swell_tp = pn.widgets.FloatInput(label="Swell Tp [s]", value=None, step=0.5,
-                                              width=W, css_classes=["pg-swell-tp-input"])
-        self.swell_dir = pn.widgets.FloatInput(label="Swell from, true [deg]", value=None,
-                                               step=5, width=W, css_classes=["pg-swell-dir-input"])
+        self.gm_b = F(label="What-if GM B [m]", value=gb, lo=0.01, hi=10.0, decimals=2,
+                      unit="m", css="pg-gm-b-input")
+        self.swell_hs = F(label="Swell Hs [m] (optional)", value=None, lo=0.01, hi=25.0,
+                          decimals=2, unit="m", css="pg-swell-hs-input", allow_empty=True)
+        self.swell_tp = F(label="Swell Tp [s]", value=None, lo=2.0, hi=30.0, decimals=2,
+                          unit="s", css="pg-swell-tp-input", allow_empty=True)
+        self.swell_dir = F(label="Swell from, true [deg]", value=None, lo=0.0, hi=360.0,
+                           decimals=1, unit="deg", css="pg-swell-dir-input", allow_empty=True)
         self.assess_button = pn.widgets.Button(
             label=f"Assess this sea now (live simulation, up to {LIVE_BUDGET_S:g} s)",
             width=2 * W + 10, css_classes=["pg-assess-now"])
@@ -277,6 +272,11 @@ class BridgeDashboard:
         self.assess_button.on_click(self._on_assess)
         for w in (self.swell_hs, self.swell_tp, self.swell_dir):
             w.param.watch(self._on_change, "value")
+        self.fields = [self.gm, self.hs, self.tp, self.wave_dir, self.course, self.speed,
+                       self.caution, self.danger, self.tolerance, self.swell_hs,
+                       self.swell_tp, self.swell_dir, self.gm_a, self.gm_b]
+        for w in self.fields:
+            w.param.watch(self._on_problem, "problem")
         self.apply_palette(palette)
         self.update()
 
@@ -398,12 +398,31 @@ class BridgeDashboard:
         try:
             self.thresholds = dataclasses.replace(self.thresholds, caution_deg=c, danger_deg=d)
         except (ValueError, TypeError):
-            notes.append(query_mod.Note(
-                "warning", "bad_thresholds",
-                f"thresholds must satisfy 0 < caution < danger (got caution {c:g}, danger "
-                f"{d:g} deg): keeping caution {self.thresholds.caution_deg:g}, danger "
-                f"{self.thresholds.danger_deg:g} deg"))
+            # refused, never half-used: the fields go back to the angles in use, marked
+            t = self.thresholds
+            why = (f"caution must be below danger (caution {c:g}, danger {d:g} deg)")
+            self._muted = True
+            try:
+                for f, keep in ((self.caution, t.caution_deg), (self.danger, t.danger_deg)):
+                    typed = f.box.value
+                    f.value = keep
+                    if _num(typed) != keep:
+                        f.refuse(typed, why)
+            finally:
+                self._muted = False
         return self.thresholds
+
+    def _on_problem(self, event=None):
+        if self._muted:
+            return
+        if event is not None and event.obj in (self.gm_a, self.gm_b):
+            self.update_whatif()
+        self.update()
+
+    def field_notes(self):
+        """Warnings for entries the page refused (each names the value still in use)."""
+        return [query_mod.Note("warning", "input_refused", f.problem)
+                for f in self.fields if f.problem]
 
     def _current_tolerance(self, notes):
         t = _num(self.tolerance.value)
@@ -510,6 +529,7 @@ class BridgeDashboard:
         i = self.inputs()
         notes = list(self.ship_notes)
         thr = self._current_thresholds(notes)
+        notes += self.field_notes()
         tol = self._current_tolerance(notes)
         g = self.guide
         s = g.query(i["loading"], i["gm_m"], i["hs_m"], i["tp_s"], thr)
