@@ -24,6 +24,7 @@ import sys
 import time
 from pathlib import Path
 
+import cloudpickle
 import numpy as np
 import pytest
 import xarray as xr
@@ -143,6 +144,10 @@ def _executed_count(dask_worker):
     return dask_worker.state.executed_count
 
 
+# the workers cannot import this test module: its functions travel by value
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+
 @pytest.fixture
 def dask_procs(tmp_path):
     """Start clusters with ``dask_procs(name)``; all of them are stopped at the end."""
@@ -164,6 +169,7 @@ def dask_procs(tmp_path):
 
 
 def cli_build(grid, out, scheduler, wait=True, timeout=BUILD_TIMEOUT_S):
+    """``polarguide cube build demo --grid GRID --out OUT --scheduler ADDRESS --quiet``."""
     cmd = [sys.executable, "-m", "polarguide", "cube", "build", "demo", "--grid", str(grid),
            "--out", str(out), "--scheduler", scheduler, "--quiet"]
     if wait:
@@ -220,15 +226,16 @@ def faults_reference(tmp_path_factory):
 
 @pytest.mark.equivalence
 def test_hp_cube_on_two_worker_processes_equals_the_local_build(tmp_path, dask_procs,
-                                                                popen_guard):
-    cl = dask_procs("hp")
-    out = tmp_path / "cluster.nc"
-    proc = cli_build(GRID_HP, out, cl.address, wait=False)
-    popen_guard(proc)
+                                                                monkeypatch):
+    # the GZ tables made once here, into a cache of this test's own; the build on the cluster
+    # reads them from there, and so do its workers
+    monkeypatch.setenv("POLARGUIDE_CACHE_DIR", str(tmp_path / "tables"))
     local = tmp_path / "local.nc"
     build_cube("demo", GRID_HP, local, in_process=True, progress=False)
-    _, err = proc.communicate(timeout=BUILD_TIMEOUT_S)
-    assert proc.returncode == 0, err
+    cl = dask_procs("hp")
+    out = tmp_path / "cluster.nc"
+    res = cli_build(GRID_HP, out, cl.address)
+    assert res.returncode == 0, res.stderr
     assert_same_cube(out, local)
     with xr.open_dataset(out) as ds:
         assert ds.attrs["model"] == "hp"

@@ -370,6 +370,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
                            "on every worker")
     models, params = spec["models"], spec["params"]
     hp_models = hp_models if hp_models is not None else spec.get("hp_models")
+    tables = _attach_cached_tables(hp_models, spec.get("hp_cache")) if hp_models else None
     speeds, headings = spec["speed_kn"], spec["heading_deg"]
     n_ld, n_gm, n_sp, n_hd = len(models), len(params[0]), speeds.size, headings.size
     schedule = spec["schedule"]
@@ -452,7 +453,55 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
         if not need.any():
             break
     return {"i_hs": spec["i_hs"], "i_tp": spec["i_tp"], "max_roll_rad": roll, "capsized": cap,
-            "cpu_s": time.process_time() - cpu0}
+            "cpu_s": time.process_time() - cpu0, "tables": tables}
+
+
+def _attach_cached_tables(hp_models, refs):
+    """Where this process (a worker) finds a loading's tables in the machine's disk cache
+    (:func:`polarguide.roll.hproll.table_cache_path`: the build's own path, else the same file
+    name in this machine's :func:`~polarguide.roll.hproll.default_cache_dir`) with the build's
+    input hash and the same M, V values as the model it was sent, the model reads its M, V and
+    second differences memory-mapped from there: the pages are shared by every worker of the
+    machine and only those the seas reach are read, instead of a private copy of the M, V
+    tables and 1 GB of second differences made per worker. Else the model keeps its tables and
+    makes the differences on first use, as before (the same values either way).
+
+    Returns
+    -------
+    dict
+        ``pid``, ``ids`` (of the model objects: one set per worker when the tables come once per
+        worker, not with each task) and ``source`` per loading ("cache", "memory" or
+        "computed"), for the benchmark's account of what was sent.
+    """
+    from polarguide.roll import hproll
+
+    source = []
+    for k, model in enumerate(hp_models):
+        ref = refs[k] if refs else None
+        if "curv_table" in model.__dict__:
+            source.append("cache" if getattr(model, "_from_cache", False) else "memory")
+            continue
+        got = None
+        if ref is not None:
+            stem = Path(ref["stem"])
+            for cand in dict.fromkeys((stem, hproll.default_cache_dir() / stem.name)):
+                try:
+                    got = hproll._read_tables(cand, ref["digest"], model.mv_table.shape)
+                except Exception:  # noqa: BLE001 - an unusable cache only costs the fallback
+                    got = None
+                if got is not None and got[1] is not None and np.array_equal(got[0],
+                                                                              model.mv_table):
+                    break
+                got = None
+        if got is None:
+            source.append("computed")
+            continue
+        # the cached_property's slot and the frozen field, as hproll_model itself does
+        object.__setattr__(model, "mv_table", got[0])
+        object.__setattr__(model, "curv_table", got[1])
+        object.__setattr__(model, "_from_cache", True)
+        source.append("cache")
+    return {"pid": os.getpid(), "ids": [id(m) for m in hp_models], "source": source}
 
 
 def _specs(ship, grid: Grid, parallel: bool, with_hp: bool = True):
@@ -462,17 +511,22 @@ def _specs(ship, grid: Grid, parallel: bool, with_hp: bool = True):
     params = [[[roll_parameters(ship, m, gm, v * KNOT) for v in grid.speed_kn]
                for gm in grid.gm_m] for m in models]
     danger = [danger_angle(ship, name, grid) for name in grid.loadings]
-    hp_models = None
+    hp_models = hp_cache = None
     if grid.model == "hp" and with_hp:
         from polarguide.roll.hproll import hproll_model
 
+        from polarguide.roll.hproll import table_cache_path, table_input_hash
+
         hp_models = [hproll_model(ship, name) for name in grid.loadings]
+        # where the workers may find the same tables on disk (small: sent with each task)
+        hp_cache = [{"stem": str(table_cache_path(ship, name)),
+                     "digest": table_input_hash(ship, name)} for name in grid.loadings]
     specs = []
     for i, hs in enumerate(grid.hs_m):
         for j, tp in enumerate(grid.tp_s):
             specs.append({"i_hs": i, "i_tp": j, "hs": float(hs), "tp": float(tp),
                           "models": models, "params": params, "speed_kn": grid.speed_kn,
-                          "hp_models": hp_models,
+                          "hp_models": hp_models, "hp_cache": hp_cache,
                           "heading_deg": grid.heading_deg, "schedule": grid.schedule(),
                           "seed": grid.seed, "duration_s": grid.duration_s, "dt_s": grid.dt_s,
                           "warmup_s": grid.warmup_s, "spreading_s": grid.spreading_s,
@@ -678,6 +732,9 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
         elif not _run_on_cluster(client, todo, parts, bar, stop_after,
                                  scheduler or "the local cluster"):
             return None
+    except BaseException:
+        quiet.failed = True
+        raise
     finally:
         if client is not None:
             client.close(timeout=10)
@@ -746,7 +803,11 @@ def _kept(parts: Path) -> str:
 
 class _QuietDistributed:
     """The client's own log records off while a build talks to a cluster: a lost scheduler
-    is reported by one :class:`ClusterError` instead of the client's reconnect tracebacks."""
+    is reported by one :class:`ClusterError` instead of the client's reconnect tracebacks
+    (which its event loop may still log after the build has stopped, so after a failure
+    the records stay off)."""
+
+    failed = False
 
     NAMES = ("distributed", "distributed.client", "distributed.core", "distributed.comm",
              "distributed.batched")
@@ -754,6 +815,10 @@ class _QuietDistributed:
     def __enter__(self):
         import logging
 
+        try:
+            import distributed  # noqa: F401 - its import sets these loggers' levels
+        except ImportError:
+            pass
         self._levels = {n: logging.getLogger(n).level for n in self.NAMES}
         for n in self.NAMES:
             logging.getLogger(n).setLevel(logging.CRITICAL + 1)
@@ -762,6 +827,8 @@ class _QuietDistributed:
     def __exit__(self, *exc):
         import logging
 
+        if self.failed:
+            return False
         for n, level in self._levels.items():
             logging.getLogger(n).setLevel(level)
         return False
