@@ -201,3 +201,38 @@ def test_reported_period_is_the_models_own_with_the_linear_one_beside(demo):
     assert out["natural_roll_period_s"] != 27.5
     with pytest.raises(pg.InputError):
         S.calm_decay_period(demo, "full load", None, "6dof")
+
+
+def _cli_json(capsys, *argv):
+    import json
+
+    from polarguide.cli import main
+
+    assert main(list(argv) + ["--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.regression
+def test_cli_simulate_defaults_to_the_cubes_model_and_says_so(capsys):
+    out = _cli_json(capsys, "simulate", "demo", "--loading", "full load", "--wave-height", "4",
+                    "--wave-period", "12", "--speed-kn", "5", "--heading-deg", "180",
+                    "--duration", "60")
+    assert out["model"] == "hp" and out["model_choice"].startswith("hp, the cube's model")
+    assert out["natural_roll_period_s"] == pytest.approx(
+        S.calm_decay_period(pg.load_ship("demo"), "full load", None, "hp", speed_kn=5.0),
+        rel=1e-12)
+    assert out["natural_roll_period_linear_s"] != out["natural_roll_period_s"]
+
+
+@pytest.mark.regression
+@pytest.mark.parametrize("model", ["1dof", "1.5dof", "3dof", "hp"])
+def test_cli_every_model_honours_the_initial_roll(capsys, tmp_path, model):
+    """Calm water (a wave of 1 mm) at 0 kn: the roll starts at the given angle."""
+    series = tmp_path / "s.csv"
+    out = _cli_json(capsys, "simulate", "demo", "--loading", "full load", "--wave-height",
+                    "0.001", "--wave-period", "12", "--speed-kn", "0", "--heading-deg", "180",
+                    "--duration", "20", "--model", model, "--initial-roll-deg", "2.5",
+                    "--out", str(series))
+    assert out["model_choice"] == f"{model} (--model)"
+    first = np.genfromtxt(series, delimiter=",", names=True, max_rows=1)
+    assert float(first["roll_deg"]) == pytest.approx(2.5, abs=1e-9)

@@ -33,6 +33,12 @@ def cmd_simulate(args):
         if not sea[2]:
             raise InputError("--speed-kn and --heading-deg are required", field="--speed-kn")
     duration = _positive(args.duration, "--duration")
+    if sea[2]:
+        args.model, choice = "3dof", "3dof (forced heave)"
+    elif args.model is None:  # the model the ship's cube would use
+        args.model, choice = S.default_model(ship, args.loading)
+    else:
+        choice = f"{args.model} (--model)"
     if sea[0]:
         if args.hs is None or args.tp is None:
             raise InputError("irregular seas need both --hs and --tp", field="--hs/--tp",
@@ -56,18 +62,27 @@ def cmd_simulate(args):
         amp, omega = vals
         from polarguide.roll import threedof
 
+        start = ({} if args.initial_roll_deg is None
+                 else {"initial_roll_rad": math.radians(args.initial_roll_deg)})
         out = threedof.simulate_forced_heave(
             ship, args.loading, args.gm, amplitude_m=_positive(amp, "--forced-heave amplitude"),
-            omega_rad_s=_positive(omega, "--forced-heave omega"), duration_s=duration or 600.0)
+            omega_rad_s=_positive(omega, "--forced-heave omega"), duration_s=duration or 600.0,
+            **start)
         out = _degrees(out)
         out["model"] = "forced heave (3dof: zero speed, heave prescribed, free in roll)"
+    # the model's own small-amplitude period (calm decay), the linear estimate beside it
+    out = S.add_model_periods(out, ship, args.loading, args.gm, args.model,
+                              0.0 if sea[2] else args.speed_kn)
+    out["model_choice"] = choice
     series = {k: out.pop(k) for k in [k for k in out if isinstance(out[k], np.ndarray)]}
     if args.out:
         _write_series(args.out, series, out)
     summary = {"max_roll_deg": out.get("max_roll_deg"), "capsized": out.get("capsized"),
                "time_to_capsize_s": out.get("time_to_capsize_s"),
                "natural_roll_period_s": out.get("natural_roll_period_s"),
-               "encounter_period_s": out.get("encounter_period_s"), "model": out.get("model")}
+               "natural_roll_period_linear_s": out.get("natural_roll_period_linear_s"),
+               "encounter_period_s": out.get("encounter_period_s"), "model": out.get("model"),
+               "model_choice": out.get("model_choice")}
     summary.update({k: v for k, v in out.items() if k not in summary})
     if args.json:
         print_json(summary)
@@ -155,14 +170,10 @@ def _regular(ship, args, duration):
                                   args.heading_deg, wave_period_s=args.wave_period,
                                   duration_s=duration, **phi0)
     if args.model == "3dof":
-        from polarguide.roll import threedof
-
-        from polarguide.constants import KNOT
-
-        return _degrees(threedof.simulate_3dof(
-            ship, args.loading, args.gm, wave_height_m=args.wave_height,
-            wave_period_s=args.wave_period, speed_m_s=args.speed_kn * KNOT,
-            heading_rad=math.radians(args.heading_deg), duration_s=duration))
+        return S.simulate_regular_3dof(ship, args.loading, args.gm, args.wave_height,
+                                       args.speed_kn, args.heading_deg,
+                                       wave_period_s=args.wave_period, duration_s=duration,
+                                       **phi0)
     if args.model == "1dof":
         return S.simulate_regular_1dof(ship, args.loading, args.gm, args.wave_height,
                                        args.speed_kn, args.heading_deg,
@@ -246,8 +257,8 @@ def add_subparser(sub) -> argparse.ArgumentParser:
     r.add_argument("--exposure-h", type=float,
                    help="exposure time of the statistics, after a 1800 s warm-up (default 1) [h]")
     r.add_argument("--initial-roll-deg", type=float,
-                   help="initial heel at rest (irregular default 0: the sea alone; regular 5) "
-                        "[deg]")
+                   help="initial heel at rest, every model (irregular default 0: the sea "
+                        "alone; regular waves and forced heave 5) [deg]")
     r.add_argument("--confidence", type=float,
                    help="one-sided confidence of the Clopper-Pearson bounds (default 0.9)")
     r.add_argument("--swell-hs", type=float, help="second wave system (swell): Hs [m]")
@@ -255,9 +266,10 @@ def add_subparser(sub) -> argparse.ArgumentParser:
     r.add_argument("--swell-heading-deg", type=float,
                    help="second wave system: heading, signed -180..180, positive from "
                         "starboard [deg]")
-    r.add_argument("--model", default="1.5dof", choices=["1dof", "1.5dof", "3dof", "hp"],
-                   help="roll model; hp is the cube's: roll driven through linear dynamic heave "
-                        "and pitch")
+    r.add_argument("--model", choices=["1dof", "1.5dof", "3dof", "hp"],
+                   help="roll model (default: the cube's, hp, where the loading's BEM "
+                        "coefficients exist, else 1.5dof; the output's model_choice says which "
+                        "and why); hp: roll driven through linear dynamic heave and pitch")
     r.add_argument("--duration", type=float, help="simulated time [s]")
     r.add_argument("--out", help="time series file (.csv or .nc)")
     r.add_argument("--json", action="store_true")
