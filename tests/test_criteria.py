@@ -371,7 +371,7 @@ def test_cli_subparser(demo, capsys):
     args = parser.parse_args(["check", "demo", "--loading", "full load", "--no-c2"])
     assert args.func(args) == 0
     text = capsys.readouterr().out
-    assert "Level 1" in text and "C1 =" in text and "RECALLED" in text
+    assert "Level 1" in text and "C1 =" in text and "not verified against their texts" in text
     args = parser.parse_args(["check", "demo", "--loading", "nope"])
     with pytest.raises(InputError, match="nope"):
         args.func(args)
@@ -383,13 +383,15 @@ def test_speed_ranges_text():
     assert C.speed_ranges(v, [0] * 6) == "none"
 
 
-def test_recalled_constants_are_named():
-    src = Path(C.__file__).read_text()
+def test_recalled_constants_are_registered_with_their_status():
+    """The check's constants come from the registry, each with its status and source."""
+    from polarguide.constants import REGISTRY
+
     for name in ("S_W", "R_PR1", "R_PR2", "C2_ROLL_THRESHOLD_DEG", "C2_SPEED_FACTORS",
                  "C2_EFFECTIVE_WAVE_FACTOR", "ABS_DESIGN_WAVE_STEEPNESS", "R_PR_BILGE_KEEL_CAP"):
-        block = src.split(f"\n{name} = ", 1)[1].split('"""', 2)[1]
-        assert "RECALLED, UNVERIFIED: check against" in block, name
-        assert "MSC.1/Circ.1627" in block, name
+        assert getattr(C, name) == REGISTRY[name].value, name
+        assert REGISTRY[name].recalled and name in C.USED_CONSTANTS, name
+        assert "Circ.1627" in REGISTRY[name].source or "ABS" in REGISTRY[name].source, name
     assert (C.S_W, C.R_PR1, C.R_PR2, C.C2_ROLL_THRESHOLD_DEG) == (0.0167, 0.06, 0.025, 25.0)
     assert C.C2_SPEED_FACTORS == (1.0, 0.866, 0.5) and C.C2_EFFECTIVE_WAVE_FACTOR == 1.0
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import nnls
 
-from polarguide.constants import G, NU_SEAWATER, RHO_SEAWATER
+from polarguide.constants import G, NU_SEAWATER, RHO_SEAWATER, const
 from polarguide.errors import InputError, ValidityRangeWarning
 
 __all__ = [
@@ -526,9 +526,14 @@ def fit_damping_coefficients(phi_a_rad, b_eq_nms, omega_rad_s, cubic=False):
 # ------------------------------------------------------------------------------------------------
 # inertia and roll period
 def imo_roll_coefficient(breadth_m, draft_m, lwl_m):
-    """IMO roll-period coefficient ``C = 0.373 + 0.023 B/d - 0.043 Lwl/100`` (Lwl in m). [-]"""
-    # IS Code 2008 (MSC.267(85)), Part A, 2.3.4 (severe wind and rolling criterion)
-    return 0.373 + 0.023 * np.asarray(breadth_m) / np.asarray(draft_m) - 0.043 * np.asarray(lwl_m) / 100.0
+    """IMO roll-period coefficient ``C = 0.373 + 0.023 B/d - 0.043 Lwl/100`` (Lwl in m). [-]
+
+    IS Code 2008 (MSC.267(85)), Part A, 2.3.4; the three numbers are
+    ``IMO_ROLL_C0``, ``IMO_ROLL_C_BD`` and ``IMO_ROLL_C_L`` of
+    :data:`polarguide.constants.REGISTRY` (recalled, not verified against the text).
+    """
+    return (const("IMO_ROLL_C0") + const("IMO_ROLL_C_BD") * np.asarray(breadth_m)
+            / np.asarray(draft_m) + const("IMO_ROLL_C_L") * np.asarray(lwl_m) / 100.0)
 
 
 def imo_roll_period(breadth_m, draft_m, lwl_m, gm_m):

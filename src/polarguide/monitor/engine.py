@@ -141,6 +141,7 @@ class MotionMonitor:
             "gm_from_period_m": _r(gm.gm_model_m if gm and not gm.quality else None, 3),
             "gm_from_period_sd_m": _r(gm.gm_model_sd_m if gm and not gm.quality else None, 3),
             "gm_imo_m": _r(gm.gm_imo_m if gm and not gm.quality else None, 3),
+            "gm_imo_status": P.IMO_GM_STATUS or "verified",
             "gm_from_period_unjudged_m": _r(gm.gm_model_m if gm else None, 3),
             "gm_entered_m": _r(self.ship_data.gm_m if self.ship_data else None, 3),
             "gm_warning": bool(gm.disagree) if gm else False,

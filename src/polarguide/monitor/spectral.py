@@ -32,17 +32,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-from polarguide.constants import G
+from polarguide.constants import G, recalled_note
+from polarguide.hydro.damping import imo_roll_coefficient
 
-# IMO rolling-period relation. RECALLED, UNVERIFIED (../shared/docs/methods-reference.md 12a.4:
-# "IS Code 2008 Part A 2.3.4" there; the rolling-test form of IS Code Part B 2.5 has the same
-# shape). Check against the official text before a release. Units: T in s, B, d, L_wl in m.
-IMO_ROLL_C0 = 0.373
-"""Constant term of the IMO roll coefficient C. [-] RECALLED, UNVERIFIED."""
-IMO_ROLL_C_BD = 0.023
-"""Coefficient of B/d in C. [-] RECALLED, UNVERIFIED."""
-IMO_ROLL_C_L = -0.043
-"""Coefficient of L_wl/100 (L_wl in m) in C. [-] RECALLED, UNVERIFIED."""
+IMO_GM_CONSTANTS = ("IMO_ROLL_C0", "IMO_ROLL_C_BD", "IMO_ROLL_C_L")
+"""The registered constants of the IMO rolling-period relation the implied GM uses."""
+
+IMO_GM_STATUS = recalled_note(IMO_GM_CONSTANTS, "GM from the IMO rolling-period relation")
+"""Status line shown beside the IMO GM from the roll period ("" once every constant is
+verified)."""
 
 DEFAULT_WINDOW_S = 600.0
 """Roll record used for the period estimate (the last ten minutes). [s]"""
@@ -63,11 +61,6 @@ UNCERTAINTY_FACTOR = 2.0
 within two standard uncertainties (without it, 87 %; tests/test_monitor_spectral.py). [-]"""
 COVERAGE_K = 2.0
 """Coverage factor of the disagreement test (about 95 %). [-]"""
-
-
-def imo_roll_coefficient(breadth_m: float, draft_m: float, lwl_m: float) -> float:
-    """IMO roll coefficient ``C = 0.373 + 0.023 (B/d) - 0.043 (L_wl/100)``. [-] (RECALLED)"""
-    return IMO_ROLL_C0 + IMO_ROLL_C_BD * breadth_m / draft_m + IMO_ROLL_C_L * lwl_m / 100.0
 
 
 def gm_from_period_imo(period_s, breadth_m: float, draft_m: float, lwl_m: float):

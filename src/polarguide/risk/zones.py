@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from polarguide.constants import const
+
 SAFE, CAUTION, DANGER, CAPSIZE, NO_DATA = 0, 1, 2, 3, 4
 ZONE_NAMES = {SAFE: "safe", CAUTION: "caution", DANGER: "danger", CAPSIZE: "capsize risk",
               NO_DATA: "no data"}
@@ -19,10 +21,10 @@ ZONE_NAMES = {SAFE: "safe", CAUTION: "caution", DANGER: "danger", CAPSIZE: "caps
 DEFAULT_CAUTION_DEG = 15.0
 DEFAULT_DANGER_DEG = 25.0
 
-DEFAULT_EXPOSURE_H = 1.0
+DEFAULT_EXPOSURE_H = const("EXPOSURE_H")
 """Exposure time of the zone statements: one hour, the exposure of the short-term failure
-rates of the IMO second generation criteria (Level 2 dead ship, MSC.1/Circ.1627: 3600 s,
-RECALLED, UNVERIFIED) and the interval at which a bridge watch re-assesses course, speed and the
+rates of the IMO second generation criteria (MSC.1/Circ.1627: 3600 s, recalled, not verified
+against the text: ``EXPOSURE_H`` in :data:`polarguide.constants.REGISTRY`) and the interval at which a bridge watch re-assesses course, speed and the
 sea. A sea state lasts about 3 h and a watch 4 h: the zones speak of the next hour, and the
 cube's grid file may set ``exposure_h = 3`` where the build time allows (README, "Zones"). [h]"""
 

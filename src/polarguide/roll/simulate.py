@@ -24,7 +24,7 @@ import numpy as np
 
 from polarguide.ship import hydrostatics as H
 from polarguide.sea import waves
-from polarguide.constants import G, KNOT
+from polarguide.constants import G, KNOT, const
 from polarguide.errors import InputError
 
 HEEL_STEP_DEG = 2.0
@@ -61,10 +61,11 @@ state's 37,180 runs (Hs 4 m, Tp 11 s) max roll moved by at most 0.0013 deg (medi
 from the float64 series.
 """
 
-SLOPE_EFFECTIVENESS_INTERCEPT = 0.73
-SLOPE_EFFECTIVENESS_OG = 0.6
+SLOPE_EFFECTIVENESS_INTERCEPT = const("SLOPE_EFFECTIVENESS_INTERCEPT")
+SLOPE_EFFECTIVENESS_OG = const("SLOPE_EFFECTIVENESS_OG")
 """Effective wave slope coefficient r = 0.73 + 0.6 OG/d of the IMO weather criterion (IS Code
-2008, 2.3.4; OG positive when G is above the waterline), applied to the hull-averaged slope."""
+2008, 2.3.4; OG positive when G is above the waterline), applied to the hull-averaged slope;
+recalled, not verified against the text (:data:`polarguide.constants.REGISTRY`)."""
 
 
 @dataclass(frozen=True)

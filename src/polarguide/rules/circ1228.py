@@ -10,13 +10,26 @@ import math
 import numpy as np
 
 from polarguide import units
-from polarguide.constants import G, KNOT
+from polarguide.constants import G, KNOT, const, recalled_note
 
 _EPS = 1e-9
 
+USED_CONSTANTS = ("CIRC1228_PARAMETRIC_RATIO", "CIRC1228_SYNCHRONOUS_RATIO", "CIRC1228_TOLERANCE",
+                  "CIRC1228_HIGH_WAVES_TE_TW", "CIRC1228_HIGH_WAVES_LENGTH_L",
+                  "CIRC1228_HIGH_WAVES_HS_L", "CIRC1228_SURF_RIDING")
+"""The registered constants of the screening (:data:`polarguide.constants.REGISTRY`)."""
+
+STATUS_NOTE = recalled_note(USED_CONSTANTS, "Circ.1228 screening")
+"""Shown with the screening wherever it is drawn ("" once every value is verified)."""
+
+_PARAMETRIC, _SYNCHRONOUS = const("CIRC1228_PARAMETRIC_RATIO"), const("CIRC1228_SYNCHRONOUS_RATIO")
+_HW_TE_TW = const("CIRC1228_HIGH_WAVES_TE_TW")
+_HW_LENGTH, _HW_HS = const("CIRC1228_HIGH_WAVES_LENGTH_L"), const("CIRC1228_HIGH_WAVES_HS_L")
+_SURF = const("CIRC1228_SURF_RIDING")
+
 __all__ = ["encounter_period_s", "circ1228_zones", "circ1228_bands", "resonance_line_kn", "CIRC1228_LABELS", "DEFAULT_TOLERANCE"]
 
-DEFAULT_TOLERANCE = 0.10
+DEFAULT_TOLERANCE = const("CIRC1228_TOLERANCE")
 """Relative tolerance on "TE nearly equal to TR (or TR/2)" of Circ.1228: a product choice. [-]"""
 
 
@@ -93,18 +106,18 @@ def circ1228_zones(tw_s, speed_kn, heading_deg, roll_period_s, lpp_m, hs_m,
     te = encounter_period_s(tw_s, v, mu)
     out = {}
     with np.errstate(invalid="ignore"):
-        for key, k in (("parametric", 0.5), ("synchronous", 1.0)):
+        for key, k in (("parametric", _PARAMETRIC), ("synchronous", _SYNCHRONOUS)):
             if roll_period_s is None or not np.isfinite(roll_period_s):
                 out[key] = np.zeros(v.shape, bool)
             else:
                 out[key] = np.abs(te / (k * roll_period_s) - 1.0) <= tolerance + _EPS
         lam = G * tw_s**2 / (2 * np.pi)
-        if lam > 0.8 * lpp_m and hs_m > 0.04 * lpp_m:
+        if lam > _HW_LENGTH * lpp_m and hs_m > _HW_HS * lpp_m:
             ratio = te / tw_s
-            out["high_waves"] = (ratio >= 1.8 - _EPS) & (ratio <= 3.0 + _EPS)
+            out["high_waves"] = (ratio >= _HW_TE_TW[0] - _EPS) & (ratio <= _HW_TE_TW[1] + _EPS)
         else:
             out["high_waves"] = np.zeros(v.shape, bool)
-        out["surf_riding"] = (mu < 45.0) & (v * np.cos(np.deg2rad(mu)) > 1.8 * math.sqrt(lpp_m))
+        out["surf_riding"] = (mu < 45.0) & (v * np.cos(np.deg2rad(mu)) > _SURF * math.sqrt(lpp_m))
     return out
 
 
@@ -141,15 +154,15 @@ def circ1228_bands(tw_s, roll_period_s, lpp_m, hs_m, tolerance=DEFAULT_TOLERANCE
     """
     out = []
     if roll_period_s is not None and np.isfinite(roll_period_s):
-        for key, k in (("parametric", 0.5), ("synchronous", 1.0)):
+        for key, k in (("parametric", _PARAMETRIC), ("synchronous", _SYNCHRONOUS)):
             lo, hi = k * roll_period_s * (1 - tolerance), k * roll_period_s * (1 + tolerance)
             for y0, y1 in _te_band_y(tw_s, max(lo, 1e-6), hi):
                 out.append({"key": key, "y_lo": y0, "y_hi": y1, "cone": False})
     lam = G * tw_s**2 / (2 * np.pi)
-    if lam > 0.8 * lpp_m and hs_m > 0.04 * lpp_m:
-        for y0, y1 in _te_band_y(tw_s, 1.8 * tw_s, 3.0 * tw_s):
+    if lam > _HW_LENGTH * lpp_m and hs_m > _HW_HS * lpp_m:
+        for y0, y1 in _te_band_y(tw_s, _HW_TE_TW[0] * tw_s, _HW_TE_TW[1] * tw_s):
             out.append({"key": "high_waves", "y_lo": y0, "y_hi": y1, "cone": False})
-    out.append({"key": "surf_riding", "y_lo": -np.inf, "y_hi": -1.8 * math.sqrt(lpp_m),
+    out.append({"key": "surf_riding", "y_lo": -np.inf, "y_hi": -_SURF * math.sqrt(lpp_m),
                 "cone": True})
     return out
 

@@ -20,9 +20,9 @@ formula and constant is stated there and repeated at each constant below):
   Lpp over the speed range 0..V_S in head and following seas, with GM_m and GM_a from the GM in
   waves at a design wave height.
 
-Several regulatory constants are known only from memory (tag RECALLED in the reference). They
-are module-level names here with the comment "RECALLED, UNVERIFIED: check against
-MSC.1/Circ.1627" (or the ABS Guide), so that one edit fixes them everywhere.
+Several regulatory constants are known only from memory or from a third-party implementation.
+Their values, sources and status live in :data:`polarguide.constants.REGISTRY` (one definition
+each); the report and its JSON name every constant used that is not verified against its text.
 
 Project choices and limits (not regulation text):
 
@@ -56,97 +56,33 @@ from pathlib import Path
 import numpy as np
 
 from polarguide.ship import hydrostatics as H
-from polarguide.constants import G, KNOT
+from polarguide.constants import G, KNOT, REGISTRY, const, recalled_names
 from polarguide.errors import InputError
 
 # ----------------------------------------------------------------------------------------------
-# Regulatory constants
+# Regulatory constants: values, sources and status in polarguide.constants.REGISTRY
 
-S_W = 0.0167
-"""SGISC Level 1 wave steepness: the standard wave has length L and height L S_W. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627 (also found in a third-party implementation)."""
-
-R_PR_SHARP_BILGE = 1.87
-"""SGISC Level 1 R_PR for a ship with a sharp bilge. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627 (also found in a third-party implementation)."""
-
-R_PR_BASE = 0.17
-"""SGISC Level 1 R_PR without bilge keels. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627 (also found in a third-party implementation)."""
-
-R_PR_FACTOR_HIGH_CM = 0.425
-"""SGISC Level 1 R_PR bilge-keel factor for C_m >= R_PR_CM_HIGH. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-R_PR_FACTOR_LOW_CM = 0.2125
-"""SGISC Level 1 R_PR bilge-keel factor for C_m <= R_PR_CM_LOW. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-R_PR_CM_HIGH = 0.96
-"""Upper midship-coefficient bound of the R_PR interpolation. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-R_PR_CM_LOW = 0.94
-"""Lower midship-coefficient bound of the R_PR interpolation. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-R_PR_INTERP_SLOPE = 10.625
-R_PR_INTERP_OFFSET = 9.775
-"""R_PR factor ``R_PR_INTERP_SLOPE C_m - R_PR_INTERP_OFFSET`` for 0.94 < C_m < 0.96. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627 (continuous with both end factors)."""
-
-R_PR_BILGE_KEEL_CAP = 4.0
-"""Cap on the bilge-keel term 100 A_k / (L B) in R_PR. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-LEVEL1_VALIDITY_LIMIT = 1.0
-"""The waterplane-inertia formula of Level 1 is used when (V_D - V)/(A_W (D - d)) >= this. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-LEVEL1_LIGHT_DRAFT_FRACTION = 0.25
-"""Level 1 low draft: d_L = d - min(d - LEVEL1_LIGHT_DRAFT_FRACTION d_full, L S_W / 2). [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-LEVEL1_MAX_CREST_SPACING = 0.1
-"""Largest crest spacing of the GM-in-waves route of Level 1, as a fraction of L. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-R_PR1 = 0.06
-"""SGISC Level 2 standard for C1: not vulnerable if C1 <= R_PR1. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-R_PR2 = 0.025
-"""SGISC Level 2 standard for C2: not vulnerable if C2 <= R_PR2. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-C1_CREST_STEPS = 10
-"""C1: crest positions per wavelength (0.1 lambda spacing). [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-C2_ROLL_THRESHOLD_DEG = 25.0
-"""C2: a sea state counts (C_j = 1) when the maximum roll exceeds this angle (or the angle of
-vanishing stability if smaller). [deg]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-C2_SPEED_FACTORS = (1.0, 0.866, 0.5)
-"""C2: speeds K V_S at which head and following seas are assessed (zero speed is added once). [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-C2_EFFECTIVE_WAVE_FACTOR = 1.0
-"""C2: multiplier on the effective wave height 4 sigma_eff. The reference recalls a factor
-(possibly 0.7 or 0.75) in the regulation text but could not verify it; 1.0 until it is found. [-]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-C2_INITIAL_ROLL_DEG = 5.0
-"""C2: initial roll disturbance of each simulation. [deg]
-RECALLED, UNVERIFIED: check against MSC.1/Circ.1627."""
-
-ABS_DESIGN_WAVE_STEEPNESS = 0.0167
-"""ABS susceptibility: the design wave height as a fraction of Lpp (wave length = Lpp). The ABS
-Guide takes a "design" height from the ABS rules, which the reference could not recover; the
-SGISC standard-wave steepness is used in its place. [-]
-RECALLED, UNVERIFIED: check against the ABS Guide for the Assessment of Parametric Roll Resonance
-(2004, Section 3) and MSC.1/Circ.1627."""
+S_W = const("S_W")
+R_PR_SHARP_BILGE = const("R_PR_SHARP_BILGE")
+R_PR_BASE = const("R_PR_BASE")
+R_PR_FACTOR_HIGH_CM = const("R_PR_FACTOR_HIGH_CM")
+R_PR_FACTOR_LOW_CM = const("R_PR_FACTOR_LOW_CM")
+R_PR_CM_HIGH = const("R_PR_CM_HIGH")
+R_PR_CM_LOW = const("R_PR_CM_LOW")
+R_PR_INTERP_SLOPE = const("R_PR_INTERP_SLOPE")
+R_PR_INTERP_OFFSET = const("R_PR_INTERP_OFFSET")
+R_PR_BILGE_KEEL_CAP = const("R_PR_BILGE_KEEL_CAP")
+LEVEL1_VALIDITY_LIMIT = const("LEVEL1_VALIDITY_LIMIT")
+LEVEL1_LIGHT_DRAFT_FRACTION = const("LEVEL1_LIGHT_DRAFT_FRACTION")
+LEVEL1_MAX_CREST_SPACING = const("LEVEL1_MAX_CREST_SPACING")
+R_PR1 = const("R_PR1")
+R_PR2 = const("R_PR2")
+C1_CREST_STEPS = const("C1_CREST_STEPS")
+C2_ROLL_THRESHOLD_DEG = const("C2_ROLL_THRESHOLD_DEG")
+C2_SPEED_FACTORS = const("C2_SPEED_FACTORS")
+C2_EFFECTIVE_WAVE_FACTOR = const("C2_EFFECTIVE_WAVE_FACTOR")
+C2_INITIAL_ROLL_DEG = const("C2_INITIAL_ROLL_DEG")
+ABS_DESIGN_WAVE_STEEPNESS = const("ABS_DESIGN_WAVE_STEEPNESS")
 
 # ----------------------------------------------------------------------------------------------
 # Numerical settings (project choices, not regulation)
@@ -221,7 +157,7 @@ def c1_wave_cases() -> C1WaveCases:
     C1WaveCases
         Zero-crossing period [s], weight W_i [-], wave length lambda_i [m], height H_i [m].
     """
-    path = tables_dir() / "sgisc_pr_level2_c1_wave_cases.csv"
+    path = tables_dir() / const("C1_WAVE_CASES")
     rows = _read_csv(path)
     if rows[0] != ["case", "Tz_s", "W_i", "lambda_i_m", "H_i_m"] or len(rows) != 17:
         raise InputError("expected header case,Tz_s,W_i,lambda_i_m,H_i_m and 16 cases",
@@ -256,7 +192,7 @@ def rec34_table() -> ScatterTable:
         Hs bin centres 0.5..16.5 m (17), Tz bin centres 1.5..18.5 s (18), occurrences (17, 18),
         total 100 000.
     """
-    path = tables_dir() / "iacs_rec34_north_atlantic.csv"
+    path = tables_dir() / const("REC34_TABLE")
     rows = _read_csv(path)
     head = rows[0]
     body = [r for r in rows[1:] if r[0] != "ColSum"]
@@ -1064,15 +1000,20 @@ class CheckResult:
         }
 
 
+USED_CONSTANTS = (
+    "S_W", "R_PR_SHARP_BILGE", "R_PR_BASE", "R_PR_FACTOR_HIGH_CM", "R_PR_FACTOR_LOW_CM",
+    "R_PR_CM_HIGH", "R_PR_CM_LOW", "R_PR_INTERP_SLOPE", "R_PR_INTERP_OFFSET",
+    "R_PR_BILGE_KEEL_CAP", "LEVEL1_VALIDITY_LIMIT", "LEVEL1_LIGHT_DRAFT_FRACTION",
+    "LEVEL1_MAX_CREST_SPACING", "R_PR1", "R_PR2", "C1_CREST_STEPS", "C2_ROLL_THRESHOLD_DEG",
+    "C2_SPEED_FACTORS", "C2_EFFECTIVE_WAVE_FACTOR", "C2_INITIAL_ROLL_DEG", "C1_WAVE_CASES",
+    "REC34_TABLE", "ABS_DESIGN_WAVE_STEEPNESS")
+"""The registered constants the checks use (:data:`polarguide.constants.REGISTRY`)."""
+
+
 def constants_dict() -> dict:
-    """The recalled regulatory constants in use (for the report's provenance)."""
-    return {"S_W": S_W, "R_PR1": R_PR1, "R_PR2": R_PR2,
-            "C2_ROLL_THRESHOLD_DEG": C2_ROLL_THRESHOLD_DEG,
-            "C2_SPEED_FACTORS": list(C2_SPEED_FACTORS),
-            "C2_EFFECTIVE_WAVE_FACTOR": C2_EFFECTIVE_WAVE_FACTOR,
-            "C2_INITIAL_ROLL_DEG": C2_INITIAL_ROLL_DEG,
-            "ABS_DESIGN_WAVE_STEEPNESS": ABS_DESIGN_WAVE_STEEPNESS,
-            "status": "RECALLED, UNVERIFIED: check against MSC.1/Circ.1627 and the ABS Guide"}
+    """The constants the checks use, each with value, source and status (for the JSON)."""
+    return {"constants": [REGISTRY[n].to_dict() for n in USED_CONSTANTS],
+            "recalled": recalled_names(USED_CONSTANTS)}
 
 
 def check(ship, loading: str, *, gm_m: float | None = None, c2: bool = True) -> CheckResult:
@@ -1145,10 +1086,15 @@ def format_report(res: CheckResult) -> str:
     for name, mask in (("head", ab.unstable_head), ("following", ab.unstable_following)):
         lines.append(f"  unstable speeds, {name} seas: {speed_ranges(ab.speed_kn, mask)}")
     lines.append(f"  ABS: {'SUSCEPTIBLE' if ab.susceptible else 'not susceptible'}")
-    lines += ["", "Constants marked RECALLED in the methods reference (S_W, R_PR1, R_PR2, the "
-              "25 deg threshold,", "the speed factors, the effective-wave factor, the ABS design "
-              "wave) are unverified: check them", "against MSC.1/Circ.1627 and the ABS Guide "
-              "before relying on a verdict."]
+    rec = recalled_names(USED_CONSTANTS)
+    if rec:
+        lines += ["", f"Constants not verified against their texts ({len(rec)} of "
+                  f"{len(USED_CONSTANTS)} used): check them against MSC.1/Circ.1627 and the ABS "
+                  f"Guide before relying on a verdict."]
+        for n in rec:
+            c = REGISTRY[n]
+            v = ", ".join(f"{x:g}" for x in c.value) if isinstance(c.value, tuple) else c.value
+            lines.append(f"  {n} = {v} [{c.unit}]: {c.status}; {c.meaning}")
     return "\n".join(lines)
 
 
