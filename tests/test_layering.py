@@ -1,70 +1,43 @@
-"""House keeping (issue 12, item 6): command-line parsing lives with the command line.
+"""The import graph: one-way data path, no circle, Panel/Bokeh and Dask only at their edges.
 
-No physics, regulatory or guidance module of the package imports :mod:`polarguide.cli`; only
-the command line's own modules (``cli``, ``__main__`` and the ``cli_*`` helpers) may.
+The contracts live in ``pyproject.toml`` (``[tool.importlinter]``) and are checked by
+import-linter, which reads every import of the package, function-local ones included.
 """
 
 from __future__ import annotations
 
-import ast
 import subprocess
 import sys
 from pathlib import Path
 
-import polarguide
+import pytest
 
-PKG = Path(polarguide.__file__).resolve().parent
-CLI_SIDE = {"cli.py", "__main__.py"}
-
-
-def _imports_cli(path: Path, depth: int | None = None) -> list[int]:
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    if depth is None:
-        depth = len(path.relative_to(PKG).parts) - 1      # package depth of the module
-    lines = []
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom):
-            mod = node.module or ""
-            if node.level == 0:
-                hit = mod == "polarguide.cli" or (mod == "polarguide" and any(
-                    a.name == "cli" for a in node.names))
-            else:
-                up = node.level - 1                          # levels above the module's package
-                hit = up == depth and (mod == "cli" or (mod == "" and any(
-                    a.name == "cli" for a in node.names)))
-            if hit:
-                lines.append(node.lineno)
-        elif isinstance(node, ast.Import):
-            if any(a.name == "polarguide.cli" for a in node.names):
-                lines.append(node.lineno)
-    return lines
+REPO = Path(__file__).resolve().parents[1]
+RUN = "import sys; from importlinter.cli import lint_imports_command; sys.exit(lint_imports_command())"
 
 
-def test_no_library_module_imports_the_cli():
-    offenders = {}
-    for path in sorted(PKG.rglob("*.py")):
-        if path.parent == PKG and (path.name in CLI_SIDE or path.name.startswith("cli_")):
-            continue
-        hits = _imports_cli(path)
-        if hits:
-            offenders[str(path.relative_to(PKG))] = hits
-    assert offenders == {}, f"modules importing polarguide.cli (file: lines): {offenders}"
+def _lint(config: Path):
+    return subprocess.run([sys.executable, "-c", RUN, "--config", str(config), "--no-cache"],
+                          cwd=REPO, capture_output=True, text=True, timeout=300)
 
 
-def test_scanner_sees_an_import_of_the_cli(tmp_path):
-    # the check above must be able to fail: the scanner finds each spelling of the import
-    fake = PKG / "criteria.py"
-    src = fake.read_text(encoding="utf-8")
-    tree_lines = _imports_cli(fake)
-    assert tree_lines == []
-    for text in ("from .cli import print_json\n", "from . import cli\n",
-                 "import polarguide.cli\n", "from polarguide.cli import main\n"):
-        probe = tmp_path / "probe.py"
-        probe.write_text(src + "\n" + text, encoding="utf-8")
-        assert _imports_cli(probe, depth=0), text
+@pytest.mark.regression
+def test_import_contracts_hold():
+    pytest.importorskip("importlinter", reason="import-linter is a test dependency")
+    res = _lint(REPO / "pyproject.toml")
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "0 broken" in res.stdout
 
 
-def test_criteria_imports_without_the_cli():
-    code = ("import sys, polarguide.rules.criteria, polarguide.guidance, polarguide.sheets; "
-            "sys.exit(int('polarguide.cli' in sys.modules))")
-    assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+@pytest.mark.regression
+def test_a_broken_contract_is_reported(tmp_path):
+    """The check can fail: a layer order that the package contradicts (the cube reads the zone
+    rule, so the zone rule cannot sit above the cube) is reported broken."""
+    pytest.importorskip("importlinter", reason="import-linter is a test dependency")
+    cfg = tmp_path / "contracts.toml"
+    cfg.write_text('[tool.importlinter]\nroot_package = "polarguide"\n\n'
+                   '[[tool.importlinter.contracts]]\nname = "upside down"\ntype = "layers"\n'
+                   'layers = ["polarguide.risk", "polarguide.cube"]\n')
+    res = _lint(cfg)
+    assert res.returncode != 0
+    assert "polarguide.cube is not allowed to import polarguide.risk" in res.stdout
