@@ -101,8 +101,13 @@ def test_outside_the_cube_warns_and_claims_nothing_safe(dash, field, value):
     assert "WARNING" in status
     assert ("outside the cube" in status) or ("missing" in status)
     assert "safe" not in status.lower()
-    assert "safe" not in _text(dash.recommendation).lower()
-    assert "NOT ASSESSED" in _text(dash.recommendation)
+    rec = _text(dash.recommendation)
+    own = "\n".join(x for x in rec.split("</div>") if "Nearest assessed point" not in x)
+    assert "safe" not in own.lower()          # a safe word only on the labelled nearest point
+    assert "NOT ASSESSED" in rec
+    if value is not None and field == "gm":   # the screening needs only TR and TE: still on
+        assert "Circ.1228 screening (needs only TR and TE)" in rec
+        assert "Nearest assessed point, for orientation only" in rec
     zones = set(dash.polar.cells.data["zone"])
     assert zones == {ZONE_NAMES[4]}                       # every cell: no data
     assert "OUTSIDE THE CUBE" in dash.polar.fig.title.text

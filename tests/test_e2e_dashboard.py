@@ -316,14 +316,15 @@ def _scenario(page, url, guide):
             before = _rev(page)
             page.locator(".pg-loading-select select").select_option(ld)
             _agree(page, errors, before)
+        # caution first: a danger angle below the caution angle in use is refused
         for css, v in (("pg-gm-input", gm), ("pg-hs-input", hs), ("pg-tp-input", tp),
                        ("pg-course-input", course), ("pg-speed-input", speed),
-                       ("pg-danger-input", danger)):
+                       ("pg-caution-input", caution)):
             _step(page, errors, css, v)
-        st, rec, _ = _step(page, errors, "pg-caution-input", caution)
+        st, rec, _ = _step(page, errors, "pg-danger-input", danger)
         assert rec["zone"] in ("danger", "capsize risk") and rec["status"] == "no_safe_option"
-        _step(page, errors, "pg-caution-input", 15)
         _step(page, errors, "pg-danger-input", 25)
+        _step(page, errors, "pg-caution-input", 15)
         _step(page, errors, "pg-gm-input", gm_mid)
     # rapid successive inputs: the page ends on the last one, and agrees with itself
     before = _rev(page)

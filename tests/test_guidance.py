@@ -289,16 +289,23 @@ def test_course_change_hand_example():
 
 
 def test_speed_change_hand_example():
-    # danger only at 0 kn: the 0-10 kn cells are danger, 10-20 kn safe. From 6 kn the first
-    # speed whose 0.5 kn margin box clears 10 kn is 11.0 kn; never below the 5 kn minimum.
+    # danger only at 0 kn: the 0-10 kn cells are danger, 10-20 kn safe. The speed tolerance is
+    # half the 10 kn grid step (5 kn): from 6 kn the first speed whose +-5 kn box clears 10 kn
+    # is 15 kn, but changes below twice the tolerance (10 kn) are not offered: 16 kn.
     roll = np.full((3, 5), 5.0)
     roll[0, :] = 30.0
     s = make_slice(roll)
+    assert advice.speed_tolerance_kn(s) == 5.0
     a = advice.recommend(s, 30.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
     assert [o.kind for o in a.options] == ["faster"]
     o = a.options[0]
-    assert o.speed_kn == 11.0 and o.change == 5.0 and o.course_deg == 30.0
-    assert "increase speed to 11.0 kn" in a.text
+    assert o.speed_kn == 16.0 and o.change == 10.0 and o.course_deg == 30.0
+    assert "increase speed to 16.0 kn" in a.text
+    assert "±5° of course and ±5 kn of speed" in a.text and "not offered" in a.text
+    # with a 0.5 kn tolerance stated by the caller: 11 kn (the box 10.5-11.5 kn is safe)
+    a = advice.recommend(s, 30.0, 6.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0,
+                         speed_margin_kn=0.5)
+    assert a.options[0].speed_kn == 11.0
     assert any("no safe speed down to the minimum (steerage) speed 5 kn" in m
                for m in a.missing)
     # faster capped by the service speed: none if the service speed is 10 kn
@@ -346,13 +353,29 @@ def test_minimum_safe_gm_matches_brute_force(guide):
         res = loading_office.minimum_safe_gm(guide, "full load", hs, tp, v, mu)
         gms = np.unique(np.concatenate([np.linspace(1.0, 2.5, 151), guide.gm_m]))
         safe = [int(guide.query("full load", x, hs, tp).zone_at(v, mu)) == SAFE for x in gms]
-        assert res.gm_m == pytest.approx(gms[int(np.argmax(safe))])
+        runs, i = [], 0                     # safe runs of the brute-force grid, loadable only
+        while i < len(gms):
+            if safe[i]:
+                j = i
+                while j + 1 < len(gms) and safe[j + 1]:
+                    j += 1
+                if gms[j] - gms[i] >= loading_office.LOADABLE_GM_WIDTH_M - 1e-9:
+                    runs.append((gms[i], gms[j]))
+                i = j + 1
+            else:
+                i += 1
+        if not runs:
+            assert res.gm_m is None and res.safe_intervals == [], (hs, tp, v, mu)
+            continue
+        assert res.gm_m == pytest.approx(runs[0][0])
         assert res.safe_intervals[0][0] == res.gm_m
+        assert all(b - a >= loading_office.LOADABLE_GM_WIDTH_M - 1e-9
+                   for a, b in res.safe_intervals)
 
 
 def test_minimum_safe_gm_none_and_out_of_range(guide):
     res = loading_office.minimum_safe_gm(guide, "full load", 7.0, 11.0, 6.0, 0.0, Thresholds(1.0, 2.0))
-    assert res.gm_m is None and "No GM" in res.text
+    assert res.gm_m is None and "No loadable GM" in res.text
     res = loading_office.minimum_safe_gm(guide, "full load", 9.0, 11.0, 6.0, 0.0)
     assert res.gm_m is None and "not assessed" in res.text
 

@@ -546,8 +546,15 @@ class BridgeDashboard:
             notes.append(query_mod.Note("info", "period_converted",
                                        "wave period: " + i["period_text"]))
         tw = i["tw_s"]
-        screen_ok = np.isfinite(tw) and tw > 0 and np.isfinite(i["hs_m"]) and np.isfinite(g.lpp_m)
-        screening = (partial(circ1228.circ1228_zones, tw, roll_period_s=s.roll_period_s,
+        tr_s, tr_text = checks.roll_period_beyond_cube(g, i["loading"], i["gm_m"])
+        if tr_text:
+            notes.append(query_mod.Note("info", "roll_period_scaled",
+                                        "Circ.1228 screening stays on outside the cube: "
+                                        + tr_text))
+        self.screen_tr_s = tr_s
+        screen_ok = (np.isfinite(tw) and tw > 0 and np.isfinite(i["hs_m"])
+                     and np.isfinite(g.lpp_m))
+        screening = (partial(circ1228.circ1228_zones, tw, roll_period_s=tr_s,
                              lpp_m=g.lpp_m, hs_m=i["hs_m"], tolerance=tol)
                      if screen_ok else None)
         if own_ok:
@@ -563,7 +570,7 @@ class BridgeDashboard:
         self.advice = advice
         bands = None
         if screen_ok and self.show_screening.value:
-            bands = circ1228.circ1228_bands(tw, s.roll_period_s, g.lpp_m, i["hs_m"], tol)
+            bands = circ1228.circ1228_bands(tw, tr_s, g.lpp_m, i["hs_m"], tol)
         title = (f"{i['loading']}: GM {i['gm_m']:.2f} m, Hs {i['hs_m']:g} m, Tp {i['tp_s']:.3g} s"
                  + ("" if s.in_range else "  -  OUTSIDE THE CUBE: NOT ASSESSED"))
         own_flags = []
@@ -575,6 +582,18 @@ class BridgeDashboard:
             notes.append(query_mod.Note("warning", f"circ1228_{k}",
                                        f"own ship inside the Circ.1228 zone: "
                                        f"{circ1228.CIRC1228_LABELS[k]}"))
+        if own_ok and not s.in_range:
+            extra = []
+            if screening is not None and np.isfinite(tr_s):
+                extra.append("Circ.1228 screening (needs only TR and TE): own ship " + (
+                    "inside " + "; ".join(circ1228.CIRC1228_LABELS[k] for k in own_flags)
+                    if own_flags else "outside its zones") + ".")
+            near = self._nearest_assessed(i, thr)
+            if near:
+                extra.append(near)
+            if extra:
+                advice = dataclasses.replace(advice, text=advice.text + "\n" + "\n".join(extra))
+                self.advice = advice
         swell = self.swell_inputs()
         if swell is not None:
             notes.append(query_mod.Note(
@@ -605,6 +624,34 @@ class BridgeDashboard:
                 "polar_args": (s, i["course_deg"], i["speed_kn"], i["wave_from_deg"], advice,
                                bands, title)}
 
+    def _nearest_assessed(self, i, thr):
+        """The verdict at the nearest point the cube covers, labelled as such ('' if none)."""
+        g = self.guide
+        r = g.ranges()
+        moved, vals = [], {}
+        for key, name, unit in (("gm_m", "GM", "m"), ("hs_m", "Hs", "m"), ("tp_s", "Tp", "s")):
+            x = i[key]
+            if not np.isfinite(x):
+                return ""
+            lo, hi = r[key]
+            y = float(min(max(x, lo), hi))
+            vals[key] = y
+            if abs(y - x) > 1e-9:
+                moved.append(f"{name} {y:g} {unit} instead of {x:g} {unit}")
+        if not moved:
+            return ""
+        s2 = g.query(i["loading"], vals["gm_m"], vals["hs_m"], vals["tp_s"], thr)
+        if not s2.in_range:
+            return ""
+        mu = float(units.wave_heading_from_true(i["course_deg"], i["wave_from_deg"]))
+        z = int(s2.zone_at(i["speed_kn"], mu))
+        if z == NO_DATA:
+            return ""
+        return (f"Nearest assessed point, for orientation only (not an assessment of the "
+                f"entered values): at {', '.join(moved)} the cube gives the own course and "
+                f"speed {ZONE_NAMES[z].upper()} "
+                f"({advice_mod.zone_statement(s2, i['speed_kn'], mu, z)}).")
+
     def update_whatif(self):
         """The two-GM comparison and the smallest safe GM at the current course and speed."""
         with pn.io.hold():
@@ -625,8 +672,7 @@ class BridgeDashboard:
             if own_ok:
                 mu = float(units.wave_heading_from_true(i["course_deg"], i["wave_from_deg"]))
                 z = int(s.zone_at(i["speed_kn"], mu))
-                r = float(s.value_at(i["speed_kn"], mu))
-                rtxt = "no data" if not np.isfinite(r) else f"max roll {r:.1f}°"
+                rtxt = _esc(advice_mod.zone_statement(s, i["speed_kn"], mu, z))
                 txt.append(f"<b>GM {gm:.2f} m</b>: own ship {ZONE_NAMES[z].upper()} ({rtxt})"
                            + (f", roll period {s.roll_period_s:.1f} s"
                               if np.isfinite(s.roll_period_s) else ""))
@@ -708,7 +754,10 @@ class BridgeDashboard:
 
     def _method_html(self, s, tol, screen_ok):
         g = self.guide
-        tr = (f"{s.roll_period_s:.1f} s" if np.isfinite(s.roll_period_s) else "not available")
+        trv = getattr(self, "screen_tr_s", s.roll_period_s)
+        tr = (f"{trv:.1f} s" if np.isfinite(trv) else "not available")
+        if np.isfinite(trv) and not np.isfinite(s.roll_period_s):
+            tr += " (scaled from the nearest cube GM)"
         t = self.thresholds
         scr = (f"Circ.1228 screening (outlined, never coloured as danger): TE near TR/2 and "
                f"near TR within ±{100 * tol:g} % (tolerance: a product choice, IMO gives none), "

@@ -15,11 +15,56 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from polarguide import units
-from polarguide.risk.zones import (NO_DATA, SAFE, ZONE_NAMES)
+from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES)
 from polarguide.cube.query import _EPS, PolarSlice, _roll_txt, _state_txt
 from polarguide.rules.circ1228 import CIRC1228_LABELS
 
-__all__ = ["sea_description", "Option", "Advice", "recommend"]
+__all__ = ["sea_description", "zone_statement", "Option", "Advice", "recommend",
+           "HELM_TOLERANCE_DEG", "speed_tolerance_kn"]
+
+HELM_TOLERANCE_DEG = 5.0
+"""Course a helmsman (or autopilot) holds in a seaway: a recommended course must stay safe
+within +- this much, and smaller course changes are not offered. [deg]"""
+
+
+def speed_tolerance_kn(pslice, floor_kn=1.0):
+    """Speed a recommended point must stay safe within: half a speed step of the cube's grid
+    (the box then spans one whole step), at least ``floor_kn``. [kn]"""
+    v = np.asarray(getattr(pslice, "speed_kn", []), float)
+    step = float(np.min(np.diff(v))) if v.size > 1 else 0.0
+    return max(floor_kn, 0.5 * step)
+
+
+def zone_statement(pslice, speed_kn, heading_deg, zone=None):
+    """What sets the zone at a point, in words.
+
+    For probability cubes the chance of the zone's own angle with its bound: in danger (and
+    capsize risk) the chance of exceeding the danger angle, otherwise of the caution angle,
+    always "at most" (the upper confidence bound) against the limit ``p_limit``; the most
+    probable maximum roll follows, named as such (it does not set the zone). For max-roll
+    cubes the statistic against the angles.
+    """
+    t = pslice.thresholds
+    v, mu = float(speed_kn), float(heading_deg)
+    z = int(pslice.zone_at(v, mu)) if zone is None else int(zone)
+    r = float(pslice.value_at(v, mu))
+    if z == NO_DATA:
+        return "no data: not assessed"
+    if pslice.p_upper is None:
+        return (f"{_roll_txt(r)} (caution from {t.caution_deg:g}°, danger from "
+                f"{t.danger_deg:g}°)")
+    angle = t.danger_deg if z in (DANGER, CAPSIZE) else t.caution_deg
+    p = pslice.p_upper_at(v, mu, angle)
+    if not np.isfinite(p):
+        return "no data: not assessed"
+    rel = "below" if p < t.p_limit - 1e-12 else "reaching"
+    txt = (f"chance of roll > {angle:g}° within {t.exposure_h:g} h at most {100 * p:.3g} % "
+           f"({t.confidence:.0%} upper bound; {rel} the {100 * t.p_limit:g} % limit)")
+    if z == CAPSIZE:
+        txt = "a capsize in a simulated realisation; " + txt
+    if np.isfinite(r):
+        txt += f"; most probable max roll {r:.1f}° (a typical value, not the zone rule)"
+    return txt
 
 
 def sea_description(course_deg, wave_from_deg):
@@ -162,8 +207,8 @@ def _safe_box(pslice, courses, speeds, wave_from_deg, course_margin, speed_margi
 
 
 def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_speed_kn,
-              max_speed_kn, course_step_deg=1.0, speed_step_kn=0.5, course_margin_deg=5.0,
-              speed_margin_kn=0.5, screening=None):
+              max_speed_kn, course_step_deg=1.0, speed_step_kn=0.5,
+              course_margin_deg=HELM_TOLERANCE_DEG, speed_margin_kn=None, screening=None):
     """Smallest course and speed changes that take own ship from caution or danger to safe water.
 
     Parameters
@@ -186,8 +231,13 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
         Resolution of the speed search (targets on multiples of it, plus the limits). [kn]
     course_margin_deg, speed_margin_kn : float
         A target counts as safe only if it stays in safe cells when the course is off by up to
-        ``course_margin_deg`` or the speed by up to ``speed_margin_kn`` (no advice that sits on
-        a zone border); the own ship is reported "close to" a zone in the same way. [deg], [kn]
+        ``course_margin_deg`` (the course a helmsman holds in a seaway, default
+        :data:`HELM_TOLERANCE_DEG`) or the speed by up to ``speed_margin_kn`` (default one
+        speed step of the cube, :func:`speed_tolerance_kn`): no advice that sits on a zone
+        border. Course changes smaller than ``2 * course_margin_deg`` and speed changes
+        smaller than ``2 * speed_margin_kn`` are not offered (the ship could not hold them apart
+        from the present course and speed). The own ship is reported "close to" a zone in the
+        same way. [deg], [kn]
     screening : callable, optional
         ``screening(speed_kn, heading_deg) -> dict of bool`` (e.g. a partial of
         :func:`circ1228_zones`): zones a target still lies in are named in its text.
@@ -197,6 +247,10 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
     Advice
         Only cells whose four corners are all safe count as safe; no data is never safe.
     """
+    if speed_margin_kn is None:
+        speed_margin_kn = speed_tolerance_kn(pslice)
+    min_course_change = 2.0 * course_margin_deg
+    min_speed_change = 2.0 * speed_margin_kn
     mu0 = float(units.wave_heading_from_true(course_deg, wave_from_deg))
     z0 = int(pslice.zone_at(speed_kn, mu0))
     r0 = float(pslice.value_at(speed_kn, mu0))
@@ -216,8 +270,7 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
             why = (f"{_roll_txt(r0)}, below the caution threshold of "
                    f"{pslice.thresholds.caution_deg:g}°")
         else:
-            why = (f"{_state_txt(pslice, speed_kn, mu0)}; safe means below "
-                   f"{100 * pslice.thresholds.p_limit:g} %")
+            why = zone_statement(pslice, speed_kn, mu0, z0)
         return Advice("no_change", z0, r0, text=(
             f"No change needed: own ship {here} is in safe water ({why}).{near}"))
 
@@ -230,6 +283,7 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
     options, missing = [], []
     # course changes at the same speed
     deltas = np.arange(course_step_deg, 180.0 + _EPS, course_step_deg)
+    deltas = deltas[deltas >= min_course_change - _EPS]
     for kind, sign in (("starboard", +1), ("port", -1)):
         courses = units.wrap360(course_deg + sign * deltas)
         mus = units.wave_heading_from_true(courses, wave_from_deg)
@@ -243,13 +297,14 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
             options.append(Option(kind, c, float(speed_kn), d, mu, roll,
                                   2 * speed_kn * math.sin(math.radians(d) / 2), scr(speed_kn, mu),
                                   f"alter course {d:.0f}° to {kind}, to {_deg(c)} (keep "
-                                  f"{speed_kn:.1f} kn): {_state_txt(pslice, speed_kn, mu)}"))
+                                  f"{speed_kn:.1f} kn): {zone_statement(pslice, speed_kn, mu)}"))
         else:
             missing.append(f"no safe course at {speed_kn:.1f} kn turning to {kind}")
     # speed changes on the same course
     for kind in ("slower", "faster"):
         cands = _speed_candidates(float(speed_kn), min_speed_kn, max_speed_kn, speed_step_kn,
                                   kind == "slower")
+        cands = cands[np.abs(cands - float(speed_kn)) >= min_speed_change - _EPS]
         if cands.size == 0:
             lim = (f"minimum (steerage) speed {min_speed_kn:g} kn" if kind == "slower"
                    else f"service speed {max_speed_kn:g} kn")
@@ -265,7 +320,7 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
             options.append(Option(kind, float(units.wrap360(course_deg)), v, abs(v - speed_kn),
                                   mu0, roll, abs(v - speed_kn), scr(v, mu0),
                                   f"{verb} speed to {v:.1f} kn (keep course {_deg(course_deg)}):"
-                                  f" {_state_txt(pslice, v, mu0)}"))
+                                  f" {zone_statement(pslice, v, mu0)}"))
         else:
             rng = (f"down to the minimum (steerage) speed {min_speed_kn:g} kn" if kind == "slower"
                    else f"up to the service speed {max_speed_kn:g} kn")
@@ -274,9 +329,8 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
     if z0 == NO_DATA:
         head = (f"NOT ASSESSED: own ship {here} lies outside the cube's speed or heading range. ")
     else:
-        head = (f"{ZONE_NAMES[z0].upper()}: own ship {here}, {_state_txt(pslice, speed_kn, mu0)} "
-                f"(caution from {pslice.thresholds.caution_deg:g}°, danger from "
-                f"{pslice.thresholds.danger_deg:g}°). ")
+        head = (f"{ZONE_NAMES[z0].upper()}: own ship {here}, "
+                f"{zone_statement(pslice, speed_kn, mu0, z0)}. ")
     lines = []
     for n, o in enumerate(options, 1):
         extra = ""
@@ -284,8 +338,12 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
             extra = " - still inside the Circ.1228 zone " + "; ".join(
                 CIRC1228_LABELS[k] for k in o.screening)
         lines.append(f"{n}. {o.text}{extra}")
+    margin = (f"Each stays safe within ±{course_margin_deg:g}° of course and "
+              f"±{speed_margin_kn:g} kn of speed; changes smaller than {min_course_change:g}° "
+              f"or {min_speed_change:g} kn are not offered.")
     if options:
-        text = head + "Smallest changes to safe water, smallest first:\n" + "\n".join(lines)
+        text = (head + "Smallest changes to safe water, smallest first. " + margin + "\n"
+                + "\n".join(lines))
         status = "change"
     else:
         text = head + "No safe course or speed found within the ship's speed limits."

@@ -11,7 +11,7 @@ import numpy as np
 from polarguide.cube.io import cube_ship_reference
 from polarguide.cube.query import CubeGuide, Note, _EPS
 
-__all__ = ["check_inputs", "check_ship"]
+__all__ = ["check_inputs", "check_ship", "roll_period_beyond_cube"]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -97,3 +97,38 @@ def check_ship(guide: CubeGuide, ship=None):
                           f"the ship file {ship.path} differs from the one the cube was built "
                           f"from (hash {sha[:12]}... vs {ship.sha256[:12]}...): rebuild the cube"))
     return notes
+
+
+def roll_period_beyond_cube(guide: CubeGuide, loading, gm_m):
+    """The natural roll period at a GM outside the cube, for the Circ.1228 screening only.
+
+    Scaled from the nearest GM of the cube by ``TR ~ 1 / sqrt(GM)`` (the roll period
+    ``2 pi k / sqrt(g GM)`` at the same radius of gyration ``k``). Within the cube the cube's
+    own period is returned.
+
+    Parameters
+    ----------
+    guide : CubeGuide
+    loading : str
+    gm_m : float
+        [m]
+
+    Returns
+    -------
+    (roll_period_s, text) : (float, str)
+        [s]; ``text`` says where the period comes from ('' within the cube); NaN when the GM
+        is not positive or the cube has no period for the loading.
+    """
+    tr = guide.roll_period_at(loading, gm_m)
+    if np.isfinite(tr):
+        return float(tr), ""
+    if not (np.isfinite(gm_m) and gm_m > 0) or loading not in guide.loadings:
+        return float("nan"), ""
+    g0, g1 = float(guide.gm_m[0]), float(guide.gm_m[-1])
+    ref = g0 if gm_m < g0 else g1
+    tr_ref = guide.roll_period_at(loading, ref)
+    if not np.isfinite(tr_ref):
+        return float("nan"), ""
+    tr = float(tr_ref * np.sqrt(ref / gm_m))
+    return tr, (f"TR {tr:.1f} s scaled from the cube's GM {ref:g} m (TR {tr_ref:.1f} s) by "
+                f"1/sqrt(GM)")

@@ -11,7 +11,12 @@ import numpy as np
 from polarguide.risk.zones import (SAFE, Thresholds)
 from polarguide.cube.query import CubeGuide, _EPS, _zone_in_cells, cell_zones, node_zones
 
-__all__ = ["GmAdvice", "minimum_safe_gm"]
+__all__ = ["GmAdvice", "minimum_safe_gm", "LOADABLE_GM_WIDTH_M"]
+
+LOADABLE_GM_WIDTH_M = 0.05
+"""Narrowest GM interval offered as a target: a loading can be planned to about this GM, so a
+safe interval narrower than it (e.g. one grid GM whose neighbours read worse by the
+interpolation rule) is not a target. [m]"""
 
 
 # ----------------------------------------------------------------------------------------------
@@ -23,15 +28,19 @@ class GmAdvice:
     Attributes
     ----------
     gm_m : float or None
-        Smallest safe GM found; None when no GM in the cube makes the point safe. [m]
+        Smallest GM of a loadable safe interval; None when there is none. [m]
     safe_intervals : list of (float, float)
-        GM intervals (on the search grid) where the point is safe. [m]
+        Loadable GM intervals (on the search grid, at least :data:`LOADABLE_GM_WIDTH_M`
+        wide) where the point is safe. [m]
+    isolated_m : list of float
+        GMs that read safe alone (narrower than a loadable interval): not targets. [m]
     text : str
     """
 
     gm_m: float | None
     safe_intervals: list
     text: str
+    isolated_m: list = None
 
 
 def minimum_safe_gm(guide: CubeGuide, loading, hs_m, tp_s, speed_kn, heading_deg,
@@ -82,14 +91,22 @@ def minimum_safe_gm(guide: CubeGuide, loading, hs_m, tp_s, speed_kn, heading_deg
             i = j + 1
         else:
             i += 1
-    where = f"{speed_kn:.1f} kn at wave heading {heading_deg:.0f}°"
+    isolated = [0.5 * (a + b) for a, b in intervals if b - a < LOADABLE_GM_WIDTH_M - _EPS]
+    intervals = [(a, b) for a, b in intervals if b - a >= LOADABLE_GM_WIDTH_M - _EPS]
+    where = f"{speed_kn:.1f} kn at wave heading {heading_deg:.0f}° (180° = head seas)"
+    iso = ""
+    if isolated:
+        iso = (" GM " + ", ".join(f"{g:.2f}" for g in isolated) + " m read safe alone, but "
+               f"the GMs around them do not (narrower than {LOADABLE_GM_WIDTH_M:g} m): not a "
+               f"GM a loading can be planned to.")
     if not intervals:
-        return GmAdvice(None, [], f"No GM within the cube ({g0:g}-{g1:g} m) makes {where} safe "
-                                  f"at Hs {hs_m:g} m, Tp {tp_s:g} s.")
+        return GmAdvice(None, [], f"No loadable GM within the cube ({g0:g}-{g1:g} m) makes "
+                                  f"{where} safe at Hs {hs_m:g} m, Tp {tp_s:g} s." + iso,
+                        isolated)
     gm = intervals[0][0]
     if len(intervals) == 1 and intervals[0][1] >= g1 - _EPS:
         tail = f"safe at every GM from {gm:.2f} m to {g1:g} m in the cube"
     else:
         tail = "safe only for GM in " + ", ".join(f"{a:.2f}-{b:.2f} m" for a, b in intervals)
     return GmAdvice(gm, intervals, f"Smallest GM in the cube that makes {where} safe: "
-                                   f"{gm:.2f} m ({tail}).")
+                                   f"{gm:.2f} m ({tail})." + iso, isolated)
