@@ -8,7 +8,7 @@ not counted. Roll inertia and damping: :func:`polarguide.roll.simulate.roll_para
 
 Timing: the kernel is compiled (or loaded from cache) by a warm-up call on two cases, then the
 batched call is timed, best of 3, all cores (``prange``); the serial kernel (one thread, as on a
-Dask worker) is timed too. The scipy reference (:mod:`polarguide.roll.reference_hproll`:
+Dask worker) is timed too. The scipy reference (:mod:`support.roll_reference_hproll`:
 solve_ivp DOP853 rtol 1e-10 per sample interval, numpy interpolation from the node values) is
 slow on these storm seas (the GZ surface is only piecewise smooth, so DOP853 at that tolerance
 takes many short steps: about 0.2 s per 0.5 s step, 12 min per case of 1800 s), so it runs ``--ref-cases`` (default 4)
@@ -38,6 +38,11 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+import sys as _sys
+from pathlib import Path as _Path
+
+# test-only references (scipy kernels, synthetic monitor records) live in tests/support
+_sys.path.insert(0, str(_Path(__file__).resolve().parents[1] / "tests"))
 
 DT = 0.5
 DURATION = 1800.0
@@ -86,7 +91,7 @@ def _init(seed, n_case):
 
 
 def _reference_case(c, duration):
-    from polarguide.roll import reference_hproll
+    from support import roll_reference_hproll as reference_hproll
     from polarguide.roll.simulate import _slope_coefficient
     from polarguide.constants import G
 

@@ -3,7 +3,7 @@
 Prints the figures quoted in the README (section "On board: the ship's motion sensors"):
 
 * detector, on the project's own 1.5-DOF simulations of the demo ship with sensor noise
-  (:mod:`polarguide.monitor.evaluate` defines the sets and the scoring): the fraction of
+  (:mod:`support.monitor_evaluate` defines the sets and the scoring): the fraction of
   parametric-roll episodes detected before roll passes half the danger angle (goal >= 90 %), the
   lead times, and false alarms per 24 h of simulated sailing in synchronous beam-sea roll and in
   seas without resonance (goal <= 1);
@@ -28,12 +28,17 @@ import sys
 import time
 
 import numpy as np
+import sys as _sys
+from pathlib import Path as _Path
+
+# test-only references (scipy kernels, synthetic monitor records) live in tests/support
+_sys.path.insert(0, str(_Path(__file__).resolve().parents[1] / "tests"))
 
 
 def gm_check_figures(ship, seeds):
     """Period / GM estimates on simulated rolling where the natural roll shows (records of 600 s)."""
     from polarguide.monitor import spectral as P
-    from polarguide.monitor import synthetic as Y
+    from support import monitor_synthetic as Y
 
     rng = np.random.default_rng(7)
     rows = []
@@ -85,7 +90,7 @@ def main(argv=None) -> int:
     ap.add_argument("--first-seed", type=int, default=500, help="first sea seed (default 500)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
-    from polarguide.monitor import evaluate as E
+    from support import monitor_evaluate as E
     from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")

@@ -19,7 +19,7 @@ V = 74,963 m3, total roll inertia m (16.5 m)^2, GM 1.5 m, T_phi = 27 s).
 
 Timing: the numba kernels are compiled (or loaded from the cache) by a warm-up call on two
 cases first, so JIT time is excluded; the batched call is then timed (best of 3, all cores,
-``prange``). The scipy reference (:mod:`polarguide.roll.reference`: solve_ivp DOP853,
+``prange``). The scipy reference (:mod:`support.roll_reference`: solve_ivp DOP853,
 rtol 1e-10, restarted at every kink of the piecewise-linear driving) runs the same cases one by
 one, spread over two worker processes (the two cores the numba call used); X compares the two
 wall times. If the projected scipy time exceeds ``--scipy-budget-s``, the cases not started
@@ -48,7 +48,12 @@ import numpy as np
 
 from polarguide.constants import G, KNOT, RHO_SEAWATER
 from polarguide.roll import simulate_15dof
-from polarguide.roll.reference import reference_15dof
+import sys as _sys
+from pathlib import Path as _Path
+
+# test-only references (scipy kernels, synthetic monitor records) live in tests/support
+_sys.path.insert(0, str(_Path(__file__).resolve().parents[1] / "tests"))
+from support.roll_reference import reference_15dof
 
 DT = 0.25            # solver and series step [s], as in the cube
 DURATION = 1800.0    # [s]

@@ -9,7 +9,7 @@ in head seas at 0..10 kn on the demo ship, full load, GM 1.5 m, with its BEM coe
 :func:`polarguide.sea.waves.irregular_sea_batch` (not timed).
 
 Timing: a warm-up call compiles the kernels; then the batched call is timed (best of 3, all cores).
-The scipy reference (:func:`polarguide.roll.reference3dof.run_3dof_reference`, RK45,
+The scipy reference (:func:`support.roll_reference3dof.run_3dof_reference`, RK45,
 independent numpy interpolation of the sectional table) runs ``--scipy-cases`` of the same cases
 (default 4; those with the largest roll) one by one in this process, and its time is
 extrapolated per case.
@@ -32,7 +32,12 @@ from polarguide.roll import simulate as S
 from polarguide.sea import waves
 from polarguide.constants import KNOT
 from polarguide.roll import threedof as T
-from polarguide.roll.reference3dof import run_3dof_reference
+import sys as _sys
+from pathlib import Path as _Path
+
+# test-only references (scipy kernels, synthetic monitor records) live in tests/support
+_sys.path.insert(0, str(_Path(__file__).resolve().parents[1] / "tests"))
+from support.roll_reference3dof import run_3dof_reference
 from polarguide.ship.model import load_ship
 
 DT = 0.25

@@ -1,7 +1,7 @@
 """Write data/monitor/demo_parametric_roll.csv: a simulated motion log for trying the monitor.
 
 The demo ship at full load with GM 1.0 m in head seas (Hs 12 m, Tp 12 s, 0 kn, sea seed 4),
-1.5-DOF roll with quasi-static pitch and heave of the same sea (polarguide.monitor.synthetic),
+1.5-DOF roll with quasi-static pitch and heave of the same sea (support.monitor_synthetic),
 sensor noise added: quiet rolling first, then a parametric-roll episode. SIMULATED, not a
 recording of any ship.
 
@@ -14,7 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from polarguide.monitor import synthetic as Y
+import sys as _sys
+from pathlib import Path as _Path
+
+# test-only references (scipy kernels, synthetic monitor records) live in tests/support
+_sys.path.insert(0, str(_Path(__file__).resolve().parents[1] / "tests"))
+from support import monitor_synthetic as Y
 from polarguide.ship.model import load_ship
 
 OUT = Path(__file__).resolve().parents[1] / "data" / "monitor" / "demo_parametric_roll.csv"

@@ -11,7 +11,7 @@ Which checks are independent and which are regression:
   +0.0006, +0.0008, -0.0005 m, rms 0.3-1.4 % of the GZ range it spans; the plain simplex, before
   the second-order correction: rms 0.0020, 0.0092, 0.0116, 0.0140 m, mean up to +0.0031 and
   -0.0082 m);
-* the numba kernel against the scipy reference (:mod:`polarguide.roll.reference_hproll`, an
+* the numba kernel against the scipy reference (:mod:`support.roll_reference_hproll`, an
   independent implementation of the same equation and interpolation) and parallel = serial;
 * xdyn (another code, 6-DOF, nonlinear Froude-Krylov on the hull mesh) in regular head waves of
   length Lpp: the band of parametric roll within 0.3 s of xdyn's and the steady amplitude within
@@ -34,7 +34,7 @@ import polarguide
 from polarguide.ship import hydrostatics as H
 from polarguide.roll import hproll
 from polarguide.roll.kernels_hproll import _axis_weight
-from polarguide.roll.reference_hproll import reference_hproll, simplex_gz
+from support.roll_reference_hproll import reference_hproll, simplex_gz
 from polarguide.roll.threedof import section_tables
 from polarguide.hydro.heavepitch import fit_shapes
 

@@ -32,7 +32,7 @@ import polarguide
 from polarguide.ship import hydrostatics as H
 from polarguide.hydro.heavepitch import fit_shapes, regular_relative_series
 from polarguide.roll import hproll
-from polarguide.roll.reference_hproll import simplex_gz
+from support.roll_reference_hproll import simplex_gz
 from polarguide.roll.threedof import section_tables
 
 #: Heel at which GM is read (a node of the table's heel axis). [deg]

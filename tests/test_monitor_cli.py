@@ -17,8 +17,8 @@ def _run(*args, timeout=240):
 
 @pytest.fixture(scope="module")
 def parametric_log(tmp_path_factory):
-    from polarguide.monitor import evaluate as E
-    from polarguide.monitor import synthetic as Y
+    from support import monitor_evaluate as E
+    from support import monitor_synthetic as Y
     from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")

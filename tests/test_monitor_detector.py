@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from polarguide.monitor import detector as D
-from polarguide.monitor import evaluate as E
+from support import monitor_evaluate as E
 
 
 def test_alarm_logic_acknowledge_and_clear():

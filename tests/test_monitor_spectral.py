@@ -96,7 +96,7 @@ def test_forced_roll_is_flagged_not_taken_for_the_natural_period():
 @pytest.mark.slow
 def test_gm_check_on_simulated_rolling_of_the_demo_ship():
     """Regression: bow-quartering seas where the natural roll shows beside the forced roll."""
-    from polarguide.monitor import synthetic as Y
+    from support import monitor_synthetic as Y
     from polarguide.ship.model import load_ship
 
     ship = load_ship("demo")

@@ -13,7 +13,7 @@ from polarguide.roll import (mathieu_unstable, simulate_1dof, simulate_15dof, st
                              wave_slope_moment)
 from polarguide.roll import kernels
 from polarguide.roll.onehalfdof import heel_polynomials, table_axes
-from polarguide.roll.reference import kn_interpolate, reference_1dof, reference_15dof
+from support.roll_reference import kn_interpolate, reference_1dof, reference_15dof
 
 MASS = 7.5e7
 INERTIA = MASS * 16.5**2

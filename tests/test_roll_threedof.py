@@ -33,7 +33,7 @@ import polarguide.hydro.bem
 from polarguide.sea import waves
 from polarguide.errors import InputError
 from polarguide.roll import threedof as T
-from polarguide.roll.reference3dof import run_3dof_reference
+from support.roll_reference3dof import run_3dof_reference
 
 LPP = 262.0
 #: Roll damping of the test models, fixed so that the tests do not move with the Ikeda estimate.
@@ -505,7 +505,7 @@ def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
 def test_smith_factor_of_a_box_and_its_heave_force(box_ship_dir):
     """Wall-sided box: kappa = exp(-k T) exactly, and the heave force on a regular wave is the
     linear Froude-Krylov force rho g B exp(-k T) a int_0^L cos(k x - w t) dx (closed form)."""
-    from polarguide.roll.reference3dof import loads
+    from support.roll_reference3dof import loads
     from polarguide.ship.model import load_ship
 
     from conftest import box_offsets
@@ -538,7 +538,7 @@ def test_smith_numba_equals_scipy_and_reduces_heave_and_pitch(gm2):
     run = dict(dt=0.1, duration=300.0, **kw)
     plain = T.run_3dof(gm2, **run)
     smith = T.run_3dof(gm2, smith=True, **run)
-    from polarguide.roll.reference3dof import run_3dof_reference
+    from support.roll_reference3dof import run_3dof_reference
 
     ref = run_3dof_reference(gm2, smith=True, **run)
     assert smith.max_roll[0] == pytest.approx(ref.max_roll[0], rel=1e-4)

@@ -63,6 +63,11 @@ if str(HERE) not in sys.path:
     sys.path.insert(0, str(HERE))
 
 import xdyn_compare as X  # noqa: E402  (cases, speeds, band edges, steady amplitude, 3-DOF values)
+import sys as _sys
+from pathlib import Path as _Path
+
+# test-only references (scipy kernels, synthetic monitor records) live in tests/support
+_sys.path.insert(0, str(_Path(__file__).resolve().parents[1] / "tests"))
 
 RESULTS = HERE / "results"
 SHIP_FILE = RESULTS / "demo_fair.toml"
@@ -359,7 +364,7 @@ def gm_cycle(s: Setup) -> dict:
     table (the kernel's interpolation, ``reference_hproll.simplex_gz``) and from the direct sums,
     with the bias of linear interpolation along each coefficient axis alone."""
     from polarguide.hydro.heavepitch import regular_relative_series
-    from polarguide.roll.reference_hproll import simplex_gz
+    from support.roll_reference_hproll import simplex_gz
 
     case = head_case(s, TE_CHECK_S, round(s.ship.lpp_m / 60, 3))
     m3 = X.model_values(s.ship, s.st, s.rc, case)

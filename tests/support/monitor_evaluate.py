@@ -147,7 +147,7 @@ def measure(ship, *, seeds_parametric, seeds_false, danger_deg: float = 25.0, se
         ``lead_half_s`` and ``lead_danger_s`` (median, 10th percentile), per false-alarm set
         ``hours``, ``false_alarms``, ``per_24h``, and the list of missed episodes.
     """
-    from polarguide.monitor import synthetic as Y
+    from support import monitor_synthetic as Y
 
     rng = np.random.default_rng(seed)
     out = {}
@@ -205,7 +205,7 @@ THREEDOF_NON_RESONANT = [
 def measure_threedof(ship, *, seeds, danger_deg: float = 25.0, seed: int = 0,
                      parametric=None, non_resonant=None):
     """The detector on 3-DOF records (dynamic heave and pitch; head and following seas only)."""
-    from polarguide.monitor import synthetic as Y
+    from support import monitor_synthetic as Y
 
     rng = np.random.default_rng(seed)
 
