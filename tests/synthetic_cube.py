@@ -16,7 +16,7 @@ KNOT = 1852 / 3600
 def synthetic_cube(ship_name="Demo post-Panamax container ship", lpp_m=262.0, *, gm=None,
                    hs=None, tp=None, layout="max_roll", n_realizations=30,
                    max_roll_by_loading=None):
-    """The synthetic cube; ``layout="probability"`` gives the layout of issue 10 (exceedance
+    """The synthetic cube; ``layout="probability"`` gives the layout of cubes with exposure statistics (exceedance
     probabilities within an exposure with their Clopper-Pearson upper bounds, ``n_realizations``
     per cell, ``threshold_deg`` 10..40 deg), ``"max_roll"`` the older one."""
     from polarguide.risk.zones import clopper_pearson_upper

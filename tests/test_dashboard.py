@@ -289,7 +289,7 @@ def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
 
 
 # ----------------------------------------------------------------------------------------------
-# issue 12: which wave period; stale text; Hs below the cube
+# which wave period; stale text; Hs below the cube
 def test_period_kind_is_converted_explicitly(dash):
     from polarguide.sea import waves
     rz, r1 = (float(v) for v in waves.spectral_period_ratios("jonswap", 3.3))

@@ -158,7 +158,7 @@ def test_corrupt_cube_gives_a_clear_page(page, tmp_path):
 
 
 # ----------------------------------------------------------------------------------------------
-# issue 12: the words never contradict the polar, on the shipped demo cube and a synthetic one
+# the words never contradict the polar, on the shipped demo cube and a synthetic one
 JS_DOC = "Bokeh.documents[0]"
 JS_META = f"{JS_DOC}.get_model_by_name('polar-meta')"
 JS_STATE = f"""() => {{
@@ -259,7 +259,7 @@ def _open(page, url):
 
 
 def _scenario(page, url, guide):
-    """Every input kind of issue 12 against one cube; ``guide`` picks the cube's own values."""
+    """Every input kind against one cube; ``guide`` picks the cube's own values."""
     from polarguide.risk.zones import SAFE
 
     errors = _open(page, url)

@@ -415,7 +415,7 @@ def test_load_guide_errors(tmp_path):
 
 
 # ----------------------------------------------------------------------------------------------
-# issue 12: interpolation that follows the resonance; probability cubes; Hs below; roll limits
+# interpolation that follows the resonance; probability cubes; Hs below; roll limits
 def _flag_rates(full, reduced, gms, tps):
     """Of the nodes the full cube puts at caution or worse at GMs/Tps missing from the reduced
     cube, the fraction the reduced cube's prediction also flags; and of its safe nodes, the

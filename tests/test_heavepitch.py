@@ -130,7 +130,7 @@ def test_compiled_wave_integral_lookup_equals_numpy_bilinear_bit_for_bit():
 
 
 def _transfer_numpy(hp, k, mu, w, u, speed_coupling, sign):
-    """The numpy formulation that heavepitch.transfer compiled (session 7), kept as the
+    """The numpy formulation that heavepitch.transfer compiled, kept as the
     reference of its bits."""
     q = sign * k * np.cos(mu)
     ky = k * np.sin(mu)

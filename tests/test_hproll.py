@@ -103,7 +103,7 @@ def test_table_matches_the_strip_sums_between_its_nodes(ship, model):
 
 def _relative_sums_per_entry(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, c0,
                              c1, c2, c3, volume, out):
-    """The table sums as first written (session 5): a pass over the stations per table entry;
+    """The table sums in their first formulation: a pass over the stations per table entry;
     kept as the reference of the reordered kernel's bits."""
     n_lev = sections.shape[2]
     for i in range(h_eq.shape[0]):

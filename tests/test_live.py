@@ -1,4 +1,4 @@
-"""'Assess this sea now' (issue 12, item 5): a live multi-realisation simulation of the combined
+"""'Assess this sea now': a live multi-realisation simulation of the combined
 sea at the own course and speed and at the recommended alternatives, classified by the cube's
 zone rule, clearly marked live, within a time budget."""
 

@@ -122,7 +122,7 @@ def test_model_rest_state_and_masses(ship, gm1):
     om3 = 2 * math.pi / gm1.heave_period_s
     assert gm1.a33_kg == pytest.approx(rc.added_mass("heave", "heave", om3), rel=1e-5)
     assert gm1.b33 == pytest.approx(rc.damping("heave", "heave", om3), rel=1e-4)
-    # without coefficients: the assumed values of the first round
+    # without coefficients: the assumed values (20 % added inertia, half-circle strips)
     old = T.build_model(ship, "full load", 1.0, roll_zeta=ZETA, radiation=None)
     assert old.a44_kg_m2 == pytest.approx(T.ADDED_ROLL_INERTIA_FRACTION * old.i44_kg_m2)
     assert old.b33 == pytest.approx(2 * T.HEAVE_DAMPING_RATIO * math.sqrt(

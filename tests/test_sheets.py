@@ -1,4 +1,4 @@
-"""Printed polar sheets (issue 6): pages, text, reproducibility, vector output, fonts, options.
+"""Printed polar sheets: pages, text, reproducibility, vector output, fonts, options.
 
 The poppler checks (pdftotext, pdfimages, pdffonts) skip with a stated reason when poppler-utils
 is not installed; the rest runs everywhere. Manuals here use a reduced sea-state grid (2 Hs x
@@ -349,7 +349,7 @@ def test_cli_missing_cube(tmp_path, capsys):
 
 
 # ----------------------------------------------------------------------------------------------
-# issue 12, item 3: paper equals screen
+# paper equals screen
 def _dashboard_cell_zones(dash):
     """The dashboard polar's cell zones as codes, shape (n_speed - 1, n_heading - 1)."""
     from polarguide.dashboard.polar import ZONE_CODE

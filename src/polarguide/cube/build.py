@@ -337,9 +337,9 @@ def _zone_angles(spec, il):
 def run_sea_state(spec: dict, hp_models=None) -> dict:
     """Simulate every cell of one (Hs, Tp) with adaptive effort (runs on Dask workers).
 
-    Each round adds realisations to the cells whose verdict is still unclear (the confidence
+    Each pass adds realisations to the cells whose verdict is still unclear (the confidence
     interval of the exceedance probability of a zone angle straddles the zone limit) until the
-    grid's most; the first round runs the fewest on every cell. The sea of a (speed, heading,
+    grid's most; the first pass runs the fewest on every cell. The sea of a (speed, heading,
     realisation) is synthesised once and shared by every loading and GM that needs it.
 
     Parameters
@@ -382,7 +382,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
     m = models[0]
     duration, dt, warm = spec["duration_s"], spec["dt_s"], spec["warmup_s"]
     for n_to in schedule:
-        # sea cases of this round: (speed, heading, r) wanted by some loading/GM
+        # sea cases of this pass: (speed, heading, r) wanted by some loading/GM
         want = need.any(axis=(0, 1))
         sp, hd = np.nonzero(want)
         rs = np.arange(n_done, n_to)
@@ -442,7 +442,7 @@ def run_sea_state(spec: dict, hp_models=None) -> dict:
         n_done = n_to
         if n_to == n_max:
             break
-        # verdicts after this round: more realisations only where a zone angle is unclear
+        # verdicts after this pass: more realisations only where a zone angle is unclear
         for il in range(n_ld):
             k, n, _ = exposure.exceedance_counts(np.rad2deg(roll[il, ..., :n_done]),
                                                  cap[il, ..., :n_done],

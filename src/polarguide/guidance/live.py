@@ -1,4 +1,4 @@
-"""Live assessment of the sea as it is: a swell plus a wind sea, simulated now (issue 12, item 5).
+"""Live assessment of the sea as it is: a swell plus a wind sea, simulated now.
 
 The cube holds one wave system per sea state. Accident reports of container losses name a long
 swell under a modest wind sea, so the bridge can enter a second system and ask for an

@@ -25,7 +25,7 @@ are taken at the local levels
 
 Against the 1.5-DOF (heave and pitch balanced quasi-statically on Grim's effective wave), the
 relative immersion and trim now lag and amplify near the heave and pitch resonance, which is what
-the 6-DOF code xdyn shows (issue 11: the 1.5-DOF misses parametric roll at 7-12 kn in head seas,
+the 6-DOF code xdyn shows (the 1.5-DOF misses parametric roll at 7-12 kn in head seas,
 where the encounter period is near the heave and pitch periods). Against the 3-DOF (nonlinear
 heave and pitch on 91 strips), heave and pitch are linear and the roll does not feed back on them
 beyond the quasi-static heel sinkage; the gain is a table lookup instead of 91 strips per stage.

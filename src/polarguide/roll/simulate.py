@@ -55,7 +55,7 @@ SERIES_DTYPE_HP = "float32"
 """Precision of the heave-pitch model's series (:func:`hp_drive`, the cube's "hp" path). [-]
 
 The single-precision FFT takes about half the time of the double one and the kernel reads half
-the bytes (issue 11: the standard grid's workers' CPU 1,742 -> 1,524 s, back to back). float32
+the bytes. float32
 resolves 6e-8 of a series' range, far finer than the tables' own float32 values; over one sea
 state's 37,180 runs (Hs 4 m, Tp 11 s) max roll moved by at most 0.0013 deg (median 8e-8 deg)
 from the float64 series.

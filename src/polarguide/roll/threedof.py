@@ -80,7 +80,7 @@ at the uncoupled heave and pitch natural frequencies, or at the encounter freque
 wave (:func:`simulate_3dof`), where linear heave and pitch respond. The heave and pitch damping
 is then the radiation damping alone (no viscous part); the roll radiation damping replaces
 Ikeda's wave component. The couplings A35, B35 are computed but not used (the mass matrix stays
-diagonal, as in the first round and the xdyn comparison). Without a valid cache the assumed
+diagonal, as in the xdyn comparison). Without a valid cache the assumed
 values below are kept (and ``damping_source`` says which were used):
 
 * ``A33 = C_A33 sum_s w_s rho pi b_s^2 / 8``, ``b_s`` the sectional waterline breadth at rest:
