@@ -1,4 +1,5 @@
-"""Tests of polarguide.hydro.damping: the published simplified-Ikeda sample, speed corrections, conversions."""
+"""Tests of polarguide.hydro.damping: the simplified-Ikeda sample of a third-party port, speed corrections,
+conversions."""
 
 import warnings
 
@@ -10,8 +11,10 @@ from polarguide.hydro import damping as dm
 from polarguide.constants import G, RHO_SEAWATER
 from polarguide.errors import InputError, ValidityRangeWarning
 
-# Kawahara, Maekawa & Ikeda (STAB 2009) sample, as in the unit test of the authors' code port
-# (rolldecay-estimators tests/test_simplified_ikeda.py) and methods-reference §9
+# The sample hull of the unit test of rolldecay-estimators (tests/test_simplified_ikeda.py), a third-party
+# Python port of the authors' Fortran Roll_Damping.for for Kawahara, Maekawa & Ikeda (STAB 2009). The
+# paper prints no such sample; methods-reference §9 (intro) quotes the port's value and its own
+# components, computed from the paper's formulas independently of this package.
 L = 300.0
 B = L / 6.0
 D = B / 4.0
@@ -29,12 +32,16 @@ def sample(**kw):
     return dm.ikeda_damping(**args)
 
 
-def test_published_sample_components():
+@pytest.mark.independent
+def test_port_unit_test_value_and_reference_components():
+    """B44_hat of the sample hull against an independent implementation: the third-party port's unit-test
+    value 0.010156148773301035, and the components that methods-reference §9 computed independently from
+    the paper's formulas (not published values)."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the sample lies inside every validity range
         r = sample()
-    printed = {"friction": 0.000015, "wave": 0.003494, "eddy": 0.000995, "bilge_keel": 0.005653}
-    for name, ref in printed.items():
+    reference = {"friction": 0.000015, "wave": 0.003494, "eddy": 0.000995, "bilge_keel": 0.005653}
+    for name, ref in reference.items():
         assert abs(float(getattr(r, name)) - ref) <= 5e-7, name  # half a unit of the printed digit
     assert abs(float(r.b44) - 0.010156) <= 5e-7
     # the port's unit test value to 1e-8 (it uses g = 9.81, which moves only B_F by ~1e-9)
@@ -42,12 +49,14 @@ def test_published_sample_components():
     assert float(r.lift) == 0.0 and float(r.omega_hat) == pytest.approx(0.6)
 
 
+@pytest.mark.regression
 def test_no_bilge_keels_no_bilge_keel_damping():
     r = sample(bk_breadth_m=0.0, bk_length_m=0.0)
     assert float(r.bilge_keel) == 0.0
     assert float(r.wave) == pytest.approx(float(sample().wave))
 
 
+@pytest.mark.equivalence
 def test_components_vectorise():
     phis = np.radians([5.0, 10.0, 20.0])
     r = sample(phi_a_rad=phis)
@@ -57,8 +66,10 @@ def test_components_vectorise():
     np.testing.assert_allclose(r.wave, float(sample().wave))  # wave damping is amplitude-free
 
 
+@pytest.mark.independent
 def test_friction_closed_form():
-    # Kato's formula written out independently (eqs. 20-23), nondimensionalised by rho Vol B^2
+    # Kato's formula transcribed from the paper's eqs. 20-23 (methods-reference §9.2, found in the paper),
+    # nondimensionalised by rho Vol B^2
     phi, om, nu = PHI, OMEGA, 1.14e-6
     rf = ((0.887 + 0.145 * CB) * (1.7 * D + CB * B) - 2 * OG) / np.pi
     sf = L * (1.75 * D + CB * B)
@@ -70,6 +81,7 @@ def test_friction_closed_form():
 
 # ------------------------------------------------------------------------------------------------
 # validity ranges
+@pytest.mark.regression
 @pytest.mark.parametrize("change, name", [
     (dict(cb=0.45), "cb"), (dict(cm=0.85), "cm"), (dict(draft_m=B / 5.0), "b_over_d"),
     (dict(og_m=0.3 * D), "og_over_d"), (dict(bk_breadth_m=0.1 * B), "bbk_over_b"),
@@ -85,6 +97,7 @@ def test_validity_warning_names_parameter_and_value(change, name):
     assert any(f"{name} = {value}" in m for m in msgs), msgs
 
 
+@pytest.mark.regression
 def test_no_bilge_keel_ratios_checked_without_keels():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -94,12 +107,14 @@ def test_no_bilge_keel_ratios_checked_without_keels():
 
 # ------------------------------------------------------------------------------------------------
 # forward speed
+@pytest.mark.equivalence
 def test_zero_speed_reproduced():
     r0, rv = sample(), sample(speed_m_s=0.0, wave_form="port", wave_ratio_max=12, wave_hat_max=0.005)
     for f in ("friction", "wave", "eddy", "bilge_keel", "lift"):
         assert float(getattr(rv, f)) == float(getattr(r0, f))
 
 
+@pytest.mark.regression
 def test_damping_increases_with_speed_and_eddy_decays():
     speeds = np.array([0.0, 0.5, 2.0, 5.0, 8.0, 12.0])
     r = sample(speed_m_s=speeds)
@@ -117,6 +132,7 @@ def test_damping_increases_with_speed_and_eddy_decays():
     np.testing.assert_allclose(r.eddy[1:] / r.eddy[0], kk**2 / (1 + kk**2), rtol=1e-12)
 
 
+@pytest.mark.regression
 def test_wave_speed_factor_forms():
     om, d = OMEGA, D
     zd = om**2 * d / G
@@ -139,7 +155,10 @@ def test_wave_speed_factor_forms():
         dm.wave_speed_factor(om, v, d, form="x")
 
 
+@pytest.mark.regression
 def test_lift_closed_form_and_og_sign():
+    # The lift form is the port's (methods-reference §9.7, third-party) and the kappa step is recalled:
+    # this checks the package's transcription and its OG sign, not an outside value.
     v = 6.0
     for og in (-0.5 * D, 0.0, 0.15 * D):
         lo, lr = 0.3 * D, 0.5 * D
@@ -152,6 +171,7 @@ def test_lift_closed_form_and_og_sign():
     assert lifts[0] > lifts[1] > lifts[2] > 0
 
 
+@pytest.mark.regression
 def test_lift_kappa():
     np.testing.assert_allclose(dm.lift_kappa([0.90, 0.92, 0.95, 0.97, 0.98, 0.99]),
                                [0, 0, 0.1, 0.1, 0.3, 0.3])
@@ -172,6 +192,7 @@ def ship_case(scale=1.0):
     return b, vol, gm, inertia, omega0
 
 
+@pytest.mark.independent
 def test_zeta_from_hat_matches_dimensional_form():
     b, vol, gm, inertia, omega0 = ship_case()
     b44_hat = 0.0045
@@ -188,6 +209,7 @@ def test_zeta_from_hat_matches_dimensional_form():
     assert dm.zeta_from_b44(b44_model, inertia2, omega02) == pytest.approx(zeta_dim, rel=1e-12)
 
 
+@pytest.mark.independent
 def test_equivalent_linearisation_is_energy_balance():
     omega, phi_a = 0.25, np.radians(15.0)
     b1, b2, b3 = 4e7, 1.2e10, 3e11
@@ -205,6 +227,7 @@ def test_equivalent_linearisation_is_energy_balance():
     assert energy == pytest.approx(b_eq * np.pi * omega * phi_a**2, rel=1e-9)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("cubic", [False, True])
 def test_fit_recovers_known_coefficients(cubic):
     omega = 0.22
@@ -216,6 +239,7 @@ def test_fit_recovers_known_coefficients(cubic):
     np.testing.assert_allclose(got, want, rtol=1e-9)
 
 
+@pytest.mark.regression
 def test_fit_of_ikeda_curve():
     om = OMEGA
     amps = np.radians(np.linspace(2.0, 40.0, 20))
@@ -236,6 +260,7 @@ def test_fit_of_ikeda_curve():
 
 # ------------------------------------------------------------------------------------------------
 # inertia and periods
+@pytest.mark.independent
 def test_natural_roll_period_closed_form():
     mass, gm, kxx = 8.2e7, 1.5, 15.6
     t0 = dm.natural_roll_period(mass, gm, kxx)
@@ -247,7 +272,10 @@ def test_natural_roll_period_closed_form():
     np.testing.assert_allclose(dm.natural_roll_period(mass, [1.0, 4.0], kxx), t0 * np.sqrt(1.5) / [1, 2])
 
 
-def test_imo_roll_period_against_natural_period():
+@pytest.mark.regression
+def test_imo_roll_period_shorter_than_natural_period():
+    """The IMO coefficient is written here from the same recalled IS Code numbers as the package
+    (methods-reference §12a.4, unverified): that line guards the transcription, it is no outside check."""
     lpp, b, d, gm, kxx = 262.0, 40.0, 12.0, 1.5, 15.6
     mass = RHO_SEAWATER * 0.65 * lpp * b * d
     c = dm.imo_roll_coefficient(b, d, lpp)
@@ -261,6 +289,7 @@ def test_imo_roll_period_against_natural_period():
     assert 0.7 < t_imo / t_nat < 1.0
 
 
+@pytest.mark.regression
 def test_added_inertia_imo_method():
     b, d, lwl, gm = 32.0, 11.0, 180.0, 1.2
     mass, kxx = 4e7, 0.33 * b
@@ -282,11 +311,13 @@ DEMO = dict(lpp_m=262.0, breadth_m=40.0, draft_m=12.0, cb=0.65, cm=0.98, kg_m=18
             kxx_m=15.6, bilge_keel_length_m=80.0, bilge_keel_breadth_m=0.4)
 
 
+@pytest.mark.equivalence
 def test_roll_damping_from_particulars_consistent():
     est = dm.roll_damping_from_particulars(DEMO, np.radians(10.0))
     vol = 0.65 * 262 * 40 * 12
     mass = RHO_SEAWATER * vol
-    # independent path: natural frequency, Ikeda at that frequency, zeta = B44_hat B omega_hat / GM
+    # a second route through the package's own functions: natural frequency, Ikeda at that frequency,
+    # zeta = B44_hat B omega_hat / GM
     t0 = dm.natural_roll_period(mass, 1.5, 15.6, 0.2 * mass * 15.6**2)
     assert est.natural_period_s == pytest.approx(t0, rel=1e-12)
     direct = dm.ikeda_damping(262, 40, 12, 0.65, 0.98, 12.0 - 18.0, np.radians(10), 2 * np.pi / t0,
@@ -305,6 +336,7 @@ def test_roll_damping_from_particulars_consistent():
           f"b1 = {est.b1_nms:.3g} N m s, b2 = {est.b2_nms2:.3g} N m s^2")
 
 
+@pytest.mark.regression
 def test_roll_damping_from_particulars_trends_and_options():
     z10 = dm.roll_damping_from_particulars(DEMO, np.radians(10.0)).zeta
     z20 = dm.roll_damping_from_particulars(DEMO, np.radians(20.0)).zeta
@@ -317,6 +349,7 @@ def test_roll_damping_from_particulars_trends_and_options():
     assert given.natural_period_s == pytest.approx(2 * np.pi * 15.6 / np.sqrt(G * 1.5), rel=1e-12)
 
 
+@pytest.mark.regression
 def test_roll_damping_from_particulars_errors_and_single_warning():
     with pytest.raises(InputError, match="breadth_ft"):
         dm.roll_damping_from_particulars(dict(DEMO, breadth_ft=131.0))
