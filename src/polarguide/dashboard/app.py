@@ -680,7 +680,7 @@ class BridgeDashboard:
             plot.set_thresholds(thr)
             plot.update(s, i["course_deg"], i["speed_kn"], i["wave_from_deg"], None, None,
                         f"GM {gm:.2f} m" + ("" if s.in_range else ": NOT ASSESSED"))
-            pane.object = "<br>".join(txt)
+            pane.object = "<div data-whatif='1'>" + "<br>".join(txt) + "</div>"
         self._update_min_gm(i, g, thr)
 
     def _update_min_gm(self, i, g, thr):
@@ -690,7 +690,7 @@ class BridgeDashboard:
             res = loading_office.minimum_safe_gm(g, i["loading"], i["hs_m"], i["tp_s"], i["speed_kn"],
                                            mu, thr)
             self.min_gm = res
-            self.min_gm_text.object = _esc(res.text)
+            self.min_gm_text.object = f"<div data-min-gm='1'>{_esc(res.text)}</div>"
         else:
             self.min_gm = None
             self.min_gm_text.object = "Smallest safe GM: enter course, speed and waves first."
