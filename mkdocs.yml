@@ -88,6 +88,7 @@ nav:
   - Reference:
       - Interfaces: reference/interfaces.md
       - File formats: reference/file-formats.md
+      - Constants: reference/constants.md
       - Python API:
           - reference/api.md
           - reference/api/ship.md

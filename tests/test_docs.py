@@ -143,8 +143,20 @@ def test_api_pages_follow_the_package_layout():
     assert not stale and not extra, (f"out of date: {stale}, left over: {extra}; run "
                                      "python scripts/make_docs_pages.py --api")
     nav = (REPO / "mkdocs.yml").read_text()
-    missing = [rel for rel in pages if f"reference/{rel}" not in nav]
+    missing = [rel for rel in [*pages, "constants.md"] if f"reference/{rel}" not in nav]
     assert not missing, f"API pages missing from the nav of mkdocs.yml: {missing}"
+
+
+def test_constants_page_follows_the_registry():
+    """docs/reference/constants.md is polarguide.constants.REGISTRY as it is now, every
+    constant with its status (rerun scripts/make_docs_pages.py --api after changing one)."""
+    from polarguide.constants import REGISTRY
+
+    gen = _load_generator()
+    text = (REPO / "docs" / "reference" / "constants.md").read_text()
+    assert text == gen.constants_page(), "run python scripts/make_docs_pages.py --api"
+    for name, c in REGISTRY.items():
+        assert f"| `{name}` |" in text and c.status in text, name
 
 
 def _static_marked(marker):
