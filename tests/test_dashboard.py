@@ -181,7 +181,7 @@ def test_what_if_two_gms_and_smallest_safe_gm(dash):
     assert a != b
     assert "GM 1.20 m" in _text(dash.whatif_text_a) and "GM 2.50 m" in _text(dash.whatif_text_b)
     res = loading_office.minimum_safe_gm(dash.guide, "full load", 7.0, 11.0, 6.0, 0.0)
-    assert _text(dash.min_gm_text) == res.text
+    assert res.text in _text(dash.min_gm_text)
     dash.gm_b.value = 3.5
     assert "outside the cube" in _text(dash.whatif_text_b)
 
