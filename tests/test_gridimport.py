@@ -1,9 +1,15 @@
 """Surface-grid import (`polarguide ship import-grid`): reading, cutting, the KCS validation.
 
 The KCS grid is read from ../shared/ships/kcs beside the clone (never copied into the repo); the
-KCS tests skip when it is absent. The README there publishes the integrals of the grid itself:
-volume 52,037.7 m^3, LCB 3.404 m aft of midship, KB 5.907 m, BMt 9.041 m, KMt 14.947 m,
-waterplane area 6,153.7 m^2 (Lpp 230 m, T 10.8 m even keel).
+KCS tests skip when it is absent. The README there quotes an integration of the grid itself, made
+outside this package: volume 52,037.7 m^3, LCB 3.404 m aft of midship, KB 5.907 m, BMt 9.041 m,
+KMt 14.947 m, waterplane area 6,153.7 m^2 (Lpp 230 m, T 10.8 m even keel). Of these only the LCB
+(-1.48 % Lpp) is also a published particular; the published volume (52,030 m^3) is of the model,
+not of this grid.
+
+Bounds: the imported grid integrates to within 0.03 % (volume, waterplane) and 2 mm (LCB, KB, BM,
+KM) of the README's figures for every file set (measured: volume -0.029 %, waterplane -0.036 %,
+LCB -1.9 mm, BM -2.0 mm, KM -1.3 mm, KB -0.3 mm); the bounds below are 2-3 times that.
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ import polarguide
 from polarguide.errors import InputError, ShipFileError
 from polarguide.cli import main as cli_main
 from polarguide.cli.ship import add_subparser as add_ship_subparser
+from polarguide.ship import hydrostatics as hydro
 from polarguide.ship.gridimport import (import_grid, read_tecplot_points,
                                    station_positions)
 
@@ -28,7 +35,7 @@ KCS_DIR = REPO.parent / "shared" / "ships" / "kcs"
 KCS_SKIP = "../shared/ships/kcs not present: KCS validation needs the shared folder beside the clone"
 
 LPP, DEPTH, DRAFT, KG, KXX = 230.0, 19.0, 10.8, 14.35, 13.36
-PUBLISHED = dict(volume_m3=52037.7, lcb_aft_of_midship_m=3.404, kb_m=5.907, bm_m=9.041,
+GRID_INTEGRALS = dict(volume_m3=52037.7, lcb_aft_of_midship_m=3.404, kb_m=5.907, bm_m=9.041,
                  km_m=14.947, waterplane_area_m2=6153.7)
 
 
@@ -109,39 +116,43 @@ def kcs_ship(tmp_path_factory):
     return polarguide.load_ship(path)
 
 
-def test_kcs_independent_integration_matches_published(kcs_ship):
-    h = independent_hydrostatics(kcs_ship.hull, DRAFT)
-    pub = PUBLISHED
-    assert h["volume_m3"] == pytest.approx(pub["volume_m3"], rel=0.003)
-    assert h["lcb_m"] == pytest.approx(LPP / 2 - pub["lcb_aft_of_midship_m"], abs=0.5)
-    assert h["km_m"] == pytest.approx(pub["km_m"], abs=0.1)
-    assert h["kb_m"] == pytest.approx(pub["kb_m"], abs=0.05)
-    assert h["bm_m"] == pytest.approx(pub["bm_m"], abs=0.1)
-    assert h["waterplane_area_m2"] == pytest.approx(pub["waterplane_area_m2"], rel=0.005)
+def assert_matches_grid_integrals(h, bm=True):
+    """The README's grid integration, to 2-3 times the measured agreement (module docstring)."""
+    ref = GRID_INTEGRALS
+    assert h["volume_m3"] == pytest.approx(ref["volume_m3"], rel=6e-4)
+    assert h["lcb_m"] == pytest.approx(LPP / 2 - ref["lcb_aft_of_midship_m"], abs=0.005)
+    assert h["km_m"] == pytest.approx(ref["km_m"], abs=0.003)
+    assert h["kb_m"] == pytest.approx(ref["kb_m"], abs=0.001)
+    if bm:
+        assert h["bm_m"] == pytest.approx(ref["bm_m"], abs=0.005)
+        assert h["waterplane_area_m2"] == pytest.approx(ref["waterplane_area_m2"], rel=8e-4)
 
 
-def test_kcs_hydrostatics_module_matches_published_and_independent(kcs_ship):
-    hydro = pytest.importorskip("polarguide.ship.hydrostatics")
+@pytest.mark.independent
+def test_kcs_independent_integration_matches_readme_integration(kcs_ship):
+    assert_matches_grid_integrals(independent_hydrostatics(kcs_ship.hull, DRAFT))
+
+
+@pytest.mark.independent
+def test_kcs_hydrostatics_module_matches_readme_integration_and_independent(kcs_ship):
     ld = kcs_ship.loading("design")
     u = hydro.upright_particulars(kcs_ship.hull, ld.draft_m, ld.trim_m, lpp_m=kcs_ship.lpp_m)
     got = {k: getattr(u, k) if not isinstance(u, dict) else u[k]
            for k in ("volume_m3", "lcb_m", "kb_m", "bm_m", "km_m", "waterplane_area_m2")}
-    pub = PUBLISHED
-    assert got["volume_m3"] == pytest.approx(pub["volume_m3"], rel=0.003)
-    assert got["lcb_m"] == pytest.approx(LPP / 2 - pub["lcb_aft_of_midship_m"], abs=0.5)
-    assert got["km_m"] == pytest.approx(pub["km_m"], abs=0.1)
-    assert got["kb_m"] == pytest.approx(pub["kb_m"], abs=0.05)
-    assert got["bm_m"] == pytest.approx(pub["bm_m"], abs=0.1)
-    assert got["waterplane_area_m2"] == pytest.approx(pub["waterplane_area_m2"], rel=0.005)
+    assert_matches_grid_integrals(got)
+    # the test's own polygon integration above agrees with the module to round-off (measured 1e-15
+    # relative): both integrate the same sections exactly, so any real difference is a defect
     ind = independent_hydrostatics(kcs_ship.hull, DRAFT)
     for k in ("volume_m3", "waterplane_area_m2"):
-        assert got[k] == pytest.approx(ind[k], rel=1e-4), k
+        assert got[k] == pytest.approx(ind[k], rel=1e-10), k
     for k in ("lcb_m", "kb_m", "bm_m", "km_m"):
-        assert got[k] == pytest.approx(ind[k], abs=2e-3), k
-    # GM of the roll-study loading (README: about 0.60 m)
-    assert got["km_m"] - KG == pytest.approx(0.60, abs=0.05)
+        assert got[k] == pytest.approx(ind[k], abs=1e-8), k
+    # GM of the roll-study loading: README KMt 14.947 - KG 14.35 = 0.597 m ("about 0.60 m");
+    # measured 0.596 m
+    assert got["km_m"] - KG == pytest.approx(0.597, abs=0.003)
 
 
+@pytest.mark.regression
 def test_kcs_ship_file(kcs_ship):
     s = kcs_ship
     assert s.lpp_m == LPP and s.depth_m == DEPTH and s.service_speed_kn == 24.0
@@ -175,6 +186,7 @@ def test_kcs_ship_file(kcs_ship):
     assert s.hull.half_z[0][0] > DRAFT
 
 
+@pytest.mark.regression
 def test_kcs_offsets_csv_format(tmp_path):
     path = import_kcs(tmp_path)
     csv_path = tmp_path / "kcs_offsets.csv"
@@ -187,6 +199,7 @@ def test_kcs_offsets_csv_format(tmp_path):
     assert path.read_text().count("[[loading]]") == 1
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("names", [
     ("kcs_bow1.dat", "kcs_stn1.dat", "kcs_bow2.dat", "kcs_stn2.dat"),
     ("kcs_bow1.dat", "kcs_stn1.dat"),
@@ -195,13 +208,11 @@ def test_kcs_other_file_sets_agree(tmp_path, names):
     """Merging all four files, or only the files up to the waterline plus the deck continuation,
     gives the same underwater hull."""
     s = polarguide.load_ship(import_kcs(tmp_path, names=names))
-    h = independent_hydrostatics(s.hull, DRAFT)
-    assert h["volume_m3"] == pytest.approx(PUBLISHED["volume_m3"], rel=0.003)
-    assert h["lcb_m"] == pytest.approx(LPP / 2 - PUBLISHED["lcb_aft_of_midship_m"], abs=0.5)
-    assert h["km_m"] == pytest.approx(PUBLISHED["km_m"], abs=0.1)
+    assert_matches_grid_integrals(independent_hydrostatics(s.hull, DRAFT))
     assert max(z[-1] for z in s.hull.half_z) == DEPTH
 
 
+@pytest.mark.regression
 def test_read_kcs_blocks():
     bow1, bow2 = kcs_files("kcs_bow1.dat", "kcs_bow2.dat")
     (b,) = read_tecplot_points(bow1)
@@ -216,6 +227,7 @@ def test_read_kcs_blocks():
     assert np.linalg.norm(np.diff(bulb, axis=1), axis=-1).max() < 0.005
 
 
+@pytest.mark.equivalence
 def test_zone_headers_give_the_layout(tmp_path):
     stn2 = kcs_files("kcs_stn2.dat")[0]
     lines = stn2.read_text().splitlines()
@@ -249,6 +261,7 @@ def wigley_grid(path, n_girth=31, n_len=61, lpp=100.0, breadth=10.0, draft=6.25,
     return path
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("zones", [False, True])
 def test_wigley_hull_volume(tmp_path, zones):
     f = wigley_grid(tmp_path / "wigley.dat", zones=zones)
@@ -257,15 +270,18 @@ def test_wigley_hull_volume(tmp_path, zones):
     s = polarguide.load_ship(path)
     h = independent_hydrostatics(s.hull, 6.25)
     exact_volume = 4.0 / 9.0 * 100.0 * 10.0 * 6.25
-    assert h["volume_m3"] == pytest.approx(exact_volume, rel=0.005)
-    assert h["lcb_m"] == pytest.approx(50.0, abs=0.05)
-    assert h["waterplane_area_m2"] == pytest.approx(2.0 / 3.0 * 100.0 * 10.0, rel=0.005)
+    # the 61 x 31 grid's polygon sections miss the exact integrals by the discretisation only
+    # (measured: volume -0.067 %, waterplane -0.041 %, LCB -6 mm); bounds about twice that
+    assert h["volume_m3"] == pytest.approx(exact_volume, rel=1.5e-3)
+    assert h["lcb_m"] == pytest.approx(50.0, abs=0.015)
+    assert h["waterplane_area_m2"] == pytest.approx(2.0 / 3.0 * 100.0 * 10.0, rel=1e-3)
     assert s.breadth_m == pytest.approx(10.0, abs=1e-3) and s.depth_m == 10.0
     # the wall above the waterline continues vertically
     i = int(np.argmin(np.abs(s.hull.x - 50.0)))
     assert s.hull.half_z[i][-1] == 10.0 and s.hull.half_y[i][-1] == pytest.approx(5.0, abs=1e-3)
 
 
+@pytest.mark.equivalence
 def test_x_forward_and_origin_at_ap(tmp_path):
     """The same hull given with x forward from midship and with x aft from the AP."""
     f = wigley_grid(tmp_path / "w.dat", lpp=100.0, skew=0.3)   # fuller forward
@@ -280,11 +296,13 @@ def test_x_forward_and_origin_at_ap(tmp_path):
                                          x_aft=True, x_origin="ap", service_speed_kn=10.0,
                                          draft_m=5.0, kg_m=4.0, kxx_m=3.0))
     ha, hb = independent_hydrostatics(a.hull, 5.0), independent_hydrostatics(b.hull, 5.0)
-    assert hb["volume_m3"] == pytest.approx(ha["volume_m3"], rel=1e-3)
-    assert hb["lcb_m"] == pytest.approx(ha["lcb_m"], abs=0.05)
+    # the same points in other axes: identical sections (measured difference 0), so round-off only
+    assert hb["volume_m3"] == pytest.approx(ha["volume_m3"], rel=1e-10)
+    assert hb["lcb_m"] == pytest.approx(ha["lcb_m"], abs=1e-8)
     assert ha["lcb_m"] > 52.0             # forward of midship, as built
 
 
+@pytest.mark.regression
 def test_station_positions():
     x = station_positions(-6.0, 237.0, 230.0, 81)
     assert -6.0 < x[0] < -5.99 and 236.99 < x[-1] < 237.0
@@ -296,6 +314,7 @@ def test_station_positions():
 # bad input
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("text, needle", [
     ("0.1 0.2 0.3\n0.1 0.2\n", "line 2"),
     ("0.1 0.2 0.3\n0.1 abc 0.3\n", "'abc'"),
@@ -317,11 +336,13 @@ def test_malformed_file_names_file_and_line(tmp_path, text, needle):
     assert not (tmp_path / "out" / "x.toml").exists()
 
 
+@pytest.mark.regression
 def test_missing_file(tmp_path):
     with pytest.raises(InputError, match="nothere.dat.*not found"):
         read_tecplot_points(tmp_path / "nothere.dat")
 
 
+@pytest.mark.regression
 def test_bad_parameters(tmp_path):
     f = wigley_grid(tmp_path / "w.dat")
     with pytest.raises(InputError, match="--deck-z"):
@@ -345,6 +366,7 @@ def test_bad_parameters(tmp_path):
     assert not list(tmp_path.glob("w*.toml")) and not list(tmp_path.glob(".w-import-*"))
 
 
+@pytest.mark.regression
 def test_existing_file_needs_overwrite(tmp_path):
     f = wigley_grid(tmp_path / "w.dat")
     import_grid([f], 100.0, name="w", out_dir=tmp_path / "o")
@@ -354,6 +376,7 @@ def test_existing_file_needs_overwrite(tmp_path):
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["w.toml", "w_offsets.csv"]
 
 
+@pytest.mark.regression
 def test_without_speed_and_loading_the_file_says_what_is_missing(tmp_path):
     f = wigley_grid(tmp_path / "w.dat")
     path = import_grid([f], 100.0, name="w", out_dir=tmp_path, deck_z_m=8.0)
@@ -367,6 +390,7 @@ def test_without_speed_and_loading_the_file_says_what_is_missing(tmp_path):
 # command line
 
 
+@pytest.mark.regression
 def test_cli_main_kcs(tmp_path, capsys):
     files = [str(p) for p in kcs_files("kcs_bow2.dat", "kcs_stn2.dat")]
     rc = cli_main(["ship", "import-grid", *files, "--scale", "230", "--x-aft", "--deck-z", "19.0", "--name", "kcs",
@@ -380,6 +404,7 @@ def test_cli_main_kcs(tmp_path, capsys):
     assert s.loading("design").kg_m == KG
 
 
+@pytest.mark.regression
 def test_cli_bad_input_is_one_message(tmp_path, capsys):
     f = tmp_path / "broken.dat"
     f.write_text("0.1 0.2 0.3\n0.4 0.5\n")
@@ -390,6 +415,7 @@ def test_cli_bad_input_is_one_message(tmp_path, capsys):
     assert err.count("\n") == 1
 
 
+@pytest.mark.regression
 def test_add_subparser_wires_into_argparse(tmp_path, capsys):
     f = wigley_grid(tmp_path / "w.dat")
     parser = argparse.ArgumentParser(prog="polarguide")
