@@ -7,7 +7,7 @@ the full check. JIT compilation is excluded (a warm-up call first).
 
 The baseline in the same run is the KN-table stage done with
 :func:`polarguide.ship.hydrostatics.kn_wave_table` (every position balanced from the even-keel guess)
-instead of the heel-by-heel continuation of :func:`polarguide.rules.criteria.kn_wave_tables`; the two
+instead of the heel-by-heel continuation of :func:`polarguide.rules.sgisc.kn_wave_tables`; the two
 agree to 1e-9 m and the speed-up is printed.
 
 Run:  python benchmarks/bench_criteria.py
@@ -21,7 +21,10 @@ import time
 import numpy as np
 
 import polarguide as pg
-from polarguide.rules import criteria as C
+from polarguide.rules import abs_guide
+from polarguide.rules import sgisc
+from polarguide.rules import stability
+from polarguide.rules import tables as tables_mod
 from polarguide.ship import hydrostatics as H
 GOAL_S = 300.0
 
@@ -30,17 +33,17 @@ def main():
     ship = pg.load_ship("demo")
     cells = np.zeros((17, 18), bool)
     cells[5, 8] = True
-    C.level2_c2(ship, "full load", cells=cells, conditions=[0], duration_roll_periods=2)  # JIT
-    C.abs_susceptibility(ship, "full load")
+    sgisc.level2_c2(ship, "full load", cells=cells, conditions=[0], duration_roll_periods=2)  # JIT
+    abs_guide.abs_susceptibility(ship, "full load")
     total = 0.0
     for loading in ("full load", "light load"):
         t0 = time.perf_counter()
-        c1 = C.level2_c1(ship, loading)
+        c1 = sgisc.level2_c1(ship, loading)
         t1 = time.perf_counter()
-        c2 = C.level2_c2(ship, loading)
+        c2 = sgisc.level2_c2(ship, loading)
         t2 = time.perf_counter()
-        l1 = C.level1(ship, loading)
-        ab = C.abs_susceptibility(ship, loading)
+        l1 = sgisc.level1(ship, loading)
+        ab = abs_guide.abs_susceptibility(ship, loading)
         t3 = time.perf_counter()
         total += t3 - t0
         print(f"{loading!r}: C1 {c1.c1:.4f} in {t1 - t0:.2f} s; C2 {c2.c2:.4f} in {t2 - t1:.2f} s;"
@@ -49,15 +52,15 @@ def main():
 
     # KN-table stage against the baseline (same grid as level2_c2 uses for the full load)
     st = H.resolve_loading(ship, "full load")
-    tab = C.rec34_table()
+    tab = tables_mod.rec34_table()
     mask = tab.occurrence > 0
     hs, tz = np.meshgrid(tab.hs_m, tab.tz_s, indexing="ij")
-    h_max = float(C.effective_wave_heights(ship.lpp_m, hs[mask], tz[mask]).max())
-    heights = np.arange(int(math.ceil(h_max / C.C2_HEIGHT_STEP_M)) + 2) * C.C2_HEIGHT_STEP_M
-    heel = np.arange(0.0, C.C2_HEEL_MAX_DEG + C.C2_HEEL_STEP_DEG / 2, C.C2_HEEL_STEP_DEG)
-    crest = np.arange(C.C2_CREST_NODES) / C.C2_CREST_NODES
+    h_max = float(sgisc.effective_wave_heights(ship.lpp_m, hs[mask], tz[mask]).max())
+    heights = np.arange(int(math.ceil(h_max / stability.C2_HEIGHT_STEP_M)) + 2) * stability.C2_HEIGHT_STEP_M
+    heel = np.arange(0.0, stability.C2_HEEL_MAX_DEG + stability.C2_HEEL_STEP_DEG / 2, stability.C2_HEEL_STEP_DEG)
+    crest = np.arange(stability.C2_CREST_NODES) / stability.C2_CREST_NODES
     t0 = time.perf_counter()
-    kn = C.kn_wave_tables(ship, st, np.radians(heel), heights, crest)
+    kn = sgisc.kn_wave_tables(ship, st, np.radians(heel), heights, crest)
     t_cont = time.perf_counter() - t0
     t0 = time.perf_counter()
     kn_b, conv, _ = H.kn_wave_table(ship.hull, st.volume_m3, st.lcg_m, heel, heights, crest,

@@ -29,7 +29,11 @@ import pytest
 
 import polarguide
 from polarguide.cli import check as cli_check
-from polarguide.rules import criteria as C
+from polarguide.rules import abs_guide
+from polarguide.rules import check as rules_check
+from polarguide.rules import sgisc
+from polarguide.rules import stability
+from polarguide.rules import tables as tables_mod
 from polarguide.constants import G
 from polarguide.errors import InputError
 from polarguide.ship.model import Appendages
@@ -83,52 +87,52 @@ BOX = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)]
 # R_PR
 
 def test_r_pr_examples_of_the_reference():
-    assert C.r_pr(262.0, 40.0, 0.98, 48.0) == pytest.approx(0.3647, abs=5e-5)
-    assert C.r_pr(262.0, 40.0, 0.95, 48.0) == pytest.approx(0.3160, abs=5e-5)
-    assert C.r_pr(262.0, 40.0, 0.98, 0.0) == pytest.approx(0.17, abs=1e-12)
-    assert C.r_pr(262.0, 40.0, 0.90, 0.0) == pytest.approx(0.17, abs=1e-12)
+    assert sgisc.r_pr(262.0, 40.0, 0.98, 48.0) == pytest.approx(0.3647, abs=5e-5)
+    assert sgisc.r_pr(262.0, 40.0, 0.95, 48.0) == pytest.approx(0.3160, abs=5e-5)
+    assert sgisc.r_pr(262.0, 40.0, 0.98, 0.0) == pytest.approx(0.17, abs=1e-12)
+    assert sgisc.r_pr(262.0, 40.0, 0.90, 0.0) == pytest.approx(0.17, abs=1e-12)
 
 
 def test_r_pr_each_branch_and_continuity():
     term = 100 * 48.0 / (262.0 * 40.0)
-    assert C.r_pr(262, 40, 0.97, 48) == pytest.approx(0.17 + 0.425 * term)      # C_m >= 0.96
-    assert C.r_pr(262, 40, 0.96, 48) == pytest.approx(0.17 + 0.425 * term)
-    assert C.r_pr(262, 40, 0.93, 48) == pytest.approx(0.17 + 0.2125 * term)     # C_m <= 0.94
-    assert C.r_pr(262, 40, 0.94, 48) == pytest.approx(0.17 + 0.2125 * term)
-    assert C.r_pr(262, 40, 0.95, 48) == pytest.approx(
+    assert sgisc.r_pr(262, 40, 0.97, 48) == pytest.approx(0.17 + 0.425 * term)      # C_m >= 0.96
+    assert sgisc.r_pr(262, 40, 0.96, 48) == pytest.approx(0.17 + 0.425 * term)
+    assert sgisc.r_pr(262, 40, 0.93, 48) == pytest.approx(0.17 + 0.2125 * term)     # C_m <= 0.94
+    assert sgisc.r_pr(262, 40, 0.94, 48) == pytest.approx(0.17 + 0.2125 * term)
+    assert sgisc.r_pr(262, 40, 0.95, 48) == pytest.approx(
         0.17 + (10.625 * 0.95 - 9.775) * term)                                  # between
     for cm in (0.94, 0.96):  # continuous at both ends of the interpolation
-        assert C.r_pr(262, 40, cm + 1e-9, 48) == pytest.approx(C.r_pr(262, 40, cm - 1e-9, 48),
+        assert sgisc.r_pr(262, 40, cm + 1e-9, 48) == pytest.approx(sgisc.r_pr(262, 40, cm - 1e-9, 48),
                                                                abs=1e-7)
-    assert C.r_pr(262, 40, 0.97, 48, sharp_bilge=True) == 1.87
+    assert sgisc.r_pr(262, 40, 0.97, 48, sharp_bilge=True) == 1.87
 
 
 def test_r_pr_bilge_keel_cap():
     big = 262 * 40 * 4 / 100            # 100 A_k / (L B) = 4 exactly
-    assert C.r_pr(262, 40, 0.98, big) == pytest.approx(1.87)
-    assert C.r_pr(262, 40, 0.98, 3 * big) == pytest.approx(1.87)  # capped
-    assert C.r_pr(262, 40, 0.98, 3 * big) == pytest.approx(
-        C.r_pr(262, 40, 0.98, 0, sharp_bilge=True))
-    assert C.r_pr(262, 40, 0.90, 3 * big) == pytest.approx(0.17 + 0.2125 * 4)
-    assert C.r_pr(262, 40, 0.98, 0.5 * big) < C.r_pr(262, 40, 0.98, big)
+    assert sgisc.r_pr(262, 40, 0.98, big) == pytest.approx(1.87)
+    assert sgisc.r_pr(262, 40, 0.98, 3 * big) == pytest.approx(1.87)  # capped
+    assert sgisc.r_pr(262, 40, 0.98, 3 * big) == pytest.approx(
+        sgisc.r_pr(262, 40, 0.98, 0, sharp_bilge=True))
+    assert sgisc.r_pr(262, 40, 0.90, 3 * big) == pytest.approx(0.17 + 0.2125 * 4)
+    assert sgisc.r_pr(262, 40, 0.98, 0.5 * big) < sgisc.r_pr(262, 40, 0.98, big)
 
 
 def test_midship_coefficient_of_box_and_flare(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
-    assert C.midship_coefficient(box, 5.0) == pytest.approx(1.0, abs=1e-12)
+    assert stability.midship_coefficient(box, 5.0) == pytest.approx(1.0, abs=1e-12)
     # V sections y = z: the area below d is d^2, C_m = d^2 / (B d) with B = 2 z_top
     vee = prism_ship(tmp_path, [(0.0, 0.0), (10.0, 10.0)], name="vee")
-    assert C.midship_coefficient(vee, 6.0) == pytest.approx(36.0 / (vee.breadth_m * 6.0))
+    assert stability.midship_coefficient(vee, 6.0) == pytest.approx(36.0 / (vee.breadth_m * 6.0))
 
 
 # ----------------------------------------------------------------------------------------------
 # tables
 
 def test_c1_weights_sum_to_one_and_match_rec34():
-    cases = C.c1_wave_cases()
+    cases = tables_mod.c1_wave_cases()
     assert cases.weight.size == 16
     assert cases.weight.sum() == pytest.approx(1.0, abs=1e-6)
-    tab = C.rec34_table()
+    tab = tables_mod.rec34_table()
     assert tab.occurrence.shape == (17, 18) and int((tab.occurrence > 0).sum()) == 197
     assert tab.occurrence.sum() == pytest.approx(100_000.0, abs=1.0)
     assert tab.weight.sum() == pytest.approx(1.0, abs=1e-5)
@@ -152,8 +156,8 @@ def test_tables_are_copies_of_the_shared_data():
 
 
 def test_effective_wave_worked_numbers():
-    h = C.effective_wave_heights(262.0, np.array([5.5, 3.5]), np.array([10.5, 8.5]))
-    np.testing.assert_allclose(h / (4 * C.C2_EFFECTIVE_WAVE_FACTOR), [0.994, 0.589], rtol=3e-3)
+    h = sgisc.effective_wave_heights(262.0, np.array([5.5, 3.5]), np.array([10.5, 8.5]))
+    np.testing.assert_allclose(h / (4 * stability.C2_EFFECTIVE_WAVE_FACTOR), [0.994, 0.589], rtol=3e-3)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -161,7 +165,7 @@ def test_effective_wave_worked_numbers():
 
 def test_level1_box_has_no_gm_variation(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
-    r = C.level1(box, "even")
+    r = sgisc.level1(box, "even")
     assert r.method == "formula"
     assert r.validity_ratio == pytest.approx(1.0, abs=1e-9)     # exactly wall-sided
     i_exact = 100.0 * 20.0 ** 3 / 12
@@ -170,7 +174,7 @@ def test_level1_box_has_no_gm_variation(tmp_path):
     assert r.delta_gm_m == pytest.approx(0.0, abs=1e-9)
     assert not r.vulnerable and r.ratio == pytest.approx(0.0, abs=1e-9)
     assert r.r_pr == pytest.approx(0.17)                        # no bilge keels
-    half = 100.0 * C.S_W / 2
+    half = 100.0 * stability.S_W / 2
     assert r.d_high_m == pytest.approx(5.0 + half) and r.d_low_m == pytest.approx(5.0 - half)
 
 
@@ -190,12 +194,12 @@ def box_gm_on_wave(gm0, wave_height, draft, length, crest_x):
 def test_level1_box_in_waves_closed_form(tmp_path):
     """The GM-in-waves route on a wall-sided box: only the wave's pitch moment (trim) varies GM."""
     box = prism_ship(tmp_path, BOX, name="fine", stations=201)
-    w = C.level1(box, "even", method="waves")
+    w = sgisc.level1(box, "even", method="waves")
     assert w.method == "gm_in_waves" and len(w.gm_wave_m) == 10
     exact = box_gm_on_wave(w.gm_m, w.wave_height_m, 5.0, 100.0, np.arange(10) * 10.0)
     np.testing.assert_allclose(w.gm_wave_m, exact, rtol=0, atol=1e-5)
     assert w.delta_gm_m == pytest.approx(0.5 * (exact.max() - exact.min()), rel=1e-3)
-    assert C.level1(box, "even").delta_gm_m == pytest.approx(0.0, abs=1e-9)  # formula route
+    assert sgisc.level1(box, "even").delta_gm_m == pytest.approx(0.0, abs=1e-9)  # formula route
 
 
 @pytest.mark.parametrize("b, s", [(8.0, 0.3), (0.0, 1.0)])
@@ -204,8 +208,8 @@ def test_level1_linear_flare_closed_form(tmp_path, b, s):
     L, D, d = 100.0, 10.0, 5.0
     section = [(0.0, 0.0), (b, 0.0), (b + s * D, D)] if b > 0 else [(0.0, 0.0), (s * D, D)]
     ship = prism_ship(tmp_path, section, depth=D, draft=d, kg=4.0, name="flare")
-    r = C.level1(ship, "even")
-    half = L * C.S_W / 2
+    r = sgisc.level1(ship, "even")
+    half = L * stability.S_W / 2
     dh, dl = d + min(D - d, half), d - min(d - 0.25 * d, half)
 
     def inertia(z):
@@ -225,7 +229,7 @@ def test_level1_linear_flare_closed_form(tmp_path, b, s):
 
 def test_level1_high_draft_limited_by_depth(tmp_path):
     box = prism_ship(tmp_path, BOX, draft=9.5, kg=5.0, name="deep")
-    r = C.level1(box, "even")
+    r = sgisc.level1(box, "even")
     assert r.d_high_m == pytest.approx(10.0)                   # D - d = 0.5 < L S_W / 2
     assert r.i_high_m4 == pytest.approx(100.0 * 20.0 ** 3 / 12, rel=1e-6)
     assert r.delta_gm_m == pytest.approx(0.0, abs=1e-6)
@@ -233,23 +237,23 @@ def test_level1_high_draft_limited_by_depth(tmp_path):
 
 def test_level1_light_draft_uses_full_load_draft(tmp_path):
     ship = prism_ship(tmp_path, BOX, draft=5.0, name="two", extra_loadings=[("light", 1.0)])
-    r = C.level1(ship, "light")
+    r = sgisc.level1(ship, "light")
     assert r.d_full_m == 5.0
     assert r.d_low_m == pytest.approx(1.0)                     # d - 0.25 d_full < 0: no lower
-    r2 = C.level1(ship, "light", d_full_m=2.0)
+    r2 = sgisc.level1(ship, "light", d_full_m=2.0)
     assert r2.d_low_m == pytest.approx(1.0 - (1.0 - 0.25 * 2.0))
 
 
 def test_level1_tumblehome_switches_to_gm_in_waves(tmp_path):
     section = [(0.0, 0.0), (10.0, 0.0), (10.0, 5.5), (7.0, 10.0)]
     ship = prism_ship(tmp_path, section, draft=5.0, kg=5.0, name="tumble")
-    r = C.level1(ship, "even")
+    r = sgisc.level1(ship, "even")
     assert r.validity_ratio < 1.0
     assert r.method == "gm_in_waves" and len(r.gm_wave_m) == 10
     gm = np.array(r.gm_wave_m)
     assert r.delta_gm_m == pytest.approx(0.5 * (gm.max() - gm.min()))
     assert r.delta_gm_m > 1e-3                                 # the crest reaches the tumblehome
-    assert r.wave_height_m == pytest.approx(100.0 * C.S_W)
+    assert r.wave_height_m == pytest.approx(100.0 * stability.S_W)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -259,26 +263,26 @@ def test_resonance_speed_tunes_encounter_to_half_the_roll_period():
     lam, gm, gmw = 200.0, 1.5, 1.8
     c = math.sqrt(G * lam / (2 * math.pi))
     # head seas (positive bracket): T_E = lambda/(c + v) = T_phi'/2, T_phi' = T_phi sqrt(GM/GM_w)
-    v = float(C.resonance_speed(lam, gmw, gm, 20.0))
+    v = float(sgisc.resonance_speed(lam, gmw, gm, 20.0))
     assert lam / (c + v) == pytest.approx(20.0 * math.sqrt(gm / gmw) / 2, rel=1e-12)
     # following seas (negative bracket): the waves overtake the ship, lambda / (c - v)
-    v = float(C.resonance_speed(lam, gmw, gm, 25.0))
+    v = float(sgisc.resonance_speed(lam, gmw, gm, 25.0))
     assert 0 < v < c
     assert lam / (c - v) == pytest.approx(25.0 * math.sqrt(gm / gmw) / 2, rel=1e-12)
-    assert np.isnan(C.resonance_speed(lam, -0.1, gm, 20.0))
+    assert np.isnan(sgisc.resonance_speed(lam, -0.1, gm, 20.0))
 
 
 def test_crest_phase_rate_matches_encounter_period():
     L, v = 262.0, 10.0
     c = math.sqrt(G * L / (2 * math.pi))
-    assert C.crest_phase_rate(L, v, math.pi) == pytest.approx(-(c + v) / L)
-    assert C.crest_phase_rate(L, v, 0.0) == pytest.approx((c - v) / L)
-    assert len(C.c2_conditions(24.0)) == 7
+    assert sgisc.crest_phase_rate(L, v, math.pi) == pytest.approx(-(c + v) / L)
+    assert sgisc.crest_phase_rate(L, v, 0.0) == pytest.approx((c - v) / L)
+    assert len(sgisc.c2_conditions(24.0)) == 7
 
 
 def test_c1_box_is_zero_and_in_range(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
-    r = C.level2_c1(box, "even")
+    r = sgisc.level2_c1(box, "even")
     assert r.c1 == 0.0 and np.all(r.delta_gm_m / r.gm_mean_m < 0.03)    # trim effect only
     assert r.c_i.shape == (16,) and set(np.unique(r.c_i)) <= {0.0, 1.0}
 
@@ -292,7 +296,7 @@ def test_c1_never_rises_with_bilge_keel_area(demo):
     values = []
     for bkb in (0.0, 0.1, 0.2, 0.3, 0.4, 0.6, 0.8, 1.2, 2.0):
         ship = dataclasses.replace(demo, appendages=Appendages(80.0, bkb))
-        r = C.level2_c1(ship, "full load", gm_m=0.8, natural_period_s=40.0)
+        r = sgisc.level2_c1(ship, "full load", gm_m=0.8, natural_period_s=40.0)
         assert 0.0 <= r.c1 <= 1.0
         values.append(r.c1)
     assert np.all(np.diff(values) <= 1e-15), values
@@ -300,7 +304,7 @@ def test_c1_never_rises_with_bilge_keel_area(demo):
 
 
 def test_c1_logic_per_case(demo):
-    r = C.level2_c1(demo, "full load", gm_m=0.8)
+    r = sgisc.level2_c1(demo, "full load", gm_m=0.8)
     small = (r.gm_mean_m > 0) & (r.delta_gm_m / r.gm_mean_m < r.r_pr)
     fast = r.v_pr_m_s > r.service_speed_m_s
     np.testing.assert_array_equal(r.c_i, np.where(small | fast, 0.0, 1.0))
@@ -315,17 +319,17 @@ def test_c2_box_is_zero(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
     cells = np.zeros((17, 18), bool)
     cells[4:12, 6:12] = True
-    r = C.level2_c2(box, "even", cells=cells, duration_roll_periods=30)
+    r = sgisc.level2_c2(box, "even", cells=cells, duration_roll_periods=30)
     assert r.c2 == 0.0 and 0.0 <= r.c2 <= 1.0
-    roll = r.max_roll_deg[:, cells & (C.rec34_table().occurrence > 0)]
-    assert np.all(roll < C.C2_INITIAL_ROLL_DEG)                # the initial roll decays
+    roll = r.max_roll_deg[:, cells & (tables_mod.rec34_table().occurrence > 0)]
+    assert np.all(roll < stability.C2_INITIAL_ROLL_DEG)                # the initial roll decays
     assert np.all(np.isnan(r.max_roll_deg[:, ~cells]))
 
 
 def test_abs_box_not_susceptible(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box", stations=201)
-    r = C.abs_susceptibility(box, "even")
-    hw = C.ABS_DESIGN_WAVE_STEEPNESS * 100.0
+    r = abs_guide.abs_susceptibility(box, "even")
+    hw = stability.ABS_DESIGN_WAVE_STEEPNESS * 100.0
     assert r.gm_amplitude_m == pytest.approx(1.5 * (hw / 2) ** 2 / (np.pi ** 2 * 5.0) / 2,
                                              rel=2e-3)
     assert r.h < 0.01 and not r.susceptible
@@ -336,7 +340,7 @@ def test_abs_box_not_susceptible(tmp_path):
 # errors
 
 def test_bad_loading_name_is_a_clear_error(demo):
-    for fn in (C.level1, C.level2_c1, C.level2_c2, C.abs_susceptibility, C.check):
+    for fn in (sgisc.level1, sgisc.level2_c1, sgisc.level2_c2, abs_guide.abs_susceptibility, rules_check.check):
         with pytest.raises(InputError, match="unknown loading 'nope'.*full load"):
             fn(demo, "nope")
 
@@ -346,16 +350,16 @@ def test_bad_loading_name_is_a_clear_error(demo):
 def test_missing_particulars_are_a_clear_error(demo, field, value):
     ship = dataclasses.replace(demo, **{field: value})
     with pytest.raises(InputError, match=f"ship.{field}"):
-        C.level1(ship, "full load")
+        sgisc.level1(ship, "full load")
     with pytest.raises(InputError, match=f"ship.{field}"):
-        C.check(ship, "full load", c2=False)
+        rules_check.check(ship, "full load", c2=False)
 
 
 def test_nonpositive_gm(demo):
-    r = C.level1(demo, "full load", gm_m=-0.2)
+    r = sgisc.level1(demo, "full load", gm_m=-0.2)
     assert r.vulnerable and math.isinf(r.ratio)
     with pytest.raises(InputError, match="GM must be positive"):
-        C.level2_c1(demo, "full load", gm_m=-0.2)
+        sgisc.level2_c1(demo, "full load", gm_m=-0.2)
 
 
 def test_cli_subparser(demo, capsys):
@@ -379,8 +383,8 @@ def test_cli_subparser(demo, capsys):
 
 def test_speed_ranges_text():
     v = np.arange(6) * 0.5
-    assert C.speed_ranges(v, [0, 1, 1, 0, 0, 1]) == "0.5..1.0, 2.5 kn"
-    assert C.speed_ranges(v, [0] * 6) == "none"
+    assert rules_check.speed_ranges(v, [0, 1, 1, 0, 0, 1]) == "0.5..1.0, 2.5 kn"
+    assert rules_check.speed_ranges(v, [0] * 6) == "none"
 
 
 def test_recalled_constants_are_registered_with_their_status():
@@ -389,11 +393,11 @@ def test_recalled_constants_are_registered_with_their_status():
 
     for name in ("S_W", "R_PR1", "R_PR2", "C2_ROLL_THRESHOLD_DEG", "C2_SPEED_FACTORS",
                  "C2_EFFECTIVE_WAVE_FACTOR", "ABS_DESIGN_WAVE_STEEPNESS", "R_PR_BILGE_KEEL_CAP"):
-        assert getattr(C, name) == REGISTRY[name].value, name
-        assert REGISTRY[name].recalled and name in C.USED_CONSTANTS, name
+        assert getattr(stability, name) == REGISTRY[name].value, name
+        assert REGISTRY[name].recalled and name in rules_check.USED_CONSTANTS, name
         assert "Circ.1627" in REGISTRY[name].source or "ABS" in REGISTRY[name].source, name
-    assert (C.S_W, C.R_PR1, C.R_PR2, C.C2_ROLL_THRESHOLD_DEG) == (0.0167, 0.06, 0.025, 25.0)
-    assert C.C2_SPEED_FACTORS == (1.0, 0.866, 0.5) and C.C2_EFFECTIVE_WAVE_FACTOR == 1.0
+    assert (stability.S_W, stability.R_PR1, stability.R_PR2, stability.C2_ROLL_THRESHOLD_DEG) == (0.0167, 0.06, 0.025, 25.0)
+    assert stability.C2_SPEED_FACTORS == (1.0, 0.866, 0.5) and stability.C2_EFFECTIVE_WAVE_FACTOR == 1.0
 
 
 # ----------------------------------------------------------------------------------------------
@@ -403,33 +407,33 @@ def test_demo_level1_c1_abs(demo):
     """The demo ship through Level 1, C1 and ABS: consistency, not pinned numbers (its lines are
     synthetic and still being tuned; the measured figures are quoted in the README)."""
     for loading in ("full load", "light load"):
-        r = C.check(demo, loading, c2=False)
+        r = rules_check.check(demo, loading, c2=False)
         l1 = r.level1
         up = polarguide.ship.hydrostatics.resolve_loading(demo, loading)
         assert l1.gm_m == pytest.approx(up.gm_m)
         assert l1.method == "formula" and l1.validity_ratio > 1.0        # flared topsides
-        assert l1.d_high_m - l1.draft_m == pytest.approx(262 * C.S_W / 2)
+        assert l1.d_high_m - l1.draft_m == pytest.approx(262 * stability.S_W / 2)
         assert 0.0 < l1.delta_gm_m < l1.gm_m
         assert l1.delta_gm_m == pytest.approx((l1.i_high_m4 - l1.i_low_m4) / (2 * l1.volume_m3))
         assert 0.95 < l1.cm < 1.0
-        assert l1.r_pr == pytest.approx(C.r_pr(262, 40, l1.cm,
+        assert l1.r_pr == pytest.approx(sgisc.r_pr(262, 40, l1.cm,
                                                demo.appendages.bilge_keel_area_total_m2))
         assert l1.vulnerable == (l1.ratio > l1.r_pr)
         assert 0.0 <= r.c1.c1 <= 1.0
         assert 15.0 < r.c1.natural_period_s < 40.0
-        assert r.level2_vulnerable is (False if r.c1.c1 <= C.R_PR1 else None)
+        assert r.level2_vulnerable is (False if r.c1.c1 <= stability.R_PR1 else None)
         ab = r.abs
         assert ab.gm_mean_m > 0 and 0 < ab.h < 1
         assert ab.susceptible == bool(ab.unstable_head.any() or ab.unstable_following.any())
         # the GM-in-waves route of Level 1 on the same wave gives the ABS amplitude to ~10 %
-        w = C.level1(demo, loading, method="waves")
+        w = sgisc.level1(demo, loading, method="waves")
         assert w.delta_gm_m == pytest.approx(ab.gm_amplitude_m, rel=0.1)
 
 
 def test_demo_abs_agrees_with_first_order_mathieu(demo):
     """Away from the zone edges, the Floquet test agrees with (we/2 - wm)^2 < (wm h/4)^2 - d^2."""
     for loading in ("full load", "light load"):
-        r = C.abs_susceptibility(demo, loading)
+        r = abs_guide.abs_susceptibility(demo, loading)
         w_m = 2 * math.pi / r.natural_period_s * math.sqrt(r.gm_mean_m / r.gm_m)
         for ratio, unstable in ((r.frequency_ratio_head, r.unstable_head),
                                 (r.frequency_ratio_following, r.unstable_following)):
@@ -443,17 +447,17 @@ def test_demo_abs_agrees_with_first_order_mathieu(demo):
 
 @pytest.mark.slow
 def test_demo_full_check_with_c2(demo):
-    r = C.check(demo, "full load")
+    r = rules_check.check(demo, "full load")
     assert 0.0 <= r.c2.c2 <= 1.0 and len(r.c2.conditions) == 7
     assert r.c2.c2 == pytest.approx(np.mean([c["c2"] for c in r.c2.conditions]))
     assert r.c2.threshold_deg == 25.0
-    tab = C.rec34_table()
+    tab = tables_mod.rec34_table()
     for i, c in enumerate(r.c2.conditions):
         roll = r.c2.max_roll_deg[i][tab.occurrence > 0]
         assert np.all(np.isfinite(roll))
         assert c["cells_exceeding"] == int((roll > 25.0).sum())
         assert c["c2"] == pytest.approx(float(tab.weight[tab.occurrence > 0][roll > 25.0].sum()))
-    assert r.level2_vulnerable == (r.c1.c1 > C.R_PR1 and r.c2.c2 > C.R_PR2)
+    assert r.level2_vulnerable == (r.c1.c1 > stability.R_PR1 and r.c2.c2 > stability.R_PR2)
     d = r.to_dict()
     assert d["level2"]["c2"] == r.c2.c2
     json.dumps(d)
@@ -477,7 +481,7 @@ def kcs(tmp_path_factory):
 
 
 def test_kcs_level1_c1_abs(kcs):
-    r = C.check(kcs, "design", c2=False)
+    r = rules_check.check(kcs, "design", c2=False)
     l1 = r.level1
     assert l1.gm_m == pytest.approx(0.60, abs=0.01)
     assert l1.r_pr == pytest.approx(0.17)                      # no bilge keels
@@ -485,7 +489,7 @@ def test_kcs_level1_c1_abs(kcs):
     assert l1.method == "formula"
     assert l1.delta_gm_m == pytest.approx(1.04, abs=0.02)
     assert l1.vulnerable and l1.ratio == pytest.approx(1.74, abs=0.05)
-    assert r.c1.c1 == pytest.approx(0.998, abs=0.002) and r.c1.c1 > C.R_PR1
+    assert r.c1.c1 == pytest.approx(0.998, abs=0.002) and r.c1.c1 > stability.R_PR1
     assert r.c1.natural_period_s == pytest.approx(38.0, abs=0.2)
     assert r.abs.susceptible and r.abs.unstable_following.any()
 
@@ -494,7 +498,7 @@ def test_kcs_c2_subset(kcs):
     """Zero speed and 0.5 V_S following seas in the most frequent sea states."""
     cells = np.zeros((17, 18), bool)
     cells[2:7, 6:10] = True                                     # Hs 2.5..6.5 m, Tz 7.5..10.5 s
-    r = C.level2_c2(kcs, "design", cells=cells, conditions=[3, 6])
+    r = sgisc.level2_c2(kcs, "design", cells=cells, conditions=[3, 6])
     assert 0.0 <= r.c2 <= 1.0
     foll = r.conditions[1]
     assert foll["label"] == "following 0.5 V_S" and foll["cells_exceeding"] > 0

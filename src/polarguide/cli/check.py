@@ -1,6 +1,6 @@
 """Command line of ``polarguide check``: argument parsing and printing, on the CLI side.
 
-:mod:`polarguide.rules.criteria` holds the regulatory checks and knows nothing of the command line
+:mod:`polarguide.rules` holds the regulatory checks and knows nothing of the command line
 (no regulatory or physics module imports :mod:`polarguide.cli`).
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from polarguide.rules import criteria as C
+from polarguide.rules import check as rules_check
 from polarguide.errors import InputError
 
 
@@ -24,13 +24,13 @@ def run_check(args) -> int:
     if gm is not None and not math.isfinite(gm):
         raise InputError("must be a finite number", field="--gm", value=gm)
     ship = load_ship(args.ship)
-    res = C.check(ship, args.loading, gm_m=gm, c2=not getattr(args, "no_c2", False))
+    res = rules_check.check(ship, args.loading, gm_m=gm, c2=not getattr(args, "no_c2", False))
     if args.json:
         from polarguide.cli.common import print_json
 
         print_json(res.to_dict())
     else:
-        print(C.format_report(res))
+        print(rules_check.format_report(res))
     return 0
 
 
