@@ -198,13 +198,17 @@ def test_time_history_not_available(dash, monkeypatch):
 def test_time_history_one_realisation(dash, monkeypatch):
     calls = {}
 
-    def simulate_case(ship, loading, gm_m, hs_m, tp_s, speed_kn, heading_deg, duration_s, seed):
-        calls.update(ship=ship, gm_m=gm_m, heading_deg=heading_deg, seed=seed)
-        t = np.linspace(0, duration_s, 11)
-        return {"time_s": t, "roll_deg": 3 * np.sin(t / 10)}
+    def simulate_statistics(ship, loading, gm_m, systems, speed_kn, *, realizations,
+                            exposure_h, warmup_s, seed, record, thresholds_deg, **kw):
+        calls.update(ship=ship, gm_m=gm_m, heading_deg=systems[0].heading_deg, seed=seed,
+                     exposure_h=exposure_h, warmup_s=warmup_s, realizations=realizations)
+        t = np.linspace(0, warmup_s + exposure_h * 3600, 11)
+        return {"time_s": t, "roll_deg": np.array([3 * np.sin(t / 10)]),
+                "realizations": [{"max_roll_deg": 3.0, "capsized": False,
+                                  "time_to_capsize_s": None}]}
 
     fake = types.ModuleType("polarguide.roll.simulate")
-    fake.simulate_case = simulate_case
+    fake.simulate_statistics = simulate_statistics
     monkeypatch.setitem(sys.modules, "polarguide.roll.simulate", fake)
     dash.ship = "demo"
     dash.build_office()
@@ -212,10 +216,17 @@ def test_time_history_one_realisation(dash, monkeypatch):
     # this thread once a browser test has run, and asyncio.run refuses to nest
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
         pool.submit(asyncio.run, dash._on_history()).result()
-    assert calls["gm_m"] == 1.2 and calls["heading_deg"] == 0.0 and calls["ship"] == "demo"
+    assert calls["gm_m"] == 1.2 and calls["ship"] == "demo" and calls["realizations"] == 1
+    assert abs(calls["heading_deg"]) == 0.0                     # course 180, waves from 000
+    warm, exposure = dash.history_span()                        # the cube's own run
+    assert calls["warmup_s"] == warm and calls["exposure_h"] * 3600 == pytest.approx(exposure)
     assert len(dash.history_src.data["t"]) == 11
-    assert "ONE REALISATION" in _text(dash.history_note)
+    note = _text(dash.history_note)
+    assert "ONE REALISATION" in note and "warm-up" in note and "exposure" in note
     assert "one realisation" in dash.history_fig.title.text.lower()
+    assert dash.history_warmup.right == warm
+    short = dash.time_history(duration_s=600.0)                 # a short sample says so
+    assert "A SHORT SAMPLE of 600 s" in short["message"]
 
 
 def test_time_history_failure_is_a_message(dash, monkeypatch):
@@ -223,7 +234,7 @@ def test_time_history_failure_is_a_message(dash, monkeypatch):
 
     def boom(*a, **k):
         raise RuntimeError("solver blew up")
-    fake.simulate_case = boom
+    fake.simulate_statistics = boom
     monkeypatch.setitem(sys.modules, "polarguide.roll.simulate", fake)
     dash.ship = "demo"
     res = dash.time_history()
@@ -291,8 +302,8 @@ def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
 # ----------------------------------------------------------------------------------------------
 # which wave period; stale text; Hs below the cube
 def test_period_kind_is_converted_explicitly(dash):
-    from polarguide.sea import waves
-    rz, r1 = (float(v) for v in waves.spectral_period_ratios("jonswap", 3.3))
+    from polarguide.sea import spectra
+    rz, r1 = (float(v) for v in spectra.spectral_period_ratios("jonswap", 3.3))
     dash.tp.value = 9.0
     assert dash.pslice.tp_s == pytest.approx(9.0)                 # a forecast Tp: as entered
     assert dash.inputs()["tw_s"] == pytest.approx(9.0 * rz)       # Circ.1228 uses Tz

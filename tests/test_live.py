@@ -149,3 +149,46 @@ def test_live_assessment_real_simulation_within_budget():
     with pytest.raises(InputError):
         from polarguide.sea.shortcrested import WaveSystem
         WaveSystem(1.0, 10.0, 200.0)
+
+
+def test_every_option_is_assessed_within_the_budget_with_progress():
+    """The own ship uses most of the budget: the options share the rest with fewer
+    realisations (never below the floor), each is assessed, and progress is reported."""
+    now = [0.0]
+
+    def clock():
+        return now[0]
+
+    sim = FakeSim()
+
+    def slow(*a, **k):               # 0.5 s of the fake clock per realisation
+        now[0] += 0.5 * k["realizations"]
+        return sim(*a, **k)
+    seen = []
+    pts = [("own ship", 0.0, 12.0), ("option 1", 40.0, 12.0), ("option 2", 90.0, 12.0),
+           ("option 3", 120.0, 12.0)]
+    res = live.assess_now("demo", "full load", 1.5, [(4.0, 10.0, 0.0)], pts, THR,
+                          realizations=22, budget_s=30.0, simulate=slow, clock=clock,
+                          progress=lambda d, n, e: seen.append((d, n, e)))
+    assert [p.zone != NO_DATA for p in res.points] == [True] * 4
+    assert res.points[0].realizations == 22
+    assert all(live.MIN_OPTION_REALIZATIONS <= p.realizations < 22 for p in res.points[1:])
+    assert seen[0] == (0, 4, 0.0) and [d for d, _, _ in seen] == [0, 1, 2, 3, 4]
+    assert res.elapsed_s <= 30.0 + 0.5 * live.MIN_OPTION_REALIZATIONS
+    rows = live.result_rows(res)
+    assert "realisations" in rows[1][4] and "realisations" not in rows[0][4]
+
+
+def test_prepare_and_readiness(monkeypatch):
+    calls = []
+    import polarguide.roll.simulate as simulate
+
+    monkeypatch.setattr(simulate, "simulate_statistics", lambda *a, **k: calls.append(k))
+    key = ("ship-for-readiness", "full load", "hp")
+    assert live.readiness(*key) == ("cold", 0.0)
+    import polarguide.ship.model as model
+    monkeypatch.setattr(model, "load_ship", lambda s: object())
+    monkeypatch.setattr(model, "Ship", type("Ship", (), {}))
+    live.prepare(*key)
+    assert live.readiness(*key)[0] == "ready" and calls and calls[0]["model"] == "hp"
+    assert live.prepare(*key) == 0.0 and len(calls) == 1          # once per process

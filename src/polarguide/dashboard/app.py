@@ -42,7 +42,7 @@ DEFAULT_CUBE = "demo"
 
 HISTORY_DURATION_S = 600.0
 HISTORY_SEED = 1
-LIVE_BUDGET_S = 90.0
+LIVE_BUDGET_S = 30.0
 """Time budget of "assess this sea now" (own ship first, then the options). [s]"""
 LIVE_MAX_OPTIONS = 4
 POLAR_PX = 480
@@ -194,12 +194,10 @@ class BridgeDashboard:
         self.swell_dir = F(label="Swell from, true [deg]", value=None, lo=0.0, hi=360.0,
                            decimals=1, unit="deg", css="pg-swell-dir-input", allow_empty=True)
         self.assess_button = pn.widgets.Button(
-            label=f"Assess this sea now (live simulation, up to {LIVE_BUDGET_S:g} s)",
+            label=f"Assess this sea now (live simulation, about {LIVE_BUDGET_S:g} s)",
             width=2 * W + 10, css_classes=["pg-assess-now"])
-        self.live_result = pn.pane.HTML(
-            "Live assessment: enter a second wave system (swell) if there is one, then press "
-            "'Assess this sea now'. The polar is read from the cube, which holds one system.",
-            css_classes=["pg-live-result"], sizing_mode="stretch_width")
+        self.live_result = pn.pane.HTML("", css_classes=["pg-live-result"],
+                                        sizing_mode="stretch_width")
         self.live = None
         self.history_button = pn.widgets.Button(label="Roll time history (one realisation)",
                                                 width=2 * W + 10,
@@ -225,7 +223,8 @@ class BridgeDashboard:
                                         sizing_mode="stretch_width")
         self.history_note = pn.pane.HTML(
             "Press the button to compute one realisation of the roll at the current point and "
-            "exact GM (not a statistic).", css_classes=["pg-history-note"],
+            "exact GM over the cube's own warm-up and exposure (not a statistic).",
+            css_classes=["pg-history-note"],
             sizing_mode="stretch_width")
         self.header = pn.pane.HTML(self._header_html(), sizing_mode="stretch_width",
                                    css_classes=["pg-header"])
@@ -279,6 +278,30 @@ class BridgeDashboard:
             w.param.watch(self._on_problem, "problem")
         self.apply_palette(palette)
         self.update()
+        self._live_idle()
+        self._ready_cb = None
+        try:
+            doc = pn.state.curdoc
+            if doc is not None and doc.session_context is not None:
+                self._ready_cb = pn.state.add_periodic_callback(self._live_idle, period=2000)
+        except Exception:  # no server session: the text is set once
+            self._ready_cb = None
+
+    def _live_idle(self):
+        """The live pane before a press: what it does, and whether its model is ready."""
+        if self.live is not None or self.assess_button.disabled:
+            return
+        obj = str(self.live_result.object or "")
+        if obj and "data-live='idle'" not in obj:
+            return                     # a result, a stale note or a running line: keep it
+        ready = self.live_readiness_text()
+        self.live_result.object = (
+            "<div data-live='idle'>Live assessment: enter a second wave system (swell) if "
+            "there is one, then press 'Assess this sea now'. The polar is read from the cube, "
+            f"which holds one system.<div class='pg-live-ready'>{_esc(ready)}</div></div>")
+        if ready.endswith(": ready") and getattr(self, "_ready_cb", None) is not None:
+            self._ready_cb.stop()
+            self._ready_cb = None
 
     # ------------------------------------------------------------------------------------
     def _print_view_pdf(self):
@@ -340,10 +363,14 @@ class BridgeDashboard:
     def _history_figure(self):
         p = figure(name="history-figure", height=240, sizing_mode="stretch_width",
                    x_axis_label="time [s]", y_axis_label="roll [deg]",
-                   x_range=Range1d(0, HISTORY_DURATION_S), y_range=Range1d(-30, 30),
+                   x_range=Range1d(0, sum(self.history_span())), y_range=Range1d(-30, 30),
                    tools="pan,wheel_zoom,reset,save", title="roll time history: one realisation")
         p.toolbar.logo = None
         p.line("t", "roll", source=self.history_src, line_width=1.2, name="history-line")
+        from bokeh.models import BoxAnnotation
+        self.history_warmup = BoxAnnotation(left=0, right=0, fill_alpha=0.15,
+                                            fill_color="#888888", name="history-warmup")
+        p.add_layout(self.history_warmup)
         return p
 
     def _on_tab(self, event):
@@ -791,7 +818,27 @@ class BridgeDashboard:
                 i["course_deg"], i["speed_kn"], self.swell_inputs(), t.caution_deg,
                 t.danger_deg)
 
-    def live_assessment(self, budget_s=LIVE_BUDGET_S, simulate=None, realizations=None):
+    def live_model(self):
+        """(ship reference, loading, roll model) of the live assessment."""
+        return (self.ship_reference(), self.loading.value,
+                str(self.guide.attrs.get("model", "1.5dof")))
+
+    def live_readiness_text(self):
+        """The live model's state in words (ready when the server prepared it at start)."""
+        from polarguide.guidance import live
+        ship, ld, model = self.live_model()
+        if ship is None:
+            return "live model: not available (the cube names no ship file)"
+        state, sec = live.readiness(ship, ld, model)
+        if state == "ready":
+            return f"live model ({model}): ready"
+        if state == "preparing":
+            return (f"live model ({model}): being prepared, {sec:.0f} s so far (a first press "
+                    f"waits for it)")
+        return f"live model ({model}): prepared on the first press"
+
+    def live_assessment(self, budget_s=LIVE_BUDGET_S, simulate=None, realizations=None,
+                        progress=None):
         """"Assess this sea now": a live simulation at the own course and speed and at the
         recommended alternatives (:func:`polarguide.guidance.live.assess_now`); never raises."""
         from polarguide.guidance import live
@@ -814,12 +861,14 @@ class BridgeDashboard:
         if self.swell_inputs() is not None:
             systems.append(self.swell_inputs())
         try:
+            model = str(self.guide.attrs.get("model", "1.5dof"))
+            if simulate is None:
+                live.prepare(ship, i["loading"], model)     # waits for the start-up build
             return live.assess_now(
                 ship, i["loading"], i["gm_m"], systems, points, self.thresholds,
                 realizations=realizations or live.DEFAULT_REALIZATIONS,
                 spreading_s=live.cube_spreading_s(self.guide.attrs), budget_s=budget_s,
-                signature=sig, simulate=simulate,
-                model=str(self.guide.attrs.get("model", "1.5dof")))
+                signature=sig, simulate=simulate, model=model, progress=progress)
         except Exception as exc:  # the bridge must never see a traceback
             log.exception("live assessment failed")
             return live.LiveResult(ok=False, signature=sig, message=(
@@ -841,26 +890,63 @@ class BridgeDashboard:
             f"<tr><td>{_esc(lb)}</td><td>{advice_mod._deg(c)}</td><td>{v:.1f} kn</td>"
             f"<td class='{_ZONE_CSS.get(live.ZONE_CODES.get(z, NO_DATA), '')}'><b>{_esc(z)}"
             f"</b></td><td>{_esc(t)}</td></tr>" for lb, c, v, z, t in live.result_rows(res))
+        gm = self.inputs()["gm_m"]
+        why = (f"Why it may differ from the polar: the polar reads the worse of the "
+               f"neighbouring grid GMs and wave periods of the cube; the live run is at the "
+               f"exact GM {gm:.2f} m and the sea as entered, with its own realisations.")
         self.live_result.object = (
             f"<div data-live='done' data-zone='{_esc(ZONE_NAMES[live.worst(res)])}'>"
-            f"<div><b>{_esc(res.message)}</b></div><div>sea: {_esc(res.systems_text)}; "
-            f"zone rule of the cube: {_esc(self._zone_rule(self.thresholds))}</div>"
+            f"<div><b>{_esc(res.message)}</b></div><div>sea: {_esc(res.systems_text)}</div>"
+            f"<div class='pg-live-why'>{_esc(why)}</div>"
             f"<table style='font-size:0.9em'><tr><th>point</th><th>course</th><th>speed</th>"
             f"<th>zone (live)</th><th>statistics</th></tr>{rows}</table></div>")
 
+    def _live_progress_html(self, done, total, elapsed_s):
+        return (f"<div data-live='running' data-done='{done}' data-total='{total}'>LIVE "
+                f"ASSESSMENT running: {done} of {total} points done, {elapsed_s:.0f} s elapsed "
+                f"(budget {LIVE_BUDGET_S:g} s)</div>")
+
     async def _on_assess(self, event=None):
+        import time as _time
         self.assess_button.disabled = True
-        self.live_result.object = (f"<div data-live='running'>LIVE ASSESSMENT running: "
-                                   f"simulating the sea now (up to {LIVE_BUDGET_S:g} s)...</div>")
+        ship, ld, model = self.live_model()
+        self.live_result.object = self._live_progress_html(0, 1 + len(
+            (self.advice.options if self.advice else [])[:LIVE_MAX_OPTIONS]), 0.0)
+        doc = pn.state.curdoc
+        in_session = doc is not None and doc.session_context is not None
+        t0 = _time.perf_counter()
+        state = {"done": 0, "total": 0}
+
+        def progress(done, total, elapsed_s):
+            state.update(done=done, total=total)
+            html_ = self._live_progress_html(done, total, elapsed_s)
+            if in_session:
+                doc.add_next_tick_callback(partial(setattr, self.live_result, "object", html_))
+
+        def tick():           # the elapsed time moves on between points too
+            if self.assess_button.disabled and state["total"]:
+                self.live_result.object = self._live_progress_html(
+                    state["done"], state["total"], _time.perf_counter() - t0)
+        cb = None
+        if in_session:
+            try:
+                cb = pn.state.add_periodic_callback(tick, period=1000)
+            except Exception:  # no periodic callbacks: the per-point lines still come
+                cb = None
         try:
             loop = asyncio.get_running_loop()
-            res = await loop.run_in_executor(None, self.live_assessment)
-            doc = pn.state.curdoc
-            if doc is not None and doc.session_context is not None:
+            res = await loop.run_in_executor(None, partial(self.live_assessment,
+                                                           progress=progress))
+            if cb is not None:
+                cb.stop()
+                cb = None
+            if in_session:
                 doc.add_next_tick_callback(partial(self.show_live, res))
             else:
                 self.show_live(res)
         finally:
+            if cb is not None:
+                cb.stop()
             self.assess_button.disabled = False
 
     def ship_reference(self):
@@ -872,13 +958,35 @@ class BridgeDashboard:
 
         return cube_ship_reference(a)
 
-    def time_history(self, duration_s=HISTORY_DURATION_S, seed=HISTORY_SEED):
-        """One realisation of roll at the current point and exact GM, computed live.
+    def history_span(self):
+        """(warm-up, exposure) of the cube's own runs: what one realisation covers. [s]"""
+        a = self.guide.attrs
+        try:
+            exposure = float(a.get("exposure_s", self.thresholds.exposure_h * 3600.0))
+        except (TypeError, ValueError):
+            exposure = 3600.0
+        try:
+            warm = float(a.get("warmup_s"))
+        except (TypeError, ValueError):
+            from polarguide.risk.exposure import WARMUP_S
+            warm = float(WARMUP_S)
+        return warm, exposure
+
+    def time_history(self, duration_s=None, seed=HISTORY_SEED):
+        """One realisation of roll at the current point and exact GM, computed live with the
+        cube's own model over the cube's own warm-up plus exposure.
+
+        Parameters
+        ----------
+        duration_s : float, optional
+            Simulated time; by default the cube's warm-up plus exposure. A shorter one is
+            said plainly to be a short sample. [s]
 
         Returns
         -------
         dict
-            ``{"ok": bool, "message": str, "time_s": array, "roll_deg": array}``; never raises.
+            ``{"ok": bool, "message": str, "time_s": array, "roll_deg": array,
+            "warmup_s": float}``; never raises.
         """
         i = self.inputs()
         try:  # lazy: the solver is heavy, and may be absent from an installation
@@ -886,9 +994,6 @@ class BridgeDashboard:
         except ImportError:
             return {"ok": False, "message": "Roll time history not available: the simulation "
                     "module (polarguide.roll.simulate) is not part of this installation."}
-        if not hasattr(simulate, "simulate_case"):
-            return {"ok": False, "message": "Roll time history not available: "
-                    "polarguide.roll.simulate has no simulate_case()."}
         ship = self.ship_reference()
         if ship is None:
             return {"ok": False, "message": "Roll time history not available: the cube names "
@@ -896,24 +1001,51 @@ class BridgeDashboard:
         if not all(np.isfinite(i[k]) for k in ("gm_m", "hs_m", "tp_s", "wave_from_deg",
                                                "course_deg", "speed_kn")):
             return {"ok": False, "message": "Roll time history: enter all inputs first."}
+        warm, exposure = self.history_span()
+        full = duration_s is None or duration_s >= warm + exposure - 1e-6
+        if not full:
+            warm = min(warm, 0.25 * float(duration_s))
+            exposure = float(duration_s) - warm
+        model = str(self.guide.attrs.get("model", "1.5dof"))
         mu = float(units.wave_heading_from_true(i["course_deg"], i["wave_from_deg"]))
         try:
-            res = simulate.simulate_case(ship, i["loading"], i["gm_m"], i["hs_m"], i["tp_s"],
-                                         i["speed_kn"], mu, duration_s=duration_s, seed=seed)
-            t = np.asarray(res["time_s"], float)
+            from polarguide.guidance import live
+            from polarguide.sea.shortcrested import WaveSystem
+            systems = [WaveSystem(i["hs_m"], i["tp_s"], live.signed_wave_heading_deg(
+                i["course_deg"], i["wave_from_deg"]),
+                spreading_s=live.cube_spreading_s(self.guide.attrs))]
+            extra = {} if model == "1.5dof" else {"model": model}
+            res = simulate.simulate_statistics(
+                ship, i["loading"], i["gm_m"], systems, i["speed_kn"], realizations=1,
+                exposure_h=exposure / 3600.0, warmup_s=warm, seed=seed, record=1,
+                thresholds_deg=(self.thresholds.caution_deg, self.thresholds.danger_deg),
+                **extra)
+            t = np.asarray(res["time_s"], float).ravel()
             r = np.asarray(res["roll_deg"], float)
+            r = r[0] if r.ndim > 1 else r
+            rz = res["realizations"][0]
         except InputError as exc:
             return {"ok": False, "message": f"Roll time history failed: {exc}"}
         except Exception as exc:  # the bridge must never see a traceback
             log.exception("time history failed")
             return {"ok": False, "message": f"Roll time history failed ({type(exc).__name__}: "
                                             f"{exc})"}
-        mx = float(np.nanmax(np.abs(r))) if r.size else float("nan")
-        return {"ok": True, "time_s": t, "roll_deg": r, "message": (
-            f"ONE REALISATION (seed {seed}, {duration_s:g} s) at GM {i['gm_m']:.2f} m, Hs "
+        n = min(t.size, r.size)
+        t, r = t[:n], r[:n]
+        after = r[t >= warm] if n else r
+        mx = float(np.nanmax(np.abs(after))) if after.size else float("nan")
+        span = (f"the cube's own run: {warm:g} s warm-up (shaded; the cube discards it) + "
+                f"{exposure / 3600:g} h exposure" if full else
+                f"A SHORT SAMPLE of {float(duration_s):g} s, not the cube's "
+                f"{sum(self.history_span()) / 3600:.2f} h run: it may end before the roll builds "
+                f"up")
+        cap = (f"; CAPSIZED at {rz['time_to_capsize_s']:.0f} s" if rz.get("capsized") else "")
+        return {"ok": True, "time_s": t, "roll_deg": r, "warmup_s": warm, "message": (
+            f"ONE REALISATION (seed {seed}, model {model}) at GM {i['gm_m']:.2f} m, Hs "
             f"{i['hs_m']:g} m, Tp {i['tp_s']:g} s, {i['speed_kn']:.1f} kn, wave heading "
-            f"{mu:.0f}°: largest |roll| {mx:.1f}°. Another realisation of the same sea differs; "
-            f"the polar's zones are statistics over several.")}
+            f"{mu:.0f}° (180° = head seas), {span}: largest |roll| in the exposure {mx:.1f}°"
+            f"{cap}. Another realisation of the same sea differs; the polar's zones are "
+            f"statistics over several.")}
 
     def show_time_history(self, res):
         """Put a :meth:`time_history` result on screen."""
@@ -927,14 +1059,18 @@ class BridgeDashboard:
                 self.history_fig.y_range.start = -max(5.0, 1.1 * big)
                 self.history_fig.y_range.end = max(5.0, 1.1 * big)
                 if t.size:
+                    self.history_fig.x_range.start = float(t[0])
                     self.history_fig.x_range.end = float(t[-1])
+                self.history_warmup.right = float(res.get("warmup_s", 0.0))
         else:
             self.history_src.data = {"t": [], "roll": []}
         self.history_note.object = _esc(res["message"])
 
     async def _on_history(self, event=None):
         self.history_button.disabled = True
-        self.history_note.object = "Computing one realisation..."
+        warm, exposure = self.history_span()
+        self.history_note.object = (f"Computing one realisation of the cube's own run "
+                                    f"({warm:g} s warm-up + {exposure / 3600:g} h)...")
         try:
             loop = asyncio.get_running_loop()
             res = await loop.run_in_executor(None, self.time_history)

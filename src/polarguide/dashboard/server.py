@@ -98,6 +98,7 @@ def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, 
 
     # warm up once (imports, cube cache, ship check) so that the first session is quick
     factory()
+    prepare_live_model(cube, ship)
 
     if port == 0:
         with socket.socket() as s:
@@ -119,6 +120,29 @@ def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, 
     except AttributeError:  # pragma: no cover - read-only attribute on some Panel versions
         pass
     return server
+
+
+def prepare_live_model(cube=None, ship=None):
+    """Start preparing the live assessment's model (ship, hp tables from their disk cache,
+    compiled kernels) in a background thread, so that it is ready when the page is."""
+    try:
+        from polarguide.cube.query import load_guide
+        from polarguide.guidance import live
+
+        guide = load_guide(cube or "demo")
+        a = guide.attrs
+        ref = ship
+        if ref is None:
+            p = a.get("ship_path")
+            ref = str(p) if p and os.path.exists(str(p)) else a.get("ship_key")
+        if ref is None:
+            return None
+        return live.prepare_in_background(ref, list(guide.loadings),
+                                          str(a.get("model", "1.5dof")))
+    except Exception:  # the page works without it; the first press then prepares it
+        import logging
+        logging.getLogger(__name__).exception("live model preparation not started")
+        return None
 
 
 SERVER_START_TIMEOUT_S = 120.0

@@ -15,7 +15,9 @@ as not assessed, never as safe.
 
 from __future__ import annotations
 
+import logging
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 
@@ -23,17 +25,91 @@ from polarguide import units
 from polarguide.errors import InputError
 from polarguide.risk.zones import NO_DATA, ZONE_NAMES, Thresholds, classify_probability
 
+log = logging.getLogger(__name__)
+
 __all__ = ["LivePoint", "LiveResult", "assess_now", "signed_wave_heading_deg",
-           "DEFAULT_REALIZATIONS", "DEFAULT_BUDGET_S", "cube_spreading_s"]
+           "DEFAULT_REALIZATIONS", "DEFAULT_BUDGET_S", "cube_spreading_s", "prepare",
+           "prepare_in_background", "readiness"]
 
 DEFAULT_REALIZATIONS = 22
 """Realisations per point: the fewest with which a point without any exceedance can be shown
 safe at 90 % confidence and a 10 % limit (:func:`polarguide.risk.zones.realizations_for_clear_safe`),
 the cube's largest adaptive effort. [-]"""
 
-DEFAULT_BUDGET_S = 90.0
+MIN_OPTION_REALIZATIONS = 6
+"""Fewest realisations an option is assessed with when the budget is short. [-]"""
+
+DEFAULT_BUDGET_S = 30.0
 """Wall-clock budget of one assessment on the bridge computer; points beyond it are reported
 not assessed. [s]"""
+
+
+_READY = {}          # (ship key, loading, model) -> seconds it took; absent while building
+_BUILDING = {}       # key -> (start time (perf_counter), threading.Event set when done)
+_LOCK = threading.Lock()
+
+
+def _key(ship, loading, model):
+    return (str(getattr(ship, "path", ship)), str(loading), str(model))
+
+
+def prepare(ship, loading, model="1.5dof"):
+    """Make the live model ready: the ship, the hp tables (from the disk cache, else built and
+    cached) and the compiled kernels, by one tiny run. Returns the seconds it took."""
+    from polarguide.roll.simulate import simulate_statistics
+    from polarguide.sea.shortcrested import WaveSystem
+    from polarguide.ship.model import Ship, load_ship
+
+    key = _key(ship, loading, model)
+    if key in _READY:
+        return 0.0
+    t0 = time.perf_counter()
+    with _LOCK:
+        other = _BUILDING.get(key)
+        if other is None:
+            _BUILDING[key] = (t0, threading.Event())
+    if other is not None:                 # another thread prepares it: wait for that one
+        other[1].wait()
+        return time.perf_counter() - t0
+    try:
+        sh = ship if isinstance(ship, Ship) else load_ship(ship)
+        extra = {} if model == "1.5dof" else {"model": model}
+        simulate_statistics(sh, loading, None, [WaveSystem(2.0, 10.0, 180.0)], 5.0,
+                            realizations=1, exposure_h=60.0 / 3600.0, warmup_s=10.0,
+                            thresholds_deg=(15.0, 25.0), **extra)
+        took = time.perf_counter() - t0
+        _READY[key] = took
+        return took
+    finally:
+        with _LOCK:
+            _, done = _BUILDING.pop(key)
+        done.set()
+
+
+def prepare_in_background(ship, loadings, model="1.5dof"):
+    """:func:`prepare` every loading in a daemon thread (the server calls it at start)."""
+    def run():
+        for ld in loadings:
+            try:
+                prepare(ship, ld, model)
+            except Exception:  # the press itself reports any failure
+                log.exception("live model preparation failed")
+    t = threading.Thread(target=run, name="polarguide-live-prepare", daemon=True)
+    t.start()
+    return t
+
+
+def readiness(ship, loading, model="1.5dof"):
+    """``("ready", seconds it took)``, ``("preparing", seconds so far)`` or
+    ``("cold", 0)``."""
+    key = _key(ship, loading, model)
+    if key in _READY:
+        return "ready", _READY[key]
+    with _LOCK:
+        b = _BUILDING.get(key)
+    if b is not None:
+        return "preparing", time.perf_counter() - b[0]
+    return "cold", 0.0
 
 
 def signed_wave_heading_deg(course_deg, wave_from_deg):
@@ -87,6 +163,7 @@ class LivePoint:
     capsizes: int = 0
     elapsed_s: float = 0.0
     note: str = ""
+    realizations: int = 0
 
 
 @dataclass
@@ -126,7 +203,8 @@ class LiveResult:
 def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds, *,
                realizations=DEFAULT_REALIZATIONS, exposure_h=None, spreading_s=math.inf,
                budget_s=DEFAULT_BUDGET_S, seed=1, signature=(), simulate=None,
-               clock=time.perf_counter, model="1.5dof") -> LiveResult:
+               clock=time.perf_counter, model="1.5dof", progress=None,
+               min_realizations=MIN_OPTION_REALIZATIONS) -> LiveResult:
     """Simulate the sea now at several courses and speeds and classify each by the zone rule.
 
     Parameters
@@ -162,6 +240,13 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
         cube's come from the same physics.
     clock : callable
         Time source. [s]
+    progress : callable, optional
+        ``progress(done, total, elapsed_s)`` after each point (and once before the first).
+    min_realizations : int
+        Fewest realisations an option is run with when the budget is short: the own ship runs
+        ``realizations``; the options share what the budget leaves, each with as many
+        realisations as fit (never fewer than this), so that every option is assessed. Fewer
+        realisations give wider confidence bounds, never a safer zone. [-]
 
     Returns
     -------
@@ -185,20 +270,31 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
             return res
     angles = (float(thresholds.caution_deg), float(thresholds.danger_deg))
     res.angles_deg = angles
-    for label, course, speed in points:
+    points = list(points)
+    per_real = None                       # seconds per realisation, from the own ship's run
+    if progress is not None:
+        progress(0, len(points), 0.0)
+    for k, (label, course, speed) in enumerate(points):
         p = LivePoint(label, float(course), float(speed))
         res.points.append(p)
-        if clock() - t0 >= budget_s:
+        left = budget_s - (clock() - t0)
+        n_real = int(realizations)
+        if k > 0 and per_real is not None:
+            n_left = len(points) - k
+            fit = int(left / (n_left * per_real)) if per_real > 0 else n_real
+            n_real = max(int(min_realizations), min(n_real, fit))
+        if left <= 0 or (k > 0 and per_real is not None and n_real * per_real > left * 1.5):
             p.note = f"not assessed: the {budget_s:g} s budget was used up"
             continue
+        p.realizations = n_real
         t1 = clock()
         try:
             systems = [WaveSystem(float(h), float(t), signed_wave_heading_deg(course, d),
                                   spreading_s=spreading_s) for h, t, d in systems_true]
             extra = {} if model == "1.5dof" else {"model": model}
-            out = simulate(ship, loading, gm_m, systems, float(speed), realizations=int(
-                realizations), exposure_h=exp_h, seed=seed, thresholds_deg=angles,
-                confidence=thresholds.confidence, **extra)
+            out = simulate(ship, loading, gm_m, systems, float(speed), realizations=n_real,
+                           exposure_h=exp_h, seed=seed, thresholds_deg=angles,
+                           confidence=thresholds.confidence, **extra)
         except InputError as exc:
             res.ok = False
             res.message = f"live assessment: {exc}"
@@ -211,6 +307,10 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
         p.zone = int(classify_probability(p.p_upper_caution, p.p_upper_danger,
                                           float(out["p_capsize"]), thresholds))
         p.elapsed_s = clock() - t1
+        if k == 0:
+            per_real = p.elapsed_s / max(n_real, 1)
+        if progress is not None:
+            progress(k + 1, len(points), clock() - t0)
     res.elapsed_s = clock() - t0
     done = sum(1 for p in res.points if p.zone != NO_DATA)
     if res.ok:
@@ -233,6 +333,8 @@ def result_rows(res: LiveResult):
                f"{p.p_upper_danger:.0%} ({res.exposure_h:g} h, upper bounds), most probable "
                f"max {p.most_probable_max_deg:.1f}°"
                + (f", {p.capsizes} capsized" if p.capsizes else "")
+               + (f", {p.realizations} realisations" if p.realizations
+                  and p.realizations != res.realizations else "")
                + f" ({p.elapsed_s:.0f} s)")
         rows.append((p.label, p.course_deg, p.speed_kn, ZONE_NAMES[p.zone].upper(), txt))
     return rows
