@@ -4,8 +4,16 @@ depend on the starting heel, and they converge in run length and in the number o
 
 Independent checks: the bounds against closed forms (k = 0, k = n) and against inverting the
 binomial CDF by bisection; the most probable maximum against the Gumbel mode. The simulation
-checks compare the project's model with itself under changed starts, warm-ups and counts: each
-holds within the confidence intervals the method states (not a frozen regression value).
+checks run the cube's model ("hp") and compare it with itself under changed starts, warm-ups, time
+steps and counts (regression checks of the method's own premises): each holds within the
+confidence intervals the method states (not a frozen regression value).
+
+Power: two binomial estimates from n realisations each "disagree" when their two-sided 90 %
+Clopper-Pearson intervals do not overlap. Telling p = 0.5 from p = 0.25 that way has a power of
+38 % at n = 24, 71 % at n = 48 and 84 % at n = 64 (exact binomial sums; the false-alarm rate at
+p = 0.5 on both sides is 3-5 %). The checks compare p at 22 deg, near the median of the maxima
+(about 22 deg in this sea), where p is near 0.5 and an estimate carries most information; the
+zone thresholds 15 and 25 deg sit where p is near 1 and 0.1 in this sea and would tell little.
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ from polarguide.sea.shortcrested import WaveSystem
 from polarguide.roll.simulate import simulate_statistics
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("n", [1, 4, 9, 22, 50])
 @pytest.mark.parametrize("conf", [0.8, 0.9, 0.95])
 def test_clopper_pearson_closed_forms_and_binomial_inversion(n, conf):
@@ -39,6 +48,7 @@ def test_clopper_pearson_closed_forms_and_binomial_inversion(n, conf):
         assert zones.clopper_pearson_lower(k, n, conf) == pytest.approx(pl, rel=1e-7)
 
 
+@pytest.mark.regression
 def test_clear_safe_needs_22_event_free_realisations_at_the_defaults():
     n = zones.realizations_for_clear_safe()
     assert n == 22
@@ -46,6 +56,7 @@ def test_clear_safe_needs_22_event_free_realisations_at_the_defaults():
     assert zones.clopper_pearson_upper(0, n - 1) >= zones.DEFAULT_P_LIMIT
 
 
+@pytest.mark.independent
 def test_upper_bound_covers_the_true_probability_at_its_confidence():
     """Coverage of the one-sided 90 % bound, 4000 binomial experiments: at least 90 %."""
     rng = np.random.default_rng(7)
@@ -55,12 +66,14 @@ def test_upper_bound_covers_the_true_probability_at_its_confidence():
         assert cover >= 0.9
 
 
+@pytest.mark.independent
 def test_most_probable_maximum_is_the_gumbel_mode():
     rng = np.random.default_rng(3)
     x = stats.gumbel_r.rvs(loc=12.0, scale=2.0, size=20000, random_state=rng)
     assert exposure.most_probable_maximum(x) == pytest.approx(12.0, abs=0.1)
 
 
+@pytest.mark.regression
 def test_exceedance_counts_treat_capsize_and_missing_runs():
     roll = np.array([[5.0, 20.0, 30.0, np.nan], [1.0, 2.0, 3.0, 4.0]])
     cap = np.array([[False, False, True, False], [False, False, False, True]])
@@ -72,6 +85,7 @@ def test_exceedance_counts_treat_capsize_and_missing_runs():
     assert np.all(st["p_upper"] >= st["p"])
 
 
+@pytest.mark.regression
 def test_verdict_unclear_where_the_interval_straddles_the_limit():
     assert exposure.verdict_unclear(0, 4)          # 0/4: upper bound 0.44
     assert not exposure.verdict_unclear(0, 22)     # clear: below the limit
@@ -81,9 +95,11 @@ def test_verdict_unclear_where_the_interval_straddles_the_limit():
 
 # ---------------------------------------------------------------------------------------------
 # the demo ship in a head sea near parametric resonance (full load, GM 1.0 m, T_phi ~ 34 s,
-# Hs 9 m, Tp 14 s, 0 kn): the issue's case
+# Hs 9 m, Tp 14 s, 0 kn), in the cube's roll model
 
-HEAD = dict(loading="full load", gm_m=1.0, speed_kn=0.0, thresholds_deg=(15.0, 25.0))
+HEAD = dict(loading="full load", gm_m=1.0, speed_kn=0.0, thresholds_deg=(15.0, 22.0, 25.0),
+            model="hp")
+N_AGREE = 64          # realisations per estimate: power 84 % for p = 0.5 against 0.25 (above)
 
 
 def _stats(spreading=10.0, **kw):
@@ -102,15 +118,16 @@ def _overlap(a, b, conf=0.9):
     return lo_a <= hi_b and lo_b <= hi_a
 
 
-def _k(res, i=1):
+def _k(res, i=1):       # i = 1: p(22 deg)
     n = len(res["realizations"])
     return int(round(res["p_exceed"][i]["p"] * n)), n
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_the_sea_alone_rolls_the_ship_at_180_deg_from_rest():
     """Short-crested: roll grows from rest with no initial heel; long-crested at exactly 180 deg
-    there is no roll moment at all, so a run from rest stays upright (the old cube's defect)."""
+    there is no roll moment at all, so a run from rest stays upright."""
     short = _stats(realizations=6, exposure_h=0.5, initial_roll_deg=0.0)
     maxima = [r["max_roll_deg"] for r in short["realizations"]]
     assert max(maxima) > 15.0
@@ -119,47 +136,58 @@ def test_the_sea_alone_rolls_the_ship_at_180_deg_from_rest():
     assert max(r["max_roll_deg"] for r in long_["realizations"]) < 1e-6
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_statistics_do_not_depend_on_the_starting_heel():
-    """At rest, 0.01 deg and 5 deg: p(25 deg within 1 h) agree within their 90 % intervals
-    (24 realisations each, the same seeds)."""
-    res = {phi: _stats(realizations=24, exposure_h=1.0, initial_roll_deg=phi)
+    """At rest, 0.01 deg and 5 deg: p(22 deg within 1 h) agree within their 90 % intervals
+    (64 realisations each, the same seeds; power 84 % against p = 0.5 vs 0.25)."""
+    res = {phi: _stats(realizations=N_AGREE, exposure_h=1.0, initial_roll_deg=phi)
            for phi in (0.0, 0.01, 5.0)}
     ks = {phi: _k(r) for phi, r in res.items()}
     for a in ks:
         for b in ks:
             assert _overlap(ks[a], ks[b]), (ks, a, b)
-    # the parametric roll is there in all three: not an agreement on zero
-    assert all(k >= 4 for k, _ in ks.values())
+    # p is mid-range in all three, where the comparison has the power stated: not an agreement
+    # on 0 or 1
+    assert all(0.25 * n <= k <= 0.75 * n for k, n in ks.values()), ks
 
 
+@pytest.mark.regression
 @pytest.mark.slow
-def test_statistics_converge_in_run_length_and_number_of_realisations():
-    """Warm-ups of 1800 (the default), 2700 and 3600 s give the same p within the intervals (the
-    start has leaked out), and p from 12, 24 and 48 realisations agree within the intervals,
-    which shrink."""
-    by_warm = {w: _k(_stats(realizations=24, exposure_h=1.0, warmup_s=w, seed=11))
-               for w in (1800.0, 2700.0, 3600.0)}
-    for a in by_warm:
-        for b in by_warm:
-            assert _overlap(by_warm[a], by_warm[b]), by_warm
-    big = _stats(realizations=48, exposure_h=1.0, seed=5)
-    k48 = _k(big)
+def test_statistics_converge_in_run_length():
+    """Warm-ups of 1800 s (the default) and 3600 s give the same p(22 deg) within the intervals
+    (the start has leaked out): 64 realisations each, power 84 % against p = 0.5 vs 0.25."""
+    by_warm = {w: _k(_stats(realizations=N_AGREE, exposure_h=1.0, warmup_s=w, seed=11))
+               for w in (1800.0, 3600.0)}
+    assert _overlap(by_warm[1800.0], by_warm[3600.0]), by_warm
+    assert all(0.25 * n <= k <= 0.75 * n for k, n in by_warm.values()), by_warm
+
+
+@pytest.mark.regression
+@pytest.mark.slow
+def test_statistics_converge_in_the_number_of_realisations():
+    """p(22 deg) from the first 16, 32 and 64 of 128 realisations agrees with all 128 within the
+    intervals, which shrink."""
+    big = _stats(realizations=2 * N_AGREE, exposure_h=1.0, seed=5)
+    k_all = _k(big)
+    assert 0.25 * k_all[1] <= k_all[0] <= 0.75 * k_all[1], k_all
     widths = []
-    for n in (12, 24, 48):
+    for n in (16, 32, 64):
         maxima = np.array([r["max_roll_deg"] for r in big["realizations"][:n]])
-        k = int(np.sum(maxima > 25.0))
-        assert _overlap((k, n), k48)
+        k = int(np.sum(maxima > 22.0))
+        assert _overlap((k, n), k_all)
         widths.append(zones.clopper_pearson_upper(k, n) - zones.clopper_pearson_lower(k, n))
     assert widths[2] < widths[1] < widths[0]
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_cube_time_step_half_a_second_keeps_the_statistics():
-    """The cube's dt 0.5 s against the solver's default 0.25 s, same seeds: p(15 deg) and
-    p(25 deg) within their intervals, and most probable maxima within 1.5 deg."""
-    a = _stats(realizations=24, exposure_h=1.0, dt_s=0.25, seed=21)
-    b = _stats(realizations=24, exposure_h=1.0, dt_s=0.5, seed=21)
-    for i in (0, 1):
+    """The cube's dt 0.5 s against the solver's default 0.25 s, same seeds, 64 realisations:
+    p(15, 22, 25 deg) within their intervals (power 84 % against p = 0.5 vs 0.25 at 22 deg), and
+    most probable maxima within 1.5 deg."""
+    a = _stats(realizations=N_AGREE, exposure_h=1.0, dt_s=0.25, seed=21)
+    b = _stats(realizations=N_AGREE, exposure_h=1.0, dt_s=0.5, seed=21)
+    for i in (0, 1, 2):
         assert _overlap(_k(a, i), _k(b, i))
     assert abs(a["most_probable_max_deg"] - b["most_probable_max_deg"]) < 1.5
