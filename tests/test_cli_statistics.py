@@ -9,6 +9,9 @@ import pytest
 
 from polarguide.cli import main
 
+# every test here checks the command's wiring, its JSON contract and its messages
+pytestmark = pytest.mark.regression
+
 BASE = ["simulate", "demo", "--loading", "full load", "--gm", "1.0", "--speed-kn", "0",
         "--heading-deg", "180", "--hs", "9", "--tp", "14"]
 
