@@ -6,7 +6,7 @@ in head seas at 0..10 kn on the demo ship, full load, GM 1.5 m, with its BEM coe
 (``data/ships/demo/hydro_full-load.nc``) and simplified Ikeda damping from
 :func:`polarguide.roll.simulate.roll_parameters`, 1800 s at dt 0.25 s (the cube's step), through
 :func:`polarguide.roll.threedof.run_irregular`. The elevation at the stations comes from
-:func:`polarguide.sea.waves.irregular_sea_batch` (not timed).
+:func:`polarguide.sea.realisation.irregular_sea_batch` (not timed).
 
 Timing: a warm-up call compiles the kernels; then the batched call is timed (best of 3, all cores).
 The scipy reference (:func:`support.roll_reference3dof.run_3dof_reference`, RK45,
@@ -29,7 +29,7 @@ import time
 import numpy as np
 
 from polarguide.roll import simulate as S
-from polarguide.sea import waves
+from polarguide.sea import realisation
 from polarguide.constants import KNOT
 from polarguide.roll import threedof as T
 import sys as _sys
@@ -61,7 +61,7 @@ def main(argv=None) -> int:
     tp = rng.uniform(12.0, 15.0, n)
     speed = rng.uniform(0.0, 10.0, n) * KNOT
     params = [S.roll_parameters(ship, lm, GM, float(u)) for u in speed]
-    real = waves.irregular_sea_batch(hs, tp, speed, np.full(n, math.pi), np.arange(n) + 1,
+    real = realisation.irregular_sea_batch(hs, tp, speed, np.full(n, math.pi), np.arange(n) + 1,
                                      a.duration, DT)
     elev = T.station_elevation(real, model.tables)
     ti = np.zeros(n, dtype=np.int64)

@@ -30,7 +30,8 @@ import pytest
 
 import polarguide
 import polarguide.hydro.bem
-from polarguide.sea import waves
+from polarguide.sea import realisation
+from polarguide.sea import regular as regular_mod
 from polarguide.errors import InputError
 from polarguide.roll import threedof as T
 from support.roll_reference3dof import run_3dof_reference
@@ -80,7 +81,7 @@ def _spectral_peaks(t, y, n=2):
 
 
 def _head_wave(height, speed, heading=math.pi, length=LPP):
-    rw = waves.regular_wave(height, speed, heading, length_m=length)
+    rw = regular_mod.regular_wave(height, speed, heading, length_m=length)
     return rw, dict(wave_amplitude=height / 2, wave_number_along=rw.k * math.cos(heading),
                     omega_e=rw.omega_e_signed)
 
@@ -342,7 +343,7 @@ def test_simulate_3dof_front_end_regular_and_calm(ship):
                           speed_m_s=4.5, heading_rad=math.pi, duration_s=300.0, dt_s=0.1)
     assert "Ikeda" in out["damping_source"] or "ship file" in out["damping_source"]
     assert out["encounter_period_s"] == pytest.approx(
-        waves.regular_wave(6.0, 4.5, math.pi, length_m=LPP).encounter_period_s)
+        regular_mod.regular_wave(6.0, 4.5, math.pi, length_m=LPP).encounter_period_s)
     assert out["time_s"][-1] == pytest.approx(300.0)
     assert 0.5 < out["max_heave_m"] < 6.0
     calm = T.simulate_3dof(ship, "full load", 2.0, duration_s=100.0, dt_s=0.1)
@@ -382,7 +383,7 @@ def test_numba_matches_scipy_reference(gm05, gm2):
 
 @pytest.mark.slow
 def test_numba_matches_scipy_reference_long_and_irregular(ship, gm05, gm2):
-    real = waves.irregular_sea(6.0, 12.0, 5.0, math.pi, 600.0, 0.1, seed=7)
+    real = realisation.irregular_sea(6.0, 12.0, 5.0, math.pi, 600.0, 0.1, seed=7)
     elev = T.station_elevation(real, gm2.tables)
     runs = [
         (gm2, dict(elevation=elev, elevation_dt=0.1, duration=600.0)),
@@ -483,7 +484,7 @@ def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
     # heave and pitch coefficients at one frequency, so that they do not move with GM
     base = T.build_model(ship, "full load", 1.5, radiation_omega_rad_s=0.7)
     params = [S.roll_parameters(ship, lm, gm, u) for gm, u in ((2.0, 0.0), (1.2, 3.0))]
-    real = waves.irregular_sea_batch([9.0, 9.0], [13.0, 13.0], [0.0, 3.0], [math.pi, math.pi],
+    real = realisation.irregular_sea_batch([9.0, 9.0], [13.0, 13.0], [0.0, 3.0], [math.pi, math.pi],
                                      [1, 2], 300.0, 0.25)
     elev = T.station_elevation(real, base.tables)
     res = T.run_irregular([base], params, [0, 0], elev, 300.0, 0.25, record=[0, 1])

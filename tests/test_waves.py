@@ -1,4 +1,4 @@
-"""Tests of polarguide.sea.waves against closed forms, published numbers and direct (slow) sums."""
+"""Tests of polarguide.sea against closed forms, published numbers and direct (slow) sums."""
 
 import time
 
@@ -6,7 +6,11 @@ import numpy as np
 import pytest
 from scipy.special import gamma as gamma_fn
 
-from polarguide.sea import waves as w
+from polarguide.sea import effective as effective_mod
+from polarguide.sea import encounter as encounter_mod
+from polarguide.sea import realisation
+from polarguide.sea import regular as regular_mod
+from polarguide.sea import spectra as spectra_mod
 from polarguide.constants import G, KNOT
 from polarguide.errors import InputError
 
@@ -21,20 +25,20 @@ def m_n(s, n=0):
 # dispersion
 def test_dispersion_closed_forms():
     t = np.array([5.0, 10.0, 15.0])
-    lam = w.wave_length(t)
+    lam = spectra_mod.wave_length(t)
     np.testing.assert_allclose(lam, G * t**2 / (2 * np.pi))
-    np.testing.assert_allclose(w.wave_period(lam), t)
-    np.testing.assert_allclose(w.wave_omega(lam), 2 * np.pi / t)
+    np.testing.assert_allclose(spectra_mod.wave_period(lam), t)
+    np.testing.assert_allclose(spectra_mod.wave_omega(lam), 2 * np.pi / t)
     # k = omega^2/g is the deep-water dispersion relation omega^2 = g k, k = 2 pi / lambda
-    np.testing.assert_allclose(w.wave_number(2 * np.pi / t), 2 * np.pi / lam)
-    assert w.wave_length(10.0) == pytest.approx(1.56 * 100, rel=1e-3)  # Circ.1228: lambda = 1.56 T^2
+    np.testing.assert_allclose(spectra_mod.wave_number(2 * np.pi / t), 2 * np.pi / lam)
+    assert spectra_mod.wave_length(10.0) == pytest.approx(1.56 * 100, rel=1e-3)  # Circ.1228: lambda = 1.56 T^2
 
 
 # ------------------------------------------------------------------------------------------------
 # spectra
 @pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
 def test_jonswap_hs_and_peak(gamma):
-    s = w.jonswap(OM, 5.0, 11.0, gamma)
+    s = spectra_mod.jonswap(OM, 5.0, 11.0, gamma)
     assert 4 * np.sqrt(m_n(s)) == pytest.approx(5.0, rel=2e-4)
     assert OM[np.argmax(s)] == pytest.approx(2 * np.pi / 11.0, abs=1e-4)
     # the peak value is gamma times the Pierson-Moskowitz shape, times the normalisation
@@ -44,26 +48,26 @@ def test_jonswap_hs_and_peak(gamma):
         (OM / wp) ** -5 * np.exp(-1.25 * (OM / wp) ** -4)
         * (gamma ** np.exp(-((OM / wp - 1) ** 2) / (2 * np.where(OM <= wp, 0.07, 0.09) ** 2)) - 1),
         OM / wp))
-    assert w.jonswap(wp, 5.0, 11.0, gamma) == pytest.approx(norm * gamma * pm_peak, rel=1e-4)
+    assert spectra_mod.jonswap(wp, 5.0, 11.0, gamma) == pytest.approx(norm * gamma * pm_peak, rel=1e-4)
 
 
 def test_jonswap_dnv_normalisation_close_to_exact():
-    s_exact = w.jonswap(OM, 4.0, 10.0, 3.3)
-    s_dnv = w.jonswap(OM, 4.0, 10.0, 3.3, normalisation="dnv")
+    s_exact = spectra_mod.jonswap(OM, 4.0, 10.0, 3.3)
+    s_dnv = spectra_mod.jonswap(OM, 4.0, 10.0, 3.3, normalisation="dnv")
     assert 4 * np.sqrt(m_n(s_dnv)) == pytest.approx(4.0, rel=0.01)
     assert not np.allclose(s_exact, s_dnv, rtol=1e-4)
     with pytest.raises(InputError):
-        w.jonswap(OM, 4.0, 10.0, 3.3, normalisation="goda")
+        spectra_mod.jonswap(OM, 4.0, 10.0, 3.3, normalisation="goda")
 
 
 def test_jonswap_gamma_one_is_bretschneider():
-    np.testing.assert_allclose(w.jonswap(OM, 3.0, 9.0, 1.0), w.bretschneider(OM, 3.0, 9.0),
+    np.testing.assert_allclose(spectra_mod.jonswap(OM, 3.0, 9.0, 1.0), spectra_mod.bretschneider(OM, 3.0, 9.0),
                                rtol=1e-12, atol=0)
 
 
 def test_bretschneider_tz_formula_and_periods():
     hs, tz = 5.5, 10.5
-    s = w.bretschneider_tz(OM, hs, tz)
+    s = spectra_mod.bretschneider_tz(OM, hs, tz)
     # closed form of methods-reference §7, written out here
     wz4 = (2 * np.pi / tz) ** 4
     np.testing.assert_allclose(s, hs**2 / (4 * np.pi) * wz4 * OM**-5 * np.exp(-wz4 / np.pi * OM**-4),
@@ -83,27 +87,27 @@ def test_bretschneider_tz_formula_and_periods():
 
 def test_bretschneider_tp_equals_tz_form():
     tz = 8.5
-    tp = w.tp_from_tz(tz, "bretschneider")
+    tp = spectra_mod.tp_from_tz(tz, "bretschneider")
     assert tp == pytest.approx(tz * (5 * np.pi / 4) ** 0.25, rel=1e-12)
-    np.testing.assert_allclose(w.bretschneider(OM, 3.5, tp), w.bretschneider_tz(OM, 3.5, tz),
+    np.testing.assert_allclose(spectra_mod.bretschneider(OM, 3.5, tp), spectra_mod.bretschneider_tz(OM, 3.5, tz),
                                rtol=1e-10, atol=1e-300)
 
 
 def test_period_ratios_bretschneider_closed_form():
-    tz_tp, t1_tp = w.spectral_period_ratios("bretschneider")
+    tz_tp, t1_tp = spectra_mod.spectral_period_ratios("bretschneider")
     assert 1 / tz_tp == pytest.approx((5 * np.pi / 4) ** 0.25, rel=1e-12)
     assert t1_tp / tz_tp == pytest.approx(np.pi**0.25 / gamma_fn(0.75), rel=1e-12)
     assert 1 / tz_tp == pytest.approx(1.408, abs=5e-4)
     assert t1_tp / tz_tp == pytest.approx(1.086, abs=5e-4)
-    assert w.t1_from_tp(w.tp_from_tz(10.0, "bretschneider"), "bretschneider") == pytest.approx(10.864,
+    assert spectra_mod.t1_from_tp(spectra_mod.tp_from_tz(10.0, "bretschneider"), "bretschneider") == pytest.approx(10.864,
                                                                                                abs=1e-3)
 
 
 @pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
 def test_jonswap_period_ratios(gamma):
-    tz_tp, t1_tp = w.spectral_period_ratios("jonswap", gamma)
+    tz_tp, t1_tp = spectra_mod.spectral_period_ratios("jonswap", gamma)
     # independent: moments of the spectrum on a wide grid
-    s = w.jonswap(OM, 1.0, 10.0, gamma)
+    s = spectra_mod.jonswap(OM, 1.0, 10.0, gamma)
     assert 2 * np.pi * np.sqrt(m_n(s) / m_n(s, 2)) / 10.0 == pytest.approx(tz_tp, rel=2e-3)
     assert 2 * np.pi * m_n(s) / m_n(s, 1) / 10.0 == pytest.approx(t1_tp, rel=2e-4)
     # DNV-RP-C205 (sec. 3.5.5) regressions for 1 <= gamma <= 7
@@ -112,47 +116,47 @@ def test_jonswap_period_ratios(gamma):
     assert t1_tp == pytest.approx(0.7303 + 0.04936 * gamma - 0.006556 * gamma**2
                                   + 0.0003610 * gamma**3, rel=3e-3)
     # conversions invert each other, and the array path agrees with the scalar one
-    assert w.tp_from_tz(w.tz_from_tp(12.0, "jonswap", gamma), "jonswap", gamma) == pytest.approx(12.0)
-    assert w.tp_from_t1(w.t1_from_tp(12.0, "jonswap", gamma), "jonswap", gamma) == pytest.approx(12.0)
-    arr = w.spectral_period_ratios("jonswap", np.array([gamma, 1.0]))
+    assert spectra_mod.tp_from_tz(spectra_mod.tz_from_tp(12.0, "jonswap", gamma), "jonswap", gamma) == pytest.approx(12.0)
+    assert spectra_mod.tp_from_t1(spectra_mod.t1_from_tp(12.0, "jonswap", gamma), "jonswap", gamma) == pytest.approx(12.0)
+    arr = spectra_mod.spectral_period_ratios("jonswap", np.array([gamma, 1.0]))
     assert arr[0][0] == pytest.approx(tz_tp, rel=1e-12) and arr[1][0] == pytest.approx(t1_tp, rel=1e-12)
 
 
 def test_wave_spectrum_dispatch_and_errors():
-    np.testing.assert_allclose(w.wave_spectrum(OM, 3.0, tz_s=8.0, spectrum="bretschneider"),
-                               w.bretschneider_tz(OM, 3.0, 8.0), rtol=1e-10, atol=1e-300)
-    np.testing.assert_allclose(w.wave_spectrum(OM, 3.0, 9.0), w.jonswap(OM, 3.0, 9.0, 3.3))
+    np.testing.assert_allclose(spectra_mod.wave_spectrum(OM, 3.0, tz_s=8.0, spectrum="bretschneider"),
+                               spectra_mod.bretschneider_tz(OM, 3.0, 8.0), rtol=1e-10, atol=1e-300)
+    np.testing.assert_allclose(spectra_mod.wave_spectrum(OM, 3.0, 9.0), spectra_mod.jonswap(OM, 3.0, 9.0, 3.3))
     with pytest.raises(InputError):
-        w.wave_spectrum(OM, 3.0, 9.0, tz_s=8.0)
+        spectra_mod.wave_spectrum(OM, 3.0, 9.0, tz_s=8.0)
     with pytest.raises(InputError):
-        w.wave_spectrum(OM, 3.0, 9.0, spectrum="pm")
-    assert w.jonswap(0.0, 3.0, 9.0) == 0.0 and w.bretschneider_tz(0.0, 3.0, 9.0) == 0.0
+        spectra_mod.wave_spectrum(OM, 3.0, 9.0, spectrum="pm")
+    assert spectra_mod.jonswap(0.0, 3.0, 9.0) == 0.0 and spectra_mod.bretschneider_tz(0.0, 3.0, 9.0) == 0.0
 
 
 # ------------------------------------------------------------------------------------------------
 # encounter
 def test_encounter_frequency_directions():
     om, u = 0.6, 8.0
-    head = w.encounter_frequency(om, u, np.pi)
-    foll = w.encounter_frequency(om, u, 0.0)
-    beam = w.encounter_frequency(om, u, np.pi / 2)
+    head = encounter_mod.encounter_frequency(om, u, np.pi)
+    foll = encounter_mod.encounter_frequency(om, u, 0.0)
+    beam = encounter_mod.encounter_frequency(om, u, np.pi / 2)
     assert head == pytest.approx(om + om**2 * u / G)
     assert head > om > foll
     assert beam == pytest.approx(om, abs=1e-12)
     # ship faster than the waves in following seas: signed frequency negative, crest moves aft
-    assert w.encounter_frequency_signed(1.2, 12.0, 0.0) < 0
-    assert w.encounter_frequency(1.2, 12.0, 0.0) == pytest.approx(abs(1.2 - 1.44 * 12 / G))
-    np.testing.assert_allclose(w.encounter_frequency(np.array([0.3, 0.6]), 0.0, np.pi), [0.3, 0.6])
+    assert encounter_mod.encounter_frequency_signed(1.2, 12.0, 0.0) < 0
+    assert encounter_mod.encounter_frequency(1.2, 12.0, 0.0) == pytest.approx(abs(1.2 - 1.44 * 12 / G))
+    np.testing.assert_allclose(encounter_mod.encounter_frequency(np.array([0.3, 0.6]), 0.0, np.pi), [0.3, 0.6])
 
 
 def test_encounter_period_matches_circ1228():
     # Circ.1228: TE = 3 TW^2 / (3 TW + V cos(alpha)), V in knots, alpha = 0 head seas
     for tw, v_kn, alpha in [(10.0, 15.0, 0.0), (8.0, 20.0, 30.0), (12.0, 10.0, 180.0)]:
         mu = np.pi - np.radians(alpha)
-        te = w.encounter_period(tw, v_kn * KNOT, mu)
+        te = encounter_mod.encounter_period(tw, v_kn * KNOT, mu)
         assert te == pytest.approx(3 * tw**2 / (3 * tw + v_kn * np.cos(np.radians(alpha))), rel=0.015)
-    assert w.encounter_period(8.0, G * 8.0 / (2 * np.pi), 0.0) > 1e9  # riding with the wave
-    assert np.isinf(w.encounter_period(2 * np.pi, G, 0.0))
+    assert encounter_mod.encounter_period(8.0, G * 8.0 / (2 * np.pi), 0.0) > 1e9  # riding with the wave
+    assert np.isinf(encounter_mod.encounter_period(2 * np.pi, G, 0.0))
 
 
 # ------------------------------------------------------------------------------------------------
@@ -175,9 +179,9 @@ def direct_sum(real, x, t):
 @pytest.mark.parametrize("speed, heading", [(0.0, np.pi), (8.0, np.pi), (6.0, 2.3), (7.0, np.pi / 2),
                                             (5.0, 0.0), (9.0, 0.4), (3.0, 0.0)])
 def test_fft_elevation_equals_direct_sum(speed, heading):
-    real = w.irregular_sea(4.0, 10.0, speed, heading, duration_s=120.0, dt_s=0.5, seed=7)
+    real = realisation.irregular_sea(4.0, 10.0, speed, heading, duration_s=120.0, dt_s=0.5, seed=7)
     x = np.array([-60.0, 0.0, 35.0, 110.0])
-    eta = w.elevation(real, x)
+    eta = realisation.elevation(real, x)
     ref = direct_sum(real, x, real.time_s)
     assert eta.shape == (4, real.n_t)
     np.testing.assert_allclose(eta, ref, atol=1e-9 * np.abs(ref).max())
@@ -185,7 +189,7 @@ def test_fft_elevation_equals_direct_sum(speed, heading):
 
 
 def test_roots_of_following_sea_bins():
-    real = w.irregular_sea(5.0, 12.0, 10.0, 0.2, 600.0, 0.25, seed=1)
+    real = realisation.irregular_sea(5.0, 12.0, 10.0, 0.2, 600.0, 0.25, seed=1)
     c = 10.0 * np.cos(0.2) / G
     ok = np.isfinite(real.omega)
     we_root = np.abs(real.omega - c * real.omega**2)
@@ -198,7 +202,7 @@ def test_roots_of_following_sea_bins():
     assert counts.max() == 3 and counts.min() >= 1
     # 3 roots only below the fold value g/(4 U cos mu)
     assert real.omega_e[counts == 3].max() <= 1 / (4 * c) + 1e-12
-    head = w.irregular_sea(5.0, 12.0, 10.0, np.pi, 600.0, 0.25, seed=1)
+    head = realisation.irregular_sea(5.0, 12.0, 10.0, np.pi, 600.0, 0.25, seed=1)
     assert np.isfinite(head.omega).sum(axis=1).max() == 1
 
 
@@ -206,40 +210,40 @@ def test_roots_of_following_sea_bins():
                                             (10.0, 0.0), (12.0, 0.3), (15.0, 0.0)])
 def test_variance_conserved_including_the_fold(speed, heading):
     # U = 10 following: fold omega* = g/(2U) = 0.49 rad/s sits on the peak (0.52 rad/s)
-    real = w.irregular_sea(5.0, 12.0, speed, heading, 1800.0, 0.2, seed=3)
+    real = realisation.irregular_sea(5.0, 12.0, speed, heading, 1800.0, 0.2, seed=3)
     assert real.variance_m2 == pytest.approx((5.0 / 4) ** 2, rel=1e-3)  # 8 omega_p cut: 0.03 %
     assert np.all(np.isfinite(real.amplitude))
     # records: roots sharing a bin interfere within one record (strongly at the fold), so check the
     # ensemble mean of the sample variance over 40 seeds, within 4 standard errors
-    batch = w.irregular_sea_batch(5.0, 12.0, speed, heading, range(40), 1800.0, 0.2)
-    v = w.elevation(batch, [0.0])[:, 0].var(axis=1) / (5.0 / 4) ** 2
+    batch = realisation.irregular_sea_batch(5.0, 12.0, speed, heading, range(40), 1800.0, 0.2)
+    v = realisation.elevation(batch, [0.0])[:, 0].var(axis=1) / (5.0 / 4) ** 2
     assert abs(v.mean() - 1.0) < 4 * v.std() / np.sqrt(40) + 0.01
 
 
 def test_fold_amplitudes_stay_finite():
     u, mu = 10.0, 0.0
-    real = w.irregular_sea(5.0, 12.0, u, mu, 1800.0, 0.2, seed=3)
+    real = realisation.irregular_sea(5.0, 12.0, u, mu, 1800.0, 0.2, seed=3)
     fold = G / (4 * u)
     i = np.argmin(np.abs(real.omega_e - fold))
     # the biggest component is no larger than the whole spectrum within +-0.1 rad/s of omega*
     wide = np.linspace(G / (2 * u) - 0.1, G / (2 * u) + 0.1, 2001)
-    bound = np.sqrt(2 * np.trapezoid(w.jonswap(wide, 5.0, 12.0), wide))
+    bound = np.sqrt(2 * np.trapezoid(spectra_mod.jonswap(wide, 5.0, 12.0), wide))
     assert real.amplitude.max() < bound
     assert real.amplitude[i - 3:i + 1, :2].sum() > 0
 
 
 def test_seed_reproducible_and_independent():
-    a = w.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
-    b = w.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
-    c = w.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=12)
-    ea, eb, ec = (w.elevation(r, [0.0])[0] for r in (a, b, c))
+    a = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
+    b = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
+    c = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=12)
+    ea, eb, ec = (realisation.elevation(r, [0.0])[0] for r in (a, b, c))
     np.testing.assert_array_equal(ea, eb)
     assert abs(np.corrcoef(ea, ec)[0, 1]) < 0.1
     assert not np.allclose(ea, ec)
 
 
 def test_no_repeat_within_run():
-    real = w.irregular_sea(3.0, 9.0, 0.0, np.pi, 1000.0, 0.5, seed=1)
+    real = realisation.irregular_sea(3.0, 9.0, 0.0, np.pi, 1000.0, 0.5, seed=1)
     assert real.n_fft * real.dt_s >= 1000.0
     assert real.n_t == 2001 and real.time_s[-1] == pytest.approx(1000.0)
     assert real.d_omega_e == pytest.approx(2 * np.pi / (real.n_fft * real.dt_s))
@@ -248,8 +252,8 @@ def test_no_repeat_within_run():
 def test_head_seas_crests_run_bow_to_stern():
     lag = {}
     for name, u, mu in [("head", 8.0, np.pi), ("overtaken", 2.0, 0.0), ("overtaking", 14.0, 0.0)]:
-        real = w.irregular_sea(4.0, 10.0 if name != "overtaking" else 6.0, u, mu, 1200.0, 0.25, seed=2)
-        bow, stern = w.elevation(real, [50.0, -50.0])
+        real = realisation.irregular_sea(4.0, 10.0 if name != "overtaking" else 6.0, u, mu, 1200.0, 0.25, seed=2)
+        bow, stern = realisation.elevation(real, [50.0, -50.0])
         xc = np.correlate(stern - stern.mean(), bow - bow.mean(), mode="full")
         lag[name] = (np.argmax(xc) - (len(bow) - 1)) * real.dt_s  # stern(t) ~ bow(t - lag)
     assert lag["head"] > 0          # bow sees the crest first
@@ -265,16 +269,16 @@ def test_batch_equals_single_and_shapes():
     u = np.array([0.0, 10.0, 6.0])
     mu = np.array([np.pi, 0.0, 1.2])
     seeds = [4, 5, (6, 1)]
-    batch = w.irregular_sea_batch(hs, tp, u, mu, seeds, 600.0, 0.25)
-    zb = w.effective_wave(batch, 262.0)
-    eb = w.elevation(batch, [0.0, 40.0])
-    sb = w.wave_slope_midship(batch)
+    batch = realisation.irregular_sea_batch(hs, tp, u, mu, seeds, 600.0, 0.25)
+    zb = realisation.effective_wave(batch, 262.0)
+    eb = realisation.elevation(batch, [0.0, 40.0])
+    sb = realisation.wave_slope_midship(batch)
     assert zb.shape == (3, batch.n_t) and eb.shape == (3, 2, batch.n_t) and sb.shape == zb.shape
     for i in range(3):
-        single = w.irregular_sea(hs[i], tp[i], u[i], mu[i], 600.0, 0.25, seed=seeds[i])
-        np.testing.assert_allclose(w.effective_wave(single, 262.0), zb[i], atol=1e-12)
-        np.testing.assert_allclose(w.elevation(single, [0.0, 40.0]), eb[i], atol=1e-12)
-        np.testing.assert_allclose(w.wave_slope_midship(single), sb[i], atol=1e-12)
+        single = realisation.irregular_sea(hs[i], tp[i], u[i], mu[i], 600.0, 0.25, seed=seeds[i])
+        np.testing.assert_allclose(realisation.effective_wave(single, 262.0), zb[i], atol=1e-12)
+        np.testing.assert_allclose(realisation.elevation(single, [0.0, 40.0]), eb[i], atol=1e-12)
+        np.testing.assert_allclose(realisation.wave_slope_midship(single), sb[i], atol=1e-12)
 
 
 def test_batch_speed():
@@ -282,11 +286,11 @@ def test_batch_speed():
     rng = np.random.default_rng(0)
     args = (rng.uniform(2, 8, n), rng.uniform(7, 16, n), rng.uniform(0, 12, n),
             rng.uniform(0, np.pi, n), range(n), 1800.0, 0.25)
-    w.irregular_sea_batch(3.0, 9.0, 5.0, 1.0, range(2), 100.0, 0.25)  # warm-up
+    realisation.irregular_sea_batch(3.0, 9.0, 5.0, 1.0, range(2), 100.0, 0.25)  # warm-up
     t0 = time.perf_counter()
-    batch = w.irregular_sea_batch(*args)
-    z = w.effective_wave(batch, 262.0)
-    s = w.wave_slope_midship(batch)
+    batch = realisation.irregular_sea_batch(*args)
+    z = realisation.effective_wave(batch, 262.0)
+    s = realisation.wave_slope_midship(batch)
     elapsed = time.perf_counter() - t0
     print(f"200 cases x 1800 s at dt = 0.25 s: {elapsed:.2f} s (build + effective wave + slope)")
     assert z.shape == s.shape == (n, 7201)
@@ -295,15 +299,15 @@ def test_batch_speed():
 
 def test_input_errors():
     with pytest.raises(InputError, match="hs_m"):
-        w.irregular_sea(-1.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
+        realisation.irregular_sea(-1.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
     with pytest.raises(InputError, match="dt_s"):
-        w.irregular_sea(1.0, 9.0, 5.0, 0.0, 100.0, 0.0, seed=1)
+        realisation.irregular_sea(1.0, 9.0, 5.0, 0.0, 100.0, 0.0, seed=1)
     with pytest.raises(InputError, match="speed_m_s"):
-        w.irregular_sea(1.0, 9.0, -5.0, 0.0, 100.0, 0.5, seed=1)
+        realisation.irregular_sea(1.0, 9.0, -5.0, 0.0, 100.0, 0.5, seed=1)
     with pytest.raises(InputError, match="seeds"):
-        w.irregular_sea_batch([1.0, 2.0, 3.0], 9.0, 5.0, 0.0, [1, 2], 100.0, 0.5)
-    calm = w.irregular_sea(0.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
-    assert np.all(w.elevation(calm, [0.0]) == 0.0)
+        realisation.irregular_sea_batch([1.0, 2.0, 3.0], 9.0, 5.0, 0.0, [1, 2], 100.0, 0.5)
+    calm = realisation.irregular_sea(0.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
+    assert np.all(realisation.elevation(calm, [0.0]) == 0.0)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -311,18 +315,18 @@ def test_input_errors():
 def test_rho_limits_and_closed_form():
     lpp = 262.0
     om_l = np.sqrt(2 * np.pi * G / lpp)  # lambda = L
-    assert w.effective_wave_ratio(om_l, lpp) == pytest.approx(1.0, abs=1e-12)
-    assert w.effective_wave_ratio(om_l * (1 + 1e-9), lpp) == pytest.approx(1.0, abs=1e-8)
-    assert w.rho(1e-4, lpp) == pytest.approx(0.0, abs=1e-12)
+    assert effective_mod.effective_wave_ratio(om_l, lpp) == pytest.approx(1.0, abs=1e-12)
+    assert effective_mod.effective_wave_ratio(om_l * (1 + 1e-9), lpp) == pytest.approx(1.0, abs=1e-8)
+    assert effective_mod.rho(1e-4, lpp) == pytest.approx(0.0, abs=1e-12)
     om = np.array([0.2, 0.35, 0.6, 0.9])
     x = om**2 * lpp / (2 * G)
-    np.testing.assert_allclose(w.effective_wave_ratio(om, lpp), 2 * x * np.sin(x) / (np.pi**2 - x**2),
+    np.testing.assert_allclose(effective_mod.effective_wave_ratio(om, lpp), 2 * x * np.sin(x) / (np.pi**2 - x**2),
                                rtol=1e-12)
     # heading: k -> k |cos mu|; beam seas give no effective wave; head == following
-    np.testing.assert_allclose(w.rho(om, lpp, np.radians(60)),
-                               w.rho(om * np.sqrt(0.5), lpp, np.pi), rtol=1e-12)
-    np.testing.assert_allclose(w.rho(om, lpp, np.pi / 2), 0.0, atol=1e-12)
-    np.testing.assert_allclose(w.rho(om, lpp, 0.0), w.rho(om, lpp, np.pi), rtol=1e-12)
+    np.testing.assert_allclose(effective_mod.rho(om, lpp, np.radians(60)),
+                               effective_mod.rho(om * np.sqrt(0.5), lpp, np.pi), rtol=1e-12)
+    np.testing.assert_allclose(effective_mod.rho(om, lpp, np.pi / 2), 0.0, atol=1e-12)
+    np.testing.assert_allclose(effective_mod.rho(om, lpp, 0.0), effective_mod.rho(om, lpp, np.pi), rtol=1e-12)
 
 
 def test_rho_is_least_squares_fit():
@@ -332,55 +336,55 @@ def test_rho_is_least_squares_fit():
     for om, mu in [(0.3, np.pi), (0.555, 0.0), (0.8, 2.5), (1.1, np.pi)]:
         kx = om**2 / G * np.cos(mu)
         fit = np.trapezoid(np.cos(kx * xi) * basis, xi) / np.trapezoid(basis**2, xi)
-        assert w.rho(om, lpp, mu) == pytest.approx(fit, abs=1e-6)
+        assert effective_mod.rho(om, lpp, mu) == pytest.approx(fit, abs=1e-6)
 
 
 def test_effective_wave_std_worked_numbers():
     # methods-reference §8 (Bretschneider, Tz form, L = 262 m).  The reference's own quadrature
     # returns Hs = 5.503 for 5.5 (+0.05 %), which is why its figures sit ~0.1 % above ours.
-    s1 = w.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
-    s2 = w.effective_wave_std(262.0, 3.5, tz_s=8.5, spectrum="bretschneider")
+    s1 = effective_mod.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
+    s2 = effective_mod.effective_wave_std(262.0, 3.5, tz_s=8.5, spectrum="bretschneider")
     print(f"sigma_eff = {s1:.4f} m (ref 0.994), {s2:.4f} m (ref 0.589)")
     assert s1 == pytest.approx(0.994, rel=1.5e-3)
     assert s2 == pytest.approx(0.589, rel=1.5e-3)
     assert 4 * s1 == pytest.approx(3.974, rel=1.5e-3)
     assert 4 * s2 == pytest.approx(2.354, rel=1.5e-3)
     # independent quadrature of rho^2 S
-    s = w.bretschneider_tz(OM, 5.5, 10.5)
+    s = spectra_mod.bretschneider_tz(OM, 5.5, 10.5)
     x = OM**2 * 262.0 / (2 * G)
     assert s1 == pytest.approx(np.sqrt(np.trapezoid((2 * x * np.sin(x) / (np.pi**2 - x**2)) ** 2 * s, OM)),
                                rel=1e-5)
-    np.testing.assert_allclose(w.effective_wave_std(262.0, [5.5, 3.5], tz_s=[10.5, 8.5],
+    np.testing.assert_allclose(effective_mod.effective_wave_std(262.0, [5.5, 3.5], tz_s=[10.5, 8.5],
                                                     spectrum="bretschneider"), [s1, s2], rtol=1e-12)
-    assert w.effective_wave_std(262.0, 5.5, 12.0, heading_rad=np.pi / 2) == pytest.approx(0.0, abs=1e-12)
+    assert effective_mod.effective_wave_std(262.0, 5.5, 12.0, heading_rad=np.pi / 2) == pytest.approx(0.0, abs=1e-12)
 
 
 def test_effective_wave_series_is_hull_fit():
     lpp = 200.0
-    real = w.irregular_sea(5.0, 11.0, 7.0, 2.6, 300.0, 0.5, seed=5)
-    zeta = w.effective_wave(real, lpp)
+    real = realisation.irregular_sea(5.0, 11.0, 7.0, 2.6, 300.0, 0.5, seed=5)
+    zeta = realisation.effective_wave(real, lpp)
     xi = np.linspace(-lpp / 2, lpp / 2, 201)
-    eta = w.elevation(real, xi)
+    eta = realisation.elevation(real, xi)
     basis = np.cos(2 * np.pi * xi / lpp)
     fit = np.trapezoid(eta * basis[:, None], xi, axis=0) / np.trapezoid(basis**2, xi)
     np.testing.assert_allclose(zeta, fit, atol=2e-3 * np.abs(fit).max())
 
 
 def test_effective_wave_series_std():
-    real = w.irregular_sea(5.5, None, 0.0, np.pi, 3600.0, 0.5, seed=9, spectrum="bretschneider",
+    real = realisation.irregular_sea(5.5, None, 0.0, np.pi, 3600.0, 0.5, seed=9, spectrum="bretschneider",
                            tz_s=10.5)
-    zeta = w.effective_wave(real, 262.0)
-    sigma = w.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
-    weights = w.rho(np.nan_to_num(real.omega), 262.0, np.pi) * real.amplitude
+    zeta = realisation.effective_wave(real, 262.0)
+    sigma = effective_mod.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
+    weights = effective_mod.rho(np.nan_to_num(real.omega), 262.0, np.pi) * real.amplitude
     assert np.sqrt(0.5 * np.sum(weights**2)) == pytest.approx(sigma, rel=5e-3)  # realised spectrum
     assert zeta.std() == pytest.approx(sigma, rel=0.1)                          # one record
-    assert np.allclose(w.effective_wave(w.irregular_sea(5.0, 10.0, 3.0, np.pi / 2, 100.0, 0.5, seed=1),
+    assert np.allclose(realisation.effective_wave(realisation.irregular_sea(5.0, 10.0, 3.0, np.pi / 2, 100.0, 0.5, seed=1),
                                         262.0), 0.0, atol=1e-12)
 
 
 def test_wave_slope_midship_is_transverse_derivative():
-    real = w.irregular_sea(4.0, 9.0, 5.0, 2.0, 120.0, 0.5, seed=8)
-    slope = w.wave_slope_midship(real)
+    real = realisation.irregular_sea(4.0, 9.0, 5.0, 2.0, 120.0, 0.5, seed=8)
+    slope = realisation.wave_slope_midship(real)
     t = real.time_s
     ok = np.isfinite(real.omega)
     om, a, eps = real.omega[ok], real.amplitude[ok], real.phase[ok]
@@ -395,14 +399,14 @@ def test_wave_slope_midship_is_transverse_derivative():
     dy = 1e-3
     fd = (eta(dy) - eta(-dy)) / (2 * dy)
     np.testing.assert_allclose(slope, fd, atol=1e-5 * np.abs(fd).max())
-    head = w.irregular_sea(4.0, 9.0, 5.0, np.pi, 120.0, 0.5, seed=8)
-    assert np.abs(w.wave_slope_midship(head)).max() < 1e-12
+    head = realisation.irregular_sea(4.0, 9.0, 5.0, np.pi, 120.0, 0.5, seed=8)
+    assert np.abs(realisation.wave_slope_midship(head)).max() < 1e-12
 
 
 # ------------------------------------------------------------------------------------------------
 # regular waves
 def test_regular_wave_head_seas():
-    rw = w.regular_wave(6.0, 8.0, np.pi, length_m=262.0, crest_x0_m=131.0)
+    rw = regular_mod.regular_wave(6.0, 8.0, np.pi, length_m=262.0, crest_x0_m=131.0)
     assert rw.period_s == pytest.approx(np.sqrt(2 * np.pi * 262.0 / G))
     assert rw.omega_e == pytest.approx(rw.omega + rw.omega**2 * 8.0 / G)
     assert rw.encounter_period_s == pytest.approx(2 * np.pi / rw.omega_e)
@@ -414,9 +418,9 @@ def test_regular_wave_head_seas():
 
 
 def test_regular_wave_following_overtaken_and_overtaking():
-    slow = w.regular_wave(4.0, 3.0, 0.0, period_s=10.0, crest_x0_m=10.0)
+    slow = regular_mod.regular_wave(4.0, 3.0, 0.0, period_s=10.0, crest_x0_m=10.0)
     assert slow.crest_speed_m_s == pytest.approx(G * 10 / (2 * np.pi) - 3.0)  # waves overtake: forward
-    fast = w.regular_wave(4.0, 15.0, 0.0, period_s=6.0, crest_x0_m=10.0)
+    fast = regular_mod.regular_wave(4.0, 15.0, 0.0, period_s=6.0, crest_x0_m=10.0)
     c = G * 6 / (2 * np.pi)
     assert fast.omega_e_signed < 0
     assert fast.crest_speed_m_s == pytest.approx(c - 15.0) and fast.crest_speed_m_s < 0
@@ -426,24 +430,24 @@ def test_regular_wave_following_overtaken_and_overtaking():
         np.testing.assert_allclose(rw.elevation(xc, t), 2.0, rtol=1e-12)
         assert np.all(np.sign(np.diff(xc)) == np.sign(rw.crest_speed_m_s))
         assert rw.apparent_length_m == pytest.approx(rw.length_m)
-    oblique = w.regular_wave(4.0, 5.0, np.radians(60), length_m=100.0)
+    oblique = regular_mod.regular_wave(4.0, 5.0, np.radians(60), length_m=100.0)
     assert oblique.apparent_length_m == pytest.approx(200.0)
     xc = oblique.crest_position(np.linspace(0, 100, 50))
     assert np.all((xc >= 0) & (xc < 200.0))
-    beam = w.regular_wave(4.0, 5.0, np.pi / 2, length_m=100.0)
+    beam = regular_mod.regular_wave(4.0, 5.0, np.pi / 2, length_m=100.0)
     assert np.isinf(beam.apparent_length_m) and np.isnan(beam.crest_position(1.0))
-    riding = w.regular_wave(4.0, G, 0.0, period_s=2 * np.pi)  # phase speed g/omega = U
+    riding = regular_mod.regular_wave(4.0, G, 0.0, period_s=2 * np.pi)  # phase speed g/omega = U
     assert np.isinf(riding.encounter_period_s) and riding.crest_speed_m_s == 0.0
     with pytest.raises(InputError):
-        w.regular_wave(4.0, 5.0, 0.0, length_m=100.0, period_s=8.0)
+        regular_mod.regular_wave(4.0, 5.0, 0.0, length_m=100.0, period_s=8.0)
 
 
 def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     """Independent check: average the point slope d eta/dy over a grid on the waterplane."""
-    from polarguide.sea import waves as W
+    from polarguide.sea import realisation
     L, B = 120.0, 30.0
-    real = W.irregular_sea(4.0, 9.0, 3.0, np.deg2rad(60.0), 200.0, 0.5, seed=5)
-    avg = W.wave_slope_hull_averaged(real, L, B)
+    real = realisation.irregular_sea(4.0, 9.0, 3.0, np.deg2rad(60.0), 200.0, 0.5, seed=5)
+    avg = realisation.wave_slope_hull_averaged(real, L, B)
     # slope at a point (x, y) of one component: k sin(mu) a sin(... - k x cos mu - k y sin mu ...)
     # mean over the rectangle of cos(k x cos mu) cos(k y sin mu) (the sine parts cancel by
     # symmetry), by fine trapezoid integration in x and in y separately
@@ -453,9 +457,9 @@ def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     mx = np.trapezoid(np.cos(np.outer(k * np.cos(mu), xs)), xs, axis=1) / L
     my = np.trapezoid(np.cos(np.outer(k * np.sin(mu), ys)), ys, axis=1) / B
     mean_fac = mx * my
-    ref = W._synthesise(real, -1j * s * k * np.sin(mu) * mean_fac * ph)
+    ref = realisation._synthesise(real, -1j * s * k * np.sin(mu) * mean_fac * ph)
     assert np.max(np.abs(avg - ref)) < 1e-3 * np.max(np.abs(ref))
-    assert np.std(avg) < np.std(W.wave_slope_midship(real))
+    assert np.std(avg) < np.std(realisation.wave_slope_midship(real))
 
 
 def test_compiled_bin_sums_equal_numpy_bincount_bit_for_bit():

@@ -314,7 +314,7 @@ def project_runs(case, inp, comp, t, x_track, models=None):
     Returns {model: dict(time_s, roll_rad, heave_m (up), pitch_rad (bow up))}.
     """
     from polarguide.roll import simulate as S
-    from polarguide.sea import waves as W
+    from polarguide.sea import effective as effective_mod
     from polarguide.roll import threedof as T3
 
     models = models_run() if models is None else models
@@ -322,7 +322,7 @@ def project_runs(case, inp, comp, t, x_track, models=None):
     dur = float(t[-1])
     roll0 = math.radians(XC.INITIAL_ROLL_DEG)
     if "pg15" in models:
-        rho = W.effective_wave_ratio(comp["omega"], inp["lpp_m"],
+        rho = effective_mod.effective_wave_ratio(comp["omega"], inp["lpp_m"],
                                      math.radians(case["heading_deg"]))
         weighted = dict(comp, a=comp["a"] * rho)
         zeta = elevation_up(weighted, x_track, t, [inp["xb_ref"]])[:, 0]

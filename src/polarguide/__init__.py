@@ -33,7 +33,7 @@ _EXPORTS = {
     "simulate_regular": "polarguide.roll.simulate",
     "assess_now": "polarguide.guidance.live",
     "mathieu_unstable": "polarguide.roll.mathieu",
-    "encounter_frequency": "polarguide.sea.waves",
+    "encounter_frequency": "polarguide.sea.encounter",
 }
 
 __all__ = ["__version__", *sorted(_EXPORTS)]

@@ -10,8 +10,8 @@ Where the motions come from
   cube uses it.
 * **Pitch and heave** (the 1.5-DOF model gives none): *synthesised quasi-statically from the same
   wave*: heave is the mean elevation over the hull length and pitch the least-squares slope of the
-  elevation along it (bow up positive), from :func:`polarguide.sea.waves.elevation` of the very
-  realisation that drives the roll (or :meth:`polarguide.sea.waves.RegularWave.elevation`). They carry
+  elevation along it (bow up positive), from :func:`polarguide.sea.realisation.elevation` of the very
+  realisation that drives the roll (or :meth:`polarguide.sea.regular.RegularWave.elevation`). They carry
   the encounter frequency and phase of the wave but neither the dynamic amplification near the
   heave/pitch resonance nor the Smith effect; the detector uses only their frequency and phase.
 * :func:`threedof_record` gives the 3-DOF model's own roll, pitch and heave (head and following
@@ -27,7 +27,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from polarguide.roll import simulate as S
-from polarguide.sea import waves
+from polarguide.sea import realisation as realisation_mod
+from polarguide.sea import regular as regular_mod
 from polarguide.constants import KNOT
 
 N_HULL_POINTS = 25
@@ -106,11 +107,11 @@ def irregular_records(ship, loading: str, gm_m: float | None, hs_m: float, tp_s:
     u, mu = speed_kn * KNOT, np.deg2rad(heading_deg)
     p = S.roll_parameters(ship, model, gm, u)
     total = duration_s + warmup_s
-    real = waves.irregular_sea_batch(hs_m, tp_s, u, mu, seeds, total, dt_s)
-    zeta_eff = waves.effective_wave(real, ship.lpp_m)
+    real = realisation_mod.irregular_sea_batch(hs_m, tp_s, u, mu, seeds, total, dt_s)
+    zeta_eff = realisation_mod.effective_wave(real, ship.lpp_m)
     slope = S.effective_slope(real, ship.lpp_m, ship.breadth_m)
     xi, _ = _fit_matrix(ship.lpp_m)
-    heave, pitch = quasi_static_heave_pitch(waves.elevation(real, xi), ship.lpp_m)
+    heave, pitch = quasi_static_heave_pitch(realisation_mod.elevation(real, xi), ship.lpp_m)
     n = len(seeds)
     res = S.run_irregular([model] * 1, [p] * n, np.zeros(n, int), zeta_eff, slope, total, dt_s,
                           record=list(range(n)))
@@ -139,7 +140,7 @@ def regular_record(ship, loading: str, gm_m: float | None, wave_height_m: float,
                              wave_period_s=wave_period_s, duration_s=duration_s, dt_s=dt_s,
                              initial_roll_deg=initial_roll_deg)
     t = np.asarray(out["time_s"])
-    wave = waves.regular_wave(wave_height_m, speed_kn * KNOT, np.deg2rad(heading_deg),
+    wave = regular_mod.regular_wave(wave_height_m, speed_kn * KNOT, np.deg2rad(heading_deg),
                               period_s=wave_period_s, crest_x0_m=0.0)
     xi, _ = _fit_matrix(ship.lpp_m)
     elev = wave.elevation(xi[:, None] + 0.5 * ship.lpp_m, t[None, :])

@@ -46,7 +46,7 @@ wave is lost, and with it, at H 8 m in head seas, 4-5 % of the mean GZ in waves 
 of its variation (measured against the full strip sums; the band of parametric roll then sat
 0.3-0.4 s too high in Te against xdyn). Every operation is linear, so each component's complex
 (c0..c3) per unit wave is summed into the FFT bins of the sea
-(:func:`polarguide.sea.waves._synthesise`): four series per sea and loading.
+(:func:`polarguide.sea.realisation._synthesise`): four series per sea and loading.
 """
 
 from __future__ import annotations
@@ -80,6 +80,13 @@ BLOCK = 8192
 Q_STEP, Q_MAX = 0.001, 1.0
 #: Step and range of the transverse wave-number axis of the tabulated wave integrals. [rad m-1]
 KY_STEP, KY_MAX = 0.01, 1.0
+#: Water level of a station taken for its relative position in waves with a transverse
+#: component (beam and oblique seas; no effect in head and following seas):
+#: "centreline" (the elevation on the centreline), "sides" (the mean of the two waterline
+#: ends, ``cos(k_y b / 2)`` times it: where the hull's sides cross the surface) or "mean" (the
+#: mean over the waterline breadth, ``sinc``, as the Froude-Krylov force). [-]
+TRANSVERSE_LEVEL = "centreline"
+TRANSVERSE_LEVELS = ("centreline", "sides", "mean")
 #: Names of the relative-position coefficients, in the order of the series' last axis.
 COEFFICIENTS = ("c0_m", "c1", "c2_m", "c3_m")
 
@@ -110,6 +117,8 @@ class HeavePitch:
         (4, n_stations) least-squares operator from station levels to (c0, c1, c2, c3).
     source : str
         Where the coefficients came from.
+    transverse_level : str
+        Station level across the breadth in the relative position (:data:`TRANSVERSE_LEVEL`).
     wave_integrals : numpy.ndarray
         complex (n_q, n_ky, 6): the Froude-Krylov force, moment and the four projections per
         unit wave, tabulated over the along-hull wave number q = s k cos(mu) (axis
@@ -139,6 +148,7 @@ class HeavePitch:
     projection: np.ndarray
     source: str
     wave_integrals: np.ndarray | None = None
+    transverse_level: str = "centreline"
 
     def shapes(self) -> np.ndarray:
         """(n_stations, 4) the fitted shapes 1, x - x_ref, cos and sin(2 pi (x - x_ref) / Lpp)."""
@@ -192,7 +202,8 @@ def fit_shapes(xi_m, lpp_m: float) -> np.ndarray:
     return np.stack([np.ones_like(xi), xi, np.cos(arg), np.sin(arg)], axis=1)
 
 
-def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None) -> HeavePitch:
+def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None,
+                      transverse_level: str | None = None) -> HeavePitch:
     """Linear heave-pitch model of a loading.
 
     Parameters
@@ -209,6 +220,8 @@ def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None) -> HeavePitch:
         everything they are computed from (the stations' positions, weights, breadths, Smith
         table, fit projection, density, grid and the code's source): same name, same values.
         None: computed in memory.
+    transverse_level : str, optional
+        :data:`TRANSVERSE_LEVEL` by default.
 
     Returns
     -------
@@ -253,7 +266,8 @@ def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None) -> HeavePitch:
                       source=(f"BEM ({rc.attrs.get('source', 'capytaine')}), Smith FK"
                               if rc is not None else "ASSUMED heave/pitch added mass and "
                               "damping (no valid BEM cache beside the ship file; "
-                              "polarguide ship bem SHIP), Smith FK"))
+                              "polarguide ship bem SHIP), Smith FK"),
+                    transverse_level=_checked_level(transverse_level))
     q = np.arange(-Q_MAX, Q_MAX + Q_STEP / 2, Q_STEP)
     ky = np.arange(0.0, KY_MAX + KY_STEP / 2, KY_STEP)
     path = None
@@ -276,14 +290,34 @@ def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None) -> HeavePitch:
     return hp
 
 
+def _checked_level(level) -> str:
+    level = TRANSVERSE_LEVEL if level is None else str(level)
+    if level not in TRANSVERSE_LEVELS:
+        raise InputError(f"must be one of {', '.join(TRANSVERSE_LEVELS)}",
+                         field="transverse_level", value=level)
+    return level
+
+
+def _transverse_factor(level: str, ky, breadth_m):
+    """(n, n_stations) factor of a component's centreline elevation giving the station level
+    across the breadth (:data:`TRANSVERSE_LEVEL`)."""
+    arg = np.abs(ky)[:, None] * np.asarray(breadth_m)[None, :] / 2.0
+    if level == "sides":
+        return np.cos(arg)
+    if level == "mean":
+        return np.sinc(arg / np.pi)
+    return None
+
+
 def _integrals_digest(hp: HeavePitch, q, ky) -> str:
     """sha256 of the inputs of :func:`_wave_integrals` on the grid (q, ky) and of its code."""
     h = hashlib.sha256()
     for a in (hp.x_m, hp.weights_m, hp.breadth_m, hp.smith_k, hp.smith_table, hp.projection,
               q, ky, [hp.x_ref_m, hp.x_g_m, hp.rho_kg_m3, G, BLOCK]):
         h.update(np.ascontiguousarray(a, float).tobytes())
-    for f in (_wave_integrals, HeavePitch.smith):
+    for f in (_wave_integrals, _transverse_factor, HeavePitch.smith):
         h.update(inspect.getsource(f).encode())
+    h.update(hp.transverse_level.encode())
     return h.hexdigest()
 
 
@@ -320,7 +354,8 @@ def _wave_integrals(hp: HeavePitch, k, q, ky):
         fk = rho_g * hp.smith(k[sl]) * trans * wb[None, :] * phase
         out[sl, 0] = fk.sum(axis=1)
         out[sl, 1] = fk @ dx
-        out[sl, 2:] = phase @ hp.projection.T
+        level = _transverse_factor(hp.transverse_level, ky[sl], hp.breadth_m)
+        out[sl, 2:] = (phase if level is None else phase * level) @ hp.projection.T
     return out
 
 
@@ -388,19 +423,19 @@ def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
     Parameters
     ----------
     hp : HeavePitch
-    sea : polarguide.sea.shortcrested.ComponentSea or polarguide.sea.waves.SeaRealisation
+    sea : polarguide.sea.shortcrested.ComponentSea or polarguide.sea.realisation.SeaRealisation
 
     Returns
     -------
     numpy.ndarray, (n_case, n_t, 4)
         c0 [m], c1 [-], c2 [m], c3 [m] at the sea's samples, C-contiguous.
     """
-    from polarguide.sea import waves
+    from polarguide.sea import realisation
     we, _, keep = sea._bins
     _, _, ph, k, s, mu = sea._active
     speed = sea.component_case_values(sea.speed_m_s)
     tf = transfer(hp, k, mu, np.abs(we[keep]), speed, speed_coupling=speed_coupling, sign=s)
-    series = waves._synthesise(sea, tf[:, 2:] * ph[:, None])  # (n_case, 4, n_t)
+    series = realisation._synthesise(sea, tf[:, 2:] * ph[:, None])  # (n_case, 4, n_t)
     return np.ascontiguousarray(np.moveaxis(series, -2, -1))
 
 

@@ -23,7 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from polarguide.ship import hydrostatics as H
-from polarguide.sea import waves
+from polarguide.sea import encounter as encounter_mod
+from polarguide.sea import realisation as realisation_mod
+from polarguide.sea import regular as regular_mod
 from polarguide.constants import G, KNOT, const
 from polarguide.errors import InputError
 
@@ -213,7 +215,7 @@ def effective_slope(real, lpp_m: float, breadth_m: float):
     Each component's transverse slope ``k sin(mu) a`` is averaged over the hull length and beam:
     factors sinc(k cos(mu) L/2) and sinc(k sin(mu) B/2).
     """
-    return waves.wave_slope_hull_averaged(real, lpp_m, breadth_m)
+    return realisation_mod.wave_slope_hull_averaged(real, lpp_m, breadth_m)
 
 
 def irregular_drive(lpp_m: float, breadth_m: float, hs_m, tp_s, speed_m_s, heading_rad, seeds,
@@ -228,9 +230,9 @@ def irregular_drive(lpp_m: float, breadth_m: float, hs_m, tp_s, speed_m_s, headi
     slope : numpy.ndarray
         Hull-averaged wave slope (before the OG-dependent coefficient), shape (n_case, n_t). [rad]
     """
-    real = waves.irregular_sea_batch(hs_m, tp_s, speed_m_s, heading_rad, seeds, duration_s,
+    real = realisation_mod.irregular_sea_batch(hs_m, tp_s, speed_m_s, heading_rad, seeds, duration_s,
                                      dt_s, spectrum=spectrum, gamma=gamma)
-    zeta_eff = waves.effective_wave(real, lpp_m)
+    zeta_eff = realisation_mod.effective_wave(real, lpp_m)
     slope = effective_slope(real, lpp_m, breadth_m)
     return zeta_eff, slope
 
@@ -261,7 +263,7 @@ def sea_drive(lpp_m: float, breadth_m: float, systems, speed_m_s, seeds, duratio
     from polarguide.sea import shortcrested as seas
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum)
-    return waves.effective_wave(real, lpp_m), effective_slope(real, lpp_m, breadth_m)
+    return realisation_mod.effective_wave(real, lpp_m), effective_slope(real, lpp_m, breadth_m)
 
 
 def _slope_coefficient(model: LoadingModel, kg_eff_m: float) -> float:
@@ -460,7 +462,7 @@ def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, re
 
 def peak_encounter_period(tp_s, speed_m_s, heading_rad):
     """Encounter period of the spectral peak wave (deep water; inf when it is zero). [s]"""
-    we = waves.encounter_frequency(2 * np.pi / np.asarray(tp_s, float), speed_m_s, heading_rad)
+    we = encounter_mod.encounter_frequency(2 * np.pi / np.asarray(tp_s, float), speed_m_s, heading_rad)
     with np.errstate(divide="ignore"):
         return np.where(we > 0, 2 * np.pi / np.maximum(we, 1e-300), np.inf)
 
@@ -645,7 +647,7 @@ def _regular_case(ship, loading, gm_m, wave_height_m, speed_kn, heading_deg, wav
     gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
     u = speed_kn * KNOT
     mu = np.deg2rad(heading_deg)
-    wave = waves.regular_wave(wave_height_m, u, mu, length_m=wave_length_m,
+    wave = regular_mod.regular_wave(wave_height_m, u, mu, length_m=wave_length_m,
                               period_s=wave_period_s)
     return model, gm, u, mu, wave, roll_parameters(ship, model, gm, u)
 
@@ -765,7 +767,7 @@ def simulate_regular_1dof(ship, loading: str, gm_m: float | None, wave_height_m:
     gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
     u = speed_kn * KNOT
     mu = np.deg2rad(heading_deg)
-    wave = waves.regular_wave(wave_height_m, u, mu, period_s=wave_period_s)
+    wave = regular_mod.regular_wave(wave_height_m, u, mu, period_s=wave_period_s)
     p = roll_parameters(ship, model, gm, u)
     crest = np.arange(N_CREST_PHASES) / N_CREST_PHASES
     lam_hull = wave.apparent_length_m if np.isfinite(wave.apparent_length_m) else ship.lpp_m

@@ -807,7 +807,7 @@ def station_elevation(realisation, tables: SectionTables) -> np.ndarray:
 
     Parameters
     ----------
-    realisation : polarguide.sea.waves.SeaRealisation
+    realisation : polarguide.sea.realisation.SeaRealisation
         One realisation or a batch (n_case,).
     tables : SectionTables
 
@@ -816,8 +816,9 @@ def station_elevation(realisation, tables: SectionTables) -> np.ndarray:
     numpy.ndarray
         (n_case, n_t, n_stations), samples at ``k * realisation.dt_s``.
     """
-    from polarguide.sea import waves
-    eta = waves.elevation(realisation, tables.x_m - tables.x_ref_m)  # (..., n_st, n_t)
+    from polarguide.sea import realisation as realisation_mod
+    from polarguide.sea import regular as regular_mod
+    eta = realisation_mod.elevation(realisation, tables.x_m - tables.x_ref_m)  # (..., n_st, n_t)
     eta = eta.reshape((-1,) + eta.shape[-2:])
     return np.ascontiguousarray(np.swapaxes(eta, 1, 2))
 
@@ -1008,7 +1009,7 @@ def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: Arra
         Wave number along the hull kx = k cos(mu) (negative in head seas). [rad m-1]
     omega_e : array_like
         Signed encounter frequency we = omega - k U cos(mu) (as
-        :func:`polarguide.sea.waves.encounter_frequency_signed`). [rad s-1]
+        :func:`polarguide.sea.encounter.encounter_frequency_signed`). [rad s-1]
     crest_x0 : array_like
         Crest position at t = 0, from the AP. [m]
     elevation : array_like, optional
@@ -1257,13 +1258,14 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
         (None in calm water), ``gm_m``, ``capsize_angle_rad``, ``damping_source``, ``model``,
         ``smith``, ``speed_coupling``.
     """
-    from polarguide.sea import waves
+    from polarguide.sea import realisation as realisation_mod
+    from polarguide.sea import regular as regular_mod
     mkw = {"speed_m_s": speed_m_s, **(model_kwargs or {})}
     kw = dict(dt=dt_s, duration=duration_s, roll_0=initial_roll_rad, skip=skip_s, ramp=ramp_s)
     te = None
     rw = None
     if hs_m is None and wave_height_m > 0:
-        rw = waves.regular_wave(wave_height_m, speed_m_s, heading_rad, length_m=wave_length_m,
+        rw = regular_mod.regular_wave(wave_height_m, speed_m_s, heading_rad, length_m=wave_length_m,
                                 period_s=wave_period_s, crest_x0_m=crest_x0_m)
         # linear heave and pitch respond at the encounter frequency of a regular wave
         mkw.setdefault("radiation_omega_rad_s", abs(rw.omega_e_signed))
@@ -1271,7 +1273,7 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
     if hs_m is not None:
         if tp_s is None:
             raise InputError("an irregular sea needs tp_s", field="tp_s")
-        real = waves.irregular_sea(hs_m, tp_s, speed_m_s, heading_rad, duration_s, dt_s, seed)
+        real = realisation_mod.irregular_sea(hs_m, tp_s, speed_m_s, heading_rad, duration_s, dt_s, seed)
         kw.update(elevation=station_elevation(real, model.tables), elevation_dt=dt_s)
         if smith:
             kw.update(wave_number=(2 * math.pi / tp_s) ** 2 / G)

@@ -77,7 +77,7 @@ def abs_susceptibility(ship, loading: str, *, gm_m: float | None = None,
     ABSResult
     """
     from polarguide.roll import mathieu_unstable
-    from polarguide.sea.waves import encounter_frequency
+    from polarguide.sea.encounter import encounter_frequency
 
     st = _state(ship, loading, gm_m)
     L = ship.lpp_m

@@ -44,7 +44,7 @@ CIRC1228_LABELS = {
 
 
 def encounter_period_s(tw_s, speed_kn, heading_deg):
-    """Exact deep-water encounter period of a regular wave, via :mod:`polarguide.sea.waves`.
+    """Exact deep-water encounter period of a regular wave, via :mod:`polarguide.sea.encounter`.
 
     Parameters
     ----------
@@ -60,7 +60,7 @@ def encounter_period_s(tw_s, speed_kn, heading_deg):
     numpy.ndarray
         Encounter period, inf when the ship rides with the wave. [s]
     """
-    from polarguide.sea.waves import encounter_period
+    from polarguide.sea.encounter import encounter_period
 
     return encounter_period(tw_s, units.kn_to_ms(speed_kn), np.deg2rad(heading_deg))
 

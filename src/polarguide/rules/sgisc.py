@@ -275,10 +275,10 @@ def effective_wave_heights(lpp_m: float, hs_m, tz_s) -> np.ndarray:
     """Regular-wave height of Grim's effective wave for sea states (Bretschneider in Hs, Tz). [m]
 
     ``C2_EFFECTIVE_WAVE_FACTOR * 4 sigma_eff``, sigma_eff from
-    :func:`polarguide.sea.waves.effective_wave_std` (length L, head or following seas).
+    :func:`polarguide.sea.effective.effective_wave_std` (length L, head or following seas).
     """
-    from polarguide.sea import waves as W
-    sig = W.effective_wave_std(lpp_m, hs_m, tz_s=tz_s, spectrum="bretschneider",
+    from polarguide.sea import effective as effective_mod
+    sig = effective_mod.effective_wave_std(lpp_m, hs_m, tz_s=tz_s, spectrum="bretschneider",
                                heading_rad=np.pi)
     return C2_EFFECTIVE_WAVE_FACTOR * 4.0 * np.asarray(sig, float)
 

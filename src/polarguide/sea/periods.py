@@ -73,12 +73,12 @@ def wave_period(period_s, kind="tp", spectrum="jonswap", gamma=3.3) -> WavePerio
     ValueError
         Unknown kind.
     """
-    from polarguide.sea import waves
+    from polarguide.sea import spectra
     if kind not in PERIOD_KINDS:
         raise ValueError(f"wave period kind must be one of {sorted(PERIOD_KINDS)}, got {kind!r}")
     x = float(period_s) if period_s is not None else float("nan")
     spec = "bretschneider" if str(spectrum).lower().startswith("bret") else "jonswap"
-    rz, r1 = (float(v) for v in waves.spectral_period_ratios(spec, gamma))
+    rz, r1 = (float(v) for v in spectra.spectral_period_ratios(spec, gamma))
     name = "JONSWAP gamma %g" % gamma if spec == "jonswap" else "Bretschneider"
     if not np.isfinite(x) or x <= 0:
         return WavePeriod(kind, x, float("nan"), float("nan"), "wave period missing")

@@ -16,13 +16,13 @@ its own frequency and direction and no two share a phase relation. Each componen
 encounter-frequency bin nearest to its own signed encounter frequency
 ``omega - omega^2 U cos(mu) / g`` (mu = ship-relative direction of that component), and every
 series of the ship (effective wave, hull-averaged slope, elevation) then comes from one inverse
-FFT per series, as for the long-crested seas of :mod:`polarguide.sea.waves`. Binning moves each
+FFT per series, as for the long-crested seas of :mod:`polarguide.sea.realisation`. Binning moves each
 component's encounter frequency by at most half a bin, ``pi / (n_fft dt)``, so the record does not
 repeat within the run and the spectrum is kept to that resolution.
 
-The objects returned quack like :class:`polarguide.sea.waves.SeaRealisation` for the functions
-:func:`polarguide.sea.waves.effective_wave`, :func:`polarguide.sea.waves.wave_slope_hull_averaged` and
-:func:`polarguide.sea.waves.elevation`.
+The objects returned quack like :class:`polarguide.sea.realisation.SeaRealisation` for the functions
+:func:`polarguide.sea.realisation.effective_wave`, :func:`polarguide.sea.realisation.wave_slope_hull_averaged` and
+:func:`polarguide.sea.realisation.elevation`.
 """
 
 from __future__ import annotations
@@ -34,7 +34,9 @@ from functools import cached_property
 import numpy as np
 from scipy import special
 
-from polarguide.sea import waves
+from polarguide.sea import encounter as encounter_mod
+from polarguide.sea import realisation as realisation_mod
+from polarguide.sea import spectra
 from polarguide.constants import G
 from polarguide.errors import InputError
 
@@ -144,8 +146,8 @@ def _inverse_cdf(x, density, u):
 def _frequency_quantiles(hs, tp, gamma, spectrum, u):
     wp = 2 * np.pi / tp
     om = np.linspace(OMEGA_MIN_FACTOR * wp, OMEGA_MAX_FACTOR * wp, _N_CDF)
-    s = (waves.jonswap(om, hs, tp, gamma) if spectrum == "jonswap"
-         else waves.bretschneider(om, hs, tp))
+    s = (spectra.jonswap(om, hs, tp, gamma) if spectrum == "jonswap"
+         else spectra.bretschneider(om, hs, tp))
     return _inverse_cdf(om, s, u)
 
 
@@ -158,7 +160,7 @@ def _direction_quantiles(s, u):
 
 
 @dataclass(frozen=True)
-class ComponentSea(waves.EncounterGrid):
+class ComponentSea(realisation_mod.EncounterGrid):
     """A batch of realisations of (short-crested, possibly multi-system) seas as flat components.
 
     Attributes
@@ -178,7 +180,7 @@ class ComponentSea(waves.EncounterGrid):
     n_t, n_fft : int
     speed_m_s : numpy.ndarray, (n_case,)
     series_dtype : {"float64", "float32"}
-        Precision of the series synthesised from it (:func:`polarguide.sea.waves._synthesise`).
+        Precision of the series synthesised from it (:func:`polarguide.sea.realisation._synthesise`).
     """
 
     case: np.ndarray
@@ -198,7 +200,7 @@ class ComponentSea(waves.EncounterGrid):
     @property
     def omega_e_signed(self):
         """Signed encounter frequency of each component. [rad s⁻¹]"""
-        return waves.encounter_frequency_signed(self.omega, self.speed_m_s[self.case], self.mu)
+        return encounter_mod.encounter_frequency_signed(self.omega, self.speed_m_s[self.case], self.mu)
 
     @cached_property
     def _bins(self):
@@ -263,7 +265,7 @@ def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spec
     -------
     ComponentSea
     """
-    waves._check_run(duration_s, dt_s)
+    realisation_mod._check_run(duration_s, dt_s)
     if series_dtype not in ("float64", "float32"):
         raise InputError("must be 'float64' or 'float32'", field="series_dtype",
                          value=series_dtype)
@@ -277,7 +279,7 @@ def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spec
     speed = np.broadcast_to(np.asarray(speed_m_s, float), (n,)).astype(float)
     if not np.all(np.isfinite(speed)) or np.any(speed < 0):
         raise InputError("must be finite and >= 0", field="speed_m_s", value=speed_m_s)
-    n_t, n_fft = waves._fft_length(duration_s, dt_s)
+    n_t, n_fft = realisation_mod._fft_length(duration_s, dt_s)
     m = int(n_components)
     u_axis = np.linspace(0, 1, 20001)
     draws = []  # (case, system index, system, u_w, u_d, eps), in seed order
