@@ -106,7 +106,7 @@ def gc_point(lat1_deg, lon1_deg, lat2_deg, lon2_deg, fraction):
     """Point at a fraction of the great-circle arc (spherical interpolation), and the true
     course there. Returns ``(lat_deg, lon_deg, course_deg)``; longitudes in -180..180."""
     p1, l1, p2, l2 = _rad(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
-    f = np.asarray(fraction, float)
+    p1, l1, p2, l2, f = np.broadcast_arrays(p1, l1, p2, l2, np.asarray(fraction, float))
     v1 = np.stack([np.cos(p1) * np.cos(l1), np.cos(p1) * np.sin(l1), np.sin(p1)])
     v2 = np.stack([np.cos(p2) * np.cos(l2), np.cos(p2) * np.sin(l2), np.sin(p2)])
     d = np.arccos(np.clip(np.sum(v1 * v2, axis=0), -1.0, 1.0))
@@ -159,7 +159,7 @@ def rhumb_point(lat1_deg, lon1_deg, lat2_deg, lon2_deg, fraction):
     p = p1 + f * dp
     with np.errstate(invalid="ignore", divide="ignore"):
         dpsi_f = _mercator_y(p) - _mercator_y(p1)
-        qf = np.where(np.abs(dpsi) > 1e-12, f * dl * dpsi_f / np.where(dpsi == 0, 1, dpsi),
+        qf = np.where(np.abs(dpsi) > 1e-12, dl * dpsi_f / np.where(dpsi == 0, 1, dpsi),
                       f * dl)
     lon = np.rad2deg((l1 + qf + np.pi) % (2 * np.pi) - np.pi)
     course = np.broadcast_to(rhumb_course_deg(lat1_deg, lon1_deg, lat2_deg, lon2_deg),

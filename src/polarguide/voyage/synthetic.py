@@ -90,9 +90,8 @@ def uniform_fields(times_s, lat_deg, lon_deg, systems, run_time_s=None) -> Synth
 
 
 def storm_fields(run_time_s, hours, lat_deg, lon_deg) -> SyntheticSea:
-    """A North Atlantic winter scene: a long swell from a storm to the west-north-west whose
-    height peaks over the mid-ocean on the second and third day, under a wind sea that turns
-    with a passing low.
+    """A North Atlantic winter scene: a long westerly swell from a storm, highest over the
+    mid-ocean around the fifth day, under a wind sea that turns with a passing low.
 
     Parameters
     ----------
@@ -106,25 +105,27 @@ def storm_fields(run_time_s, hours, lat_deg, lon_deg) -> SyntheticSea:
     Returns
     -------
     SyntheticSea
+        Systems ``wind_sea`` and ``swell1`` with peak periods.
     """
     h = np.asarray(hours, float)
     t = run_time_s + 3600.0 * h
     T, Y, X = np.meshgrid(h, np.asarray(lat_deg, float), np.asarray(lon_deg, float),
                           indexing="ij")
-    # swell: a band of high swell travelling east, centred on 48N
-    xc = -55.0 + 0.35 * T                                    # centre moves 0.35 deg/h east
-    band = np.exp(-((X - xc) / 9.0) ** 2 - ((Y - 48.0) / 7.0) ** 2)
-    sw_hs = 2.0 + 4.5 * band
-    sw_tp = 11.0 + 3.0 * band + 0.02 * (X + 40.0)
-    sw_dir = 285.0 + 10.0 * np.sin(np.deg2rad(2.0 * (Y - 45.0) * 10.0)) + 0.05 * T
+    # swell: a band of high swell drifting east over the mid-ocean, peaking near T = 115 h
+    xc = -60.0 + 0.16 * T
+    band = np.exp(-((X - xc) / 10.0) ** 2 - ((Y - 45.5) / 6.0) ** 2)
+    amp = 5.5 * np.exp(-((T - 115.0) / 40.0) ** 2)
+    sw_hs = 2.0 + amp * band
+    sw_tp = 10.0 + 0.8 * band + 0.01 * (X + 40.0)
+    sw_dir = 295.0 + 8.0 * np.sin(np.deg2rad(12.0 * (Y - 45.0))) + 0.02 * (T - 100.0)
     # wind sea: a low passing north of the route
-    lx = -50.0 + 0.5 * T
-    ly = 54.0 + 0.02 * T
-    d2 = ((X - lx) / 10.0) ** 2 + ((Y - ly) / 6.0) ** 2
-    ws_hs = 1.2 + 2.3 * np.exp(-d2)
-    ws_tp = 5.5 + 3.0 * np.exp(-d2)
+    lx = -70.0 + 0.25 * T
+    ly = 50.0 + 0.01 * T
+    d2 = ((X - lx) / 12.0) ** 2 + ((Y - ly) / 7.0) ** 2
+    ws_hs = 1.0 + 2.5 * np.exp(-d2)
+    ws_tp = 8.2 + 1.5 * np.exp(-d2)
     bearing = np.rad2deg(np.arctan2(X - lx, Y - ly))         # from the low to the point
-    ws_dir = (bearing + 90.0 + 20.0) % 360.0                  # cyclonic, from the left
+    ws_dir = (bearing + 90.0 + 20.0 + 180.0) % 360.0           # cyclonic: from the left of the wind
     systems = {"wind_sea": {"hs": ws_hs, "dir": ws_dir, "tp": ws_tp},
                "swell1": {"hs": sw_hs, "dir": sw_dir % 360.0, "tp": sw_tp}}
     return SyntheticSea(t, float(run_time_s), np.asarray(lat_deg, float),
@@ -161,6 +162,9 @@ def _atomic(path, write):
     os.close(fd)
     try:
         write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, p)
     except BaseException:
         if os.path.exists(tmp):
