@@ -451,20 +451,20 @@ def _read_grib(path):
         if key not in [c[0] for c in combos]:
             combos.append((key, filt))
     out, run, centre = {}, float("nan"), msgs[0]["centre"]
-    levels = set()
-    for (sn, tol), filt in combos:
-        if sn not in FIELDS:
-            continue
+    wanted = [(key, filt) for key, filt in combos if key[0] in FIELDS]
+
+    def open_cube(filt, what):
         try:
-            ds = xr.open_dataset(path, engine="cfgrib", backend_kwargs={
+            return xr.open_dataset(path, engine="cfgrib", backend_kwargs={
                 "filter_by_keys": filt, **_index_kwargs(path)})
         except Exception as exc:
-            raise ForecastFileError(f"cfgrib could not open the hypercube ({type(exc).__name__}:"
-                                    f" {exc})", source=src, field=f"{sn} on {tol}") from None
-        if not ds.data_vars:
-            raise ForecastFileError("cfgrib found no variable for these messages", source=src,
-                                    field=f"{sn} on {tol}")
-        da = next(iter(ds.data_vars.values()))
+            raise ForecastFileError(f"cfgrib could not open the hypercube "
+                                    f"({type(exc).__name__}: {exc})", source=src,
+                                    field=what) from None
+
+    def take(ds, sn, tol):
+        nonlocal run
+        da = ds[sn] if sn in ds.data_vars else next(iter(ds.data_vars.values()))
         if "time" in ds.coords:
             rt = np.asarray(ds["time"].values).astype("datetime64[ns]").astype("int64") / 1e9
             run = float(np.max(rt)) if not np.isfinite(run) else max(run, float(np.max(rt)))
@@ -473,16 +473,38 @@ def _read_grib(path):
                 k = int(lv)
                 name = f"{sn}@seq{k}"
                 out[name] = (_to_grid(da.sel({tol: lv}).drop_vars(tol), name, src), tol, k)
-                levels.add(f"{tol} {k}")
         elif tol == "orderedSequenceData" and tol in da.coords:
             k = int(da[tol].values)
             name = f"{sn}@seq{k}"
             out[name] = (_to_grid(da.drop_vars(tol), name, src), tol, k)
-            levels.add(f"{tol} {k}")
         else:
             out[sn] = (_to_grid(da, sn, src), tol, None)
-            levels.add(tol)
-        ds.close()
+
+    # one hypercube per level type where it holds every field of that level type (cfgrib
+    # skips a field whose steps differ from the others'); the fields it skipped, one by one
+    named = [(k, f) for k, f in wanted if "shortName" in f]
+    for tol in sorted({k[1] for k, _ in named}):
+        group = [k[0] for k, _ in named if k[1] == tol]
+        if len(group) < 2:
+            continue
+        ds = open_cube({"typeOfLevel": tol}, tol)
+        try:
+            for sn in group:
+                if sn in ds.data_vars:
+                    take(ds, sn, tol)
+        finally:
+            ds.close()
+    for (sn, tol), filt in wanted:
+        if sn in out or f"{sn}@seq1" in out:
+            continue
+        ds = open_cube(filt, f"{sn} on {tol}")
+        try:
+            if not ds.data_vars:
+                raise ForecastFileError("cfgrib found no variable for these messages",
+                                        source=src, field=f"{sn} on {tol}")
+            take(ds, sn, tol)
+        finally:
+            ds.close()
     eds = sorted({m["edition"] for m in msgs})
     variant = (f"{Path(src).name}: GRIB{'/'.join(map(str, eds))}, centre {centre}, "
                f"{len(msgs)} messages, {len(combos)} hypercubes ("
