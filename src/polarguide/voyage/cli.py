@@ -120,13 +120,17 @@ def run(args) -> int:
             warnings.simplefilter("ignore", FutureWarning)
             return _run(args)
     except InputError as exc:
-        print(f"polarguide voyage: error: {exc}", file=sys.stderr)
+        print(f"polarguide voyage: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
     except BrokenPipeError:          # output piped into a pager that closed
         return 0
     except (OSError, ValueError) as exc:
-        print(f"polarguide voyage: error: {exc}", file=sys.stderr)
+        print(f"polarguide voyage: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_INPUT
+
+
+def _one_line(exc) -> str:
+    return " ".join(str(exc).split())
 
 
 def _run(args) -> int:

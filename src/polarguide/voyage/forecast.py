@@ -519,8 +519,9 @@ def _read_netcdf(path):
     try:
         ds = xr.open_dataset(path)
     except Exception as exc:
-        raise ForecastFileError(f"not a readable netCDF file ({type(exc).__name__}: {exc})",
-                                source=src) from None
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+        raise ForecastFileError(f"not a readable GRIB or netCDF file ({type(exc).__name__}: "
+                                f"{first})", source=src) from None
     out = {}
     for name, da in ds.data_vars.items():
         sn = str(da.attrs.get("standard_name", ""))
