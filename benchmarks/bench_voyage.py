@@ -37,7 +37,10 @@ def main(argv=None):
 
     t0 = time.perf_counter()
     from polarguide import guidance, live
-    from polarguide.voyage import assess, forecast as fc, route as rt, synthetic as sy
+    from polarguide.voyage import assess
+    from polarguide.voyage import forecast as fc
+    from polarguide.voyage import route as rt
+    from polarguide.voyage import synthetic as sy
     from polarguide.voyage.cli import DEMO_LOADING, DEMO_ROUTE, _demo_dir
     t_import = time.perf_counter() - t0
 

@@ -10,7 +10,10 @@ import pytest
 
 from polarguide import guidance, units
 from polarguide.errors import InputError
-from polarguide.voyage import assess, forecast as fc, route as rt, synthetic as sy
+from polarguide.voyage import assess
+from polarguide.voyage import forecast as fc
+from polarguide.voyage import route as rt
+from polarguide.voyage import synthetic as sy
 from polarguide.voyage.cli import main
 from polarguide.zones import CAUTION, DANGER, NO_DATA, SAFE
 
@@ -42,8 +45,9 @@ def guide():
     return guidance.load_guide("demo")
 
 
-def uniform_forecast(tmp_path, systems=SEA, hours=np.arange(0, 121, 6), lat=(40.0, 54.0),
-                     lon=(-50.0, -10.0), name="f.nc"):
+def uniform_forecast(tmp_path, systems=SEA, hours=None, lat=(40.0, 54.0), lon=(-50.0, -10.0),
+                     name="f.nc"):
+    hours = np.arange(0, 121, 6) if hours is None else hours
     la, lo = sy.grid_axes(lat, lon, 2.0)
     sea = sy.uniform_fields(RUN + 3600 * hours, la, lo, systems, run_time_s=RUN)
     return fc.read_forecast(sy.write_netcdf(sea, tmp_path / name))
@@ -227,6 +231,7 @@ def test_live_two_system_assessment_within_its_budget(tmp_path, guide):
 
 
 # ----------------------------------------------------------------------------------------------
+@pytest.mark.regression
 def test_cli_demo_outputs(tmp_path, capsys):
     out_nc, out_csv, pdf = tmp_path / "v.nc", tmp_path / "v.csv", tmp_path / "v.pdf"
     assert main(["demo", "--json", "--no-progress", "--out", str(out_nc), "--pdf",
@@ -240,12 +245,19 @@ def test_cli_demo_outputs(tmp_path, capsys):
     assert len(steps) == d["summary"]["steps"] > 70
     assert {s["zone"] for s in steps} >= {"safe", "danger", "no data"}
     assert any(s["advice"] for s in steps if s["zone"] == "danger")
+    # the demo voyage as shipped: danger only on leg 3, in the swell on the quarter, cleared
+    # there by more speed or a course offset; no forecast only after the forecast's end
+    assert {s["leg"] for s in steps if s["zone"] == "danger"} == {3}
+    kinds = {c["kind"] for s in steps if s["zone"] == "danger" for c in s["changes"]}
+    assert {"faster", "starboard"} <= kinds
+    end = rt.parse_time("2027-01-19T00:00Z")
+    assert all((s["zone"] == "no data") == (s["time_s"] > end) for s in steps)
     assert pdf.read_bytes()[:4] == b"%PDF"
     import xarray as xr
     with xr.open_dataset(out_nc) as ds:
         assert ds.sizes["time"] == len(steps) and "forecast" in ds.attrs
         assert "swell1_hs_m" in ds and ds.attrs["cube"].endswith("demo.nc")
-    assert main(["demo", "--no-progress", "--out", str(out_csv), "--step-h", "6"]) == 0
+    assert main(["demo", "--no-progress", "--out", str(out_csv), "--step-h", "12"]) == 0
     text = capsys.readouterr().out
     assert "Forecast:" in text and "danger" in text
     rows = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")]

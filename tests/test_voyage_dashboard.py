@@ -8,12 +8,15 @@ import pytest
 
 pn = pytest.importorskip("panel")
 
-from bokeh.document import Document  # noqa: E402
+from bokeh.document import Document
 
-from polarguide import guidance  # noqa: E402
-from polarguide.dashboard.voyage_tab import VoyageTab, apply_to_bridge, voyage_tab  # noqa: E402
-from polarguide.voyage import assess, forecast as fc, route as rt, synthetic as sy  # noqa: E402
-from polarguide.zones import NO_DATA, PALETTES, SAFE  # noqa: E402
+from polarguide import guidance
+from polarguide.dashboard.voyage_tab import VoyageTab, apply_to_bridge, voyage_tab
+from polarguide.voyage import assess
+from polarguide.voyage import forecast as fc
+from polarguide.voyage import route as rt
+from polarguide.voyage import synthetic as sy
+from polarguide.zones import NO_DATA, PALETTES, SAFE
 
 RUN = rt.parse_time("2027-01-10T00:00Z")
 

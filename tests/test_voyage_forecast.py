@@ -106,7 +106,7 @@ def test_ecmwf_grib2_fields_and_interpolation(gribs):
     lon = np.array([-37.1, -22.5, -30.0])
     h = np.array([1.5, 10.0, 6.0])
     got = f.at(lat, lon, RUN + 3600 * h)
-    rz, r1 = sy._ratios()
+    _, r1 = sy._ratios()
     for name in ("wind_sea", "swell1", "swell2"):
         # 16-bit packing: errors of a few mm, a few hundredths of a degree
         np.testing.assert_allclose(got[name]["hs_m"], exact(sea, name, "hs", lat, lon, h),

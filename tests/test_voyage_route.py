@@ -101,7 +101,7 @@ def test_points_along_legs_lie_on_their_lines():
 
 
 def test_rhumb_line_across_the_date_line():
-    lat, lon, _ = rt.rhumb_point(30.0, 170.0, 30.0, -170.0, np.array([0.5]))
+    _, lon, _ = rt.rhumb_point(30.0, 170.0, 30.0, -170.0, np.array([0.5]))
     assert abs(abs(lon[0]) - 180.0) < 1e-9
     assert rt.rhumb_distance_m(30, 170, 30, -170) == pytest.approx(
         R * math.cos(math.radians(30)) * math.radians(20))

@@ -21,14 +21,14 @@ import math
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, HoverTool, LinearAxis, Range1d, TapTool
+from bokeh.models import ColumnDataSource, HoverTool, LinearAxis, Range1d
 from bokeh.plotting import figure
 
 from ..zones import HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
 
 log = logging.getLogger(__name__)
 
-__all__ = ["VoyageTab", "build_voyage_tab", "voyage_tab", "apply_to_bridge", "step_info"]
+__all__ = ["VoyageTab", "apply_to_bridge", "build_voyage_tab", "step_info", "voyage_tab"]
 
 _SYSTEM_COLORS = ["#1f3f7f", "#7f3f1f", "#3f7f3f", "#6f2f6f"]
 

@@ -43,8 +43,18 @@ from ..zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresho
 from .forecast import SYSTEM_NAMES, Forecast, tp_from_period
 from .route import Plan, format_time, positions_at
 
-__all__ = ["MATTER_HS_M", "BOTH_MATTER_RATIO", "SeaAtShip", "Change", "VoyageStep", "Voyage",
-           "assess_voyage", "step_times", "voyage_thresholds", "clear_options"]
+__all__ = [
+    "BOTH_MATTER_RATIO",
+    "MATTER_HS_M",
+    "Change",
+    "SeaAtShip",
+    "Voyage",
+    "VoyageStep",
+    "assess_voyage",
+    "clear_options",
+    "step_times",
+    "voyage_thresholds",
+]
 
 MATTER_HS_M = 1.0
 """A wave system lower than this is not assessed on its own (a parametric-roll hazard needs
@@ -212,7 +222,7 @@ def step_times(plan: Plan, step_h=3.0):
     if not (np.isfinite(step_h) and step_h > 0):
         raise InputError("must be > 0", field="--step-h", value=step_h)
     t0, t1 = plan.departure_s, plan.arrival_s
-    n = int(math.floor((t1 - t0) / (3600.0 * step_h) + 1e-9))
+    n = math.floor((t1 - t0) / (3600.0 * step_h) + 1e-9)
     t = t0 + 3600.0 * step_h * np.arange(n + 1)
     if t1 - t[-1] > 1.0:
         t = np.append(t, t1)
@@ -507,7 +517,7 @@ def _changes(plan, forecast, guide, loading, gm_m, thr, chosen, st, slices, glo,
             out.append(Change(o.kind, o.course_deg, o.speed_kn, o.change, o.distance_kn, 0.0,
                               txt))
     # later departure: same point of the route, later time
-    delays = step_h * np.arange(1, int(math.floor(max_delay_h / step_h + 1e-9)) + 1)
+    delays = step_h * np.arange(1, math.floor(max_delay_h / step_h + 1e-9) + 1)
     if delays.size:
         n = delays.size
         lat = np.full(n, st.lat_deg)

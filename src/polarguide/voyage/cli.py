@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import warnings
 from pathlib import Path
 
 from ..errors import InputError
 
-__all__ = ["add_parser", "run", "main", "DEMO_ROUTE", "DEMO_FORECAST", "DEMO_LOADING"]
+__all__ = ["DEMO_FORECAST", "DEMO_LOADING", "DEMO_ROUTE", "add_parser", "main", "run"]
 
 EXIT_INPUT = 2
 DEMO_LOADING = "light load"
@@ -107,7 +108,7 @@ def load_inputs(args):
     fc = read_forecasts(forecasts)
     guide = load_guide(args.cube)
     gm = args.gm if args.gm is not None else r.vessel_gm_m
-    if gm is None or gm != gm:
+    if gm is None or not math.isfinite(gm):
         raise InputError("no GM: give --gm (the route's routeInfo has no vesselGM)",
                          source=r.source, field="--gm")
     return r, plan, fc, guide, loading, float(gm)

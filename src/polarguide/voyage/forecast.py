@@ -44,9 +44,19 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["ForecastFileError", "PERIOD_KINDS", "FIELDS", "CF_STANDARD_NAMES", "SystemField",
-           "Forecast", "read_forecast", "read_forecasts", "interp_field", "SYSTEMS",
-           "tp_from_period"]
+__all__ = [
+    "CF_STANDARD_NAMES",
+    "FIELDS",
+    "PERIOD_KINDS",
+    "SYSTEMS",
+    "Forecast",
+    "ForecastFileError",
+    "SystemField",
+    "interp_field",
+    "read_forecast",
+    "read_forecasts",
+    "tp_from_period",
+]
 
 SYSTEMS = ("total", "wind_sea", "swell", "swell1", "swell2", "swell3")
 SYSTEM_NAMES = {"total": "total sea", "wind_sea": "wind sea", "swell": "total swell",
@@ -432,7 +442,7 @@ def _read_grib(path):
         raise ForecastFileError(f"GRIB needs cfgrib and eccodes ({exc})", source=src) from None
     try:
         msgs = _scan_grib(path)
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 - any ecCodes failure is a bad file
         raise ForecastFileError(f"not a readable GRIB file ({type(exc).__name__}: {exc})",
                                 source=src) from None
     if not msgs:
@@ -457,7 +467,7 @@ def _read_grib(path):
         try:
             return xr.open_dataset(path, engine="cfgrib", backend_kwargs={
                 "filter_by_keys": filt, **_index_kwargs(path)})
-        except Exception as exc:
+        except Exception as exc:  # noqa: BLE001 - any cfgrib failure is a bad file
             raise ForecastFileError(f"cfgrib could not open the hypercube "
                                     f"({type(exc).__name__}: {exc})", source=src,
                                     field=what) from None
@@ -518,7 +528,7 @@ def _read_netcdf(path):
     src = str(path)
     try:
         ds = xr.open_dataset(path)
-    except Exception as exc:
+    except Exception as exc:  # noqa: BLE001 - any netCDF failure is a bad file
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
         raise ForecastFileError(f"not a readable GRIB or netCDF file ({type(exc).__name__}: "
                                 f"{first})", source=src) from None
@@ -639,7 +649,7 @@ def read_forecasts(paths) -> Forecast:
             raise ForecastFileError(f"{SYSTEM_NAMES[system]} has no {' or '.join(missing)} "
                                     f"field (it has {have})",
                                     source=", ".join(str(p) for p in paths), field=system)
-        per = sorted(q["period"], key=lambda x: x[0].rank)[0]
+        per = min(q["period"], key=lambda x: x[0].rank)
         role, pname, pg = per
         alts = role.alternatives
         systems[system] = SystemField(system, q["hs"][0][2], q["dir"][0][2], pg, role.kind,

@@ -20,8 +20,16 @@ from .assess import Voyage
 from .forecast import PERIOD_KINDS, SYSTEM_NAMES
 from .route import format_time
 
-__all__ = ["step_rows", "to_json", "table_text", "write_csv", "write_netcdf", "write_pdf",
-           "write_output", "summary"]
+__all__ = [
+    "step_rows",
+    "summary",
+    "table_text",
+    "to_json",
+    "write_csv",
+    "write_netcdf",
+    "write_output",
+    "write_pdf",
+]
 
 
 def _f(x, nd=2):
@@ -99,10 +107,10 @@ def table_text(voy: Voyage, width=None) -> str:
     p = voy.provenance()
     lines = [f"Voyage: {p['route']} ({p['route_format']}), {p['schedule']}",
              f"Forecast: {p['forecast']}",
-             f"Cube: {p['cube']}; loading {voy.loading!r}, GM {voy.gm_m:g} m; caution from "
-             f"{voy.thresholds.caution_deg:g} deg, danger from {voy.thresholds.danger_deg:g} "
-             f"deg (chance within {voy.thresholds.exposure_h:g} h at "
-             f"{voy.thresholds.confidence:.0%} confidence, limit {voy.thresholds.p_limit:.0%})",
+             (f"Cube: {p['cube']}; loading {voy.loading!r}, GM {voy.gm_m:g} m; caution from "
+              f"{voy.thresholds.caution_deg:g} deg, danger from {voy.thresholds.danger_deg:g} "
+              f"deg (chance within {voy.thresholds.exposure_h:g} h at "
+              f"{voy.thresholds.confidence:.0%} confidence, limit {voy.thresholds.p_limit:.0%})"),
              ""]
     names = []
     for s in voy.steps:
@@ -160,8 +168,7 @@ def write_csv(voy: Voyage, path):
 
     def write(tmp):
         with open(tmp, "w", newline="") as f:
-            for k, v in voy.provenance().items():
-                f.write(f"# {k}: {v}\n")
+            f.writelines(f"# {k}: {v}\n" for k, v in voy.provenance().items())
             w = csv.writer(f)
             w.writerow(cols)
             for r in rows:

@@ -17,16 +17,37 @@ from __future__ import annotations
 import csv
 import math
 from dataclasses import dataclass, field, replace
+from datetime import UTC
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["RouteFileError", "Leg", "Waypoint", "Schedule", "Route", "Plan", "read_route",
-           "read_rtz", "read_csv_route", "plan_voyage", "positions_at", "leg_track",
-           "gc_distance_m", "gc_course_deg", "gc_point", "rhumb_distance_m", "rhumb_course_deg",
-           "rhumb_point", "parse_time", "format_time", "EARTH_RADIUS_M", "NM"]
+__all__ = [
+    "EARTH_RADIUS_M",
+    "NM",
+    "Leg",
+    "Plan",
+    "Route",
+    "RouteFileError",
+    "Schedule",
+    "Waypoint",
+    "format_time",
+    "gc_course_deg",
+    "gc_distance_m",
+    "gc_point",
+    "leg_track",
+    "parse_time",
+    "plan_voyage",
+    "positions_at",
+    "read_csv_route",
+    "read_route",
+    "read_rtz",
+    "rhumb_course_deg",
+    "rhumb_distance_m",
+    "rhumb_point",
+]
 
 EARTH_RADIUS_M = 6371008.8
 """Mean radius of the earth (IUGG). [m]"""
@@ -46,7 +67,7 @@ class RouteFileError(InputError):
 # time
 def parse_time(text, *, source=None, field=None) -> float:
     """An ISO 8601 date-time (``Z`` or an offset; none = UTC) to seconds since 1970 UTC. [s]"""
-    from datetime import datetime, timezone
+    from datetime import datetime
 
     s = str(text).strip()
     try:
@@ -55,17 +76,17 @@ def parse_time(text, *, source=None, field=None) -> float:
         raise RouteFileError("not an ISO 8601 date-time (e.g. 2027-01-10T06:00:00Z)",
                              source=source, field=field, value=s) from None
     if d.tzinfo is None:
-        d = d.replace(tzinfo=timezone.utc)
+        d = d.replace(tzinfo=UTC)
     return d.timestamp()
 
 
 def format_time(t_s) -> str:
     """Seconds since 1970 UTC as ``YYYY-MM-DDTHH:MMZ`` (``-`` when not finite)."""
-    from datetime import datetime, timezone
+    from datetime import datetime
 
     if t_s is None or not np.isfinite(t_s):
         return "-"
-    return datetime.fromtimestamp(float(t_s), tz=timezone.utc).strftime("%Y-%m-%dT%H:%MZ")
+    return datetime.fromtimestamp(float(t_s), tz=UTC).strftime("%Y-%m-%dT%H:%MZ")
 
 
 def _duration_s(text, *, source, field) -> float:
@@ -154,7 +175,7 @@ def rhumb_course_deg(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
 def rhumb_point(lat1_deg, lon1_deg, lat2_deg, lon2_deg, fraction):
     """Point at a fraction of the rhumb line's length, and its (constant) course.
     Returns ``(lat_deg, lon_deg, course_deg)``; longitudes in -180..180."""
-    p1, l1, dp, dl, dpsi, q = _rhumb_parts(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
+    p1, l1, dp, dl, dpsi, _ = _rhumb_parts(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
     f = np.asarray(fraction, float)
     p = p1 + f * dp
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -401,7 +422,7 @@ def read_rtz(path) -> Route:
                                  field=f"{where}/leg/@geometryType", value=g)
         probe = leg_el if leg_el is not None else el
 
-        def sp(nm):
+        def sp(nm, attrs=attrs, probe=probe, where=where):
             if nm not in attrs:
                 return float("nan")
             tmp = probe.makeelement("leg", {nm: attrs[nm]})
@@ -489,7 +510,7 @@ def read_csv_route(path) -> Route:
     for i, r in enumerate(rows[1:]):
         line = f"row {i + 2}"
 
-        def cell(key):
+        def cell(key, r=r):
             j = col.get(key)
             return r[j].strip() if j is not None and j < len(r) else ""
 

@@ -14,8 +14,16 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["SyntheticSea", "storm_fields", "uniform_fields", "write_grib", "write_netcdf",
-           "ECMWF_SET", "WW3_SET", "grid_axes"]
+__all__ = [
+    "ECMWF_SET",
+    "WW3_SET",
+    "SyntheticSea",
+    "grid_axes",
+    "storm_fields",
+    "uniform_fields",
+    "write_grib",
+    "write_netcdf",
+]
 
 ECMWF_SET = {
     # product name: (GRIB2 parameterNumber, GRIB1 table 140 parameter, system, quantity)
@@ -138,7 +146,7 @@ def _total(sea: SyntheticSea):
     names = list(sea.systems)
     e = np.stack([sea.systems[k]["hs"] ** 2 for k in names])
     top = np.argmax(e, axis=0)
-    pick = lambda q: np.choose(top, [sea.systems[k][q] for k in names])  # noqa: E731
+    pick = lambda q: np.choose(top, [sea.systems[k][q] for k in names])
     return {"hs": np.sqrt(hs2), "dir": pick("dir"), "tp": pick("tp")}
 
 
@@ -238,7 +246,7 @@ def write_grib(sea: SyntheticSea, path, product="ecmwf", edition=2, *, fields=No
         with open(tmp, "wb") as f:
             for name, lv, arr in rows:
                 for it, t in enumerate(sea.time_s):
-                    step_h = int(round((t - sea.run_time_s) / 3600.0))
+                    step_h = round((t - sea.run_time_s) / 3600.0)
                     g = ec.codes_grib_new_from_samples("GRIB2" if edition == 2 else "GRIB1")
                     try:
                         if edition == 2:
