@@ -280,3 +280,19 @@ def test_global_grid_wraps_in_longitude():
     g = _grid(vals, lon=lon)
     # between 270 and 360 (= 0): half way
     assert fc.interp_field(g, 0.5, -45.0, 0.0) == pytest.approx(1.5)
+
+
+def test_grib_missing_values_are_no_forecast(tmp_path):
+    sea = linear_sea(("swell1",))
+    mask = np.zeros((LAT.size, LON.size), bool)
+    mask[2, 3] = True                                      # one "land" point
+    p = sy.write_grib(sea, tmp_path / "land.grib2", "ecmwf", 2, fields=["swh1", "mwd1", "mwp1"],
+                      missing_mask=mask)
+    f = fc.read_forecast(p)
+    g = f.systems["swell1"].hs
+    assert np.isnan(g.values[:, 2, 3]).all() and np.isfinite(g.values[:, 0, 0]).all()
+    lat0, lon0 = LAT[2], LON[3]
+    near = f.at(np.array([lat0 + 0.5, lat0 - 2.5]), np.array([lon0 + 0.5, lon0 - 2.5]),
+                np.array([RUN, RUN]))
+    assert np.isnan(near["swell1"]["hs_m"][0])
+    assert np.isfinite(near["swell1"]["hs_m"][1])

@@ -141,7 +141,7 @@ class VoyageTab:
                                         step=0.05, width=W, css_classes=["pg-voyage-gm"])
         self.step_h = pn.widgets.Select(label="Time step [h]", options=[1, 3, 6], value=3,
                                         width=W // 2)
-        self.run_button = pn.widgets.Button(label="Screen this voyage", button_type="primary",
+        self.run_button = pn.widgets.Button(label="Screen this voyage",
                                             width=W, css_classes=["pg-voyage-run"])
         self.run_button.on_click(lambda e: self.run())
         self.step = pn.widgets.IntSlider(label="Step", start=0, end=1, value=0, width=4 * W,
