@@ -95,6 +95,10 @@ def test_danger_on_one_leg_cleared_by_a_speed_change_on_that_leg(tmp_path, guide
     speed_opts = [c for c in on_leg[1][0].changes if c.kind in ("slower", "faster")]
     assert speed_opts, "a speed change clears the danger"
     v = speed_opts[0].speed_kn
+    # the leg-wide check finds the same speed and says that it clears the whole leg
+    lc = [c for c in voy.leg_changes if c.leg == 1]
+    assert len(lc) == 1 and lc[0].clears and lc[0].speed_kn == pytest.approx(v)
+    assert lc[0].before == len(on_leg[1]) and lc[0].worst_after == SAFE
     voy2 = assess.assess_voyage(rt.with_leg_speed(plan, 1, v), f, guide, LOADING, GM,
                                 thresholds=thr)
     leg2 = [s for s in voy2.steps if s.leg == 1 and s.sailing]

@@ -320,9 +320,13 @@ class VoyageTab:
             rows.append(f"<tr data-step='{i}'><td>{_esc(format_time(s.time_s))}</td>"
                         f"<td>leg {s.leg + 1}</td><td>{_esc(ZONE_NAMES[s.zone].upper())}</td>"
                         f"<td>{_esc(txt)}</td></tr>")
-        self.advice.object = ("<b>Advised changes</b> (smallest first, as the bridge page "
-                              "ranks them)<table>" + "".join(rows[:60]) + "</table>"
-                              if rows else "<b>Every step is safe by the cube.</b>")
+        legs = "".join(f"<li data-leg='{c.leg + 1}'>{_esc(c.text)}</li>"
+                       for c in voy.leg_changes)
+        self.advice.object = (("<b>Speed for a whole leg</b><ul>" + legs + "</ul>"
+                               if legs else "")
+                              + ("<b>Advised changes</b> (smallest first, as the bridge page "
+                                 "ranks them)<table>" + "".join(rows[:60]) + "</table>"
+                                 if rows else "<b>Every step is safe by the cube.</b>"))
         self.step.end = max(1, len(st) - 1)
         first = next((i for i, s in enumerate(st) if s.zone != SAFE), 0)
         if self.step.value == first:

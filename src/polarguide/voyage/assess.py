@@ -144,6 +144,40 @@ class Change:
 
 
 @dataclass
+class LegChange:
+    """Another speed for a whole leg, checked by screening the voyage again with it.
+
+    Attributes
+    ----------
+    leg : int
+        Leg index (leg ``i`` ends at waypoint ``i + 1``).
+    planned_kn, speed_kn : float
+        Planned and changed speed on the leg. [kn]
+    before, after : int
+        Steps of that leg in caution, danger, capsize risk or without forecast, before and
+        after the change.
+    worst_after : int
+        Worst zone of the whole voyage after the change (later legs are sailed later).
+    arrival_s : float
+        Arrival after the change. [s since 1970 UTC]
+    text : str
+    """
+
+    leg: int
+    planned_kn: float
+    speed_kn: float
+    before: int
+    after: int
+    worst_after: int
+    arrival_s: float
+    text: str = ""
+
+    @property
+    def clears(self):
+        return self.after == 0
+
+
+@dataclass
 class VoyageStep:
     """The voyage at one time step."""
 
@@ -192,6 +226,7 @@ class Voyage:
     elapsed_s: float = 0.0
     live_elapsed_s: float = 0.0
     live_points: int = 0
+    leg_changes: list = field(default_factory=list)
 
     @property
     def zones(self):
@@ -480,6 +515,8 @@ def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_
         if progress is not None:
             progress(1)
     voy = Voyage(steps, plan, forecast, guide.source_path, loading, float(gm_m), thr, notes)
+    if advise:
+        voy.leg_changes = leg_speed_changes(voy, guide, step_h=step_h)
     if live:
         _live(voy, guide, ship, live_points, live_budget_s, live_realizations, simulate)
     voy.elapsed_s = time.perf_counter() - t_start
@@ -536,6 +573,66 @@ def _changes(plan, forecast, guide, loading, gm_m, thr, chosen, st, slices, glo,
                                   float("nan"), d,
                                   f"depart {d:g} h later (here at {format_time(tt[k])})"))
                 break
+    return out
+
+
+def _not_clear(steps, leg):
+    return sum(1 for s in steps if s.leg == leg and s.sailing and s.zone != SAFE)
+
+
+def leg_speed_changes(voy: Voyage, guide, *, step_h=3.0, max_candidates=6):
+    """For every leg with steps not safe: the speed on that leg, nearest the planned one first,
+    that clears every step of the leg when the voyage is screened again with it.
+
+    The candidates are the speeds the steps' own changes name (:func:`clear_options`). The
+    later legs are then sailed at other times, so the whole voyage is screened again and its
+    worst zone reported. Where no candidate clears the leg, the one that leaves the fewest steps
+    not safe is given, and says so.
+
+    Returns
+    -------
+    list of LegChange
+    """
+    from .route import with_leg_speed
+
+    out = []
+    plan = voy.plan
+    for leg in sorted({s.leg for s in voy.steps if s.leg >= 0 and s.sailing
+                       and s.zone in NOT_SAFE}):
+        planned = float(plan.leg_speed_kn[leg])
+        named = sorted({round(c.speed_kn, 3) for s in voy.steps if s.leg == leg
+                        for c in s.changes if c.kind in ("slower", "faster")},
+                       key=lambda v: abs(v - planned))
+        lo, hi = _leg_limits(plan, leg, *guide.speed_limits())
+        beyond = []                   # further the same way, a knot at a time, to the limits
+        for v in named[-1:]:
+            sign = 1.0 if v > planned else -1.0
+            beyond = [float(x) for x in np.arange(v + sign, hi + 1e-9 if sign > 0 else
+                                                  lo - 1e-9, sign)]
+        cands = (named + beyond)[:max_candidates]
+        before = _not_clear(voy.steps, leg)
+        best = None
+        for v in cands:
+            alt = assess_voyage(with_leg_speed(plan, leg, v), voy.forecast, guide, voy.loading,
+                                voy.gm_m, step_h=step_h, thresholds=voy.thresholds,
+                                advise=False)
+            after = _not_clear(alt.steps, leg)
+            res = LegChange(leg, planned, v, before, after, alt.worst(), alt.plan.arrival_s)
+            if best is None or after < best.after:
+                best = res
+            if after == 0:
+                break
+        if best is None:
+            continue
+        a, b = plan.route.waypoints[leg], plan.route.waypoints[leg + 1]
+        shift_h = (best.arrival_s - plan.arrival_s) / 3600.0
+        what = ("every step of the leg safe" if best.clears else
+                f"{best.after} of its {best.before} steps still not safe")
+        best.text = (f"leg {leg + 1} ({a.name} - {b.name}) at {best.speed_kn:.1f} kn instead "
+                     f"of {planned:.1f} kn: {what}; arrival {format_time(best.arrival_s)} "
+                     f"({shift_h:+.1f} h), worst on the voyage then "
+                     f"{ZONE_NAMES[best.worst_after]}")
+        out.append(best)
     return out
 
 

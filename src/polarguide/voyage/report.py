@@ -99,7 +99,15 @@ def summary(voy: Voyage) -> dict:
 def to_json(voy: Voyage) -> dict:
     """The voyage as one JSON-ready object: provenance, summary, notes, period kinds, steps."""
     return {"provenance": voy.provenance(), "summary": summary(voy), "notes": list(voy.notes),
-            "period_kinds": PERIOD_KINDS, "steps": step_rows(voy)}
+            "period_kinds": PERIOD_KINDS, "leg_changes": leg_rows(voy), "steps": step_rows(voy)}
+
+
+def leg_rows(voy: Voyage):
+    """The speed changes for whole legs (:func:`polarguide.voyage.assess.leg_speed_changes`)."""
+    return [{"leg": c.leg + 1, "planned_kn": _f(c.planned_kn), "speed_kn": _f(c.speed_kn),
+             "clears": c.clears, "steps_not_safe_before": c.before,
+             "steps_not_safe_after": c.after, "worst_after": ZONE_NAMES[c.worst_after],
+             "arrival": format_time(c.arrival_s), "text": c.text} for c in voy.leg_changes]
 
 
 def table_text(voy: Voyage, width=None) -> str:
@@ -143,6 +151,8 @@ def table_text(voy: Voyage, width=None) -> str:
     lines.append("Hs [m], Tp [s] (the cube's peak period the forecast period converts to), from "
                  "[deg true], mu = wave heading [deg] (180 head seas, 0 following); "
                  "* = live two-system assessment.")
+    for c in voy.leg_changes:
+        lines.append("Speed for the whole leg: " + c.text)
     sm = summary(voy)
     lines.append(f"Worst: {sm['worst_zone']}; steps by zone: " + ", ".join(
         f"{k} {v}" for k, v in sm["counts"].items() if v))
@@ -317,6 +327,7 @@ def write_pdf(voy: Voyage, path):
                      f"{ZONE_NAMES[s.zone].upper():<8} {txt}")
     if not lines:
         lines = ["Every step is safe by the cube: no change advised."]
+    lines = [f"Whole leg: {c.text}" for c in voy.leg_changes] + lines
     more = len(lines) - 22
     lines = lines[:22] + ([f"... and {more} more (see the CSV/JSON output)"] if more > 0 else [])
     import textwrap
