@@ -296,3 +296,19 @@ def test_grib_missing_values_are_no_forecast(tmp_path):
                 np.array([RUN, RUN]))
     assert np.isnan(near["swell1"]["hs_m"][0])
     assert np.isfinite(near["swell1"]["hs_m"][1])
+
+
+def test_cf_direction_to_is_turned_to_from(tmp_path):
+    import xarray as xr
+
+    sea = linear_sea(("swell1",))
+    p = sy.write_netcdf(sea, tmp_path / "from.nc")
+    ds = xr.open_dataset(p).load()
+    ds["dir_swell1"] = (ds["dir_swell1"] + 180.0) % 360.0
+    ds["dir_swell1"].attrs.update(
+        standard_name="sea_surface_primary_swell_wave_to_direction", units="degree")
+    ds.to_netcdf(tmp_path / "to.nc")
+    a = fc.read_forecast(p).at(np.array([45.0]), np.array([-30.0]), np.array([RUN]))
+    b = fc.read_forecast(tmp_path / "to.nc").at(np.array([45.0]), np.array([-30.0]),
+                                                np.array([RUN]))
+    assert b["swell1"]["from_deg"][0] == pytest.approx(a["swell1"]["from_deg"][0], abs=1e-3)

@@ -156,6 +156,9 @@ CF_STANDARD_NAMES = {
     "sea_surface_secondary_swell_wave_period_at_variance_spectral_density_maximum": "pp1d2",
 }
 """CF standard names (table v8x) of the wave fields, to the ecCodes names used inside."""
+CF_TO_DIRECTION = {k.replace("from_direction", "to_direction"): v
+                   for k, v in CF_STANDARD_NAMES.items() if k.endswith("from_direction")}
+"""Directions the waves travel TO: turned by 180 deg on reading."""
 
 
 def tp_from_period(period_s, kind, spectrum="jonswap", gamma=3.3):
@@ -536,6 +539,9 @@ def _read_netcdf(path):
     for name, da in ds.data_vars.items():
         sn = str(da.attrs.get("standard_name", ""))
         key = CF_STANDARD_NAMES.get(sn)
+        to_dir = sn in CF_TO_DIRECTION
+        if to_dir:
+            key = CF_TO_DIRECTION[sn]
         if key is None:
             low = name.lower()
             key = low if low in FIELDS else NCEP_ALIASES.get(low)
@@ -559,6 +565,8 @@ def _read_netcdf(path):
                                                                           "seconds", "sec"):
             raise ForecastFileError("period must be in seconds", source=src,
                                     field=f"{name}/units", value=units)
+        if to_dir:
+            g.values = (g.values + 180.0) % 360.0
         out[key] = (g, "surface", None)
     centre = str(ds.attrs.get("institution", ds.attrs.get("centre", "unknown")))
     run = float("nan")
