@@ -82,6 +82,11 @@ def main(argv=None):
           f"({1e3 * times[1] / n:.1f} ms/step); goal <= 10 s: "
           f"{'met' if max(times) <= 10 else 'NOT met'}")
 
+    t1 = time.perf_counter()
+    assess.assess_voyage(plan, f, g, DEMO_LOADING, gm, step_h=3.0, thresholds=thr, advise=False)
+    t_zones = time.perf_counter() - t1
+    print(f"zones only (no changes searched): {t_zones:.2f} s ({1e3 * t_zones / n:.1f} ms/step)")
+
     # baseline: the bridge page's query + recommend at each step
     lo, hi = g.speed_limits()
     t1 = time.perf_counter()

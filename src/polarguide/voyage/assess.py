@@ -434,7 +434,7 @@ def _assess_point(guide, loading, gm_m, thr, chosen, fields, j, course, speed):
 def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_h=3.0,
                   thresholds=None, max_delay_h=DEFAULT_MAX_DELAY_H, live=False,
                   live_points=10, live_budget_s=120.0, ship=None, live_realizations=None,
-                  simulate=None, progress=None, advise=True) -> Voyage:
+                  simulate=None, progress=None, advise=True, window_s=None) -> Voyage:
     """Screen a planned voyage against the forecast and the cube.
 
     Parameters
@@ -466,6 +466,8 @@ def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_
         ``progress(n)`` after each step.
     advise : bool
         Search the changes that clear each step.
+    window_s : tuple of float, optional
+        Only the steps in ``[start, end]`` (the plan's time grid kept). [s since 1970 UTC]
 
     Returns
     -------
@@ -481,6 +483,8 @@ def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_
     spectrum, gamma = _cube_spectrum(guide)
     chosen = _pick_systems(forecast)
     times = step_times(plan, step_h)
+    if window_s is not None:
+        times = times[(times >= window_s[0] - 1e-6) & (times <= window_s[1] + 1e-6)]
     pos = positions_at(plan, times)
     fields = _systems_at(forecast, chosen, pos["lat_deg"], pos["lon_deg"], times, spectrum,
                          gamma)
@@ -561,12 +565,13 @@ def _changes(plan, forecast, guide, loading, gm_m, thr, chosen, st, slices, glo,
         lon = np.full(n, st.lon_deg)
         tt = st.time_s + 3600.0 * delays
         f2 = _systems_at(forecast, chosen, lat, lon, tt, spectrum, gamma)
+        order = sorted(chosen, key=lambda c: -int(guidance._RANK[next(
+            (x.zone for x in st.seas if x.system == c and x.matters), SAFE)]))
         for k in range(n):
-            seas, ok, _ = _assess_point(guide, loading, gm_m, thr, chosen, f2, k, st.course_deg,
-                                        st.speed_kn)
+            ok, z = _safe_later(guide, loading, gm_m, thr, order, f2, k, st.course_deg,
+                                st.speed_kn)
             if not ok:
                 break                        # beyond the forecast: nothing known
-            z = int(guidance.worst_zone(*[s.zone for s in seas if s.matters]))
             if z == SAFE:
                 d = float(delays[k])
                 out.append(Change("later departure", st.course_deg, st.speed_kn, d,
@@ -612,18 +617,23 @@ def leg_speed_changes(voy: Voyage, guide, *, step_h=3.0, max_candidates=6):
         cands = (named + beyond)[:max_candidates]
         before = _not_clear(voy.steps, leg)
         best = None
-        for v in cands:
-            alt = assess_voyage(with_leg_speed(plan, leg, v), voy.forecast, guide, voy.loading,
-                                voy.gm_m, step_h=step_h, thresholds=voy.thresholds,
-                                advise=False)
+        for v in cands:                     # the leg alone first
+            p2 = with_leg_speed(plan, leg, v)
+            alt = assess_voyage(p2, voy.forecast, guide, voy.loading, voy.gm_m,
+                                step_h=step_h, thresholds=voy.thresholds, advise=False,
+                                window_s=(p2.depart_s[leg], p2.arrive_s[leg + 1]))
             after = _not_clear(alt.steps, leg)
-            res = LegChange(leg, planned, v, before, after, alt.worst(), alt.plan.arrival_s)
-            if best is None or after < best.after:
-                best = res
+            if best is None or after < best[1]:
+                best = (p2, after)
             if after == 0:
                 break
         if best is None:
             continue
+        p2, after = best                    # then the whole voyage at that speed
+        whole = assess_voyage(p2, voy.forecast, guide, voy.loading, voy.gm_m, step_h=step_h,
+                              thresholds=voy.thresholds, advise=False)
+        best = LegChange(leg, planned, float(p2.leg_speed_kn[leg]), before,
+                         _not_clear(whole.steps, leg), whole.worst(), p2.arrival_s)
         a, b = plan.route.waypoints[leg], plan.route.waypoints[leg + 1]
         shift_h = (best.arrival_s - plan.arrival_s) / 3600.0
         what = ("every step of the leg safe" if best.clears else
@@ -634,6 +644,34 @@ def leg_speed_changes(voy: Voyage, guide, *, step_h=3.0, max_candidates=6):
                      f"{ZONE_NAMES[best.worst_after]}")
         out.append(best)
     return out
+
+
+def _safe_later(guide, loading, gm_m, thr, order, fields, j, course, speed):
+    """(forecast known, SAFE or the first zone found not safe) at point j, the systems read
+    in ``order`` (the step's worst first) and the reading stopped at the first not safe; the
+    rule of :func:`_assess_point`."""
+    vals = []
+    for name in order:
+        hs, frm, per, _, tp, alts = fields[name]
+        v = (float(hs[j]), float(frm[j]), float(per[j]))
+        if not all(np.isfinite(x) for x in v):
+            return False, NO_DATA
+        vals.append((name, v, float(tp[j]), tuple(float(a[j]) for a in alts)))
+    top = max(v[1][0] for v in vals)
+    for name, (h, frm, _), tp, alts in vals:
+        if not (h >= MATTER_HS_M or h >= top - 1e-12):
+            continue
+        mu = float(units.wave_heading_from_true(course, frm))
+        for t in (tp,) + alts:
+            if t != tp and not np.isfinite(t):
+                continue
+            ps = guide.query(loading, gm_m, h, t, thr)
+            if t != tp and not ps.in_range:
+                continue
+            z = int(ps.zone_at(speed, mu))
+            if z != SAFE:
+                return True, z
+    return True, SAFE
 
 
 def _live(voy, guide, ship, live_points, budget_s, realizations, simulate):
