@@ -36,7 +36,7 @@ MANUAL = """<schedules><schedule id="1" name="plan"><manual>
 
 CALCULATED = """<schedules><schedule id="7" name="calc"><calculated>
 <scheduleElement waypointId="1" etd="2027-01-10T06:00:00Z"/>
-<scheduleElement waypointId="2" eta="2027-01-11T00:00:00Z" etd="2027-01-11T02:00:00Z" stay="PT2H"/>
+<scheduleElement waypointId="2" eta="2027-01-11T00:00:00Z" etd="2027-01-11T02:00:00Z"/>
 <scheduleElement waypointId="3" eta="2027-01-12T08:30:00+01:00"/>
 </calculated></schedule></schedules>"""
 
@@ -243,3 +243,15 @@ def test_leg_speed_change_and_delay(tmp_path):
     assert p2.arrive_s[2] - p2.depart_s[1] == pytest.approx(plan.leg_length_m[1] / (8 * rt.KNOT))
     p3 = rt.delayed(plan, 3600.0)
     np.testing.assert_allclose(p3.arrive_s - plan.arrive_s, 3600.0)
+
+
+def test_stay_at_a_waypoint(tmp_path):
+    assert rt._duration_s("P1DT6H30M", source="x", field="stay") == 109800.0
+    with pytest.raises(rt.RouteFileError, match="xs:duration"):
+        rt._duration_s("2 hours", source="x", field="stay")
+    text = rtz("1.2", schedule=MANUAL.replace('waypointId="2" speed="15"',
+                                                'waypointId="2" speed="15" stay="PT3H"'))
+    plan = rt.plan_voyage(rt.read_rtz(write(tmp_path, text)))
+    assert plan.depart_s[1] - plan.arrive_s[1] == 3 * 3600.0
+    assert plan.arrive_s[2] - plan.depart_s[1] == pytest.approx(
+        plan.leg_length_m[1] / (12 * rt.KNOT))

@@ -4,8 +4,8 @@ RTZ (the ECDIS route exchange format) is read with lxml (entities and network ac
 waypoint's ``leg`` describes the leg that ends at that waypoint (the first waypoint's leg is not
 used); attributes missing from a leg come from the ``defaultWaypoint``'s leg, and the geometry
 defaults to Loxodrome (rhumb line). A schedule's ``calculated`` list is used when it gives a time
-at every waypoint, else its ``manual`` list (ETD of the first waypoint plus leg speeds; an ETA
-given at a waypoint fixes the arrival there).
+at every waypoint, else the first schedule's list (ETD of the first waypoint plus leg speeds; an
+ETA fixes the arrival where no speed is given for the leg, an ETD or a stay the departure).
 
 Geodesy on a sphere of radius :data:`EARTH_RADIUS_M` (an ECDIS draws legs on the WGS84 ellipsoid;
 the difference in position along a 1000 NM ocean leg is of the order of a few NM at most, far
@@ -595,7 +595,7 @@ class Plan:
         return float(self.arrive_s[-1])
 
 
-def _times_from_speeds(lengths_m, speeds_kn, dep_s, eta=None, stay=None):
+def _times_from_speeds(lengths_m, speeds_kn, dep_s, eta=None, stay=None, etd=None):
     n = lengths_m.size + 1
     arrive, depart = np.full(n, np.nan), np.full(n, np.nan)
     arrive[0] = depart[0] = dep_s
@@ -605,6 +605,8 @@ def _times_from_speeds(lengths_m, speeds_kn, dep_s, eta=None, stay=None):
             t = eta[i]
         arrive[i] = t
         depart[i] = t + (0.0 if stay is None else stay[i])
+        if etd is not None and np.isfinite(etd[i]) and etd[i] >= t:
+            depart[i] = etd[i]
     return arrive, depart
 
 
@@ -695,14 +697,16 @@ def plan_voyage(route: Route, *, departure_s=None, speed_kn=None, schedule=None,
                              source=route.source,
                              field=f"leg to waypoint {route.waypoints[bad[0] + 1].id}",
                              value=spd[bad[0]])
-    fixed_eta = None
+    fixed_eta = fixed_etd = None
     if over is None and sch is not None:
         fixed_eta = np.where(np.isfinite(eta), eta + shift, np.nan)
         fixed_eta[0] = np.nan
         # an ETA that the later speeds would contradict is kept only where no speed was given
         given = np.isfinite(sch.speed_kn)
         fixed_eta[given] = np.nan
-    arrive, depart = _times_from_speeds(lengths, spd, dep, fixed_eta, stay)
+        fixed_etd = np.where(np.isfinite(etd), etd + shift, np.nan)
+        fixed_etd[0] = np.nan
+    arrive, depart = _times_from_speeds(lengths, spd, dep, fixed_eta, stay, fixed_etd)
     with np.errstate(invalid="ignore", divide="ignore"):
         real = lengths / np.maximum(arrive[1:] - depart[:-1], 1e-9) / KNOT
     what = (f"schedule {sch.name!r} ({sch.kind})" if sch is not None else "leg speeds")
