@@ -312,3 +312,19 @@ def test_cf_direction_to_is_turned_to_from(tmp_path):
     b = fc.read_forecast(tmp_path / "to.nc").at(np.array([45.0]), np.array([-30.0]),
                                                 np.array([RUN]))
     assert b["swell1"]["from_deg"][0] == pytest.approx(a["swell1"]["from_deg"][0], abs=1e-3)
+
+
+def test_fields_that_are_not_one_hypercube_are_read_one_by_one(tmp_path):
+    """Surface fields of two runs in one file ("multiple values for unique key" for cfgrib as
+    one hypercube): each field is opened with its own filter_by_keys."""
+    sea = linear_sea(("swell1",))
+    other = sy.SyntheticSea(sea.time_s, RUN - 12 * 3600, LAT, LON, sea.systems)
+    a = sy.write_grib(sea, tmp_path / "a.grib2", "ecmwf", 2, fields=["swh1", "mwd1"])
+    b = sy.write_grib(other, tmp_path / "b.grib2", "ecmwf", 2, fields=["mwp1"])
+    both = tmp_path / "both.grib2"
+    both.write_bytes(a.read_bytes() + b.read_bytes())
+    f = fc.read_forecast(both)
+    assert f.systems["swell1"].variables == ("swh1", "mwd1", "mwp1")
+    assert np.isfinite(f.systems["swell1"].period.values).all()
+    assert f.run_time_s == RUN
+    assert any("different runs" in n and "mwp1 run 2027-01-09T12:00Z" in n for n in f.notes)

@@ -36,6 +36,7 @@ forecast: NaN, which the assessment reports as "no forecast", never as safe.
 from __future__ import annotations
 
 import hashlib
+import logging
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -464,6 +465,7 @@ def _read_grib(path):
         if key not in [c[0] for c in combos]:
             combos.append((key, filt))
     out, run, centre = {}, float("nan"), msgs[0]["centre"]
+    runs, warnings_ = {}, []
     wanted = [(key, filt) for key, filt in combos if key[0] in FIELDS]
 
     def open_cube(filt, what):
@@ -481,6 +483,7 @@ def _read_grib(path):
         if "time" in ds.coords:
             rt = np.asarray(ds["time"].values).astype("datetime64[ns]").astype("int64") / 1e9
             run = float(np.max(rt)) if not np.isfinite(run) else max(run, float(np.max(rt)))
+            runs[sn] = float(np.max(rt))
         if tol == "orderedSequenceData" and tol in da.dims:
             for lv in da[tol].values:
                 k = int(lv)
@@ -500,7 +503,16 @@ def _read_grib(path):
         group = [k[0] for k, _ in named if k[1] == tol]
         if len(group) < 2:
             continue
-        ds = open_cube({"typeOfLevel": tol}, tol)
+        quiet = logging.getLogger("cfgrib")    # its "skipping variable": read one by one below
+        was = quiet.disabled
+        quiet.disabled = True
+        try:
+            ds = open_cube({"typeOfLevel": tol}, tol)
+            ds.load()
+        except ForecastFileError:         # not one hypercube: every field on its own below
+            continue
+        finally:
+            quiet.disabled = was
         try:
             for sn in group:
                 if sn in ds.data_vars:
@@ -518,11 +530,15 @@ def _read_grib(path):
             take(ds, sn, tol)
         finally:
             ds.close()
+    if len(set(runs.values())) > 1:
+        from .route import format_time
+        variant_runs = "; ".join(f"{k} run {format_time(v)}" for k, v in sorted(runs.items()))
+        warnings_.append(f"{Path(src).name}: fields from different runs ({variant_runs})")
     eds = sorted({m["edition"] for m in msgs})
     variant = (f"{Path(src).name}: GRIB{'/'.join(map(str, eds))}, centre {centre}, "
                f"{len(msgs)} messages, {len(combos)} hypercubes ("
                + ", ".join(f"{sn}/{tol}" for (sn, tol), _ in combos) + ")")
-    return out, centre, run, variant
+    return out, centre, run, variant + "".join(f"; WARNING: {w}" for w in warnings_)
 
 
 def _read_netcdf(path):
@@ -609,7 +625,7 @@ def read_forecasts(paths) -> Forecast:
     paths = [Path(p) for p in (paths if isinstance(paths, (list, tuple)) else [paths])]
     if not paths:
         raise ForecastFileError("no forecast file given", field="--forecast")
-    fields, centres, runs, variants = {}, [], [], []
+    fields, centres, runs, variants, notes_in = {}, [], [], [], []
     for p in paths:
         if not p.exists():
             raise ForecastFileError("forecast file not found", source=str(p))
@@ -622,6 +638,8 @@ def read_forecasts(paths) -> Forecast:
         centres.append(centre)
         runs.append(run)
         variants.append(variant)
+        if "; WARNING: " in variant:
+            notes_in.append(variant.split("; WARNING: ", 1)[1])
         for name, (g, tol, lv) in out.items():
             if name in fields:
                 old = fields[name][0]
@@ -636,7 +654,7 @@ def read_forecasts(paths) -> Forecast:
                 o = np.argsort(t)
                 g = Grid(v[o], t[o], g.lat_deg, g.lon_deg, name, old.source)
             fields[name] = (g, tol, lv)
-    systems, notes = {}, []
+    systems, notes = {}, list(notes_in)
     by_system = {}
     for name, (g, tol, lv) in fields.items():
         base = name.split("@")[0]
