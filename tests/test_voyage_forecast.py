@@ -328,3 +328,33 @@ def test_fields_that_are_not_one_hypercube_are_read_one_by_one(tmp_path):
     assert np.isfinite(f.systems["swell1"].period.values).all()
     assert f.run_time_s == RUN
     assert any("different runs" in n and "mwp1 run 2027-01-09T12:00Z" in n for n in f.notes)
+
+
+@pytest.mark.parametrize("lon_0_360", [False, True])
+def test_global_field_cropped_to_the_route(tmp_path, lon_0_360):
+    """A global forecast is held only over the route, also where the route crosses 0 deg on a
+    0..360 grid or 180 deg; the values at the ship are those of the whole field."""
+    from polarguide.voyage import route as rt
+
+    lat = np.arange(-80.0, 80.1, 4.0)
+    lon = np.arange(-180.0, 179.9, 4.0)
+    T, Y, X = np.meshgrid(HOURS, lat, lon, indexing="ij")
+    hs = 2.0 + 0.03 * (Y + 80) + np.cos(np.radians(X))          # continuous round the globe
+    sea = sy.SyntheticSea(RUN + 3600 * HOURS, RUN, lat, lon, {"swell1": {
+        "hs": hs, "dir": np.full(hs.shape, 270.0), "tp": np.full(hs.shape, 11.0)}})
+    p = sy.write_grib(sea, tmp_path / "g.grib2", "ecmwf", 2, fields=["swh1", "mwd1", "mwp1"],
+                      lon_0_360=lon_0_360)
+    whole = fc.read_forecast(p)
+    for wps in ([(50.0, -10.0), (52.0, 6.0)], [(40.0, 170.0), (44.0, -165.0)]):
+        csv = tmp_path / "r.csv"
+        csv.write_text("lat,lon\n" + "\n".join(f"{a},{b}" for a, b in wps) + "\n")
+        r = rt.read_route(csv)
+        area = rt.route_area(r)
+        part = fc.read_forecast(p, area=area)
+        g = part.systems["swell1"].hs
+        assert g.values.size < whole.systems["swell1"].hs.values.size / 20
+        la, lo, _ = rt.leg_track(r, 0, np.linspace(0, 1, 9))
+        a = part.at(la, lo, np.full(la.shape, RUN + 3600.0))["swell1"]["hs_m"]
+        b = whole.at(la, lo, np.full(la.shape, RUN + 3600.0))["swell1"]["hs_m"]
+        assert np.isfinite(a).all()
+        np.testing.assert_allclose(a, b, atol=1e-9)

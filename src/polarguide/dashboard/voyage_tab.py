@@ -233,7 +233,7 @@ class VoyageTab:
             r = rt.read_route(self.route_input.value.strip())
             plan = rt.plan_voyage(r)
             files = [p.strip() for p in self.forecast_input.value.split(";") if p.strip()]
-            fc = read_forecasts(files)
+            fc = read_forecasts(files, area=rt.route_area(r))
             gm = self.gm.value if self.gm.value is not None else r.vessel_gm_m
             thr = assess.voyage_thresholds(self.guide, self.loading.value, r.vessel_max_roll_deg,
                                            source=r.source)

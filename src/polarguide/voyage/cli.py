@@ -105,7 +105,7 @@ def load_inputs(args):
     if args.speed_kn is not None and not (0 < args.speed_kn <= 60):
         raise InputError("must lie in (0, 60] kn", field="--speed-kn", value=args.speed_kn)
     plan = rt.plan_voyage(r, departure_s=dep, speed_kn=args.speed_kn)
-    fc = read_forecasts(forecasts)
+    fc = read_forecasts(forecasts, area=rt.route_area(r))
     guide = load_guide(args.cube)
     gm = args.gm if args.gm is not None else r.vessel_gm_m
     if gm is None or not math.isfinite(gm):

@@ -385,15 +385,34 @@ def _scan_grib(path):
     return keys
 
 
-def _to_grid(da, name, src):
-    """An xarray DataArray (time/step, latitude, longitude) to a Grid."""
-    import xarray as xr  # noqa: F401
+def _crop(da, lat_name, lon_name, area):
+    """The part of a field over an area ``(lat_min, lat_max, lon_min, lon_max)`` [deg] (the
+    longitudes an interval eastward from ``lon_min`` to ``lon_max``, which may cross 180), with
+    two grid steps around it; the whole field when the area misses it."""
+    lat = np.asarray(da[lat_name].values, float)
+    lon = np.asarray(da[lon_name].values, float)
+    if area is None or lat.ndim != 1 or lon.ndim != 1 or lat.size < 2 or lon.size < 2:
+        return da
+    la0, la1, lo0, lo1 = (float(x) for x in area)
+    pad_y = 2 * float(np.median(np.abs(np.diff(lat))))
+    pad_x = 2 * float(np.median(np.abs(np.diff(lon))))
+    iy = np.flatnonzero((lat >= la0 - pad_y) & (lat <= la1 + pad_y))
+    width = (lo1 - lo0) % 360.0 + 2 * pad_x
+    ix = (np.arange(lon.size) if width >= 360.0 else
+          np.flatnonzero((lon - (lo0 - pad_x)) % 360.0 <= width))
+    if iy.size < 2 or ix.size < 2:
+        return da
+    return da.isel({lat_name: iy, lon_name: ix})
 
+
+def _to_grid(da, name, src, area=None):
+    """An xarray DataArray (time/step, latitude, longitude) to a Grid (cropped to an area)."""
     lat_name = next((c for c in ("latitude", "lat") if c in da.coords), None)
     lon_name = next((c for c in ("longitude", "lon") if c in da.coords), None)
     if lat_name is None or lon_name is None:
         raise ForecastFileError("no latitude/longitude coordinates (a regular lat/lon grid is "
                                 "needed)", source=src, field=name)
+    da = _crop(da, lat_name, lon_name, area)
     tdims = [d for d in da.dims if d not in (lat_name, lon_name)]
     if "valid_time" in da.coords:
         vt = da["valid_time"]
@@ -425,8 +444,13 @@ def _to_grid(da, name, src):
                                 field=name)
     if lat.size > 1 and lat[0] > lat[-1]:
         lat, vals = lat[::-1], vals[:, ::-1]
-    if lon.size > 1 and lon[0] > lon[-1]:
-        lon, vals = lon[::-1], vals[:, :, ::-1]
+    if lon.size > 1 and not np.all(np.diff(lon) > 0):
+        lon2 = (lon + 180.0) % 360.0 - 180.0      # a crop across 0 of a 0..360 grid
+        o = np.argsort(lon2)
+        if not np.all(np.diff(lon2[o]) > 0):
+            raise ForecastFileError("the longitudes are not a regular grid", source=src,
+                                    field=name)
+        lon, vals = lon2[o], vals[:, :, o]
     order = np.argsort(times)
     fill = da.attrs.get("GRIB_missingValue")
     if fill is not None:
@@ -434,7 +458,7 @@ def _to_grid(da, name, src):
     return Grid(vals[order], times[order], lat, lon, name, src)
 
 
-def _read_grib(path):
+def _read_grib(path, area=None):
     """Product variables of a GRIB file: {product name: (Grid, attrs)}, the centre, run time
     and a description of the variant."""
     import xarray as xr
@@ -488,13 +512,14 @@ def _read_grib(path):
             for lv in da[tol].values:
                 k = int(lv)
                 name = f"{sn}@seq{k}"
-                out[name] = (_to_grid(da.sel({tol: lv}).drop_vars(tol), name, src), tol, k)
+                out[name] = (_to_grid(da.sel({tol: lv}).drop_vars(tol), name, src, area), tol,
+                             k)
         elif tol == "orderedSequenceData" and tol in da.coords:
             k = int(da[tol].values)
             name = f"{sn}@seq{k}"
-            out[name] = (_to_grid(da.drop_vars(tol), name, src), tol, k)
+            out[name] = (_to_grid(da.drop_vars(tol), name, src, area), tol, k)
         else:
-            out[sn] = (_to_grid(da, sn, src), tol, None)
+            out[sn] = (_to_grid(da, sn, src, area), tol, None)
 
     # one hypercube per level type where it holds every field of that level type (cfgrib
     # skips a field whose steps differ from the others'); the fields it skipped, one by one
@@ -508,7 +533,6 @@ def _read_grib(path):
         quiet.disabled = True
         try:
             ds = open_cube({"typeOfLevel": tol}, tol)
-            ds.load()
         except ForecastFileError:         # not one hypercube: every field on its own below
             continue
         finally:
@@ -541,7 +565,7 @@ def _read_grib(path):
     return out, centre, run, variant + "".join(f"; WARNING: {w}" for w in warnings_)
 
 
-def _read_netcdf(path):
+def _read_netcdf(path, area=None):
     import xarray as xr
 
     src = str(path)
@@ -567,7 +591,7 @@ def _read_netcdf(path):
             raise ForecastFileError(f"two variables are the same field {key!r}", source=src,
                                     field=name)
         units = str(da.attrs.get("units", ""))
-        g = _to_grid(da, name, src)
+        g = _to_grid(da, name, src, area)
         role = FIELDS[key]
         if role.quantity == "dir" and units and units.lower() not in (
                 "degree", "degrees", "deg", "degree_true", "degrees_true", "degrees true"):
@@ -608,8 +632,11 @@ def _is_grib(path):
     return head == b"GRIB"
 
 
-def read_forecasts(paths) -> Forecast:
+def read_forecasts(paths, area=None) -> Forecast:
     """Read and merge forecast files (GRIB 1/2 or CF netCDF) into one :class:`Forecast`.
+
+    ``area`` = ``(lat_min, lat_max, lon_min, lon_max)`` [deg] keeps only the part of each field
+    over it (:func:`polarguide.voyage.route.route_area`): a global forecast is not held whole.
 
     Files may hold different variables or different times of the same variables (one file per
     forecast step): fields of one name are joined along time (a time in two files: the later
@@ -634,7 +661,7 @@ def read_forecasts(paths) -> Forecast:
         except OSError as exc:
             raise ForecastFileError(f"cannot read the file ({exc.strerror})",
                                     source=str(p)) from None
-        out, centre, run, variant = (_read_grib if grib else _read_netcdf)(p)
+        out, centre, run, variant = (_read_grib if grib else _read_netcdf)(p, area)
         centres.append(centre)
         runs.append(run)
         variants.append(variant)
@@ -692,6 +719,6 @@ def read_forecasts(paths) -> Forecast:
                     sources=[str(p) for p in paths], variants=variants, notes=notes)
 
 
-def read_forecast(path) -> Forecast:
+def read_forecast(path, area=None) -> Forecast:
     """One forecast file (:func:`read_forecasts`)."""
-    return read_forecasts([path])
+    return read_forecasts([path], area)

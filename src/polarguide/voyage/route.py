@@ -303,6 +303,32 @@ def leg_track(route: Route, leg: int, fraction):
     return f(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, fraction)
 
 
+def route_area(route: Route, pad_deg=2.0, n_per_leg=64):
+    """The latitudes and longitudes a route covers, along its legs' geometry (a great circle
+    bulges poleward of its waypoints), with a margin.
+
+    Returns
+    -------
+    tuple of float
+        ``(lat_min, lat_max, lon_min, lon_max)`` [deg]; the longitudes run eastward from
+        ``lon_min`` to ``lon_max`` (``lon_min > lon_max`` when the route crosses 180).
+    """
+    lats, lons = [], []
+    f = np.linspace(0.0, 1.0, n_per_leg)
+    for i in range(len(route.waypoints) - 1):
+        la, lo, _ = leg_track(route, i, f)
+        lats.append(la)
+        lons.append(lo)
+    lat = np.concatenate(lats)
+    lon = np.sort(np.concatenate(lons) % 360.0)
+    gaps = np.diff(np.append(lon, lon[0] + 360.0))
+    k = int(np.argmax(gaps))                    # the covering arc leaves out the widest gap
+    lo0, lo1 = lon[(k + 1) % lon.size], lon[k]
+    wrap = lambda x: float((x + 180.0) % 360.0 - 180.0)
+    return (max(-90.0, float(lat.min()) - pad_deg), min(90.0, float(lat.max()) + pad_deg),
+            wrap(lo0 - pad_deg), wrap(lo1 + pad_deg))
+
+
 # ----------------------------------------------------------------------------------------------
 # RTZ
 def _num_attr(el, name, *, source, where, lo=-math.inf, hi=math.inf, default=float("nan")):
