@@ -338,7 +338,7 @@ def test_global_field_cropped_to_the_route(tmp_path, lon_0_360):
 
     lat = np.arange(-80.0, 80.1, 4.0)
     lon = np.arange(-180.0, 179.9, 4.0)
-    T, Y, X = np.meshgrid(HOURS, lat, lon, indexing="ij")
+    _, Y, X = np.meshgrid(HOURS, lat, lon, indexing="ij")
     hs = 2.0 + 0.03 * (Y + 80) + np.cos(np.radians(X))          # continuous round the globe
     sea = sy.SyntheticSea(RUN + 3600 * HOURS, RUN, lat, lon, {"swell1": {
         "hs": hs, "dir": np.full(hs.shape, 270.0), "tp": np.full(hs.shape, 11.0)}})
