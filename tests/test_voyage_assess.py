@@ -261,7 +261,8 @@ def test_cli_demo_outputs(tmp_path, capsys):
     with xr.open_dataset(out_nc) as ds:
         assert ds.sizes["time"] == len(steps) and "forecast" in ds.attrs
         assert "swell1_hs_m" in ds and ds.attrs["cube"].endswith("demo.nc")
-    assert main(["demo", "--no-progress", "--out", str(out_csv), "--step-h", "12"]) == 0
+    assert main(["demo", "--no-progress", "--out", str(out_csv), "--step-h", "24",
+                 "--max-delay-h", "0"]) == 0
     text = capsys.readouterr().out
     assert "Forecast:" in text and "danger" in text
     rows = [ln for ln in out_csv.read_text().splitlines() if not ln.startswith("#")]
