@@ -40,7 +40,7 @@ import numpy as np
 from .. import guidance, units
 from ..errors import InputError
 from ..zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds
-from .forecast import SYSTEM_NAMES, Forecast, tp_from_period
+from .forecast import PERIOD_KINDS, SYSTEM_NAMES, Forecast, tp_from_period
 from .route import Plan, format_time, positions_at
 
 __all__ = [
@@ -491,6 +491,12 @@ def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_
     glo, ghi = guide.speed_limits()
     notes = list(forecast.notes)
     notes.append(f"systems assessed: {', '.join(SYSTEM_NAMES[c] for c in chosen)}")
+    for c in chosen:
+        sf = forecast.systems[c]
+        notes.append(f"{SYSTEM_NAMES[c]}: fields {', '.join(sf.variables)}; period read as "
+                     f"{PERIOD_KINDS[sf.period_kind]}"
+                     + (f" (also as {', '.join(sf.alternatives)})" if sf.alternatives else "")
+                     + f", converted to Tp for the cube's {spectrum} spectrum")
     steps = []
     for j, t in enumerate(times):
         course, speed = float(pos["course_deg"][j]), float(pos["speed_kn"][j])
