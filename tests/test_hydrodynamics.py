@@ -66,6 +66,7 @@ def hemisphere_mesh(a=1.0, n_stations=31, n_girth=14):
 # mesh (no BEM)
 
 
+@pytest.mark.independent
 def test_hemisphere_mesh_volume_and_normals():
     v, f = hemisphere_mesh()
     vol = 2.0 * HD.mesh_volume(v, f)
@@ -79,6 +80,7 @@ def test_hemisphere_mesh_volume_and_normals():
     assert np.all(c[:, 1] >= -1e-12) and np.all(c[:, 2] <= 1e-12)
 
 
+@pytest.mark.equivalence
 def test_demo_wetted_mesh_matches_hydrostatics():
     ship = load_ship("demo")
     v, f, rest = HD.wetted_mesh(ship, "full load", half=False)
@@ -92,6 +94,7 @@ def test_demo_wetted_mesh_matches_hydrostatics():
     assert rest.z_g_m == pytest.approx(14.82 - 12.0)
 
 
+@pytest.mark.regression
 def test_mesh_bad_input():
     ship = load_ship("demo")
     with pytest.raises(InputError, match="n_girth"):
@@ -104,6 +107,7 @@ def test_mesh_bad_input():
 # BEM against published and closed-form values
 
 
+@pytest.mark.independent
 @needs_capytaine
 def test_hemisphere_heave_against_hulme_1982():
     v, f = hemisphere_mesh()
@@ -119,12 +123,15 @@ def test_hemisphere_heave_against_hulme_1982():
     mu_ref = np.array([m for _, m, _ in HULME_HEAVE])
     lam_ref = np.array([b for _, _, b in HULME_HEAVE])
     # 390 panels on the half hull: constant-panel BEM, within 3 % in added mass, 5 % in damping
+    # (measured: mu +2.0..+2.6 %, lambda -4.4..+1.3 %, the high-frequency limit +2.9 %: the
+    # discretisation error of this mesh, which the bounds just clear)
     np.testing.assert_allclose(mu, mu_ref, rtol=0.03)
     np.testing.assert_allclose(lam, lam_ref, rtol=0.05)
     # high-frequency limit: exactly half the displaced mass
     assert a33[-1] / rho_v == pytest.approx(0.5, rel=0.03)
 
 
+@pytest.mark.equivalence
 @needs_capytaine
 def test_roll_about_another_centre_equals_a_second_bem_run():
     v, f = hemisphere_mesh(n_stations=21, n_girth=10)
@@ -155,6 +162,7 @@ def demo_copy(tmp_path):
     return tmp_path
 
 
+@pytest.mark.regression
 @needs_capytaine
 def test_cache_written_reused_and_stale(demo_copy):
     kw = dict(omegas_rad_s=(0.3, 0.6), n_girth=6, station_step=9)
@@ -183,10 +191,12 @@ def test_cache_written_reused_and_stale(demo_copy):
         assert HD.cached_coefficients(moved, "full load") is not None
 
 
+@pytest.mark.regression
 def test_no_cache_means_none(demo_copy):
     assert HD.cached_coefficients(load_ship(demo_copy / "demo.toml"), "light load") is None
 
 
+@pytest.mark.regression
 def test_interpolation_outside_range_is_an_input_error():
     ship = load_ship("demo")
     rc = HD.cached_coefficients(ship, "full load")
@@ -196,6 +206,7 @@ def test_interpolation_outside_range_is_an_input_error():
         rc.added_mass("roll", "roll", 5.0)
 
 
+@pytest.mark.regression
 def test_shipped_demo_cache_is_current():
     """The cache shipped beside the demo ship belongs to its current offsets and loadings."""
     ship = load_ship("demo")
@@ -205,6 +216,7 @@ def test_shipped_demo_cache_is_current():
             assert HD.cached_coefficients(ship, ld.name) is not None, ld.name
 
 
+@pytest.mark.regression
 def test_loading_slug():
     assert HD.loading_slug("Full Load") == "full-load"
     assert HD.loading_slug("  light/load 2 ") == "light-load-2"
@@ -220,6 +232,7 @@ def _particulars(**extra):
             "bilge_keel_breadth_m": 0.4, **extra}
 
 
+@pytest.mark.equivalence
 @pytest.mark.parametrize("speed", [0.0, 5.0])
 def test_bem_wave_damping_replaces_ikeda_wave_component(speed):
     from polarguide.hydro import damping as D
@@ -242,6 +255,7 @@ def test_bem_wave_damping_replaces_ikeda_wave_component(speed):
         D.roll_damping_from_particulars(_particulars(wave_b44_nms=-1.0), check=False)
 
 
+@pytest.mark.regression
 def test_ship_file_damping_is_kept_with_bem():
     """A ship file with [damping] keeps its b1, b2; the BEM changes only the added inertia."""
     from polarguide.roll.threedof import build_model

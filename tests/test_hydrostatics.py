@@ -18,6 +18,7 @@ def box():
     return box_hull(L, B, D, 201)
 
 
+@pytest.mark.independent
 def test_box_upright_closed_form(box):
     up = H.upright_particulars(box, T)
     assert_allclose(up.volume_m3, L * B * T, rtol=1e-12)
@@ -28,6 +29,7 @@ def test_box_upright_closed_form(box):
     assert_allclose(up.waterplane_area_m2, L * B, rtol=1e-12)
 
 
+@pytest.mark.independent
 def test_box_gz_wall_sided_formula(box):
     kg = 7.0
     up = H.upright_particulars(box, T)
@@ -40,6 +42,7 @@ def test_box_gz_wall_sided_formula(box):
     assert_allclose(c.gz_m[1] / np.sin(heel[1]), gm, rtol=1e-3)
 
 
+@pytest.mark.independent
 def test_box_deck_edge_and_vanishing_angles(box):
     up = H.upright_particulars(box, T)
     c = H.full_stability_curve(box, up.volume_m3, up.lcb_m, 7.0, step_deg=0.5)
@@ -98,6 +101,7 @@ def _centroid(poly):
     return (np.sum((y + np.roll(y, -1)) * cr) / (6 * a), np.sum((z + np.roll(z, -1)) * cr) / (6 * a))
 
 
+@pytest.mark.independent
 def test_v_prism_closed_form():
     """Triangular (V) sections: half-breadth y = z tan(a): V = L b T, KB = 2T/3, BM = 2b^2/(3T)."""
     half_angle = np.deg2rad(35.0)
@@ -113,6 +117,7 @@ def test_v_prism_closed_form():
     assert_allclose(up.bm_m, 2 * b ** 2 / (3 * t), rtol=1e-12)
 
 
+@pytest.mark.independent
 def test_parabolic_waterline_converges():
     """Box sections with parabolic waterlines b(x) = B/2 (1 - (2x/L - 1)^2): V = 2/3 L B T."""
     xs = np.linspace(0, L, 401)
@@ -124,6 +129,7 @@ def test_parabolic_waterline_converges():
     assert_allclose(up.i_t_m4, (B ** 3 / 12) * L * 16 / 35, rtol=1e-4)
 
 
+@pytest.mark.independent
 def test_free_trim_equilibrium_moves_lcb_to_lcg(box):
     up = H.upright_particulars(box, T)
     eq = H.balance(box, up.volume_m3, up.lcb_m + 2.0, np.deg2rad([0.0, 10.0, 20.0]))
@@ -137,6 +143,7 @@ def test_free_trim_equilibrium_moves_lcb_to_lcg(box):
     assert_allclose(eq.tan_trim[0], -2.0 * 12 * T / L ** 2, rtol=1e-3)
 
 
+@pytest.mark.independent
 def test_box_in_waves_gm_is_crest_independent(box):
     """Wall-sided box: same GM crest or trough amidships; rise of KB is H^2/(16 T) exactly."""
     up = H.upright_particulars(box, T)
@@ -152,6 +159,7 @@ def demo():
     return pg.load_ship("demo")
 
 
+@pytest.mark.regression
 def test_flared_hull_loses_gm_on_crest_gains_in_trough(demo):
     st = H.resolve_loading(demo, "full load")
     lam = demo.lpp_m
@@ -162,6 +170,7 @@ def test_flared_hull_loses_gm_on_crest_gains_in_trough(demo):
     assert st.gm_m == pytest.approx(1.5, abs=0.01)
 
 
+@pytest.mark.equivalence
 def test_gm_in_waves_from_gz_slope_matches_metacentric_formula(demo):
     """On a wave, dGZ/dheel at zero (from balanced heeled positions) equals KB + I/V - KG."""
     st = H.resolve_loading(demo, "full load")
@@ -174,6 +183,7 @@ def test_gm_in_waves_from_gz_slope_matches_metacentric_formula(demo):
     assert_allclose(gm_slope, gm, atol=5e-3)
 
 
+@pytest.mark.equivalence
 def test_heading_stretches_wave_along_hull():
     x = np.linspace(0, 100, 5)
     z60 = H.wave_profile(x, 2.0, 100.0, 0.0, heading_deg=120.0)   # |cos| = 0.5: 200 m along hull
@@ -181,6 +191,7 @@ def test_heading_stretches_wave_along_hull():
     assert_allclose(z60, z0, atol=1e-12)
 
 
+@pytest.mark.independent
 def test_gz_is_kn_minus_kg_sin(demo):
     """Changing KG does not redo the geometry: GZ tables differ by -dKG sin(heel) only."""
     st = H.resolve_loading(demo, "full load")
@@ -190,12 +201,14 @@ def test_gz_is_kn_minus_kg_sin(demo):
     assert_allclose(a.gz_m - b.gz_m, np.sin(heel), atol=1e-12)
 
 
+@pytest.mark.regression
 def test_resolve_loading_gm_override(demo):
     st = H.resolve_loading(demo, "light load", gm_m=1.0)
     assert st.gm_m == pytest.approx(1.0, abs=1e-12)
     assert st.kg_m == pytest.approx(st.upright.km_m - 1.0 - st.free_surface_correction_m)
 
 
+@pytest.mark.regression
 def test_demo_particulars(demo):
     for ld in demo.loadings:
         st = H.resolve_loading(demo, ld.name)
@@ -225,6 +238,7 @@ def _shoelace_clipped(y, z, heel, lev):
     return 0.5 * cr.sum(), np.sum((p[:, 0] + np.roll(p[:, 0], -1)) * cr) / 6
 
 
+@pytest.mark.independent
 def test_kernel_matches_independent_shoelace_on_demo_hull(demo):
     """Random heels (to 120 deg), levels, trims and wave profiles: volume and KN agree."""
     rng = np.random.default_rng(3)
@@ -246,6 +260,7 @@ def test_kernel_matches_independent_shoelace_on_demo_hull(demo):
         assert_allclose(float(it.mom_xi), w @ m_ref, rtol=1e-10, atol=1e-6)
 
 
+@pytest.mark.equivalence
 def test_sectional_table_integrates_to_volume(demo):
     tab = H.sectional_table(demo.hull, [0.0, 10.0], [12.0])
     w = H.station_weights(demo.hull.x)
@@ -255,9 +270,11 @@ def test_sectional_table_integrates_to_volume(demo):
     assert_allclose(w @ tab[:, 0, 0, 3], up.waterplane_area_m2, rtol=1e-12)
 
 
+@pytest.mark.regression
 def test_refined_hull_interpolates_between_stations():
-    """Interpolating a coarse parabolic-waterline hull to many stations converges on the exact
-    volume that the coarse trapezoid rule misses."""
+    """Interpolating a coarse parabolic-waterline hull to many stations reproduces the coarse
+    piecewise-linear hull (its volume, its station shapes); it does not recover the exact volume,
+    which the coarse trapezoid rule misses by exactly 1/64 (closed form below)."""
     xs = np.linspace(0, L, 9)
     st = [(x, np.array([0.0, b, b]), np.array([0.0, 0.0, D]))
           for x, b in zip(xs, np.maximum(B / 2 * (1 - (2 * xs / L - 1) ** 2), 1e-9))]
@@ -271,9 +288,12 @@ def test_refined_hull_interpolates_between_stations():
     assert_allclose(v_fine, v_coarse, rtol=1e-9)
     # ... and the station shapes stay those of the input (box sections of the local breadth)
     assert_allclose(fine.half_breadth_at(T)[80], B / 2, rtol=1e-9)
-    assert abs(v_coarse - exact) / exact < 0.02
+    # trapezoid rule on a parabola over n = 8 intervals: relative error -1/n^2 exactly (the 1e-9
+    # floor of the end breadths moves it by ~1e-12)
+    assert v_coarse / exact - 1 == pytest.approx(-1 / 64, rel=1e-6)
 
 
+@pytest.mark.equivalence
 def test_gz_wave_table_netcdf_roundtrip_and_regz(tmp_path, demo):
     heel = np.arange(0.0, 41.0, 10.0)
     tab = H.gz_wave_table(demo, "full load", heel, [0.0, 6.0], [0.0, 0.5])
