@@ -1064,7 +1064,7 @@ class BridgeDashboard:
                 self.history_warmup.right = float(res.get("warmup_s", 0.0))
         else:
             self.history_src.data = {"t": [], "roll": []}
-        self.history_note.object = _esc(res["message"])
+        self.history_note.object = f"<div data-history='1'>{_esc(res['message'])}</div>"
 
     async def _on_history(self, event=None):
         self.history_button.disabled = True
