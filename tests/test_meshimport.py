@@ -23,20 +23,30 @@ V = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(V)
 
 
+@pytest.mark.independent
 def test_wigley_closed_form(tmp_path):
     """Independent: V = 4/9 LBT, KB = 5/8 T, BM = 3 B^2/(35 T) of the Wigley formula."""
     exact, got = V.wigley_check(tmp_path)
+    # the mesh's flat facets miss the curved hull by the discretisation only (measured: volume
+    # -0.048 %, KB +0.003 %, BM -0.005 %); bounds 2-3 times that
+    bound = {"volume_m3": 1e-3, "kb_m": 1e-4, "bm_m": 1.5e-4}
+    assert set(exact) == set(bound)
     for k in exact:
-        assert got[k] == pytest.approx(exact[k], rel=5e-3), k
+        assert got[k] == pytest.approx(exact[k], rel=bound[k]), k
 
 
+@pytest.mark.regression
 def test_demo_round_trip(tmp_path):
     rows = V.demo_check(tmp_path, n_points=100)
+    assert len(rows) == 2                       # both loadings, so the loop checks something
+    # offsets -> mesh -> offsets loses the resampling only (measured: at most 0.08 %, the full
+    # load's LCB); bound 2.5 times that
     for name, _, a, b in rows:
         for k in ("volume_m3", "lcb_m", "kb_m", "bm_m"):
-            assert getattr(b, k) == pytest.approx(getattr(a, k), rel=5e-3), (name, k)
+            assert getattr(b, k) == pytest.approx(getattr(a, k), rel=2e-3), (name, k)
 
 
+@pytest.mark.regression
 def test_units_scale_and_axes(tmp_path):
     """A Wigley mesh in mm, with y up and x pointing aft, imports to the same hull as in m."""
     v, f = V.wigley_mesh(100.0, 10.0, 6.25, 10.0, nx=61, nz=31)
@@ -56,6 +66,7 @@ def test_units_scale_and_axes(tmp_path):
     assert H.upright_particulars(h2, 6.25).volume_m3 != pytest.approx(up.volume_m3, rel=0.05)
 
 
+@pytest.mark.regression
 def test_parse_axes():
     assert parse_axes("x,y,z") == ((0, 1.0), (1, 1.0), (2, 1.0))
     assert parse_axes("-x,z,+y") == ((0, -1.0), (2, 1.0), (1, 1.0))
@@ -69,6 +80,7 @@ def _cli(*args):
                           capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.regression
 def test_cli_writes_files_and_bad_input_exits_2(tmp_path, capsys):
     from polarguide.cli import main
 

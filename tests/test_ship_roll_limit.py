@@ -14,6 +14,9 @@ from polarguide.cube.io import open_cube
 from polarguide.errors import ShipFileError
 from polarguide.ship.model import data_dir
 
+# reading the field, its messages and its wiring into the cube
+pytestmark = pytest.mark.regression
+
 
 @pytest.fixture()
 def demo_copy(tmp_path):
