@@ -13,6 +13,9 @@ from polarguide.cli import main
 
 DATA = Path(__file__).resolve().parent / "data"
 
+# the command line's contract and messages
+pytestmark = pytest.mark.regression
+
 
 def run(capsys, *argv):
     code = main(list(argv))

@@ -10,6 +10,9 @@ import polarguide as pg
 from polarguide.errors import InputError, StabilityWarning
 from conftest import BOX_TOML, box_offsets
 
+# loading the ship file and its messages
+pytestmark = pytest.mark.regression
+
 
 def _write(d, toml=BOX_TOML, csv=None):
     (d / "box.toml").write_text(toml)
