@@ -22,6 +22,7 @@ from polarguide.constants import G
 from polarguide.errors import InputError
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("s", [1.0, 2.5, 10.0, 25.0, 75.0])
 def test_cos2s_integrates_to_one_and_moments_match_closed_form(s):
     th = np.linspace(-np.pi, np.pi, 200001)
@@ -44,6 +45,7 @@ def _target_moments(hs, tp, gamma=3.3):
     return {n: scale * integrate.trapezoid(s * om**n, om) for n in range(5)}
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("s_par,heading", [(2.0, 180.0), (10.0, 150.0), (25.0, 0.0),
                                            (math.inf, 180.0)])
 def test_carried_moments_within_2_percent(s_par, heading):
@@ -65,6 +67,7 @@ def test_carried_moments_within_2_percent(s_par, heading):
         assert abs(np.angle(np.exp(1j * (mean - np.deg2rad(heading))))) < 0.02
 
 
+@pytest.mark.independent
 def test_synthesised_series_variances_match_the_spectrum():
     """FFT series, ensemble of 24 realisations: elevation variance = m0 and the variance of the
     slope along the hull d(eta)/dx = m4/g^2 (1 + a2)/2, each within 2 % (zero speed, so the
@@ -82,6 +85,7 @@ def test_synthesised_series_variances_match_the_spectrum():
     assert slope_x.var(axis=-1).mean() == pytest.approx(expect, rel=0.02)
 
 
+@pytest.mark.regression
 def test_head_sea_slope_moment_exists_only_when_short_crested():
     """At exactly 180 deg the hull-averaged transverse slope (the beam-sea roll moment) vanishes
     in a long-crested sea and not in a short-crested one."""
@@ -94,6 +98,7 @@ def test_head_sea_slope_moment_exists_only_when_short_crested():
     assert s_short.std() > 1e-4
 
 
+@pytest.mark.regression
 def test_two_systems_add_their_variances():
     sys2 = [seas.WaveSystem(5.0, 9.0, 180.0), seas.WaveSystem(3.0, 16.0, 120.0, 25.0)]
     sea = seas.short_crested_sea_batch(sys2, 2.0, [[3, 1]], 600.0, 0.5)
@@ -101,6 +106,7 @@ def test_two_systems_add_their_variances():
     assert set(np.unique(sea.system)) == {0, 1}
 
 
+@pytest.mark.regression
 def test_same_seed_same_sea_and_different_seed_different_sea():
     w = seas.WaveSystem(6.0, 12.0, 150.0)
     a = realisation_mod.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 2]], 600, 0.5), 262.0)
@@ -110,6 +116,7 @@ def test_same_seed_same_sea_and_different_seed_different_sea():
     assert not np.allclose(a, c)
 
 
+@pytest.mark.equivalence
 def test_single_precision_series_round_the_double_ones():
     """The cube's heave-pitch path synthesises float32 series (simulate.SERIES_DTYPE_HP): the
     same float64 bin sums, one single-precision FFT. An equivalence check, not validation:
@@ -129,12 +136,14 @@ def test_single_precision_series_round_the_double_ones():
         assert 0.0 < err < 1e-5
 
 
+@pytest.mark.regression
 def test_series_dtype_bad_value_names_the_field():
     with pytest.raises(InputError, match="series_dtype"):
         seas.short_crested_sea_batch([seas.WaveSystem(3.0, 10.0, 180.0)], 0.0, [[1]], 600.0, 0.5,
                                      series_dtype="float16")
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("kw,field", [
     (dict(hs_m=-1.0, tp_s=10.0, heading_deg=180.0), "hs_m"),
     (dict(hs_m=3.0, tp_s=0.0, heading_deg=180.0), "tp_s"),
