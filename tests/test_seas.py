@@ -48,8 +48,11 @@ def _target_moments(hs, tp, gamma=3.3):
 @pytest.mark.independent
 @pytest.mark.parametrize("s_par,heading", [(2.0, 180.0), (10.0, 150.0), (25.0, 0.0),
                                            (math.inf, 180.0)])
-def test_carried_moments_within_2_percent(s_par, heading):
-    """Omnidirectional m0..m2 and directional a1, a2 of every realisation within 2 %."""
+def test_carried_moments_match_the_spectrum(s_par, heading):
+    """Omnidirectional m0..m2 and directional a1, a2 of every realisation against quadrature of
+    the spectrum and the cos-2s closed forms. Measured over the 24 cases: m1 within 0.009 %, m2
+    0.028 %, a1 0.018 %, a2 0.0004 absolute, mean direction 0.00025 rad (the finite set of
+    components drawn per realisation); the bounds are 3-4 times that."""
     w = seas.WaveSystem(7.0, 12.0, heading, spreading_s=s_par)
     sea = seas.short_crested_sea_batch([w], 4.0, [[5, r] for r in range(6)], 1800.0, 0.25)
     tgt = _target_moments(7.0, 12.0)
@@ -58,20 +61,21 @@ def test_carried_moments_within_2_percent(s_par, heading):
         m = seas.directional_moments(sea, c)
         assert m["m0"] == pytest.approx((7.0 / 4) ** 2, rel=1e-12)
         for n in (1, 2):
-            assert m[f"m{n}"] == pytest.approx(tgt[n], rel=0.02)
-        assert m["a1"] == pytest.approx(a1, rel=0.02)
-        assert m["a2"] == pytest.approx(a2, rel=0.02, abs=0.005)
+            assert m[f"m{n}"] == pytest.approx(tgt[n], rel=1e-3)
+        assert m["a1"] == pytest.approx(a1, rel=7e-4)
+        assert m["a2"] == pytest.approx(a2, rel=0, abs=1.2e-3)
         # mean direction: the system's heading
         mean = np.angle(np.sum(sea.amplitude[sea.case == c] ** 2
                                * np.exp(1j * sea.mu[sea.case == c])))
-        assert abs(np.angle(np.exp(1j * (mean - np.deg2rad(heading))))) < 0.02
+        assert abs(np.angle(np.exp(1j * (mean - np.deg2rad(heading))))) < 1e-3
 
 
 @pytest.mark.independent
 def test_synthesised_series_variances_match_the_spectrum():
     """FFT series, ensemble of 24 realisations: elevation variance = m0 and the variance of the
     slope along the hull d(eta)/dx = m4/g^2 (1 + a2)/2, each within 2 % (zero speed, so the
-    encounter frequency is the wave frequency)."""
+    encounter frequency is the wave frequency). Measured: +0.98 % and -0.78 %, the sampling
+    error of 24 one-hour records, so 2 % is about twice the agreement."""
     s_par = 4.0
     w = seas.WaveSystem(6.0, 11.0, 180.0, spreading_s=s_par)
     sea = seas.short_crested_sea_batch([w], 0.0, [[9, r] for r in range(24)], 3600.0, 0.25)
