@@ -172,3 +172,48 @@ def test_compiled_heave_pitch_solve_equals_numpy_bit_for_bit(hp, speed_coupling)
     got = HP.transfer(hp, k, mu, w, u, speed_coupling=speed_coupling, sign=sign)
     assert isinstance(numpy_complex_product_is_fused(), bool)
     np.testing.assert_array_equal(got.view(float), want.view(float))
+
+
+# ---------------------------------------------------------------------------------------------
+# the station level across the breadth
+
+
+@pytest.mark.equivalence
+def test_transverse_level_changes_nothing_without_a_transverse_wave(hp):
+    """Head and following seas (k_y = 0): every transverse level gives the centreline's bits."""
+    import dataclasses
+
+    k = np.array([0.01, 0.024, 0.05])
+    for level in ("sides", "mean"):
+        other = dataclasses.replace(hp, transverse_level=level, wave_integrals=None)
+        for mu in (0.0, math.pi):
+            a = HP.transfer(hp, k, mu, np.sqrt(9.81 * k), 3.0, exact=True)
+            b = HP.transfer(other, k, mu, np.sqrt(9.81 * k), 3.0, exact=True)
+            np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.independent
+@pytest.mark.parametrize("level", ["sides", "mean"])
+def test_transverse_level_is_the_level_of_the_waterline_ends_or_mean(hp, level):
+    """Beam-sea projections against their definition summed station by station: the level of
+    station s is the mean of the elevation at the waterline ends y = +-b_s/2 (sides: the cosine
+    of k_y b_s / 2) or over the breadth (mean: sin(x) / x), fitted by the projection."""
+    import dataclasses
+
+    other = dataclasses.replace(hp, transverse_level=level, wave_integrals=None)
+    k = np.array([0.02, 0.045])
+    mu = np.array([math.pi / 2, math.pi / 3])
+    q, ky = k * np.cos(mu), k * np.sin(mu)
+    got = HP._wave_integrals(other, k, q, ky)[:, 2:]
+    xi = hp.x_m - hp.x_ref_m
+    for n in range(k.size):
+        lev = np.empty(xi.size, complex)
+        for s in range(xi.size):
+            half = 0.5 * hp.breadth_m[s]
+            if level == "sides":
+                f = 0.5 * (np.cos(ky[n] * half) + np.cos(-ky[n] * half))
+            else:
+                y = np.linspace(-half, half, 2001)
+                f = np.trapezoid(np.cos(ky[n] * y), y) / (2 * half) if half > 0 else 1.0
+            lev[s] = f * np.exp(-1j * q[n] * xi[s])
+        np.testing.assert_allclose(got[n], hp.projection @ lev, rtol=1e-6, atol=1e-9)

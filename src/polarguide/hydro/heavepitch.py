@@ -85,6 +85,9 @@ KY_STEP, KY_MAX = 0.01, 1.0
 #: "centreline" (the elevation on the centreline), "sides" (the mean of the two waterline
 #: ends, ``cos(k_y b / 2)`` times it: where the hull's sides cross the surface) or "mean" (the
 #: mean over the waterline breadth, ``sinc``, as the Froude-Krylov force). [-]
+#: Measured against xdyn (demo ship, full load, H 8 m, 0 kn, beam seas, Tw 9.25 s; xdyn 34.5
+#: deg of 2:1 roll): centreline 38.1, mean 38.3, sides 1.3 deg; so "sides" is refuted as the
+#: level of the tables and the centreline is kept (``validation/results/demo/report.md``).
 TRANSVERSE_LEVEL = "centreline"
 TRANSVERSE_LEVELS = ("centreline", "sides", "mean")
 #: Names of the relative-position coefficients, in the order of the series' last axis.
