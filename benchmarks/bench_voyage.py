@@ -6,9 +6,9 @@
   forecast read).
 * **baseline**, in the same run: what the bridge page computes for one input, repeated for
   the 80 steps with the same seas, course and speed: :meth:`CubeGuide.query` and
-  :func:`polarguide.guidance.recommend` of the dominant system (no later departure, no second
+  :func:`polarguide.guidance.advice.recommend` of the dominant system (no later departure, no second
   system).
-* **live**: the live two-system assessment (:func:`polarguide.live.assess_now`, the cube's roll
+* **live**: the live two-system assessment (:func:`polarguide.guidance.live.assess_now`, the cube's roll
   model) on up to 10 steps where wind sea and swell both matter. Goal: <= 120 s on 2 cores.
   The first call compiles the roll model (numba); it is timed apart as start-up.
 
@@ -36,12 +36,14 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     t0 = time.perf_counter()
-    from polarguide import guidance, live
+    from polarguide.cube import query as query_mod
+    from polarguide.guidance import advice
+    from polarguide.guidance import live
     from polarguide.voyage import assess
     from polarguide.voyage import forecast as fc
     from polarguide.voyage import route as rt
     from polarguide.voyage import synthetic as sy
-    from polarguide.voyage.cli import DEMO_LOADING, DEMO_ROUTE, _demo_dir
+    from polarguide.voyage.demo import DEMO_LOADING, DEMO_ROUTE, demo_dir as _demo_dir
     t_import = time.perf_counter() - t0
 
     route = rt.read_route(_demo_dir() / DEMO_ROUTE)
@@ -61,7 +63,7 @@ def main(argv=None):
         f = fc.read_forecast(path)
         t_read = time.perf_counter() - t1
     t1 = time.perf_counter()
-    g = guidance.load_guide("demo")
+    g = query_mod.load_guide("demo")
     gm = route.vessel_gm_m
     thr = assess.voyage_thresholds(g, DEMO_LOADING, route.vessel_max_roll_deg)
     t_cube = time.perf_counter() - t1
@@ -96,7 +98,7 @@ def main(argv=None):
             continue
         x = max((y for y in s.seas if y.matters), key=lambda y: y.hs_m)
         ps = g.query(DEMO_LOADING, gm, x.hs_m, x.tp_s, thr)
-        adv = guidance.recommend(ps, s.course_deg, s.speed_kn, x.from_deg, min_speed_kn=lo,
+        adv = advice.recommend(ps, s.course_deg, s.speed_kn, x.from_deg, min_speed_kn=lo,
                                  max_speed_kn=hi)
         agree += int(adv.zone == x.zone)
     t_base = time.perf_counter() - t1

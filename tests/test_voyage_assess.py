@@ -8,14 +8,22 @@ import json
 import numpy as np
 import pytest
 
-from polarguide import guidance, units
+from polarguide import units
+
+from polarguide.cube import query as query_mod
+from polarguide.guidance import advice as advice_mod
 from polarguide.errors import InputError
 from polarguide.voyage import assess
 from polarguide.voyage import forecast as fc
 from polarguide.voyage import route as rt
 from polarguide.voyage import synthetic as sy
-from polarguide.voyage.cli import main
-from polarguide.zones import CAUTION, DANGER, NO_DATA, SAFE
+from polarguide.cli import main as cli_main
+
+
+def main(argv):
+    """``polarguide voyage ARGV``."""
+    return cli_main(["voyage", *argv])
+from polarguide.risk.zones import CAUTION, DANGER, NO_DATA, SAFE
 
 LOADING, GM = "light load", 1.5
 RUN = rt.parse_time("2027-01-10T00:00Z")
@@ -42,7 +50,7 @@ WPS = [(46.0, -40.0), (46.0, -34.0), (49.0, -30.0), (49.0, -24.0)]
 
 @pytest.fixture(scope="module")
 def guide():
-    return guidance.load_guide("demo")
+    return query_mod.load_guide("demo")
 
 
 def uniform_forecast(tmp_path, systems=SEA, hours=None, lat=(40.0, 54.0), lon=(-50.0, -10.0),
@@ -63,7 +71,7 @@ def bridge(guide, thr, hs, tp, frm, course, speed):
     """The bridge page's own assessment at one time and place (dashboard/app.py's path)."""
     s = guide.query(LOADING, GM, hs, tp, thr)
     lo, hi = guide.speed_limits()
-    return s, guidance.recommend(s, course, speed, frm, min_speed_kn=lo, max_speed_kn=hi)
+    return s, advice_mod.recommend(s, course, speed, frm, min_speed_kn=lo, max_speed_kn=hi)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -203,7 +211,7 @@ def test_uncertain_period_read_at_every_meaning(tmp_path, guide):
         zones = [int(guide.query(LOADING, GM, 7.0, t, thr).zone_at(s.speed_kn, mu))
                  for t in (s.seas[0].tp_s,) + s.seas[0].tp_alt_s]
         real = [z for z in zones if z != NO_DATA]
-        expect = int(guidance.worst_zone(*real)) if zones[0] != NO_DATA else NO_DATA
+        expect = int(query_mod.worst_zone(*real)) if zones[0] != NO_DATA else NO_DATA
         assert s.zone == expect
 
 

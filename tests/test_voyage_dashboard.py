@@ -10,13 +10,13 @@ pn = pytest.importorskip("panel")
 
 from bokeh.document import Document
 
-from polarguide import guidance
+from polarguide.cube import query
 from polarguide.dashboard.voyage_tab import VoyageTab, apply_to_bridge, voyage_tab
 from polarguide.voyage import assess
 from polarguide.voyage import forecast as fc
 from polarguide.voyage import route as rt
 from polarguide.voyage import synthetic as sy
-from polarguide.zones import NO_DATA, PALETTES, SAFE
+from polarguide.risk.zones import NO_DATA, PALETTES, SAFE
 
 RUN = rt.parse_time("2027-01-10T00:00Z")
 
@@ -24,7 +24,7 @@ RUN = rt.parse_time("2027-01-10T00:00Z")
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory):
     d = tmp_path_factory.mktemp("voy")
-    g = guidance.load_guide("demo")
+    g = query.load_guide("demo")
     la, lo = sy.grid_axes((40.0, 54.0), (-50.0, -28.0), 2.0)
     sea = sy.uniform_fields(RUN + 3600 * np.arange(0, 73, 6), la, lo,
                             {"wind_sea": (3.0, 200.0, 9.0), "swell1": (7.0, 270.0, 11.0)})

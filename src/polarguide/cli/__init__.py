@@ -27,7 +27,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"polarguide {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
-    from polarguide.cli import check, cube, hydrostatics, monitor, serve, sheets, ship, simulate
+    from polarguide.cli import (check, cube, hydrostatics, monitor, serve, sheets, ship, simulate,
+                                voyage)
 
     hydrostatics.add_subparser(sub)
     simulate.add_subparser(sub)
@@ -37,6 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_subparser(sub)
     ship.add_subparser(sub)
     monitor.add_subparser(sub)
+    voyage.add_subparser(sub)
     return p
 
 

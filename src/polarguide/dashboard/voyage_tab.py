@@ -24,7 +24,7 @@ import panel as pn
 from bokeh.models import ColumnDataSource, HoverTool, LinearAxis, Range1d
 from bokeh.plotting import figure
 
-from ..zones import HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+from polarguide.risk.zones import HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
 
 log = logging.getLogger(__name__)
 
@@ -49,7 +49,7 @@ def step_info(voy, index):
         second system that matters (or None); ``forecast`` (False: no forecast here);
         ``advice`` (text).
     """
-    from ..voyage.route import format_time
+    from polarguide.voyage.route import format_time
 
     s = voy.steps[int(index)]
     mat = sorted([x for x in s.seas if x.matters and math.isfinite(x.hs_m)],
@@ -98,7 +98,7 @@ class VoyageTab:
 
     Parameters
     ----------
-    guide : polarguide.guidance.CubeGuide
+    guide : polarguide.cube.query.CubeGuide
         The bridge page's cube.
     voyage : polarguide.voyage.assess.Voyage, optional
         A screened voyage to show; default: the shipped demo voyage, screened on ``guide``.
@@ -124,7 +124,7 @@ class VoyageTab:
         self.voyage = None
         self.selected = None
         W = 200
-        from ..voyage.cli import DEMO_FORECAST, DEMO_LOADING, DEMO_ROUTE, _demo_dir
+        from polarguide.voyage.demo import DEMO_FORECAST, DEMO_LOADING, DEMO_ROUTE, demo_dir as _demo_dir
 
         d = _demo_dir()
         self.route_input = pn.widgets.TextInput(label="Route (RTZ or CSV)",
@@ -224,10 +224,10 @@ class VoyageTab:
     # ------------------------------------------------------------------------------------
     def run(self):
         """Screen the voyage of the inputs (never raises: errors go to the status line)."""
-        from ..errors import InputError
-        from ..voyage import assess
-        from ..voyage import route as rt
-        from ..voyage.forecast import read_forecasts
+        from polarguide.errors import InputError
+        from polarguide.voyage import assess
+        from polarguide.voyage import route as rt
+        from polarguide.voyage.forecast import read_forecasts
 
         try:
             r = rt.read_route(self.route_input.value.strip())
@@ -254,8 +254,8 @@ class VoyageTab:
 
     def show(self, voy):
         """Draw a screened voyage."""
-        from ..voyage.forecast import SYSTEM_NAMES
-        from ..voyage.route import format_time
+        from polarguide.voyage.forecast import SYSTEM_NAMES
+        from polarguide.voyage.route import format_time
 
         self.voyage = voy
         pal = PALETTES[self.palette].zone
@@ -336,7 +336,7 @@ class VoyageTab:
 
     def select(self, index):
         """Choose a step: mark it, describe it and call ``on_select``."""
-        from ..voyage.forecast import SYSTEM_NAMES
+        from polarguide.voyage.forecast import SYSTEM_NAMES
 
         if self.voyage is None or not self.voyage.steps:
             return None

@@ -6,20 +6,20 @@ At every time step the ship's position, course and speed come from the plan
 (:meth:`polarguide.voyage.forecast.Forecast.at`), each period converted to the cube's Tp as the
 bridge page converts its inputs (:func:`polarguide.voyage.forecast.tp_from_period`). Each wave
 system that matters (Hs at least :data:`MATTER_HS_M`) is read from the cube as the bridge page
-reads its one system: :meth:`polarguide.guidance.CubeGuide.query` at the loading, GM, Hs and Tp
+reads its one system: :meth:`polarguide.cube.query.CubeGuide.query` at the loading, GM, Hs and Tp
 (the cube's own interpolation), the zone of the polar cell holding the own speed and wave heading
-(:meth:`polarguide.guidance.PolarSlice.zone_at`, the cube's cell rule). The step's zone is the
+(:meth:`polarguide.cube.query.PolarSlice.zone_at`, the cube's cell rule). The step's zone is the
 worst over those systems; the dominant system is the highest. A period whose definition is
 uncertain is also read at its other meanings, and a worse zone there counts.
 
 Where two systems both matter (the second's Hs at least :data:`BOTH_MATTER_RATIO` of the
-first's), the live two-system assessment of the bridge page (:func:`polarguide.live.assess_now`,
+first's), the live two-system assessment of the bridge page (:func:`polarguide.guidance.live.assess_now`,
 the cube's roll model and zone rule) may be run on up to ``live_points`` steps within a wall-clock
 budget; its zone then stands for that step, and the cube's is kept beside it.
 
 For every step in caution, danger or capsize risk the changes that clear it at that time are
 searched: a course offset or another speed on that leg (the search and the ranking of
-:func:`polarguide.guidance.recommend`, the bridge page's advice: the smallest move of the tip of
+:func:`polarguide.guidance.advice.recommend`, the bridge page's advice: the smallest move of the tip of
 the speed vector first, a target safe only with its margin box safe, for every system that
 matters), and a later departure (the first multiple of the time step up to ``max_delay_h``
 at which the ship would meet a safe sea at the same point of the route). A later departure is
@@ -37,11 +37,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import guidance, units
-from ..errors import InputError
-from ..zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds
-from .forecast import PERIOD_KINDS, SYSTEM_NAMES, Forecast, tp_from_period
-from .route import Plan, format_time, positions_at
+from polarguide import units
+
+from polarguide.cube import query as query_mod
+from polarguide.guidance import advice as advice_mod
+from polarguide.errors import InputError
+from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds
+from polarguide.voyage.forecast import PERIOD_KINDS, SYSTEM_NAMES, Forecast, tp_from_period
+from polarguide.voyage.route import Plan, format_time, positions_at
 
 __all__ = [
     "BOTH_MATTER_RATIO",
@@ -233,7 +236,7 @@ class Voyage:
         return np.array([s.zone for s in self.steps], int)
 
     def worst(self) -> int:
-        return int(guidance.worst_zone(*self.zones)) if self.steps else NO_DATA
+        return int(query_mod.worst_zone(*self.zones)) if self.steps else NO_DATA
 
     def provenance(self) -> dict:
         return {"route": self.plan.route.name, "route_file": self.plan.route.source,
@@ -310,10 +313,10 @@ def _slice_zone(pslice, speed_kn, mu, thr):
 
 
 def clear_options(slices, course_deg, speed_kn, *, min_speed_kn, max_speed_kn,
-                  course_step_deg=1.0, speed_step_kn=0.5, course_margin_deg=5.0,
-                  speed_margin_kn=0.5):
+                  course_step_deg=1.0, speed_step_kn=0.5, course_margin_deg=None,
+                  speed_margin_kn=None):
     """Course and speed changes safe for every wave system, found and ranked as
-    :func:`polarguide.guidance.recommend` finds and ranks its options.
+    :func:`polarguide.guidance.advice.recommend` finds and ranks its options.
 
     Parameters
     ----------
@@ -324,15 +327,22 @@ def clear_options(slices, course_deg, speed_kn, *, min_speed_kn, max_speed_kn,
     min_speed_kn, max_speed_kn : float
         Speeds a change may use. [kn]
     course_step_deg, speed_step_kn, course_margin_deg, speed_margin_kn : float
-        As :func:`polarguide.guidance.recommend`. [deg], [kn]
+        As :func:`polarguide.guidance.advice.recommend`. [deg], [kn]
 
     Returns
     -------
-    list of polarguide.guidance.Option
+    list of polarguide.guidance.advice.Option
         Smallest move of the speed vector's tip first; with one system the options of
-        :func:`polarguide.guidance.recommend` (no screening).
+        :func:`polarguide.guidance.advice.recommend` (no screening).
     """
-    safe_box = guidance._safe_box
+    safe_box = advice_mod._safe_box
+    # the bridge page's margins: the course a helmsman holds and one speed step of the cube;
+    # changes the ship could not hold apart from the present ones are not offered
+    if course_margin_deg is None:
+        course_margin_deg = advice_mod.HELM_TOLERANCE_DEG
+    if speed_margin_kn is None:
+        speed_margin_kn = advice_mod.speed_tolerance_kn(slices[0][0])
+    min_course_change, min_speed_change = 2.0 * course_margin_deg, 2.0 * speed_margin_kn
 
     def ok(courses, speeds):
         res = None
@@ -345,6 +355,7 @@ def clear_options(slices, course_deg, speed_kn, *, min_speed_kn, max_speed_kn,
     ps0, frm0 = slices[0]
     options = []
     deltas = np.arange(course_step_deg, 180.0 + 1e-9, course_step_deg)
+    deltas = deltas[deltas >= min_course_change - 1e-9]
     for kind, sign in (("starboard", +1), ("port", -1)):
         courses = units.wrap360(course_deg + sign * deltas)
         hit = np.flatnonzero(ok(courses, speed_kn))
@@ -352,19 +363,20 @@ def clear_options(slices, course_deg, speed_kn, *, min_speed_kn, max_speed_kn,
             i = hit[0]
             d, c = float(deltas[i]), float(courses[i])
             mu = float(units.wave_heading_from_true(c, frm0))
-            options.append(guidance.Option(kind, c, float(speed_kn), d, mu,
+            options.append(advice_mod.Option(kind, c, float(speed_kn), d, mu,
                                            float(ps0.value_at(speed_kn, mu)),
                                            2 * speed_kn * math.sin(math.radians(d) / 2)))
     mu0 = float(units.wave_heading_from_true(course_deg, frm0))
     for kind in ("slower", "faster"):
-        cands = guidance._speed_candidates(float(speed_kn), min_speed_kn, max_speed_kn,
+        cands = advice_mod._speed_candidates(float(speed_kn), min_speed_kn, max_speed_kn,
                                            speed_step_kn, kind == "slower")
+        cands = cands[np.abs(cands - float(speed_kn)) >= min_speed_change - 1e-9]
         if cands.size == 0:
             continue
         hit = np.flatnonzero(ok(np.full(cands.shape, float(course_deg)), cands))
         if hit.size:
             v = float(cands[hit[0]])
-            options.append(guidance.Option(kind, float(units.wrap360(course_deg)), v,
+            options.append(advice_mod.Option(kind, float(units.wrap360(course_deg)), v,
                                            abs(v - speed_kn), mu0, float(ps0.value_at(v, mu0)),
                                            abs(v - speed_kn)))
     options.sort(key=lambda o: (o.distance_kn, o.change))
@@ -376,7 +388,7 @@ def _systems_at(forecast, chosen, lat, lon, t, spectrum, gamma):
     fields = {}
     for name in chosen:
         s = forecast.systems[name]
-        from .forecast import interp_field
+        from polarguide.voyage.forecast import interp_field
         hs = interp_field(s.hs, lat, lon, t)
         frm = interp_field(s.direction, lat, lon, t, angle=True)
         per = interp_field(s.period, lat, lon, t)
@@ -422,7 +434,7 @@ def _assess_point(guide, loading, gm_m, thr, chosen, fields, j, course, speed):
             pa = guide.query(loading, gm_m, s.hs_m, tpa, thr)
             za = int(pa.zone_at(speed, s.heading_deg))
             if pa.in_range and za != NO_DATA and s.zone != NO_DATA and int(
-                    guidance.worst_zone(za, s.zone)) != s.zone:
+                    query_mod.worst_zone(za, s.zone)) != s.zone:
                 s.text = (f"worse if the period is read otherwise (Tp {tpa:.1f} s: "
                           f"{ZONE_NAMES[za]})")
                 s.zone = za
@@ -441,7 +453,7 @@ def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_
     ----------
     plan : Plan
     forecast : Forecast
-    guide : polarguide.guidance.CubeGuide
+    guide : polarguide.cube.query.CubeGuide
     loading : str
     gm_m : float
         GM, free-surface corrected. [m]
@@ -511,11 +523,11 @@ def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_
         else:
             mat = [s for s in seas if s.matters]
             st.dominant = max(mat, key=lambda s: s.hs_m).system
-            st.zone_cube = st.zone = int(guidance.worst_zone(*[s.zone for s in mat]))
-            drv = max(mat, key=lambda s: guidance._RANK[s.zone])
+            st.zone_cube = st.zone = int(query_mod.worst_zone(*[s.zone for s in mat]))
+            drv = max(mat, key=lambda s: query_mod._RANK[s.zone])
             st.text = (f"{ZONE_NAMES[st.zone].upper()} ({SYSTEM_NAMES[drv.system]}: Hs "
                        f"{drv.hs_m:.1f} m, Tp {drv.tp_s:.1f} s, "
-                       f"{guidance.sea_description(course, drv.from_deg)})")
+                       f"{advice_mod.sea_description(course, drv.from_deg)})")
             if st.zone == NO_DATA:
                 st.text = "NOT ASSESSED: " + (drv.text or "outside the cube")
             if advise and st.zone in NOT_SAFE:
@@ -560,7 +572,7 @@ def _changes(plan, forecast, guide, loading, gm_m, thr, chosen, st, slices, glo,
                        f"{o.speed_kn:.1f} kn on {legname} (planned {st.speed_kn:.1f} kn)")
             else:
                 txt = (f"offset course {o.change:.0f} deg to {o.kind}, to "
-                       f"{guidance._deg(o.course_deg)} (keep {o.speed_kn:.1f} kn)")
+                       f"{advice_mod._deg(o.course_deg)} (keep {o.speed_kn:.1f} kn)")
             out.append(Change(o.kind, o.course_deg, o.speed_kn, o.change, o.distance_kn, 0.0,
                               txt))
     # later departure: same point of the route, later time
@@ -571,7 +583,7 @@ def _changes(plan, forecast, guide, loading, gm_m, thr, chosen, st, slices, glo,
         lon = np.full(n, st.lon_deg)
         tt = st.time_s + 3600.0 * delays
         f2 = _systems_at(forecast, chosen, lat, lon, tt, spectrum, gamma)
-        order = sorted(chosen, key=lambda c: -int(guidance._RANK[next(
+        order = sorted(chosen, key=lambda c: -int(query_mod._RANK[next(
             (x.zone for x in st.seas if x.system == c and x.matters), SAFE)]))
         for k in range(n):
             ok, z = _safe_later(guide, loading, gm_m, thr, order, f2, k, st.course_deg,
@@ -604,7 +616,7 @@ def leg_speed_changes(voy: Voyage, guide, *, step_h=3.0, max_candidates=6):
     -------
     list of LegChange
     """
-    from .route import with_leg_speed
+    from polarguide.voyage.route import with_leg_speed
 
     out = []
     plan = voy.plan
@@ -681,15 +693,14 @@ def _safe_later(guide, loading, gm_m, thr, order, fields, j, course, speed):
 
 
 def _live(voy, guide, ship, live_points, budget_s, realizations, simulate):
-    from .. import live as live_mod
-
+    from polarguide.guidance import live as live_mod
     cand = [s for s in voy.steps if s.forecast and s.sailing and s.zone != NO_DATA]
     both = []
     for s in cand:
         mat = sorted([x for x in s.seas if x.matters], key=lambda x: -x.hs_m)
         if len(mat) >= 2 and mat[1].hs_m >= BOTH_MATTER_RATIO * mat[0].hs_m:
             both.append((s, mat[:2]))
-    both.sort(key=lambda p: (-int(guidance._RANK[p[0].zone_cube]), p[0].time_s))
+    both.sort(key=lambda p: (-int(query_mod._RANK[p[0].zone_cube]), p[0].time_s))
     both = both[:max(0, int(live_points))]
     if not both:
         voy.notes.append("live two-system assessment: no step where two systems both matter")

@@ -14,7 +14,7 @@ tm02      zero-crossing period from the second moment         Tp = Tm02 / (Tz/Tp
 ========  ==================================================  =========================
 
 The ratios are those of the cube's spectrum (its ``spectrum`` and ``gamma`` attributes) through
-:func:`polarguide.guidance.wave_period`, the conversion the bridge page applies to its inputs.
+:func:`polarguide.sea.periods.wave_period`, the conversion the bridge page applies to its inputs.
 Where a product's period definition is uncertain, the field says so and names the other
 meanings it may have: NCEP's PERPW is called "primary wave mean period" in the GRIB2 tables and
 the peak period on NCEP's product pages (read as peak, may be Tm01); ECMWF's ``mwp``, ``mpww``,
@@ -43,7 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from polarguide.errors import InputError
 
 __all__ = [
     "CF_STANDARD_NAMES",
@@ -164,16 +164,15 @@ CF_TO_DIRECTION = {k.replace("from_direction", "to_direction"): v
 
 def tp_from_period(period_s, kind, spectrum="jonswap", gamma=3.3):
     """A forecast period of a kind (:data:`PERIOD_KINDS`) as the cube's peak period Tp, through
-    :func:`polarguide.guidance.wave_period` (the bridge page's conversion). [s]
+    :func:`polarguide.sea.periods.wave_period` (the bridge page's conversion). [s]
 
     Returns
     -------
     tuple
         ``(tp_s, text)``; NaN where the period is missing.
     """
-    from .. import guidance
-
-    wp = guidance.wave_period(period_s, _GUIDANCE_KIND[kind], spectrum, gamma)
+    from polarguide.sea import periods as periods_mod
+    wp = periods_mod.wave_period(period_s, _GUIDANCE_KIND[kind], spectrum, gamma)
     return wp.tp_s, wp.text
 
 
@@ -245,7 +244,7 @@ class Forecast:
     notes: list = field(default_factory=list)
 
     def describe(self) -> str:
-        from .route import format_time
+        from polarguide.voyage.route import format_time
 
         return (f"{self.centre} run {format_time(self.run_time_s)} ("
                 + ", ".join(Path(s).name for s in self.sources) + ")")
@@ -555,7 +554,7 @@ def _read_grib(path, area=None):
         finally:
             ds.close()
     if len(set(runs.values())) > 1:
-        from .route import format_time
+        from polarguide.voyage.route import format_time
         variant_runs = "; ".join(f"{k} run {format_time(v)}" for k, v in sorted(runs.items()))
         warnings_.append(f"{Path(src).name}: fields from different runs ({variant_runs})")
     eds = sorted({m["edition"] for m in msgs})
@@ -617,7 +616,7 @@ def _read_netcdf(path, area=None):
             run = float(np.asarray(v.values).astype("datetime64[ns]").astype("int64").max() / 1e9)
             break
         if txt:
-            from .route import parse_time
+            from polarguide.voyage.route import parse_time
             run = parse_time(txt, source=src, field=k)
             break
     variant = (f"{Path(src).name}: netCDF, {centre}, fields "

@@ -14,11 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
-from ..zones import LABEL, MPL_HATCH, NO_DATA, PALETTES, SAFE, ZONE_NAMES
-from .assess import Voyage
-from .forecast import PERIOD_KINDS, SYSTEM_NAMES
-from .route import format_time
+from polarguide.errors import InputError
+from polarguide.risk.zones import LABEL, MPL_HATCH, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+from polarguide.voyage.assess import Voyage
+from polarguide.voyage.forecast import PERIOD_KINDS, SYSTEM_NAMES
+from polarguide.voyage.route import format_time
 
 __all__ = [
     "step_rows",

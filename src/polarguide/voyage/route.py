@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from polarguide.errors import InputError
 
 __all__ = [
     "EARTH_RADIUS_M",

@@ -151,7 +151,7 @@ def _total(sea: SyntheticSea):
 
 
 def _ratios(spectrum="jonswap", gamma=3.3):
-    from ..waves import spectral_period_ratios
+    from polarguide.sea.spectra import spectral_period_ratios
 
     rz, r1 = spectral_period_ratios(spectrum, gamma)
     return float(rz), float(r1)

@@ -17,26 +17,15 @@ import sys
 import warnings
 from pathlib import Path
 
-from ..errors import InputError
+from polarguide.errors import InputError
+from polarguide.voyage.demo import DEMO_FORECAST, DEMO_LOADING, DEMO_ROUTE, demo_dir
 
-__all__ = ["DEMO_FORECAST", "DEMO_LOADING", "DEMO_ROUTE", "add_parser", "main", "run"]
+__all__ = ["add_subparser", "run"]
 
 EXIT_INPUT = 2
-DEMO_LOADING = "light load"
-"""The demo voyage's loading (the demo ship's, in the demo cube)."""
 
 
-def _demo_dir() -> Path:
-    from ..ship import data_dir
-
-    return data_dir() / "voyage"
-
-
-DEMO_ROUTE = "demo.rtz"
-DEMO_FORECAST = "demo_forecast.nc"
-
-
-def add_parser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers) -> argparse.ArgumentParser:
     """Register ``voyage`` on the CLI's subparsers."""
     p = subparsers.add_parser(
         "voyage", help="screen a planned route against a wave forecast, step by step",
@@ -82,15 +71,15 @@ def add_arguments(p):
 
 def load_inputs(args):
     """Route, plan, forecast and cube from the parsed arguments."""
-    from ..guidance import load_guide
-    from . import route as rt
-    from .forecast import read_forecasts
+    from polarguide.cube.query import load_guide
+    from polarguide.voyage import route as rt
+    from polarguide.voyage.forecast import read_forecasts
 
     name = args.route
     forecasts = args.forecast
     loading = args.loading
     if name == "demo":
-        d = _demo_dir()
+        d = demo_dir()
         name = str(d / DEMO_ROUTE)
         forecasts = forecasts or [str(d / DEMO_FORECAST)]
         loading = loading or DEMO_LOADING
@@ -135,7 +124,7 @@ def _one_line(exc) -> str:
 
 
 def _run(args) -> int:
-    from . import assess, report
+    from polarguide.voyage import assess, report
 
     if not (args.step_h > 0 and args.step_h <= 24):
         raise InputError("must lie in (0, 24] h", field="--step-h", value=args.step_h)
@@ -175,15 +164,3 @@ def _run(args) -> int:
             if path:
                 print(f"wrote the {what}: {path}")
     return 0
-
-
-def main(argv=None) -> int:
-    """``python -m polarguide.voyage.cli ROUTE ...`` (the ``voyage`` subcommand alone)."""
-    p = argparse.ArgumentParser(prog="polarguide voyage", description=__doc__.splitlines()[0])
-    add_arguments(p)
-    args = p.parse_args(argv)
-    return run(args)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
