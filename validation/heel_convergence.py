@@ -48,6 +48,33 @@ def decay_period(model, m3, dt_s=0.05, start_deg=1.0, cycles=4):
     return _period_from_crossings(res.history_time[0], res.history[0], cycles)
 
 
+def non_uniform(fine, dense_to_deg: float, coarse_step_deg: float):
+    """The tables of a non-uniform heel grid, ``fine``'s nodes up to ``dense_to_deg`` and every
+    ``coarse_step_deg`` beyond, written on ``fine``'s uniform axis: its nodes beyond
+    ``dense_to_deg`` that are not coarse nodes take the values linear between the coarse
+    nodes on either side. The kernel is linear in heel between nodes, so it then interpolates
+    exactly as on the non-uniform grid (the curvature table is linear in the values, so its
+    nodes follow). Returns an :class:`~polarguide.roll.hproll.HpRollModel`."""
+    from polarguide.roll.hproll import HpRollModel
+
+    step = math.degrees(fine.heel_step_rad)
+    heel = step * np.arange(fine.shape[-1])
+    ratio = int(round(coarse_step_deg / step))
+    mv = np.array(fine.mv_table)
+    for i, h in enumerate(heel):
+        if h <= dense_to_deg + 1e-9 or i % ratio == 0:
+            continue
+        lo = (i // ratio) * ratio
+        hi = min(lo + ratio, heel.size - 1)
+        w = (i - lo) / (hi - lo)
+        mv[..., i, :] = ((1.0 - w) * mv[..., lo, :].astype(float)
+                         + w * mv[..., hi, :].astype(float)).astype(np.float32)
+    mv.setflags(write=False)
+    return HpRollModel(loading=fine.loading, heave_pitch=fine.heave_pitch,
+                       volume_m3=fine.volume_m3, heel_step_rad=fine.heel_step_rad,
+                       first=fine.first, step=fine.step, mv_table=mv)
+
+
 def xdyn_rows():
     with open(X.RESULTS / "xdyn_compare.csv") as fh:
         return {r["case"]: r for r in csv.DictReader(fh)}
