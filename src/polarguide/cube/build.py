@@ -644,7 +644,7 @@ def connect(scheduler: str):
 
 def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = None,
                workers: int | None = None, progress: bool = True, in_process: bool = False,
-               stop_after: int | None = None):
+               stop_after: int | None = None, task_log: list | None = None):
     """Build a cube and write it to ``out_path`` (netCDF4, atomically).
 
     Parameters
@@ -665,6 +665,10 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
         Run the tasks in this process (numba threads) instead of on Dask.
     stop_after : int, optional
         Stop after this many new sea states (used to test interruption and resume).
+    task_log : list, optional
+        Receives one dict per sea state run on Dask: ``i_hs``, ``i_tp``, ``cpu_s``,
+        ``task_bytes`` (the pickled task without the tables) and ``tables`` (the worker's
+        process id, the ids of its table objects and where their tables came from).
 
     Returns
     -------
@@ -730,7 +734,7 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
                     bar.close()
                     return None
         elif not _run_on_cluster(client, todo, parts, bar, stop_after,
-                                 scheduler or "the local cluster"):
+                                 scheduler or "the local cluster", task_log):
             return None
     except BaseException:
         quiet.failed = True
@@ -754,7 +758,7 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
     return out
 
 
-def _run_on_cluster(client, todo, parts, bar, stop_after, where) -> bool:
+def _run_on_cluster(client, todo, parts, bar, stop_after, where, task_log=None) -> bool:
     """The sea states ``todo`` on the client's workers, each written to ``parts`` as it
     finishes; False when stopped by ``stop_after``. A worker lost mid-task costs only its
     task, which Dask runs again on another worker; a lost scheduler stops the build with a
@@ -783,6 +787,14 @@ def _run_on_cluster(client, todo, parts, bar, stop_after, where) -> bool:
                 raise ClusterError(f"lost the Dask scheduler at {where} ({type(exc).__name__}"
                                    f"); {_kept(parts)}") from None
             _save_part(parts, res)
+            if task_log is not None:
+                import pickle
+
+                spec = next(s for s in todo if (s["i_hs"], s["i_tp"]) == (res["i_hs"],
+                                                                          res["i_tp"]))
+                task_log.append({"i_hs": res["i_hs"], "i_tp": res["i_tp"],
+                                 "cpu_s": res["cpu_s"], "tables": res.get("tables"),
+                                 "task_bytes": len(pickle.dumps(spec, protocol=5))})
             n_new += 1
             bar.update(1)
             if stop_after is not None and n_new >= stop_after:
