@@ -14,6 +14,7 @@ from pathlib import Path
 from polarguide import __version__
 
 from polarguide.risk import zones
+from polarguide.constants import REGISTRY, STATUS_WORDS
 from polarguide.cube.io import describe_cube
 from polarguide.sheets.polar import draw_polar
 from polarguide.sheets.selection import Selection, SheetsInputError, _attr, _check_thresholds, _fmt_list, _info, _loading_thresholds, _natural_period, _open, _selection_args, _sheet_data, _sheet_stats, _text, select
@@ -110,6 +111,15 @@ def _plan(sel):
     return n_index, sheets
 
 
+def _recalled_exposure_note() -> str:
+    """The status of the zone rule's exposure time, when it is recalled (constants registry)."""
+    c = REGISTRY["EXPOSURE_H"]
+    if not c.recalled:
+        return ""
+    return (f"The default exposure time of the zones ({c.value:g} h) follows {c.source}; that "
+            f"value is {STATUS_WORDS[c.status]}.")
+
+
 def _cover_sections(ds, sel, thresholds, info):
     a = ds.attrs
     ship_bits = []
@@ -164,6 +174,7 @@ def _cover_sections(ds, sel, thresholds, info):
         "checks of MSC.1/Circ.1228.",
         "- A safe cell does not mean that large roll cannot occur; a danger cell means that "
         "large roll was predicted for those conditions.",
+        *([f"- {_recalled_exposure_note()}"] if _recalled_exposure_note() else []),
     ])
     use = "\n".join([
         "1. Choose the sheet of the loading and the actual GM (index page).",
