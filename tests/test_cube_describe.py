@@ -115,3 +115,4 @@ def test_hp_short_crested_adaptive_cube_is_described_on_sheet_header_and_info(hp
     assert flat.count("Model hp:") >= 2                     # the cover and the sheet
     assert "short-crested" in flat and "long-crested" not in flat
     assert "realisations of" not in flat                   # the old "N realisations of T s each"
+    assert "recalled, not verified against the text" in flat  # the exposure time's status
