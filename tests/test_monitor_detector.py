@@ -10,6 +10,10 @@ import pytest
 from polarguide.monitor import detector as D
 from support import monitor_evaluate as E
 
+# the alarm logic, the features against the package's own thresholds, and the goals on the project's
+# own simulations
+pytestmark = pytest.mark.regression
+
 
 def test_alarm_logic_acknowledge_and_clear():
     a = D.AlarmLogic()

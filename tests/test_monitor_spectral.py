@@ -1,9 +1,10 @@
 """Roll period and GM check.
 
-Independent checks: the period of a linear oscillator driven by white noise (its natural period
-is known in closed form); the GM relations invert the package's separate forward formulas
-(polarguide.hydro.damping.imo_roll_period and natural_roll_period). Regression: the GM check on the
-demo ship's simulated rolling.
+Independent check: the period of a linear oscillator driven by white noise (its natural period
+is known in closed form), and the coverage of the stated uncertainty on records other than those
+its factor was calibrated on. Regression: the GM relations invert the package's own forward
+formulas (polarguide.hydro.damping.imo_roll_period, whose coefficient is the same recalled
+constant, and natural_roll_period), and the GM check on the demo ship's simulated rolling.
 """
 
 from __future__ import annotations
@@ -29,21 +30,28 @@ def oscillator_roll(t_n=25.0, zeta=0.05, duration=900.0, fs=4.0, seed=0, sd_deg=
     return t[: y.size], np.radians(sd_deg) * y / y.std()
 
 
+@pytest.mark.independent
 def test_period_of_a_linear_oscillator_within_its_uncertainty():
+    """Out of sample: spectral.UNCERTAINTY_FACTOR was calibrated on this oscillator with seeds
+    0..29, so the coverage is checked on seeds 1000..1059, which played no part in it."""
     t_n, zeta = 25.0, 0.05
     t_d = t_n / math.sqrt(1 - zeta ** 2)      # the spectral peak of a damped oscillator
     z = []
-    for seed in range(30):
+    for seed in range(1000, 1060):
         t, r = oscillator_roll(t_n, zeta, seed=seed)
         e = P.roll_period(t, r, window_s=600.0)
-        assert e.period_s == pytest.approx(t_n, rel=0.25)     # 15 roll cycles: a rough record
+        # 15 roll cycles: a rough record; measured at most 7.9 % off over seeds 1000..1099
+        assert e.period_s == pytest.approx(t_n, rel=0.15)
         assert e.period_sd_s > 0
         z.append((e.period_s - t_d) / e.period_sd_s)
     z = np.abs(z)
-    # the stated uncertainty covers the scatter: about 95 % within 2 sigma
-    assert np.mean(z <= 2.0) >= 0.85 and np.median(z) < 1.5
+    # the stated uncertainty covers the scatter: about 95 % within 2 sigma is the aim; measured
+    # 100 % with median |z| 0.38 (a Gaussian with the right sigma gives 0.67: the stated
+    # uncertainty is conservative out of sample). 0.9 is 2 binomial sigma below 95 % for 60 records.
+    assert np.mean(z <= 2.0) >= 0.9 and np.median(z) < 0.8
 
 
+@pytest.mark.regression
 def test_gm_relations_invert_the_forward_formulas():
     b, d, lwl, gm = 40.0, 12.0, 255.0, 1.5
     t = float(damping.imo_roll_period(b, d, lwl, gm))
@@ -56,6 +64,7 @@ def test_gm_relations_invert_the_forward_formulas():
     assert P.gm_from_period_model(t2, mass * kxx ** 2 + a44, mass) == pytest.approx(gm, rel=1e-12)
 
 
+@pytest.mark.equivalence
 def test_ship_roll_data_uses_the_roll_models_inertia():
     """The GM check's natural-period model is the one the roll simulations use."""
     from polarguide.roll import simulate as S
@@ -70,6 +79,7 @@ def test_ship_roll_data_uses_the_roll_models_inertia():
         pytest.approx(2.0, rel=1e-9)
 
 
+@pytest.mark.regression
 def test_gm_check_flags_disagreement_only_beyond_uncertainty():
     sd = P.ShipRollData("x", gm_m=1.5, mass_kg=7.5e7, inertia_kgm2=1.2 * 7.5e7 * 15.6 ** 2,
                         breadth_m=40.0, draft_m=12.0, lwl_m=255.0, natural_period_s=28.0)
@@ -83,6 +93,7 @@ def test_gm_check_flags_disagreement_only_beyond_uncertainty():
     assert not flagged.disagree and "not judged" in flagged.message
 
 
+@pytest.mark.regression
 def test_forced_roll_is_flagged_not_taken_for_the_natural_period():
     """Roll purely at the encounter period (pitch has the same period) gives no natural peak."""
     t = np.arange(0, 900, 0.25)
@@ -93,6 +104,7 @@ def test_forced_roll_is_flagged_not_taken_for_the_natural_period():
     assert e.quality, e
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_gm_check_on_simulated_rolling_of_the_demo_ship():
     """Regression: bow-quartering seas where the natural roll shows beside the forced roll."""
