@@ -9,6 +9,9 @@ import sys
 import numpy as np
 import pytest
 
+# the command's output, alarm wiring and messages on the project's own simulated log
+pytestmark = pytest.mark.regression
+
 
 def _run(*args, timeout=240):
     return subprocess.run([sys.executable, "-m", "polarguide", "monitor", *args],

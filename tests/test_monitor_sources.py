@@ -12,6 +12,9 @@ import pytest
 from polarguide.errors import InputError
 from polarguide.monitor import sources as S
 
+# parsing, counting and messages of the motion sources
+pytestmark = pytest.mark.regression
+
 
 def nmea(body: str, bad_checksum: bool = False) -> str:
     c = 0
