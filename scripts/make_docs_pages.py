@@ -293,7 +293,10 @@ def checks_page(found: dict[str, list[str]]) -> str:
         parts.append(f"{len(tests)} tests ({sum(tests.values())} collected cases).\n\n"
                      "| test | what it checks |\n|---|---|\n")
         for nid, n in tests.items():
-            doc = first_doc_line(nid, cache).replace("|", "\\|") or "*(no docstring)*"
+            doc = first_doc_line(nid, cache).replace("|", "\\|")
+            if not doc:      # no docstring: the test's name in words, marked as such
+                words = nid.rsplit("::", 1)[-1].removeprefix("test_").replace("_", " ")
+                doc = f"*{words}* (test name; no docstring)"
             cases = f" ({n} cases)" if n > 1 else ""
             parts.append(f"| `{nid}`{cases} | {doc} |\n")
         parts.append("\n")
