@@ -91,7 +91,7 @@ def _init(seed, n_case):
 
 
 def _reference_case(c, duration):
-    from support import roll_reference_hproll as reference_hproll
+    from support.roll_reference_hproll import reference_hproll
     from polarguide.roll.simulate import _slope_coefficient
     from polarguide.constants import G
 
