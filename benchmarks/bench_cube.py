@@ -157,7 +157,7 @@ def report_memory(label, mem, log):
             d["ids"].add(tuple(t["ids"]))
             d["source"].update(t["source"])
     print(f"{label} tasks={len(log)} largest_task_bytes={max(r['task_bytes'] for r in log)} "
-          "(the tables are not in the tasks)")
+          f"(the tables are not in the tasks) tasks_cpu_s={sum(r['cpu_s'] for r in log):.1f}")
     for pid, d in sorted(per_pid.items()):
         print(f"{label} worker pid {pid}: {d['tasks']} tasks used {len(d['ids'])} set(s) of "
               f"table objects (one = sent once to this worker), tables from "
