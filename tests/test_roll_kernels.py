@@ -65,6 +65,7 @@ def ship_kwargs(**kw):
 
 # ------------------------------------------------------------------------------------------------
 # 1-DOF against closed forms
+@pytest.mark.independent
 def test_free_decay_matches_closed_form():
     """h = 0, linear: phi0 e^(-zeta w0 t)(cos wd t + zeta/sqrt(1-zeta^2) sin wd t)."""
     zeta, phi0 = np.array([0.0, 0.02, 0.1]), 0.1
@@ -79,6 +80,7 @@ def test_free_decay_matches_closed_form():
     np.testing.assert_allclose(res.history, exact, atol=1.5 * phi0 * phase_error)
 
 
+@pytest.mark.regression
 def test_no_parametric_growth_without_gm_variation():
     """Nonlinear restoring, h = 0, tuned encounter: the roll only decays."""
     res = simulate_1dof(W0, 0.02, 0.0, 2 * W0, phi_v=PHI_V, dt=0.25, duration=1800.0,
@@ -88,6 +90,7 @@ def test_no_parametric_growth_without_gm_variation():
     assert np.nanmax(np.abs(res.history)) == pytest.approx(10 * DEG, rel=1e-12)
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("r", [0.98, 0.99, 1.0, 1.01])
 def test_steady_amplitude_matches_averaging(r):
     """Small h and zeta near tuning: simulated steady max roll within 6 % of the averaging a."""
@@ -99,6 +102,7 @@ def test_steady_amplitude_matches_averaging(r):
     assert res.max_roll[0] == pytest.approx(a, rel=0.06)
 
 
+@pytest.mark.regression
 def test_more_damping_gives_less_roll():
     kw = dict(phi_v=PHI_V, dt=0.25, duration=2400.0, skip=1200.0, phi_0=5 * DEG)
     linear = simulate_1dof(W0, [0.01, 0.02, 0.03, 0.04], 0.3, 2 * W0, **kw).max_roll
@@ -111,6 +115,7 @@ def test_more_damping_gives_less_roll():
         assert np.all(np.diff(series) < 0)
 
 
+@pytest.mark.regression
 def test_roll_appears_only_near_twice_the_natural_frequency():
     ratio = np.linspace(1.4, 2.6, 49)
     h, zeta = 0.2, 0.02
@@ -124,6 +129,7 @@ def test_roll_appears_only_near_twice_the_natural_frequency():
     assert ratio[np.argmax(res.max_roll)] < 2.05  # softening: the peak leans to low frequency
 
 
+@pytest.mark.regression
 def test_port_starboard_symmetry_is_exact():
     kw = dict(phi_v=PHI_V, dt=0.25, duration=1200.0, record=[0, 1])
     res = simulate_1dof(W0, 0.02, 0.3, 2 * W0, phi_0=[3 * DEG, -3 * DEG],
@@ -145,6 +151,7 @@ def test_port_starboard_symmetry_is_exact():
 
 # ------------------------------------------------------------------------------------------------
 # 1.5-DOF
+@pytest.mark.equivalence
 def test_table_interpolation_kernel_equals_reference_and_converges():
     kn, heel, s = mathieu_table(0.3, n_s=24, heel_step_deg=2.5, heel_max_deg=60.0)
     table, heel_step, s_first, s_step = table_axes(kn, heel, s, periodic=True)
@@ -176,6 +183,7 @@ def test_table_interpolation_kernel_equals_reference_and_converges():
     assert e1 < 1e-5 and e1 / e2 > 14.0
 
 
+@pytest.mark.equivalence
 def test_mathieu_form_table_reproduces_1dof():
     h, zeta = 0.25, 0.03
     kn, heel, s = mathieu_table(h, n_s=72, heel_step_deg=1.0)
@@ -190,6 +198,7 @@ def test_mathieu_form_table_reproduces_1dof():
     np.testing.assert_allclose(np.degrees(r15.max_roll), np.degrees(r1.max_roll), atol=0.05)
 
 
+@pytest.mark.independent
 def test_numba_matches_scipy_reference():
     """Regular and irregular cases, 1-DOF and 1.5-DOF: max roll within 0.5 deg (seen 1e-4)."""
     worst = 0.0
@@ -231,6 +240,7 @@ def test_numba_matches_scipy_reference():
     assert np.degrees(worst) < 1e-3  # what it really is; the 0.5 deg bar is the project's
 
 
+@pytest.mark.regression
 def test_time_step_convergence():
     """Halving dt (series kept at 0.5 s, interpolated in the kernel) moves max roll < 0.1 deg."""
     kn, heel, amp = amplitude_table()
@@ -245,6 +255,7 @@ def test_time_step_convergence():
     assert abs(np.degrees(r_coarse.max_roll - r_fine.max_roll)[0]) < 0.1
 
 
+@pytest.mark.equivalence
 def test_coarse_series_is_interpolated_linearly():
     """A series at 1 s equals, to rounding, its linear upsampling to the solver step."""
     kn, heel, amp = amplitude_table()
@@ -257,6 +268,7 @@ def test_coarse_series_is_interpolated_linearly():
     np.testing.assert_allclose(a.history, b.history, rtol=0, atol=1e-12)
 
 
+@pytest.mark.independent
 def test_beam_sea_moment_gives_linear_forced_response():
     """h = 0, linear restoring, M = Delta g GM slope_a cos(w t): the textbook amplitude."""
     heel = np.radians(np.arange(0.0, 60.0 + 1e-9, 1.0))
@@ -275,6 +287,7 @@ def test_beam_sea_moment_gives_linear_forced_response():
     assert wave_slope_moment(MASS, GM, 0.01) == pytest.approx(MASS * G * GM * 0.01)
 
 
+@pytest.mark.independent
 def test_capsize_is_detected_with_a_time():
     kn, heel, s = mathieu_table(0.9, n_s=24)
     kw = ship_kwargs(duration=900.0, b1=2 * 0.01 * INERTIA * W0, phi_0=5 * DEG,
@@ -293,6 +306,7 @@ def test_capsize_is_detected_with_a_time():
     assert r.capsized[0] and 0 < r.time_to_capsize[0] < 900.0
 
 
+@pytest.mark.equivalence
 def test_results_are_deterministic_and_thread_independent():
     kn, heel, amp = amplitude_table()
     zeta_eff = random_phase_series(40, 600.0, 0.25, 2.0, 2 * W0, seed=41)
@@ -312,6 +326,7 @@ def test_results_are_deterministic_and_thread_independent():
     np.testing.assert_array_equal(r1.max_roll, r2.max_roll)
 
 
+@pytest.mark.equivalence
 def test_multiple_tables_are_selected_per_case():
     kn_low, heel, s = mathieu_table(0.0)
     kn_high, _, _ = mathieu_table(0.4)
@@ -322,6 +337,7 @@ def test_multiple_tables_are_selected_per_case():
     assert both.max_roll[1] == single.max_roll[0] > 10 * DEG
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("change,match", [
     (dict(s_series=np.zeros(10)), "exactly one"),
     (dict(capsize_angle=1.5), "capsize_angle"),

@@ -33,15 +33,18 @@ def boundary_ratio(h, zeta, lo, hi):
 
 
 # ------------------------------------------------------------------------------------------------
+@pytest.mark.independent
 @pytest.mark.parametrize("zeta", [0.01, 0.02, 0.03, 0.05])
 def test_threshold_at_exact_tuning_is_four_zeta(zeta):
     h_c = threshold_h(2.0, zeta)
-    # first-order theory: 4 zeta; the higher-order shift grows like zeta^2 (0.05 % at 0.05)
-    assert h_c == pytest.approx(4 * zeta, rel=0.01)
+    # first-order theory: 4 zeta; the higher-order shift grows like zeta^2 (measured +0.002 % at
+    # 0.01 rising to +0.055 % at 0.05, about 0.22 zeta^2); the bound is twice the largest
+    assert h_c == pytest.approx(4 * zeta, rel=1.2e-3)
     assert not mathieu_unstable(2.0, 0.97 * 4 * zeta, zeta)
     assert mathieu_unstable(2.0, 1.03 * 4 * zeta, zeta)
 
 
+@pytest.mark.independent
 def test_threshold_found_by_simulation():
     """Growth or decay of a simulated linear roll brackets the same threshold, h = 4 zeta."""
     zeta = 0.02
@@ -64,6 +67,7 @@ def test_threshold_found_by_simulation():
     np.testing.assert_allclose(rate, w0 * (hs / 4 - zeta), atol=2e-5)
 
 
+@pytest.mark.independent
 def test_principal_tongue_width_first_order():
     """Small h: the unstable band in we/w0 matches the first-order (averaging) formula."""
     h, zeta = 0.05, 0.005
@@ -94,6 +98,7 @@ def series_first_tongue(h, sign):
     return p
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("h", [0.1, 0.3, 0.6])
 def test_undamped_first_tongue_matches_series(h):
     p_lower = series_first_tongue(h, -1.0)
@@ -106,6 +111,7 @@ def test_undamped_first_tongue_matches_series(h):
     assert r_right**-2 == pytest.approx(p_lower, abs=2e-5)
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("h", [1e-3, 1e-4])
 def test_undamped_tongue_touches_ratio_two(h):
     assert mathieu_unstable(2.0, h, 0.0)
@@ -117,6 +123,7 @@ def test_undamped_tongue_touches_ratio_two(h):
     assert width == pytest.approx(h, rel=0.01)
 
 
+@pytest.mark.independent
 def test_stable_without_excitation():
     ratios = np.concatenate([np.linspace(0.2, 5.0, 97), [2.0, 1.0, 2 / 3, 0.5]])
     for zeta in (0.0, 0.01, 0.1):
@@ -125,6 +132,7 @@ def test_stable_without_excitation():
                                    np.exp(-zeta * 2 * np.pi / ratios), rtol=1e-6)
 
 
+@pytest.mark.independent
 def test_second_tongue_near_ratio_one():
     h = 0.3
     # p = (w0/we)^2 between 1 - q^2/12 and 1 + 5 q^2/12, q ~ h p
@@ -144,6 +152,7 @@ def test_second_tongue_near_ratio_one():
     assert mathieu_unstable(2.0, 0.3, 0.05)
 
 
+@pytest.mark.regression
 def test_large_h_slow_excitation_diverges():
     # h > 1 makes the stiffness negative over part of each cycle: slow excitation diverges
     assert floquet_multiplier(0.1, 1.5, 0.05) > 100.0
@@ -152,6 +161,7 @@ def test_large_h_slow_excitation_diverges():
     assert mathieu_unstable(0.05, 400.0, 0.0)
 
 
+@pytest.mark.regression
 def test_floquet_resolution_converged():
     zeta = 0.03
     h1 = brentq(lambda h: np.log(floquet_multiplier(2.0, h, zeta, steps_per_cycle=200)), 1e-6, 1)
@@ -159,6 +169,7 @@ def test_floquet_resolution_converged():
     assert h1 == pytest.approx(h2, rel=1e-6)
 
 
+@pytest.mark.regression
 def test_broadcasting_and_types():
     out = mathieu_unstable(np.array([[1.8], [2.0], [2.2]]), np.array([0.0, 0.1, 0.3, 0.6]), 0.02)
     assert out.shape == (3, 4) and out.dtype == bool
@@ -168,6 +179,7 @@ def test_broadcasting_and_types():
     assert isinstance(scalar, np.bool_) and scalar
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("args,field", [((0.0, 0.1, 0.01), "frequency_ratio"),
                                         ((2.0, 0.1, -0.01), "zeta"),
                                         ((2.0, np.nan, 0.01), "h")])
@@ -177,6 +189,7 @@ def test_bad_input(args, field):
 
 
 # ------------------------------------------------------------------------------------------------
+@pytest.mark.independent
 def test_steady_amplitude_formula_structure():
     h, zeta, phi_v = 0.1, 0.01, 0.8
     # zero where the root is imaginary: h/2 < 2 zeta r
