@@ -7,12 +7,13 @@ strongly convex in the relative trim c1 (GM 2.155 / 1.504 / 1.763 m at c1 = -0.0
 through the cycle's mean point) and the c1 axis is coarse (step 0.02), so plain linear (Kuhn
 simplex) interpolation between the nodes raised the mean GM over the cycle by 2.1 % and moved the
 parametric-roll band low in Te (H 4.367 m, dt 0.5 s: lower edge 12.38 s against 12.86 s with the
-direct sums and 12.90 s in xdyn; ``validation/hp_table_bias.py``). The model now removes the
-simplex's second-order error (``kernels_hproll``: exact for quadratics); measured when written
-on the xdyn comparison's ship: mean GM 1.6841 m against 1.6847 m from the direct sums (-0.03 %;
+direct sums and 12.90 s in xdyn; ``validation/hp_table_bias.py``). The model removes the
+simplex's second-order error (``kernels_hproll``: exact for quadratics); measured on the xdyn
+comparison's ship: mean GM 1.6841 m against 1.6847 m from the direct sums (-0.03 %;
 plain simplex +2.06 %), band edge 12.84 s. Here, on the package's demo ship ("full load" moved to
-GM 1.50 m, free-surface correction in KG, its own BEM cache), the test bounds the relative bias of
-the mean GM at 0.3 % and checks that the plain simplex (``second_order=False``) shows the bias the
+GM 1.50 m, free-surface correction in KG, its own BEM cache), the bias measures -0.034 % (table 1.6876 m,
+direct sums 1.6882 m, plain simplex 1.7229 m); the test bounds the relative bias of the mean GM at
+0.1 %, three times that, and checks that the plain simplex (``second_order=False``) shows the bias the
 correction removes (more than 1.5 %, so the check is not vacuous).
 
 The direct sum: the 3-DOF's sectional table summed over the 91 stations at the levels
@@ -69,9 +70,10 @@ def _direct_gz(ship, c, kg_m):
     return (moment @ w - kg_m * math.sin(heel) * (area @ w)) / st.volume_m3
 
 
+@pytest.mark.independent
 def test_mean_gm_over_a_wave_cycle_table_against_direct_sums(ship):
-    """The table's mean GM over the cycle within 0.3 % of the direct sums' (plain simplex: more
-    than 1.5 % high)."""
+    """The table's mean GM over the cycle within 0.1 % of the direct sums' (measured -0.034 %;
+    plain simplex: more than 1.5 % high, measured +2.06 %)."""
     model = hproll.hproll_model(ship, "full load")
     st = H.resolve_loading(ship, "full load", gm_m=GM_M)
     kg = st.kg_eff_m  # GM 1.50 m with the correction in KG, as the xdyn comparison's "fair"
@@ -98,10 +100,10 @@ def test_mean_gm_over_a_wave_cycle_table_against_direct_sums(ship):
     # the cycle reaches across several c1 nodes and modulates GM strongly (not a vacuous check)
     assert np.ptp(c[:, 1]) > 2 * model.step[1]
     assert np.ptp(direct) > 0.5
-    # the measured direct figure (regression: 1.688 m), then the bound on the known bias
-    assert abs(direct.mean() - 1.688) < 0.02, direct.mean()
+    # the measured direct figure (regression: 1.6882 m), then the bound on the known bias
+    assert abs(direct.mean() - 1.6882) < 0.002, direct.mean()
     bias = table.mean() / direct.mean() - 1.0
     print(f"mean GM: table {table.mean():.4f}, plain {plain.mean():.4f}, direct "
           f"{direct.mean():.4f} m; bias {100 * bias:+.3f} %")
     assert plain.mean() / direct.mean() - 1.0 > 0.015, (plain.mean(), direct.mean())
-    assert abs(bias) < 0.003, (table.mean(), direct.mean(), bias)
+    assert abs(bias) < 0.001, (table.mean(), direct.mean(), bias)
