@@ -6,7 +6,8 @@ Reference values and where they come from:
   A_k 0 -> 0.17; the cap 0.17 + 0.425 * 4 = 1.87 equals the sharp-bilge value
   (methods-reference section 4.2, arithmetic CHECKED there).
 * C1 wave cases and Rec.34: W_i = Rec.34 column sum / 100 000, H_i = 1.4 x the occurrence-weighted
-  mean Hs, lambda_i = g (1.0864 Tz)^2 / (2 pi) (methods-reference sections 4.3 and 7).
+  mean Hs, lambda_i = g (1.0864 Tz)^2 / (2 pi) (methods-reference sections 4.3 and 7). Both tables
+  are recalled, not verified against their texts: the test checks them against each other only.
 * Grim's effective wave, L = 262 m, Bretschneider: sigma_eff = 0.994 m at Hs 5.5 m, Tz 10.5 s and
   0.589 m at Hs 3.5 m, Tz 8.5 s (methods-reference section 8, CHECKED there).
 * Level 1 on prismatic hulls whose waterplane inertia is closed form: a box (I = L B^3 / 12 at
@@ -86,6 +87,7 @@ BOX = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)]
 # ----------------------------------------------------------------------------------------------
 # R_PR
 
+@pytest.mark.independent
 def test_r_pr_examples_of_the_reference():
     assert sgisc.r_pr(262.0, 40.0, 0.98, 48.0) == pytest.approx(0.3647, abs=5e-5)
     assert sgisc.r_pr(262.0, 40.0, 0.95, 48.0) == pytest.approx(0.3160, abs=5e-5)
@@ -93,6 +95,7 @@ def test_r_pr_examples_of_the_reference():
     assert sgisc.r_pr(262.0, 40.0, 0.90, 0.0) == pytest.approx(0.17, abs=1e-12)
 
 
+@pytest.mark.regression
 def test_r_pr_each_branch_and_continuity():
     term = 100 * 48.0 / (262.0 * 40.0)
     assert sgisc.r_pr(262, 40, 0.97, 48) == pytest.approx(0.17 + 0.425 * term)      # C_m >= 0.96
@@ -107,6 +110,7 @@ def test_r_pr_each_branch_and_continuity():
     assert sgisc.r_pr(262, 40, 0.97, 48, sharp_bilge=True) == 1.87
 
 
+@pytest.mark.regression
 def test_r_pr_bilge_keel_cap():
     big = 262 * 40 * 4 / 100            # 100 A_k / (L B) = 4 exactly
     assert sgisc.r_pr(262, 40, 0.98, big) == pytest.approx(1.87)
@@ -117,6 +121,7 @@ def test_r_pr_bilge_keel_cap():
     assert sgisc.r_pr(262, 40, 0.98, 0.5 * big) < sgisc.r_pr(262, 40, 0.98, big)
 
 
+@pytest.mark.independent
 def test_midship_coefficient_of_box_and_flare(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
     assert stability.midship_coefficient(box, 5.0) == pytest.approx(1.0, abs=1e-12)
@@ -128,7 +133,11 @@ def test_midship_coefficient_of_box_and_flare(tmp_path):
 # ----------------------------------------------------------------------------------------------
 # tables
 
-def test_c1_weights_sum_to_one_and_match_rec34():
+@pytest.mark.regression
+def test_c1_weights_consistent_with_recalled_rec34():
+    """A consistency check of two recalled tables (methods-reference sections 4.3 and 7), not a
+    check against a primary source: the C1 weights are the Rec.34 column sums exactly (measured
+    difference 1e-16), the heights and lengths follow from the same table."""
     cases = tables_mod.c1_wave_cases()
     assert cases.weight.size == 16
     assert cases.weight.sum() == pytest.approx(1.0, abs=1e-6)
@@ -137,7 +146,7 @@ def test_c1_weights_sum_to_one_and_match_rec34():
     assert tab.occurrence.sum() == pytest.approx(100_000.0, abs=1.0)
     assert tab.weight.sum() == pytest.approx(1.0, abs=1e-5)
     col = tab.occurrence.sum(axis=0)[2:] / 100_000   # Tz 3.5 .. 18.5
-    np.testing.assert_allclose(cases.weight, col, atol=1.5e-6)
+    np.testing.assert_allclose(cases.weight, col, rtol=0, atol=1e-12)
     np.testing.assert_allclose(cases.tz_s, tab.tz_s[2:])
     mean_hs = (tab.occurrence[:, 2:] * tab.hs_m[:, None]).sum(0) / tab.occurrence[:, 2:].sum(0)
     np.testing.assert_allclose(cases.wave_height_m, 1.4 * mean_hs, atol=6e-4)
@@ -146,6 +155,7 @@ def test_c1_weights_sum_to_one_and_match_rec34():
                                9.81 * (1.0864 * cases.tz_s) ** 2 / (2 * np.pi), rtol=2e-5)
 
 
+@pytest.mark.regression
 def test_tables_are_copies_of_the_shared_data():
     src = SHARED / "data"
     if not src.is_dir():
@@ -155,14 +165,18 @@ def test_tables_are_copies_of_the_shared_data():
     assert "IACS Recommendation No. 34" in (REPO / "data" / "tables" / "README.md").read_text()
 
 
+@pytest.mark.independent
 def test_effective_wave_worked_numbers():
     h = sgisc.effective_wave_heights(262.0, np.array([5.5, 3.5]), np.array([10.5, 8.5]))
+    # measured -0.12 % for both, more than the printed digits (0.05 %): the reference's quadrature
+    # differs a little; the bound is 2.5 times the measured difference
     np.testing.assert_allclose(h / (4 * stability.C2_EFFECTIVE_WAVE_FACTOR), [0.994, 0.589], rtol=3e-3)
 
 
 # ----------------------------------------------------------------------------------------------
 # Level 1 on closed-form hulls
 
+@pytest.mark.independent
 def test_level1_box_has_no_gm_variation(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
     r = sgisc.level1(box, "even")
@@ -191,6 +205,7 @@ def box_gm_on_wave(gm0, wave_height, draft, length, crest_x):
     return gm0 + wave_height ** 2 / (16 * draft) - 1.5 * a ** 2 * s2 / (np.pi ** 2 * draft)
 
 
+@pytest.mark.independent
 def test_level1_box_in_waves_closed_form(tmp_path):
     """The GM-in-waves route on a wall-sided box: only the wave's pitch moment (trim) varies GM."""
     box = prism_ship(tmp_path, BOX, name="fine", stations=201)
@@ -202,6 +217,7 @@ def test_level1_box_in_waves_closed_form(tmp_path):
     assert sgisc.level1(box, "even").delta_gm_m == pytest.approx(0.0, abs=1e-9)  # formula route
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("b, s", [(8.0, 0.3), (0.0, 1.0)])
 def test_level1_linear_flare_closed_form(tmp_path, b, s):
     """y = b + s z above a flat bottom of half-breadth b (b = 0: a V prism)."""
@@ -227,6 +243,7 @@ def test_level1_linear_flare_closed_form(tmp_path, b, s):
     assert r.vulnerable == (r.ratio > r.r_pr)
 
 
+@pytest.mark.independent
 def test_level1_high_draft_limited_by_depth(tmp_path):
     box = prism_ship(tmp_path, BOX, draft=9.5, kg=5.0, name="deep")
     r = sgisc.level1(box, "even")
@@ -235,6 +252,7 @@ def test_level1_high_draft_limited_by_depth(tmp_path):
     assert r.delta_gm_m == pytest.approx(0.0, abs=1e-6)
 
 
+@pytest.mark.regression
 def test_level1_light_draft_uses_full_load_draft(tmp_path):
     ship = prism_ship(tmp_path, BOX, draft=5.0, name="two", extra_loadings=[("light", 1.0)])
     r = sgisc.level1(ship, "light")
@@ -244,6 +262,7 @@ def test_level1_light_draft_uses_full_load_draft(tmp_path):
     assert r2.d_low_m == pytest.approx(1.0 - (1.0 - 0.25 * 2.0))
 
 
+@pytest.mark.regression
 def test_level1_tumblehome_switches_to_gm_in_waves(tmp_path):
     section = [(0.0, 0.0), (10.0, 0.0), (10.0, 5.5), (7.0, 10.0)]
     ship = prism_ship(tmp_path, section, draft=5.0, kg=5.0, name="tumble")
@@ -259,6 +278,7 @@ def test_level1_tumblehome_switches_to_gm_in_waves(tmp_path):
 # ----------------------------------------------------------------------------------------------
 # C1 pieces
 
+@pytest.mark.independent
 def test_resonance_speed_tunes_encounter_to_half_the_roll_period():
     lam, gm, gmw = 200.0, 1.5, 1.8
     c = math.sqrt(G * lam / (2 * math.pi))
@@ -272,6 +292,7 @@ def test_resonance_speed_tunes_encounter_to_half_the_roll_period():
     assert np.isnan(sgisc.resonance_speed(lam, -0.1, gm, 20.0))
 
 
+@pytest.mark.independent
 def test_crest_phase_rate_matches_encounter_period():
     L, v = 262.0, 10.0
     c = math.sqrt(G * L / (2 * math.pi))
@@ -280,6 +301,7 @@ def test_crest_phase_rate_matches_encounter_period():
     assert len(sgisc.c2_conditions(24.0)) == 7
 
 
+@pytest.mark.regression
 def test_c1_box_is_zero_and_in_range(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
     r = sgisc.level2_c1(box, "even")
@@ -292,6 +314,7 @@ def demo():
     return polarguide.load_ship("demo")
 
 
+@pytest.mark.regression
 def test_c1_never_rises_with_bilge_keel_area(demo):
     values = []
     for bkb in (0.0, 0.1, 0.2, 0.3, 0.4, 0.6, 0.8, 1.2, 2.0):
@@ -303,6 +326,7 @@ def test_c1_never_rises_with_bilge_keel_area(demo):
     assert values[0] > values[-1] == 0.0                        # the test is not vacuous
 
 
+@pytest.mark.regression
 def test_c1_logic_per_case(demo):
     r = sgisc.level2_c1(demo, "full load", gm_m=0.8)
     small = (r.gm_mean_m > 0) & (r.delta_gm_m / r.gm_mean_m < r.r_pr)
@@ -315,6 +339,7 @@ def test_c1_logic_per_case(demo):
 # ----------------------------------------------------------------------------------------------
 # C2 and ABS on the box: no GM variation, no parametric roll
 
+@pytest.mark.regression
 def test_c2_box_is_zero(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box")
     cells = np.zeros((17, 18), bool)
@@ -326,6 +351,7 @@ def test_c2_box_is_zero(tmp_path):
     assert np.all(np.isnan(r.max_roll_deg[:, ~cells]))
 
 
+@pytest.mark.independent
 def test_abs_box_not_susceptible(tmp_path):
     box = prism_ship(tmp_path, BOX, name="box", stations=201)
     r = abs_guide.abs_susceptibility(box, "even")
@@ -339,12 +365,14 @@ def test_abs_box_not_susceptible(tmp_path):
 # ----------------------------------------------------------------------------------------------
 # errors
 
+@pytest.mark.regression
 def test_bad_loading_name_is_a_clear_error(demo):
     for fn in (sgisc.level1, sgisc.level2_c1, sgisc.level2_c2, abs_guide.abs_susceptibility, rules_check.check):
         with pytest.raises(InputError, match="unknown loading 'nope'.*full load"):
             fn(demo, "nope")
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("field, value", [("service_speed_kn", float("nan")),
                                           ("breadth_m", 0.0), ("depth_m", None)])
 def test_missing_particulars_are_a_clear_error(demo, field, value):
@@ -355,6 +383,7 @@ def test_missing_particulars_are_a_clear_error(demo, field, value):
         rules_check.check(ship, "full load", c2=False)
 
 
+@pytest.mark.regression
 def test_nonpositive_gm(demo):
     r = sgisc.level1(demo, "full load", gm_m=-0.2)
     assert r.vulnerable and math.isinf(r.ratio)
@@ -362,6 +391,7 @@ def test_nonpositive_gm(demo):
         sgisc.level2_c1(demo, "full load", gm_m=-0.2)
 
 
+@pytest.mark.regression
 def test_cli_subparser(demo, capsys):
     parser = argparse.ArgumentParser(prog="polarguide")
     sub = parser.add_subparsers(dest="command")
@@ -381,12 +411,14 @@ def test_cli_subparser(demo, capsys):
         args.func(args)
 
 
+@pytest.mark.regression
 def test_speed_ranges_text():
     v = np.arange(6) * 0.5
     assert rules_check.speed_ranges(v, [0, 1, 1, 0, 0, 1]) == "0.5..1.0, 2.5 kn"
     assert rules_check.speed_ranges(v, [0] * 6) == "none"
 
 
+@pytest.mark.regression
 def test_recalled_constants_are_registered_with_their_status():
     """The check's constants come from the registry, each with its status and source."""
     from polarguide.constants import REGISTRY
@@ -403,6 +435,7 @@ def test_recalled_constants_are_registered_with_their_status():
 # ----------------------------------------------------------------------------------------------
 # the demo ship
 
+@pytest.mark.regression
 def test_demo_level1_c1_abs(demo):
     """The demo ship through Level 1, C1 and ABS: consistency, not pinned numbers (its lines are
     synthetic and still being tuned; the measured figures are quoted in the README)."""
@@ -430,6 +463,7 @@ def test_demo_level1_c1_abs(demo):
         assert w.delta_gm_m == pytest.approx(ab.gm_amplitude_m, rel=0.1)
 
 
+@pytest.mark.independent
 def test_demo_abs_agrees_with_first_order_mathieu(demo):
     """Away from the zone edges, the Floquet test agrees with (we/2 - wm)^2 < (wm h/4)^2 - d^2."""
     for loading in ("full load", "light load"):
@@ -445,6 +479,7 @@ def test_demo_abs_agrees_with_first_order_mathieu(demo):
             np.testing.assert_array_equal(unstable[clear], margin[clear] > 0)
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_demo_full_check_with_c2(demo):
     r = rules_check.check(demo, "full load")
@@ -480,12 +515,12 @@ def kcs(tmp_path_factory):
     return polarguide.load_ship(path)
 
 
+@pytest.mark.regression
 def test_kcs_level1_c1_abs(kcs):
     r = rules_check.check(kcs, "design", c2=False)
     l1 = r.level1
     assert l1.gm_m == pytest.approx(0.60, abs=0.01)
     assert l1.r_pr == pytest.approx(0.17)                      # no bilge keels
-    assert l1.cm == pytest.approx(0.9849, abs=0.005)           # published C_M
     assert l1.method == "formula"
     assert l1.delta_gm_m == pytest.approx(1.04, abs=0.02)
     assert l1.vulnerable and l1.ratio == pytest.approx(1.74, abs=0.05)
@@ -494,6 +529,15 @@ def test_kcs_level1_c1_abs(kcs):
     assert r.abs.susceptible and r.abs.unstable_following.any()
 
 
+@pytest.mark.independent
+def test_kcs_midship_coefficient_against_published(kcs):
+    """The published C_M 0.9849 (../shared/ships/kcs/README.md); the imported grid's midship
+    section gives 0.9838 (measured -0.0011, the grid's bilge resolution); bound about twice that."""
+    l1 = sgisc.level1(kcs, "design")
+    assert l1.cm == pytest.approx(0.9849, abs=0.0025)
+
+
+@pytest.mark.regression
 def test_kcs_c2_subset(kcs):
     """Zero speed and 0.5 V_S following seas in the most frequent sea states."""
     cells = np.zeros((17, 18), bool)
