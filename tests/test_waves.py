@@ -23,6 +23,7 @@ def m_n(s, n=0):
 
 # ------------------------------------------------------------------------------------------------
 # dispersion
+@pytest.mark.independent
 def test_dispersion_closed_forms():
     t = np.array([5.0, 10.0, 15.0])
     lam = spectra_mod.wave_length(t)
@@ -36,6 +37,7 @@ def test_dispersion_closed_forms():
 
 # ------------------------------------------------------------------------------------------------
 # spectra
+@pytest.mark.independent
 @pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
 def test_jonswap_hs_and_peak(gamma):
     s = spectra_mod.jonswap(OM, 5.0, 11.0, gamma)
@@ -51,6 +53,7 @@ def test_jonswap_hs_and_peak(gamma):
     assert spectra_mod.jonswap(wp, 5.0, 11.0, gamma) == pytest.approx(norm * gamma * pm_peak, rel=1e-4)
 
 
+@pytest.mark.regression
 def test_jonswap_dnv_normalisation_close_to_exact():
     s_exact = spectra_mod.jonswap(OM, 4.0, 10.0, 3.3)
     s_dnv = spectra_mod.jonswap(OM, 4.0, 10.0, 3.3, normalisation="dnv")
@@ -60,11 +63,13 @@ def test_jonswap_dnv_normalisation_close_to_exact():
         spectra_mod.jonswap(OM, 4.0, 10.0, 3.3, normalisation="goda")
 
 
+@pytest.mark.equivalence
 def test_jonswap_gamma_one_is_bretschneider():
     np.testing.assert_allclose(spectra_mod.jonswap(OM, 3.0, 9.0, 1.0), spectra_mod.bretschneider(OM, 3.0, 9.0),
                                rtol=1e-12, atol=0)
 
 
+@pytest.mark.independent
 def test_bretschneider_tz_formula_and_periods():
     hs, tz = 5.5, 10.5
     s = spectra_mod.bretschneider_tz(OM, hs, tz)
@@ -85,6 +90,7 @@ def test_bretschneider_tz_formula_and_periods():
     np.testing.assert_allclose(s[i], ittc[i], rtol=6e-3)
 
 
+@pytest.mark.independent
 def test_bretschneider_tp_equals_tz_form():
     tz = 8.5
     tp = spectra_mod.tp_from_tz(tz, "bretschneider")
@@ -93,6 +99,7 @@ def test_bretschneider_tp_equals_tz_form():
                                rtol=1e-10, atol=1e-300)
 
 
+@pytest.mark.independent
 def test_period_ratios_bretschneider_closed_form():
     tz_tp, t1_tp = spectra_mod.spectral_period_ratios("bretschneider")
     assert 1 / tz_tp == pytest.approx((5 * np.pi / 4) ** 0.25, rel=1e-12)
@@ -103,6 +110,7 @@ def test_period_ratios_bretschneider_closed_form():
                                                                                                abs=1e-3)
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
 def test_jonswap_period_ratios(gamma):
     tz_tp, t1_tp = spectra_mod.spectral_period_ratios("jonswap", gamma)
@@ -122,6 +130,7 @@ def test_jonswap_period_ratios(gamma):
     assert arr[0][0] == pytest.approx(tz_tp, rel=1e-12) and arr[1][0] == pytest.approx(t1_tp, rel=1e-12)
 
 
+@pytest.mark.regression
 def test_wave_spectrum_dispatch_and_errors():
     np.testing.assert_allclose(spectra_mod.wave_spectrum(OM, 3.0, tz_s=8.0, spectrum="bretschneider"),
                                spectra_mod.bretschneider_tz(OM, 3.0, 8.0), rtol=1e-10, atol=1e-300)
@@ -135,6 +144,7 @@ def test_wave_spectrum_dispatch_and_errors():
 
 # ------------------------------------------------------------------------------------------------
 # encounter
+@pytest.mark.independent
 def test_encounter_frequency_directions():
     om, u = 0.6, 8.0
     head = encounter_mod.encounter_frequency(om, u, np.pi)
@@ -149,11 +159,14 @@ def test_encounter_frequency_directions():
     np.testing.assert_allclose(encounter_mod.encounter_frequency(np.array([0.3, 0.6]), 0.0, np.pi), [0.3, 0.6])
 
 
+@pytest.mark.independent
 def test_encounter_period_matches_circ1228():
     # Circ.1228: TE = 3 TW^2 / (3 TW + V cos(alpha)), V in knots, alpha = 0 head seas
     for tw, v_kn, alpha in [(10.0, 15.0, 0.0), (8.0, 20.0, 30.0), (12.0, 10.0, 180.0)]:
         mu = np.pi - np.radians(alpha)
         te = encounter_mod.encounter_period(tw, v_kn * KNOT, mu)
+        # the Circular's 3 is g / (2 pi) in knots (3.03) rounded: measured at most 0.47 % apart,
+        # so 1.5 % is about three times the rounding
         assert te == pytest.approx(3 * tw**2 / (3 * tw + v_kn * np.cos(np.radians(alpha))), rel=0.015)
     assert encounter_mod.encounter_period(8.0, G * 8.0 / (2 * np.pi), 0.0) > 1e9  # riding with the wave
     assert np.isinf(encounter_mod.encounter_period(2 * np.pi, G, 0.0))
@@ -176,6 +189,7 @@ def direct_sum(real, x, t):
     return out
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("speed, heading", [(0.0, np.pi), (8.0, np.pi), (6.0, 2.3), (7.0, np.pi / 2),
                                             (5.0, 0.0), (9.0, 0.4), (3.0, 0.0)])
 def test_fft_elevation_equals_direct_sum(speed, heading):
@@ -188,6 +202,7 @@ def test_fft_elevation_equals_direct_sum(speed, heading):
     assert np.abs(ref).max() > 0.5
 
 
+@pytest.mark.independent
 def test_roots_of_following_sea_bins():
     real = realisation.irregular_sea(5.0, 12.0, 10.0, 0.2, 600.0, 0.25, seed=1)
     c = 10.0 * np.cos(0.2) / G
@@ -206,6 +221,7 @@ def test_roots_of_following_sea_bins():
     assert np.isfinite(head.omega).sum(axis=1).max() == 1
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("speed, heading", [(0.0, 0.0), (12.0, np.pi), (8.0, np.pi / 2), (5.0, 0.0),
                                             (10.0, 0.0), (12.0, 0.3), (15.0, 0.0)])
 def test_variance_conserved_including_the_fold(speed, heading):
@@ -220,6 +236,7 @@ def test_variance_conserved_including_the_fold(speed, heading):
     assert abs(v.mean() - 1.0) < 4 * v.std() / np.sqrt(40) + 0.01
 
 
+@pytest.mark.regression
 def test_fold_amplitudes_stay_finite():
     u, mu = 10.0, 0.0
     real = realisation.irregular_sea(5.0, 12.0, u, mu, 1800.0, 0.2, seed=3)
@@ -232,6 +249,7 @@ def test_fold_amplitudes_stay_finite():
     assert real.amplitude[i - 3:i + 1, :2].sum() > 0
 
 
+@pytest.mark.regression
 def test_seed_reproducible_and_independent():
     a = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
     b = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
@@ -242,6 +260,7 @@ def test_seed_reproducible_and_independent():
     assert not np.allclose(ea, ec)
 
 
+@pytest.mark.regression
 def test_no_repeat_within_run():
     real = realisation.irregular_sea(3.0, 9.0, 0.0, np.pi, 1000.0, 0.5, seed=1)
     assert real.n_fft * real.dt_s >= 1000.0
@@ -249,6 +268,7 @@ def test_no_repeat_within_run():
     assert real.d_omega_e == pytest.approx(2 * np.pi / (real.n_fft * real.dt_s))
 
 
+@pytest.mark.regression
 def test_head_seas_crests_run_bow_to_stern():
     lag = {}
     for name, u, mu in [("head", 8.0, np.pi), ("overtaken", 2.0, 0.0), ("overtaking", 14.0, 0.0)]:
@@ -263,6 +283,7 @@ def test_head_seas_crests_run_bow_to_stern():
     assert lag["head"] == pytest.approx(100.0 / (G * 10.0 / (2 * np.pi) + 8.0), rel=0.35)
 
 
+@pytest.mark.equivalence
 def test_batch_equals_single_and_shapes():
     hs = np.array([3.0, 5.0, 4.0])
     tp = np.array([9.0, 12.0, 10.0])
@@ -281,6 +302,7 @@ def test_batch_equals_single_and_shapes():
         np.testing.assert_allclose(realisation.wave_slope_midship(single), sb[i], atol=1e-12)
 
 
+@pytest.mark.regression
 def test_batch_speed():
     n = 200
     rng = np.random.default_rng(0)
@@ -297,6 +319,7 @@ def test_batch_speed():
     assert elapsed < 5.0
 
 
+@pytest.mark.regression
 def test_input_errors():
     with pytest.raises(InputError, match="hs_m"):
         realisation.irregular_sea(-1.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
@@ -312,6 +335,7 @@ def test_input_errors():
 
 # ------------------------------------------------------------------------------------------------
 # Grim's effective wave
+@pytest.mark.independent
 def test_rho_limits_and_closed_form():
     lpp = 262.0
     om_l = np.sqrt(2 * np.pi * G / lpp)  # lambda = L
@@ -329,6 +353,7 @@ def test_rho_limits_and_closed_form():
     np.testing.assert_allclose(effective_mod.rho(om, lpp, 0.0), effective_mod.rho(om, lpp, np.pi), rtol=1e-12)
 
 
+@pytest.mark.independent
 def test_rho_is_least_squares_fit():
     lpp = 200.0
     xi = np.linspace(-lpp / 2, lpp / 2, 20001)
@@ -339,6 +364,7 @@ def test_rho_is_least_squares_fit():
         assert effective_mod.rho(om, lpp, mu) == pytest.approx(fit, abs=1e-6)
 
 
+@pytest.mark.independent
 def test_effective_wave_std_worked_numbers():
     # methods-reference §8 (Bretschneider, Tz form, L = 262 m).  The reference's own quadrature
     # returns Hs = 5.503 for 5.5 (+0.05 %), which is why its figures sit ~0.1 % above ours.
@@ -359,6 +385,7 @@ def test_effective_wave_std_worked_numbers():
     assert effective_mod.effective_wave_std(262.0, 5.5, 12.0, heading_rad=np.pi / 2) == pytest.approx(0.0, abs=1e-12)
 
 
+@pytest.mark.independent
 def test_effective_wave_series_is_hull_fit():
     lpp = 200.0
     real = realisation.irregular_sea(5.0, 11.0, 7.0, 2.6, 300.0, 0.5, seed=5)
@@ -370,6 +397,7 @@ def test_effective_wave_series_is_hull_fit():
     np.testing.assert_allclose(zeta, fit, atol=2e-3 * np.abs(fit).max())
 
 
+@pytest.mark.equivalence
 def test_effective_wave_series_std():
     real = realisation.irregular_sea(5.5, None, 0.0, np.pi, 3600.0, 0.5, seed=9, spectrum="bretschneider",
                            tz_s=10.5)
@@ -382,6 +410,7 @@ def test_effective_wave_series_std():
                                         262.0), 0.0, atol=1e-12)
 
 
+@pytest.mark.independent
 def test_wave_slope_midship_is_transverse_derivative():
     real = realisation.irregular_sea(4.0, 9.0, 5.0, 2.0, 120.0, 0.5, seed=8)
     slope = realisation.wave_slope_midship(real)
@@ -405,6 +434,7 @@ def test_wave_slope_midship_is_transverse_derivative():
 
 # ------------------------------------------------------------------------------------------------
 # regular waves
+@pytest.mark.independent
 def test_regular_wave_head_seas():
     rw = regular_mod.regular_wave(6.0, 8.0, np.pi, length_m=262.0, crest_x0_m=131.0)
     assert rw.period_s == pytest.approx(np.sqrt(2 * np.pi * 262.0 / G))
@@ -417,6 +447,7 @@ def test_regular_wave_head_seas():
     np.testing.assert_allclose(rw.elevation(xc, t), 3.0, rtol=1e-12)
 
 
+@pytest.mark.independent
 def test_regular_wave_following_overtaken_and_overtaking():
     slow = regular_mod.regular_wave(4.0, 3.0, 0.0, period_s=10.0, crest_x0_m=10.0)
     assert slow.crest_speed_m_s == pytest.approx(G * 10 / (2 * np.pi) - 3.0)  # waves overtake: forward
@@ -442,6 +473,7 @@ def test_regular_wave_following_overtaken_and_overtaking():
         regular_mod.regular_wave(4.0, 5.0, 0.0, length_m=100.0, period_s=8.0)
 
 
+@pytest.mark.independent
 def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     """Independent check: average the point slope d eta/dy over a grid on the waterplane."""
     from polarguide.sea import realisation
@@ -462,9 +494,10 @@ def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     assert np.std(avg) < np.std(realisation.wave_slope_midship(real))
 
 
+@pytest.mark.equivalence
 def test_compiled_bin_sums_equal_numpy_bincount_bit_for_bit():
-    """waves._synthesise sums the components into FFT bins with a compiled pass
-    (_wave_kernels.bin_spectrum); it must give the bits of the numpy formulation it replaced:
+    """realisation._synthesise sums the components into FFT bins with a compiled pass
+    (sea._kernels.bin_spectrum); it must give the bits of the numpy formulation written here:
     a bincount per series and part, times n / 2, the DC term real times n."""
     from polarguide.sea._kernels import bin_spectrum
 
