@@ -92,6 +92,7 @@ def mono(cube_path, tmp_path_factory):
 
 
 # ---- structure and content --------------------------------------------------------------------
+@pytest.mark.regression
 def test_page_count_cover_index_and_one_page_per_sheet(manual):
     # cover + index + 2 loadings x 2 GMs
     assert manual.pages == 6
@@ -106,6 +107,7 @@ def test_page_count_cover_index_and_one_page_per_sheet(manual):
         assert "A4" in info
 
 
+@pytest.mark.regression
 def test_text_content(manual, cube_path):
     text = _pdftotext(manual.path)
     flat = _words(text)
@@ -127,12 +129,14 @@ def test_text_content(manual, cube_path):
     assert "page 5 of 6" in page5
 
 
+@pytest.mark.regression
 def test_every_page_is_vector(manual, mono):
     for res in (manual, mono):
         out = _run(_need("pdfimages"), "-list", str(res.path)).strip().splitlines()
         assert len(out) == 2, out          # only the two header lines: no raster image
 
 
+@pytest.mark.regression
 def test_fonts_embedded_truetype(manual):
     out = _run(_need("pdffonts"), str(manual.path)).strip().splitlines()[2:]
     assert out, "no fonts listed"
@@ -142,6 +146,7 @@ def test_fonts_embedded_truetype(manual):
         assert "yes" in cols[-5:-3], row    # emb = yes (and subset)
 
 
+@pytest.mark.equivalence
 def test_byte_identical_for_same_input(cube_path, tmp_path):
     """Same cube and options -> same bytes: in this process and in a fresh one with another
     hash seed (no date, producer or id from the environment)."""
@@ -159,6 +164,7 @@ def test_byte_identical_for_same_input(cube_path, tmp_path):
     assert b"CreationDate" not in ref and b"Producer" not in ref
 
 
+@pytest.mark.regression
 def test_monochrome_is_grey_with_hatches(manual, mono):
     assert mono.pages == 3
 
@@ -183,6 +189,7 @@ def test_monochrome_is_grey_with_hatches(manual, mono):
         "Cube created 2026-01-01", "")
 
 
+@pytest.mark.regression
 def test_selection_reduces_pages(cube_path, tmp_path):
     one = manual_mod.make_manual(cube_path, tmp_path / "one.pdf", loadings="light load", gms=[1.5],
                              sea_states=[(7.0, 15.0)])
@@ -194,6 +201,7 @@ def test_selection_reduces_pages(cube_path, tmp_path):
     assert "full load" not in text.replace("full load:", "")
 
 
+@pytest.mark.regression
 def test_many_sea_states_continue_on_further_pages(cube_path, monkeypatch):
     ds = synthetic_cube()
     sel = selection.select(ds, ["full load"], [1.0])
@@ -206,6 +214,7 @@ def test_many_sea_states_continue_on_further_pages(cube_path, monkeypatch):
 
 
 # ---- geometry: head seas up, port half mirrored --------------------------------------------
+@pytest.mark.regression
 def test_screen_intervals_head_up_and_mirrored():
     assert sheet_polar.screen_intervals(172.5, 180.0) == [(-7.5, 7.5)]        # head seas: top
     assert sheet_polar.screen_intervals(0.0, 7.5) == [(172.5, 187.5)]         # following: bottom
@@ -213,6 +222,7 @@ def test_screen_intervals_head_up_and_mirrored():
     assert sheet_polar.screen_intervals(0.0, 180.0) == [(0.0, 360.0)]
 
 
+@pytest.mark.regression
 def test_polar_cells_place_zones_where_the_cube_says():
     speed = np.arange(0.0, 25.0, 4.0)
     heading = np.arange(0.0, 181.0, 15.0)
@@ -238,6 +248,7 @@ def test_polar_cells_place_zones_where_the_cube_says():
 
 
 # ---- bad input --------------------------------------------------------------------------------
+@pytest.mark.regression
 @pytest.mark.parametrize("kw, field, value", [
     (dict(loadings=["ful load"]), "--loading", "ful load"),
     (dict(gms=[1.7]), "--gm", "1.7"),
@@ -257,6 +268,7 @@ def test_bad_selection_raises_input_error(cube_path, tmp_path, kw, field, value)
     assert not (tmp_path / "x.pdf").exists()
 
 
+@pytest.mark.regression
 def test_missing_or_corrupt_cube(tmp_path):
     with pytest.raises(CubeFileError, match="not found"):
         manual_mod.make_manual(tmp_path / "nope.nc", tmp_path / "x.pdf")
@@ -266,6 +278,7 @@ def test_missing_or_corrupt_cube(tmp_path):
         manual_mod.make_manual(bad, tmp_path / "x.pdf")
 
 
+@pytest.mark.regression
 def test_atomic_write_leaves_nothing_on_failure(cube_path, tmp_path, monkeypatch):
     def boom(*a, **k):
         raise RuntimeError("drawing failed")
@@ -283,6 +296,7 @@ def _png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
+@pytest.mark.regression
 def test_png_export(cube_path, tmp_path):
     (png,) = manual_mod.make_sheet_png(cube_path, "full load", 2.0, tmp_path / "s.png", dpi=40,
                                    monochrome=True, **SMALL)
@@ -299,6 +313,7 @@ def _cli(argv):
     return args.func(args)
 
 
+@pytest.mark.regression
 def test_cli_list_forms():
     parser = argparse.ArgumentParser(prog="polarguide")
     sheets_cli.add_subparser(parser.add_subparsers(dest="command"))
@@ -310,6 +325,7 @@ def test_cli_list_forms():
     assert a.tp is None and a.cube == "c.nc"
 
 
+@pytest.mark.regression
 def test_cli_writes_pdf_and_pngs(cube_path, tmp_path, capsys):
     import json
 
@@ -325,6 +341,7 @@ def test_cli_writes_pdf_and_pngs(cube_path, tmp_path, capsys):
     assert _page_count(tmp_path / "m.pdf") == 4
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("argv, needle", [
     (["--loading", "nope"], "--loading"),
     (["--gm", "1.2"], "--gm"),
@@ -342,6 +359,7 @@ def test_cli_bad_input_one_message_exit_2(cube_path, tmp_path, capsys, argv, nee
     assert len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.regression
 def test_cli_missing_cube(tmp_path, capsys):
     rc = cli_main(["sheets", str(tmp_path / "none.nc"), "--out", str(tmp_path / "m.pdf")])
     err = capsys.readouterr().err
@@ -361,6 +379,7 @@ def _dashboard_cell_zones(dash):
         g.speed_kn.size - 1, g.heading_deg.size - 1)
 
 
+@pytest.mark.equivalence
 @pytest.mark.parametrize("layout", ["max_roll", "probability"])
 def test_sheet_cells_equal_the_dashboard_cells(layout, tmp_path, monkeypatch):
     pytest.importorskip("panel")
