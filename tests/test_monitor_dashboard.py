@@ -46,7 +46,7 @@ def test_pane_shows_alarm_and_acknowledges(tmp_path):
     assert hub.finished and hub.error is None
     pane = MonitorPane(hub)
     pane.refresh()
-    assert pane.alarm.visible and "PARAMETRIC ROLL" in pane.alarm_text.object
+    assert pane.alarm.visible and "PARAMETRIC ROLL ALARM" in pane.alarm_text.object and " UTC (ship" in pane.alarm_text.object
     assert "roll period" in pane.readout.object
     pane._acknowledge()
     assert "acknowledged" in pane.alarm_text.object and pane.ack.disabled
@@ -56,10 +56,10 @@ def test_pane_shows_alarm_and_acknowledges(tmp_path):
     page = attach(pn.Column(pn.Row(gm_in), "polar"), hub)
     strip = page.objects[0]
     readouts = [o for o in strip.select(pn.pane.HTML) if "roll period" in str(o.object)]
-    assert readouts and "entered 2.75 m" in readouts[0].object
+    assert readouts and "GM typed on this page 2.75 m" in readouts[0].object
     gm_in.value = 1.25
     pane2 = MonitorPane(hub, gm_widget=gm_in)
-    assert "entered 1.25 m" in pane2.readout.object
+    assert "GM typed on this page 1.25 m" in pane2.readout.object
     plain = pn.Column("polar")
     assert attach(plain, None) is plain          # without --monitor the page is unchanged
 
@@ -126,11 +126,11 @@ def test_strip_and_alarm_in_chromium(tmp_path, page):
         page.goto(server.url, wait_until="load", timeout=60000)
         page.wait_for_selector(".pg-monitor", timeout=60000)
         page.wait_for_selector(".pg-alarm", state="visible", timeout=30000)
-        page.locator(".pg-alarm").get_by_text("PARAMETRIC ROLL ONSET").first.wait_for(
+        page.locator(".pg-alarm").get_by_text("PARAMETRIC ROLL ALARM").first.wait_for(
             timeout=20000)
         page.wait_for_selector(".pg-polar", timeout=30000)
         page.locator(".pg-alarm-ack button").first.click()
-        page.locator(".pg-alarm").get_by_text("(acknowledged)").first.wait_for(
+        page.locator(".pg-alarm").get_by_text("acknowledged").first.wait_for(
             timeout=20000)
         page.locator(".pg-monitor").get_by_text("roll period").first.wait_for(
             timeout=20000)

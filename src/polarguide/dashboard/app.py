@@ -232,6 +232,10 @@ class BridgeDashboard:
         self.pslice = None
         self.notes = []
         self.rev = 0
+        self.monitor_attached = False
+        self.monitor_alarm = None       # (since text, acknowledged) while the alarm is active
+        self.extra_roots = []           # layouts around the page that follow the palette
+        self.extra_figures = []         # figures around the page that follow the palette
 
         self.widgets = [self.loading, self.gm, self.hs, self.tp, self.period_kind,
                         self.wave_dir, self.course,
@@ -258,6 +262,7 @@ class BridgeDashboard:
         self.tabs.param.watch(self._on_tab, "active")
         self.view = pn.Column(self.header, self.tabs, sizing_mode="stretch_width",
                               css_classes=["pg-app"], stylesheets=[_page_css("day")])
+        self.view._pg_dashboard = self          # for the motion strip (monitor_pane.attach)
 
         style_all(self.view)
         for w in (self.loading, self.gm, self.hs, self.tp, self.period_kind, self.wave_dir,
@@ -286,6 +291,13 @@ class BridgeDashboard:
                 self._ready_cb = pn.state.add_periodic_callback(self._live_idle, period=2000)
         except Exception:  # no server session: the text is set once
             self._ready_cb = None
+
+    def set_monitor_alarm(self, active, since_text=None, acknowledged=False):
+        """The motion monitor's alarm: while it is active the advice says so first."""
+        new = (since_text, bool(acknowledged)) if active else None
+        if new != self.monitor_alarm:
+            self.monitor_alarm = new
+            self.update()
 
     def _live_idle(self):
         """The live pane before a press: what it does, and whether its model is ready."""
@@ -503,6 +515,20 @@ class BridgeDashboard:
             f.renderers[0].glyph.line_color = pal.foreground
         self.legend.object = self._legend_html(pal)
         self.view.stylesheets = [_page_css(name)]
+        for root in self.extra_roots:
+            root.stylesheets = [_page_css(name)]
+        th = THEMES[name]
+        for fig in self.extra_figures:
+            fig.background_fill_color = pal.background
+            fig.border_fill_color = pal.background
+            for ax in fig.axis:
+                ax.axis_label_text_color = th.text
+                ax.major_label_text_color = th.text
+                ax.axis_line_color = pal.grid
+            if fig.legend:
+                for lg in fig.legend:
+                    lg.background_fill_color = pal.background
+                    lg.label_text_color = th.text
         if self.pslice is not None:
             self.update()
 
@@ -726,9 +752,28 @@ class BridgeDashboard:
     def _advice_html(self, a):
         css = _ZONE_CSS.get(a.zone, "")
         lines = a.text.split("\n")
+        alarm = ""
+        if self.monitor_alarm is not None:
+            since, acked = self.monitor_alarm
+            alarm = ("<div class='pg-alarm-first pg-zone-danger' data-alarm='active' "
+                     "style='font-size:1.35em'><b>PARAMETRIC ROLL ALARM from the motion "
+                     "monitor" + (f" since {_esc(since)}" if since else "")
+                     + (" (acknowledged)" if acked else "") + ": the ship is rolling "
+                     "parametrically now. Change course or speed first; the polar below is "
+                     "read from the cube at the typed inputs and does not see the measured "
+                     "roll.</b></div>")
+        if alarm and a.status == "no_change":
+            lines[0] = ("The polar at the typed inputs reads safe, but the measured roll says "
+                        "otherwise: check the typed GM, sea, course and speed. "
+                        + lines[0].replace("No change needed: ", "Polar: "))
         head = (f"<div class='pg-headline {css}' style='font-size:1.35em;line-height:1.3'>"
                 f"<b>{_esc(lines[0])}</b></div>")
         rest = "".join(f"<div>{_esc(x)}</div>" for x in lines[1:])
+        if self.monitor_attached:
+            rest += ("<div class='pg-input-source'>Polar inputs: GM, sea, course and speed "
+                     "as typed on this page; the motion monitor measures roll and pitch only "
+                     "and sets none of them.</div>")
+        head = alarm + head
         return (f"<div role='status' data-status='{a.status}' data-rev='{self.rev}' "
                 f"data-zone='{_esc(ZONE_NAMES[a.zone])}'>{head}{rest}</div>")
 

@@ -15,6 +15,8 @@ from __future__ import annotations
 import html
 import logging
 import threading
+import time
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +25,23 @@ log = logging.getLogger(__name__)
 
 STRIP_S = 300.0
 """Time shown in the strip. [s]"""
+
+EXPECTED_PERIOD_S = 30.0
+"""Roll period assumed for the record a period needs when the ship data give none. [s]"""
+
+_NOT_YET = {"no data", "no peak", "short record", "small roll", "weak peak",
+            "no clear natural roll peak"}
+"""Period qualities for which no period is shown: the record does not support one yet."""
+
+
+def clock_text(epoch_s):
+    """``"03:12:45 UTC (ship's time 04:12:45, UTC+01:00)"``: UTC and this computer's clock,
+    which the bridge keeps on ship's time."""
+    u = datetime.fromtimestamp(epoch_s, tz=timezone.utc)
+    loc = datetime.fromtimestamp(epoch_s).astimezone()
+    off = loc.strftime("%z")
+    off = f"UTC{off[:3]}:{off[3:]}" if off else "UTC"
+    return f"{u:%H:%M:%S} UTC (ship's time {loc:%H:%M:%S}, {off})"
 
 
 class MonitorHub:
@@ -107,18 +126,22 @@ class MonitorPane:
         self.fig = fig
         self.readout = pn.pane.HTML("", css_classes=["pg-monitor-readout"],
                                     sizing_mode="stretch_width")
-        self.alarm_text = pn.pane.HTML("", sizing_mode="stretch_width")
+        self.alarm_text = pn.pane.HTML("", sizing_mode="stretch_width",
+                                       css_classes=["pg-alarm-text", "pg-alarm-box"])
         self.ack = pn.widgets.Button(label="Acknowledge", css_classes=["pg-alarm-ack"],
-                                     width=140)
+                                     width=170, height=48)
         self.ack.on_click(self._acknowledge)
-        self.alarm = pn.Row(self.alarm_text, self.ack, css_classes=["pg-alarm"],
+        self.alarm = pn.Row(self.alarm_text, self.ack, css_classes=["pg-alarm", "pg-alarm-box"],
                             sizing_mode="stretch_width", visible=False,
-                            styles={"background": "#c00000", "color": "white",
-                                    "font-size": "1.3em", "font-weight": "bold"})
+                            styles={"font-size": "1.6em", "font-weight": "bold",
+                                    "padding": "8px", "border": "4px solid currentColor"})
+        self.dashboard = None           # the bridge page's BridgeDashboard, set by attach()
+        self._alarm_wall = None         # wall-clock time the active alarm began [s since epoch]
         self.view = pn.Column(
             self.alarm,
-            pn.Column(pn.pane.HTML("<b>Ship motion (live)</b>"), pn.pane.Bokeh(fig),
-                      self.readout, css_classes=["pg-monitor"], sizing_mode="stretch_width"),
+            pn.Column(pn.pane.HTML("<b>Ship motion (live, from the motion sensors)</b>"),
+                      pn.pane.Bokeh(fig), self.readout, css_classes=["pg-monitor"],
+                      sizing_mode="stretch_width"),
             sizing_mode="stretch_width")
         self.refresh()
         try:
@@ -149,13 +172,28 @@ class MonitorPane:
         self.alarm.visible = active
         acked = st.get("alarm_state") == "acknowledged"
         self.ack.disabled = acked
+        since_txt = None
         if active:
             since = st.get("alarm_since_s")
+            if self._alarm_wall is None:
+                # the log's clock is not the ship's: the alarm's start on this computer's clock
+                lag = (float(t[-1]) - float(since)) if (t.size and since is not None) else 0.0
+                self._alarm_wall = time.time() - max(lag, 0.0)
+            since_txt = clock_text(self._alarm_wall)
             self.alarm_text.object = (
-                "PARAMETRIC ROLL ONSET: roll at half the pitch period and growing. "
-                "Change course or speed (see the polar)."
-                + (f" Since t = {since:.0f} s." if since is not None else "")
-                + (" (acknowledged)" if acked else ""))
+                "<div class='pg-alarm-box' data-alarm='active' style='font-size:24px;font-weight:bold;"
+                "line-height:1.25'>PARAMETRIC ROLL ALARM: roll at half the pitch "
+                "period and growing. Change course or speed now (see the advice and the "
+                f"polar).<div style='font-size:20px'>since {since_txt}"
+                + (f"; log time {since:.0f} s" if since is not None else "")
+                + (" - acknowledged" if acked else "") + "</div></div>")
+        else:
+            self._alarm_wall = None
+        if self.dashboard is not None:
+            try:
+                self.dashboard.set_monitor_alarm(active, since_txt, acked)
+            except Exception:  # the strip keeps working without the page's advice
+                log.exception("alarm note on the advice failed")
 
     def _with_entered_gm(self, st: dict) -> dict:
         """The status with the GM check redone against the GM typed into the page, if any."""
@@ -178,25 +216,59 @@ class MonitorPane:
         st.update(gm_warning=bool(chk.disagree), gm_message=chk.message)
         return st
 
+    def _record_s(self):
+        snap_t = self.hub.monitor.snapshot()["t_s"]
+        return float(snap_t[-1] - snap_t[0]) if snap_t.size > 1 else 0.0
+
     def _readout(self, st) -> str:
+        """What the record supports, in words: no figure before it does (what is missing and
+        how long to wait)."""
+        from polarguide.monitor import spectral as P
+
         def f(v, fmt):
             return "-" if v is None else format(v, fmt)
 
-        q = st.get("roll_period_quality") or []
         parts = [f"roll {f(st.get('roll_deg'), '.1f')} deg, pitch "
-                 f"{f(st.get('pitch_deg'), '.1f')} deg",
-                 f"roll period {f(st.get('roll_period_s'), '.1f')} &plusmn; "
-                 f"{f(st.get('roll_period_sd_s'), '.1f')} s"]
+                 f"{f(st.get('pitch_deg'), '.1f')} deg"]
+        q = list(st.get("roll_period_quality") or [])
+        per = st.get("roll_period_s")
+        record = self._record_s()
+        sd = self.hub.monitor.ship_data
+        expect = None
+        for name in ("natural_period_s", "roll_period_s", "tr_s"):
+            expect = expect or getattr(sd, name, None)
+        expect = float(per or expect or EXPECTED_PERIOD_S)
+        need = P.MIN_RECORD_PERIODS * expect
+        if per is None or _NOT_YET & set(q):
+            why = "; ".join(x for x in q if x in _NOT_YET) or "no estimate yet"
+            wait = max(0.0, need - record)
+            parts.append(f"roll period: not yet ({html.escape(why)}): the record holds "
+                         f"{record:.0f} s, a period needs about {need:.0f} s "
+                         f"({P.MIN_RECORD_PERIODS:g} periods of about {expect:.0f} s)"
+                         + (f", wait about {wait:.0f} s more" if wait > 0 else
+                            ", and a clear roll peak"))
+        else:
+            parts.append(f"roll period {per:.1f} &plusmn; {f(st.get('roll_period_sd_s'), '.1f')}"
+                         f" s")
+            gm = st.get("gm_from_period_m")
+            gmu = st.get("gm_from_period_unjudged_m")
+            if sd is None:
+                parts.append("GM from the period: needs the ship file (serve --ship SHIP) for "
+                             "its roll inertia")
+            elif gm is not None:
+                parts.append(f"GM implied by the period {gm:.2f} &plusmn; "
+                             f"{f(st.get('gm_from_period_sd_m'), '.2f')} m")
+            elif gmu is not None:
+                others = [x for x in q if x not in _NOT_YET]
+                parts.append(f"GM implied by the period {gmu:.2f} m, not judged ("
+                             f"{html.escape('; '.join(others) or 'quality')}: the roll is not "
+                             f"at its calm-water natural period)")
         if st.get("gm_entered_m") is not None:
-            parts.append(f"GM from period {f(st.get('gm_from_period_m'), '.2f')} &plusmn; "
-                         f"{f(st.get('gm_from_period_sd_m'), '.2f')} m (IMO relation "
-                         f"{f(st.get('gm_imo_m'), '.2f')} m), entered "
-                         f"{f(st.get('gm_entered_m'), '.2f')} m")
+            parts.append(f"GM typed on this page {st['gm_entered_m']:.2f} m")
         text = " &middot; ".join(parts)
-        if q:
-            text += f"<br><i>period not judged for GM: {html.escape('; '.join(q))}</i>"
         if st.get("gm_warning"):
-            text += f"<br><b style='color:#c00000'>{html.escape(st.get('gm_message') or '')}</b>"
+            text += (f"<br><b class='pg-zone-danger'>{html.escape(st.get('gm_message') or '')}"
+                     f"</b>")
         dq = st.get("data_quality") or {}
         bad = {k: v for k, v in dq.items() if k not in ("sentences", "samples") and v}
         if self.hub.error:
@@ -206,7 +278,7 @@ class MonitorPane:
         if bad:
             text += "<br><small>data quality: " + ", ".join(
                 f"{k.replace('_', ' ')} {v}" for k, v in bad.items()) + "</small>"
-        return text
+        return f"<div data-monitor='1'>{text}</div>"
 
 
 def attach(view, hub: MonitorHub | None):
@@ -215,17 +287,33 @@ def attach(view, hub: MonitorHub | None):
         return view
     import panel as pn
 
+    dash = getattr(view, "_pg_dashboard", None)
     gm_widget = None
-    try:   # the page's GM entry, found by its CSS hook (the dashboard itself is not changed)
-        for w in view.select(pn.widgets.Widget):
-            if "pg-gm-input" in (w.css_classes or []):
-                gm_widget = w
-                break
-    except Exception:
-        gm_widget = None
+    if dash is not None:
+        gm_widget = dash.gm
+    else:
+        try:   # another page: its GM entry, found by its CSS hook
+            for w in view.select(pn.widgets.Widget):
+                if "pg-gm-input" in (w.css_classes or []):
+                    gm_widget = w
+                    break
+        except Exception:
+            gm_widget = None
     try:
         pane = MonitorPane(hub, gm_widget=gm_widget)
     except Exception:  # the polar keeps working without the strip
         log.exception("motion strip failed")
         return view
-    return pn.Column(pane.view, view, sizing_mode="stretch_width")
+    outer = pn.Column(pane.view, view, sizing_mode="stretch_width",
+                      stylesheets=list(view.stylesheets or []))
+    if dash is not None:
+        from polarguide.dashboard.app import style_all
+        pane.dashboard = dash
+        dash.monitor_attached = True
+        dash.extra_roots.append(outer)
+        dash.extra_figures.append(pane.fig)
+        style_all(pane.view)
+        dash.apply_palette(dash.palette.value)
+        pane.refresh()
+        dash.update()
+    return outer
