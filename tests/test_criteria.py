@@ -89,6 +89,8 @@ BOX = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)]
 
 @pytest.mark.independent
 def test_r_pr_examples_of_the_reference():
+    """R_PR against the worked examples of methods-reference section 4.2 (its own arithmetic of
+    the recalled formula): 0.3647, 0.3160 and 0.17."""
     assert sgisc.r_pr(262.0, 40.0, 0.98, 48.0) == pytest.approx(0.3647, abs=5e-5)
     assert sgisc.r_pr(262.0, 40.0, 0.95, 48.0) == pytest.approx(0.3160, abs=5e-5)
     assert sgisc.r_pr(262.0, 40.0, 0.98, 0.0) == pytest.approx(0.17, abs=1e-12)
@@ -123,6 +125,7 @@ def test_r_pr_bilge_keel_cap():
 
 @pytest.mark.independent
 def test_midship_coefficient_of_box_and_flare(tmp_path):
+    """C_m against closed forms: 1 for a box, d^2 / (B d) for V sections."""
     box = prism_ship(tmp_path, BOX, name="box")
     assert stability.midship_coefficient(box, 5.0) == pytest.approx(1.0, abs=1e-12)
     # V sections y = z: the area below d is d^2, C_m = d^2 / (B d) with B = 2 z_top
@@ -167,6 +170,8 @@ def test_tables_are_copies_of_the_shared_data():
 
 @pytest.mark.independent
 def test_effective_wave_worked_numbers():
+    """Grim's effective wave against the worked numbers of methods-reference section 8 (0.994 m
+    and 0.589 m)."""
     h = sgisc.effective_wave_heights(262.0, np.array([5.5, 3.5]), np.array([10.5, 8.5]))
     # measured -0.12 % for both, more than the printed digits (0.05 %): the reference's quadrature
     # differs a little; the bound is 2.5 times the measured difference
@@ -178,6 +183,7 @@ def test_effective_wave_worked_numbers():
 
 @pytest.mark.independent
 def test_level1_box_has_no_gm_variation(tmp_path):
+    """Level 1 on a box against its closed form: I = L B^3 / 12 at every draft, so delta GM = 0."""
     box = prism_ship(tmp_path, BOX, name="box")
     r = sgisc.level1(box, "even")
     assert r.method == "formula"
@@ -245,6 +251,7 @@ def test_level1_linear_flare_closed_form(tmp_path, b, s):
 
 @pytest.mark.independent
 def test_level1_high_draft_limited_by_depth(tmp_path):
+    """The high draft capped at the depth, and the box's closed-form inertia there."""
     box = prism_ship(tmp_path, BOX, draft=9.5, kg=5.0, name="deep")
     r = sgisc.level1(box, "even")
     assert r.d_high_m == pytest.approx(10.0)                   # D - d = 0.5 < L S_W / 2
@@ -280,6 +287,8 @@ def test_level1_tumblehome_switches_to_gm_in_waves(tmp_path):
 
 @pytest.mark.independent
 def test_resonance_speed_tunes_encounter_to_half_the_roll_period():
+    """The resonance speed against the deep-water encounter relation: T_E = T_phi' / 2 in head
+    and following seas."""
     lam, gm, gmw = 200.0, 1.5, 1.8
     c = math.sqrt(G * lam / (2 * math.pi))
     # head seas (positive bracket): T_E = lambda/(c + v) = T_phi'/2, T_phi' = T_phi sqrt(GM/GM_w)
@@ -294,6 +303,7 @@ def test_resonance_speed_tunes_encounter_to_half_the_roll_period():
 
 @pytest.mark.independent
 def test_crest_phase_rate_matches_encounter_period():
+    """The crest phase rate against the closed form (c +- v) / L."""
     L, v = 262.0, 10.0
     c = math.sqrt(G * L / (2 * math.pi))
     assert sgisc.crest_phase_rate(L, v, math.pi) == pytest.approx(-(c + v) / L)
@@ -353,6 +363,8 @@ def test_c2_box_is_zero(tmp_path):
 
 @pytest.mark.independent
 def test_abs_box_not_susceptible(tmp_path):
+    """The ABS GM amplitude of a box against its closed form 1.5 a^2 / (pi^2 T) / 2 on the
+    design wave."""
     box = prism_ship(tmp_path, BOX, name="box", stations=201)
     r = abs_guide.abs_susceptibility(box, "even")
     hw = stability.ABS_DESIGN_WAVE_STEEPNESS * 100.0

@@ -68,6 +68,7 @@ def test_components_vectorise():
 
 @pytest.mark.independent
 def test_friction_closed_form():
+    """Kato's friction component against the paper's eqs. 20-23, transcribed here."""
     # Kato's formula transcribed from the paper's eqs. 20-23 (methods-reference §9.2, found in the paper),
     # nondimensionalised by rho Vol B^2
     phi, om, nu = PHI, OMEGA, 1.14e-6
@@ -194,6 +195,8 @@ def ship_case(scale=1.0):
 
 @pytest.mark.independent
 def test_zeta_from_hat_matches_dimensional_form():
+    """Conversions against the definitions: zeta = B44 / (2 I omega0), and Froude scaling leaves
+    zeta unchanged."""
     b, vol, gm, inertia, omega0 = ship_case()
     b44_hat = 0.0045
     b44 = dm.b44_from_hat(b44_hat, vol, b)
@@ -211,6 +214,8 @@ def test_zeta_from_hat_matches_dimensional_form():
 
 @pytest.mark.independent
 def test_equivalent_linearisation_is_energy_balance():
+    """The equivalent linear damping against the energy dissipated over a cycle, integrated by
+    scipy's quad."""
     omega, phi_a = 0.25, np.radians(15.0)
     b1, b2, b3 = 4e7, 1.2e10, 3e11
     period = 2 * np.pi / omega
@@ -262,6 +267,8 @@ def test_fit_of_ikeda_curve():
 # inertia and periods
 @pytest.mark.independent
 def test_natural_roll_period_closed_form():
+    """The natural roll period against T = 2 pi kxx / sqrt(g GM), with and without added
+    inertia."""
     mass, gm, kxx = 8.2e7, 1.5, 15.6
     t0 = dm.natural_roll_period(mass, gm, kxx)
     assert t0 == pytest.approx(2 * np.pi * kxx / np.sqrt(G * gm), rel=1e-12)

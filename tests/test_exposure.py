@@ -35,6 +35,8 @@ from polarguide.roll.simulate import simulate_statistics
 @pytest.mark.parametrize("n", [1, 4, 9, 22, 50])
 @pytest.mark.parametrize("conf", [0.8, 0.9, 0.95])
 def test_clopper_pearson_closed_forms_and_binomial_inversion(n, conf):
+    """Clopper-Pearson bounds against their closed forms at k = 0 and k = n and against scipy's
+    binomial CDF inverted by bisection."""
     assert zones.clopper_pearson_upper(0, n, conf) == pytest.approx(1 - (1 - conf) ** (1 / n))
     assert zones.clopper_pearson_lower(n, n, conf) == pytest.approx((1 - conf) ** (1 / n))
     assert zones.clopper_pearson_upper(n, n, conf) == 1.0
@@ -68,6 +70,7 @@ def test_upper_bound_covers_the_true_probability_at_its_confidence():
 
 @pytest.mark.independent
 def test_most_probable_maximum_is_the_gumbel_mode():
+    """The most probable maximum of Gumbel samples (scipy) against the distribution's mode."""
     rng = np.random.default_rng(3)
     x = stats.gumbel_r.rvs(loc=12.0, scale=2.0, size=20000, random_state=rng)
     assert exposure.most_probable_maximum(x) == pytest.approx(12.0, abs=0.1)

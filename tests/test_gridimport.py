@@ -130,11 +130,15 @@ def assert_matches_grid_integrals(h, bm=True):
 
 @pytest.mark.independent
 def test_kcs_independent_integration_matches_readme_integration(kcs_ship):
+    """The imported KCS grid, integrated by this file's own polygon code, against the grid
+    integration quoted in ../shared/ships/kcs/README.md."""
     assert_matches_grid_integrals(independent_hydrostatics(kcs_ship.hull, DRAFT))
 
 
 @pytest.mark.independent
 def test_kcs_hydrostatics_module_matches_readme_integration_and_independent(kcs_ship):
+    """The hydrostatics module on the imported KCS against the README's grid integration, and
+    against this file's own polygon integration to round-off."""
     ld = kcs_ship.loading("design")
     u = hydro.upright_particulars(kcs_ship.hull, ld.draft_m, ld.trim_m, lpp_m=kcs_ship.lpp_m)
     got = {k: getattr(u, k) if not isinstance(u, dict) else u[k]
@@ -264,6 +268,8 @@ def wigley_grid(path, n_girth=31, n_len=61, lpp=100.0, breadth=10.0, draft=6.25,
 @pytest.mark.independent
 @pytest.mark.parametrize("zones", [False, True])
 def test_wigley_hull_volume(tmp_path, zones):
+    """A Wigley hull grid against its closed forms: V = 4/9 L B T, A_W = 2/3 L B, LCB at
+    midship."""
     f = wigley_grid(tmp_path / "wigley.dat", zones=zones)
     path = import_grid([f], 100.0, name="wigley", out_dir=tmp_path / "out", deck_z_m=10.0,
                        service_speed_kn=15.0, draft_m=6.25, kg_m=5.0, kxx_m=4.0)

@@ -68,6 +68,8 @@ def hemisphere_mesh(a=1.0, n_stations=31, n_girth=14):
 
 @pytest.mark.independent
 def test_hemisphere_mesh_volume_and_normals():
+    """The hemisphere mesh against the closed-form volume 2/3 pi a^3 (inscribed chords fall a
+    little short) and outward normals."""
     v, f = hemisphere_mesh()
     vol = 2.0 * HD.mesh_volume(v, f)
     # inscribed chords: a little less than 2/3 pi a^3
@@ -110,6 +112,8 @@ def test_mesh_bad_input():
 @pytest.mark.independent
 @needs_capytaine
 def test_hemisphere_heave_against_hulme_1982():
+    """BEM heave added mass and damping of a floating hemisphere against Hulme (1982), and the
+    high-frequency limit 0.5 rho V."""
     v, f = hemisphere_mesh()
     ka = np.array([k for k, _, _ in HULME_HEAVE])
     om = np.sqrt(ka * 9.81)

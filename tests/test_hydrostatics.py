@@ -20,6 +20,8 @@ def box():
 
 @pytest.mark.independent
 def test_box_upright_closed_form(box):
+    """Box barge against closed forms: V = L B T, KB = T/2, BM = B^2 / 12 T, BML = L^2 / 12 T,
+    A_W = L B."""
     up = H.upright_particulars(box, T)
     assert_allclose(up.volume_m3, L * B * T, rtol=1e-12)
     assert_allclose(up.lcb_m, L / 2, rtol=1e-12)
@@ -31,6 +33,8 @@ def test_box_upright_closed_form(box):
 
 @pytest.mark.independent
 def test_box_gz_wall_sided_formula(box):
+    """Box GZ against the wall-sided formula sin(phi) (GM + BM tan^2(phi) / 2) below the deck
+    edge."""
     kg = 7.0
     up = H.upright_particulars(box, T)
     gm = up.km_m - kg
@@ -44,6 +48,8 @@ def test_box_gz_wall_sided_formula(box):
 
 @pytest.mark.independent
 def test_box_deck_edge_and_vanishing_angles(box):
+    """Box deck-edge angle atan((D - T) / (B / 2)) and vanishing angle against the exact
+    geometry written here."""
     up = H.upright_particulars(box, T)
     c = H.full_stability_curve(box, up.volume_m3, up.lcb_m, 7.0, step_deg=0.5)
     assert_allclose(np.rad2deg(c.deck_edge_immersion_rad), np.rad2deg(np.arctan((D - T) / (B / 2))),
@@ -131,6 +137,7 @@ def test_parabolic_waterline_converges():
 
 @pytest.mark.independent
 def test_free_trim_equilibrium_moves_lcb_to_lcg(box):
+    """Free-trim balance of a box against the closed form: trim tan = 12 T dx / L^2."""
     up = H.upright_particulars(box, T)
     eq = H.balance(box, up.volume_m3, up.lcb_m + 2.0, np.deg2rad([0.0, 10.0, 20.0]))
     it = eq.integrals

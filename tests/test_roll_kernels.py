@@ -289,6 +289,8 @@ def test_beam_sea_moment_gives_linear_forced_response():
 
 @pytest.mark.independent
 def test_capsize_is_detected_with_a_time():
+    """Capsize and its time against the scipy solve_ivp reference
+    (tests/support/roll_reference.py)."""
     kn, heel, s = mathieu_table(0.9, n_s=24)
     kw = ship_kwargs(duration=900.0, b1=2 * 0.01 * INERTIA * W0, phi_0=5 * DEG,
                      crest_phase_rate=[2.0 * W0 / (2 * np.pi), 3.0 * W0 / (2 * np.pi)],

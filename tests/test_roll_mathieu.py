@@ -36,6 +36,7 @@ def boundary_ratio(h, zeta, lo, hi):
 @pytest.mark.independent
 @pytest.mark.parametrize("zeta", [0.01, 0.02, 0.03, 0.05])
 def test_threshold_at_exact_tuning_is_four_zeta(zeta):
+    """The Floquet threshold at exact tuning against the first-order closed form h = 4 zeta."""
     h_c = threshold_h(2.0, zeta)
     # first-order theory: 4 zeta; the higher-order shift grows like zeta^2 (measured +0.002 % at
     # 0.01 rising to +0.055 % at 0.05, about 0.22 zeta^2); the bound is twice the largest
@@ -101,6 +102,7 @@ def series_first_tongue(h, sign):
 @pytest.mark.independent
 @pytest.mark.parametrize("h", [0.1, 0.3, 0.6])
 def test_undamped_first_tongue_matches_series(h):
+    """Undamped first-tongue boundaries against the Mathieu characteristic-value series to q^3."""
     p_lower = series_first_tongue(h, -1.0)
     p_upper = series_first_tongue(h, +1.0)
     # p = (w0/we)^2 -> ratio = p^-1/2; the upper p boundary is the lower ratio boundary
@@ -114,6 +116,7 @@ def test_undamped_first_tongue_matches_series(h):
 @pytest.mark.independent
 @pytest.mark.parametrize("h", [1e-3, 1e-4])
 def test_undamped_tongue_touches_ratio_two(h):
+    """The undamped principal tongue closes onto ratio 2 with width h (first-order closed form)."""
     assert mathieu_unstable(2.0, h, 0.0)
     # tongue half-width in we/w0 is about h/2; 2h away is outside
     assert not mathieu_unstable(2.0 - 2 * h, h, 0.0)
@@ -125,6 +128,7 @@ def test_undamped_tongue_touches_ratio_two(h):
 
 @pytest.mark.independent
 def test_stable_without_excitation():
+    """Without excitation the Floquet multiplier equals the closed form exp(-zeta 2 pi / ratio)."""
     ratios = np.concatenate([np.linspace(0.2, 5.0, 97), [2.0, 1.0, 2 / 3, 0.5]])
     for zeta in (0.0, 0.01, 0.1):
         assert not np.any(mathieu_unstable(ratios, 0.0, zeta))
@@ -134,6 +138,7 @@ def test_stable_without_excitation():
 
 @pytest.mark.independent
 def test_second_tongue_near_ratio_one():
+    """Second-tongue boundaries against the series p = 1 - q^2/12 and 1 + 5 q^2/12."""
     h = 0.3
     # p = (w0/we)^2 between 1 - q^2/12 and 1 + 5 q^2/12, q ~ h p
     q = h
@@ -191,6 +196,8 @@ def test_bad_input(args, field):
 # ------------------------------------------------------------------------------------------------
 @pytest.mark.independent
 def test_steady_amplitude_formula_structure():
+    """The averaged steady amplitude against its closed form at exact tuning (methods-reference
+    section 10) and its trends."""
     h, zeta, phi_v = 0.1, 0.01, 0.8
     # zero where the root is imaginary: h/2 < 2 zeta r
     assert steady_amplitude(0.03, zeta, 1.0, phi_v) == 0.0

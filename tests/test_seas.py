@@ -25,6 +25,8 @@ from polarguide.errors import InputError
 @pytest.mark.independent
 @pytest.mark.parametrize("s", [1.0, 2.5, 10.0, 25.0, 75.0])
 def test_cos2s_integrates_to_one_and_moments_match_closed_form(s):
+    """The cos-2s spreading function integrates to one, and its moments match the closed forms
+    s/(s+1) and s(s-1)/((s+1)(s+2))."""
     th = np.linspace(-np.pi, np.pi, 200001)
     d = seas.cos2s(th, s)
     assert integrate.trapezoid(d, th) == pytest.approx(1.0, abs=1e-9)

@@ -25,6 +25,8 @@ def m_n(s, n=0):
 # dispersion
 @pytest.mark.independent
 def test_dispersion_closed_forms():
+    """Deep-water dispersion against its closed forms (lambda = g T^2 / 2 pi; Circ.1228's 1.56
+    T^2)."""
     t = np.array([5.0, 10.0, 15.0])
     lam = spectra_mod.wave_length(t)
     np.testing.assert_allclose(lam, G * t**2 / (2 * np.pi))
@@ -40,6 +42,7 @@ def test_dispersion_closed_forms():
 @pytest.mark.independent
 @pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
 def test_jonswap_hs_and_peak(gamma):
+    """JONSWAP against quadrature: Hs from m0, the peak frequency and the peak value."""
     s = spectra_mod.jonswap(OM, 5.0, 11.0, gamma)
     assert 4 * np.sqrt(m_n(s)) == pytest.approx(5.0, rel=2e-4)
     assert OM[np.argmax(s)] == pytest.approx(2 * np.pi / 11.0, abs=1e-4)
@@ -71,6 +74,8 @@ def test_jonswap_gamma_one_is_bretschneider():
 
 @pytest.mark.independent
 def test_bretschneider_tz_formula_and_periods():
+    """The Bretschneider Tz form against its closed form, its period ratios 1.086 and 1.408, and
+    the ITTC 173/691 form."""
     hs, tz = 5.5, 10.5
     s = spectra_mod.bretschneider_tz(OM, hs, tz)
     # closed form of methods-reference §7, written out here
@@ -92,6 +97,7 @@ def test_bretschneider_tz_formula_and_periods():
 
 @pytest.mark.independent
 def test_bretschneider_tp_equals_tz_form():
+    """Tp from Tz against the closed form Tz (5 pi / 4)^(1/4), and the two spectrum forms agree."""
     tz = 8.5
     tp = spectra_mod.tp_from_tz(tz, "bretschneider")
     assert tp == pytest.approx(tz * (5 * np.pi / 4) ** 0.25, rel=1e-12)
@@ -101,6 +107,8 @@ def test_bretschneider_tp_equals_tz_form():
 
 @pytest.mark.independent
 def test_period_ratios_bretschneider_closed_form():
+    """Bretschneider period ratios against their closed forms ((5 pi / 4)^(1/4), pi^(1/4) /
+    Gamma(3/4))."""
     tz_tp, t1_tp = spectra_mod.spectral_period_ratios("bretschneider")
     assert 1 / tz_tp == pytest.approx((5 * np.pi / 4) ** 0.25, rel=1e-12)
     assert t1_tp / tz_tp == pytest.approx(np.pi**0.25 / gamma_fn(0.75), rel=1e-12)
@@ -113,6 +121,8 @@ def test_period_ratios_bretschneider_closed_form():
 @pytest.mark.independent
 @pytest.mark.parametrize("gamma", [1.0, 2.0, 3.3, 5.0, 7.0])
 def test_jonswap_period_ratios(gamma):
+    """JONSWAP period ratios against spectral moments by quadrature and the DNV-RP-C205
+    regressions."""
     tz_tp, t1_tp = spectra_mod.spectral_period_ratios("jonswap", gamma)
     # independent: moments of the spectrum on a wide grid
     s = spectra_mod.jonswap(OM, 1.0, 10.0, gamma)
@@ -146,6 +156,8 @@ def test_wave_spectrum_dispatch_and_errors():
 # encounter
 @pytest.mark.independent
 def test_encounter_frequency_directions():
+    """Encounter frequency against the closed form omega + omega^2 U cos(mu) / g in head,
+    following and beam seas."""
     om, u = 0.6, 8.0
     head = encounter_mod.encounter_frequency(om, u, np.pi)
     foll = encounter_mod.encounter_frequency(om, u, 0.0)
@@ -161,6 +173,7 @@ def test_encounter_frequency_directions():
 
 @pytest.mark.independent
 def test_encounter_period_matches_circ1228():
+    """Encounter period against the Circ.1228 formula T_E = 3 T_W^2 / (3 T_W + V cos(alpha))."""
     # Circ.1228: TE = 3 TW^2 / (3 TW + V cos(alpha)), V in knots, alpha = 0 head seas
     for tw, v_kn, alpha in [(10.0, 15.0, 0.0), (8.0, 20.0, 30.0), (12.0, 10.0, 180.0)]:
         mu = np.pi - np.radians(alpha)
@@ -193,6 +206,7 @@ def direct_sum(real, x, t):
 @pytest.mark.parametrize("speed, heading", [(0.0, np.pi), (8.0, np.pi), (6.0, 2.3), (7.0, np.pi / 2),
                                             (5.0, 0.0), (9.0, 0.4), (3.0, 0.0)])
 def test_fft_elevation_equals_direct_sum(speed, heading):
+    """FFT elevation against a direct sum of the same components written here from the physics."""
     real = realisation.irregular_sea(4.0, 10.0, speed, heading, duration_s=120.0, dt_s=0.5, seed=7)
     x = np.array([-60.0, 0.0, 35.0, 110.0])
     eta = realisation.elevation(real, x)
@@ -204,6 +218,8 @@ def test_fft_elevation_equals_direct_sum(speed, heading):
 
 @pytest.mark.independent
 def test_roots_of_following_sea_bins():
+    """Following-sea bins against the closed-form roots of omega_e = |omega - U cos(mu) omega^2
+    / g|."""
     real = realisation.irregular_sea(5.0, 12.0, 10.0, 0.2, 600.0, 0.25, seed=1)
     c = 10.0 * np.cos(0.2) / G
     ok = np.isfinite(real.omega)
@@ -225,6 +241,7 @@ def test_roots_of_following_sea_bins():
 @pytest.mark.parametrize("speed, heading", [(0.0, 0.0), (12.0, np.pi), (8.0, np.pi / 2), (5.0, 0.0),
                                             (10.0, 0.0), (12.0, 0.3), (15.0, 0.0)])
 def test_variance_conserved_including_the_fold(speed, heading):
+    """The realised variance against Hs^2 / 16, including the fold of following seas."""
     # U = 10 following: fold omega* = g/(2U) = 0.49 rad/s sits on the peak (0.52 rad/s)
     real = realisation.irregular_sea(5.0, 12.0, speed, heading, 1800.0, 0.2, seed=3)
     assert real.variance_m2 == pytest.approx((5.0 / 4) ** 2, rel=1e-3)  # 8 omega_p cut: 0.03 %
@@ -337,6 +354,7 @@ def test_input_errors():
 # Grim's effective wave
 @pytest.mark.independent
 def test_rho_limits_and_closed_form():
+    """Grim's ratio against its closed form 2 x sin(x) / (pi^2 - x^2) and its limits."""
     lpp = 262.0
     om_l = np.sqrt(2 * np.pi * G / lpp)  # lambda = L
     assert effective_mod.effective_wave_ratio(om_l, lpp) == pytest.approx(1.0, abs=1e-12)
@@ -355,6 +373,8 @@ def test_rho_limits_and_closed_form():
 
 @pytest.mark.independent
 def test_rho_is_least_squares_fit():
+    """Grim's ratio against the least-squares fit of the wave to cos(2 pi x / L), integrated
+    here."""
     lpp = 200.0
     xi = np.linspace(-lpp / 2, lpp / 2, 20001)
     basis = np.cos(2 * np.pi * xi / lpp)
@@ -366,6 +386,8 @@ def test_rho_is_least_squares_fit():
 
 @pytest.mark.independent
 def test_effective_wave_std_worked_numbers():
+    """Effective-wave standard deviation against the worked numbers of methods-reference section
+    8 and an independent quadrature."""
     # methods-reference §8 (Bretschneider, Tz form, L = 262 m).  The reference's own quadrature
     # returns Hs = 5.503 for 5.5 (+0.05 %), which is why its figures sit ~0.1 % above ours.
     s1 = effective_mod.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
@@ -387,6 +409,7 @@ def test_effective_wave_std_worked_numbers():
 
 @pytest.mark.independent
 def test_effective_wave_series_is_hull_fit():
+    """The effective-wave series against the least-squares fit of the elevation along the hull."""
     lpp = 200.0
     real = realisation.irregular_sea(5.0, 11.0, 7.0, 2.6, 300.0, 0.5, seed=5)
     zeta = realisation.effective_wave(real, lpp)
@@ -412,6 +435,7 @@ def test_effective_wave_series_std():
 
 @pytest.mark.independent
 def test_wave_slope_midship_is_transverse_derivative():
+    """Midship slope against a finite difference of a direct sum written here."""
     real = realisation.irregular_sea(4.0, 9.0, 5.0, 2.0, 120.0, 0.5, seed=8)
     slope = realisation.wave_slope_midship(real)
     t = real.time_s
@@ -436,6 +460,7 @@ def test_wave_slope_midship_is_transverse_derivative():
 # regular waves
 @pytest.mark.independent
 def test_regular_wave_head_seas():
+    """Regular head-sea wave against its closed forms: period, encounter frequency, crest speed."""
     rw = regular_mod.regular_wave(6.0, 8.0, np.pi, length_m=262.0, crest_x0_m=131.0)
     assert rw.period_s == pytest.approx(np.sqrt(2 * np.pi * 262.0 / G))
     assert rw.omega_e == pytest.approx(rw.omega + rw.omega**2 * 8.0 / G)
@@ -449,6 +474,8 @@ def test_regular_wave_head_seas():
 
 @pytest.mark.independent
 def test_regular_wave_following_overtaken_and_overtaking():
+    """Regular following waves against closed forms: crest speed c - U, apparent length, riding
+    with the wave."""
     slow = regular_mod.regular_wave(4.0, 3.0, 0.0, period_s=10.0, crest_x0_m=10.0)
     assert slow.crest_speed_m_s == pytest.approx(G * 10 / (2 * np.pi) - 3.0)  # waves overtake: forward
     fast = regular_mod.regular_wave(4.0, 15.0, 0.0, period_s=6.0, crest_x0_m=10.0)
