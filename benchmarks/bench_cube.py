@@ -169,6 +169,46 @@ def timed_on_cluster(n_workers, grid, out):
     return wall
 
 
+def profile_sea_state(ship, hs, tp, tmp):
+    """Where one sea state's time goes: the roll kernel, the synthesis of the seas with their
+    heave-pitch response and slope, the statistics of the adaptive effort, and the rest."""
+    import cProfile
+    import pstats
+
+    from polarguide.cube.build import _specs, run_sea_state
+
+    std = (data_dir() / "grids" / "standard.toml").read_text()
+    std = std.replace("hs_m = [2.0, 3.0, 4.0, 5.0, 6.0, 7.0]", f"hs_m = [{hs}]")
+    std = std.replace("tp_s = [8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0]", f"tp_s = [{tp}]")
+    g = tmp / "one.toml"
+    g.write_text(std)
+    _, _, specs = _specs(ship, load_grid(g, ship), parallel=False)
+    run_sea_state(dict(specs[0], schedule=[1], speed_kn=specs[0]["speed_kn"][:1]))  # compile
+    prof = cProfile.Profile()
+    c0 = time.process_time()
+    prof.enable()
+    res = run_sea_state(specs[0])
+    prof.disable()
+    cpu = time.process_time() - c0
+    st = pstats.Stats(prof).stats
+    wall = sum(v[2] for v in st.values())  # tottime over every function = the profiled time
+
+    def cum(name, file_part):
+        return sum(v[3] for (f, _, fn), v in st.items() if fn == name and file_part in f)
+
+    kernel = cum("roll_hp_serial", "kernels_hproll")
+    drive = cum("hp_drive", "simulate")
+    stats = cum("exceedance_counts", "exposure") + cum("verdict_unclear", "exposure")
+    n_real = int(np.isfinite(res["max_roll_rad"]).sum())
+    print(f"profile Hs {hs:g} m Tp {tp:g} s: {n_real} runs, {wall:.1f} s profiled "
+          f"({cpu:.1f} s CPU)")
+    for label, t in (("roll kernel (hp, members in lockstep)", kernel),
+                     ("sea synthesis, heave-pitch response, slope (hp_drive)", drive),
+                     ("statistics of the adaptive effort", stats),
+                     ("the rest (member arrays, bookkeeping)", wall - kernel - drive - stats)):
+        print(f"profile {label}: {t:.1f} s = {100 * t / wall:.1f} %")
+
+
 def memory_grid() -> str:
     std = (data_dir() / "grids" / "standard.toml").read_text()
     std = std.replace("hs_m = [2.0, 3.0, 4.0, 5.0, 6.0, 7.0]", "hs_m = [7.0]")
@@ -180,6 +220,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="a smaller scaling slice only")
     ap.add_argument("--no-scaling", action="store_true", help="skip the 1- vs 2-worker slice")
+    ap.add_argument("--profile", metavar="HS,TP", help="only where the time of one sea state of "
+                    "the standard grid goes (one process, one thread, cProfile)")
     ap.add_argument("--memory", action="store_true", help="only the workers' memory on the two "
                     "highest sea states of the standard grid")
     ap.add_argument("--tp-subset", help="build the standard grid at these Tp only (e.g. 9,13) "
@@ -189,6 +231,11 @@ def main():
     ship = load_ship("demo")
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
+        if args.profile:
+            hs, tp = (float(v) for v in args.profile.split(","))
+            profile_sea_state(ship, hs, tp, tmp)
+            print(f"load average after: {os.getloadavg()}")
+            return
         if args.memory:
             mg = tmp / "memory.toml"
             mg.write_text(memory_grid())
