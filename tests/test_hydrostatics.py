@@ -52,13 +52,16 @@ def test_box_deck_edge_and_vanishing_angles(box):
     geometry written here."""
     up = H.upright_particulars(box, T)
     c = H.full_stability_curve(box, up.volume_m3, up.lcb_m, 7.0, step_deg=0.5)
+    # measured 0.0003 deg off the closed form; bound about three times that
     assert_allclose(np.rad2deg(c.deck_edge_immersion_rad), np.rad2deg(np.arctan((D - T) / (B / 2))),
-                    atol=0.05)
+                    atol=1e-3)
     # beyond the deck edge the exact box GZ (closed form below) vanishes where the formula does
     phi = np.deg2rad(np.linspace(50.0, 65.0, 301))
     gz = _box_gz_exact(phi, 7.0)
     avs = phi[np.argmax(gz < 0)]
-    assert_allclose(c.vanishing_rad, avs, atol=np.deg2rad(0.1))
+    # the reference is the first node of a 0.05 deg grid past the root (measured 0.023 deg apart):
+    # the bound is that grid step
+    assert_allclose(c.vanishing_rad, avs, atol=np.deg2rad(0.05))
 
 
 def _box_gz_exact(phi, kg):
@@ -147,7 +150,8 @@ def test_free_trim_equilibrium_moves_lcb_to_lcg(box):
     # LCG forward of LCB: the box trims by the head (negative trim); box: tan = 12*dx/L^2 * ...
     assert (eq.tan_trim < 0).all()
     # box in pure trim: LCB shift = L^2 tan(theta) / (12 T)  (wall-sided, upright)
-    assert_allclose(eq.tan_trim[0], -2.0 * 12 * T / L ** 2, rtol=1e-3)
+    # measured 5e-5 off (the BML of the trapezoid rule over 201 stations, above); bound 3 times that
+    assert_allclose(eq.tan_trim[0], -2.0 * 12 * T / L ** 2, rtol=1.5e-4)
 
 
 @pytest.mark.independent
@@ -187,7 +191,9 @@ def test_gm_in_waves_from_gz_slope_matches_metacentric_formula(demo):
                           zeta)
     gm_slope = c.gz_m[1] / np.sin(c.heel_rad[1])
     gm = H.gm_in_waves(demo.hull, st.volume_m3, st.lcg_m, st.kg_eff_m, 8.0, lam, 0.5 * lam)
-    assert_allclose(gm_slope, gm, atol=5e-3)
+    # the secant over 0.25 deg differs from the slope at zero by the GZ curve's curvature: measured
+    # 9.4e-5 m; bound 2.5 times that
+    assert_allclose(gm_slope, gm, atol=2.5e-4)
 
 
 @pytest.mark.equivalence
