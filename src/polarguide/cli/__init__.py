@@ -6,15 +6,13 @@ file, field and value and exits with status 2, never a traceback.
 
 from __future__ import annotations
 
-
 import argparse
 import sys
 import warnings
 
-
 from polarguide import __version__
-from polarguide.errors import InputError
 from polarguide.cli.common import EXIT_INPUT
+from polarguide.errors import InputError
 
 __all__ = []
 
@@ -27,8 +25,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"polarguide {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
-    from polarguide.cli import (check, cube, hydrostatics, monitor, serve, sheets, ship, simulate,
-                                voyage)
+    from polarguide.cli import (
+        check,
+        cube,
+        hydrostatics,
+        monitor,
+        serve,
+        sheets,
+        ship,
+        simulate,
+        voyage,  # imported on use: keeps the command line's start-up short
+    )
 
     hydrostatics.add_subparser(sub)
     simulate.add_subparser(sub)

@@ -9,8 +9,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from polarguide.rules import check as rules_check
 from polarguide.errors import InputError
+from polarguide.rules import check as rules_check
 
 
 def run_check(args) -> int:
@@ -18,7 +18,9 @@ def run_check(args) -> int:
 
     Bad input raises :class:`~polarguide.errors.InputError` (the CLI prints it and exits 2).
     """
-    from polarguide.ship.model import load_ship
+    from polarguide.ship.model import (
+        load_ship,  # imported on use: keeps the command line's start-up short
+    )
 
     gm = getattr(args, "gm", None)
     if gm is not None and not math.isfinite(gm):
@@ -26,7 +28,9 @@ def run_check(args) -> int:
     ship = load_ship(args.ship)
     res = rules_check.check(ship, args.loading, gm_m=gm, c2=not getattr(args, "no_c2", False))
     if args.json:
-        from polarguide.cli.common import print_json
+        from polarguide.cli.common import (
+            print_json,  # imported on use: keeps the command line's start-up short
+        )
 
         print_json(res.to_dict())
     else:

@@ -4,7 +4,6 @@ input.
 
 from __future__ import annotations
 
-
 import json
 import math
 import warnings
@@ -43,7 +42,9 @@ def _check_gm_flag(gm):
     if not math.isfinite(gm):
         raise InputError(f"must be a finite number, got {gm}", field="--gm", value=gm)
     if gm <= 0:
-        from polarguide.errors import StabilityWarning
+        from polarguide.errors import (
+            StabilityWarning,  # imported on use: keeps the command line's start-up short
+        )
         warnings.warn(f"--gm {gm}: GM <= 0, the ship is unstable upright", StabilityWarning,
                       stacklevel=2)
 

@@ -3,11 +3,9 @@
 
 from __future__ import annotations
 
-
 import argparse
-import textwrap
 import sys
-
+import textwrap
 
 from polarguide.cli.common import print_json
 
@@ -15,7 +13,9 @@ __all__ = []
 
 
 def cmd_cube_build(args):
-    from polarguide.cube.build import build_cube
+    from polarguide.cube.build import (
+        build_cube,  # imported on use: keeps the command line's start-up short
+    )
 
     out = build_cube(args.ship, args.grid, args.out, scheduler=args.scheduler,
                      workers=args.workers, progress=not args.quiet, in_process=args.in_process)
@@ -24,7 +24,9 @@ def cmd_cube_build(args):
 
 
 def cmd_cube_info(args):
-    from polarguide.cube.build import cube_info
+    from polarguide.cube.build import (
+        cube_info,  # imported on use: keeps the command line's start-up short
+    )
 
     info = cube_info(args.cube)
     if args.json:

@@ -4,22 +4,25 @@ GM and GZ on a wave.
 
 from __future__ import annotations
 
-
 import argparse
 import math
 
 import numpy as np
 
-from polarguide.errors import InputError
 from polarguide.cli.common import _check_gm_flag, _float_list, _positive, print_json
+from polarguide.errors import InputError
 
 __all__ = []
 
 
 # ----------------------------------------------------------------------------------------------
 def cmd_hydrostatics(args):
-    from polarguide.ship import hydrostatics as H
-    from polarguide.ship.model import load_ship
+    from polarguide.ship import (
+        hydrostatics as H,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.ship.model import (
+        load_ship,  # imported on use: keeps the command line's start-up short
+    )
 
     ship = load_ship(args.ship)
     _check_gm_flag(args.gm)

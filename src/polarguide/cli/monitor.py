@@ -35,8 +35,12 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
 
 
 def run_cli(args) -> int:
-    from polarguide.ship.model import load_ship
-    from polarguide.monitor.engine import run_monitor
+    from polarguide.monitor.engine import (
+        run_monitor,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.ship.model import (
+        load_ship,  # imported on use: keeps the command line's start-up short
+    )
 
     if (args.ship is None) != (args.loading is None):
         raise InputError("--ship and --loading go together", field="--ship/--loading",

@@ -34,8 +34,12 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
 
 def run_cli(args) -> int:
     """Run ``polarguide serve`` from parsed arguments; returns the exit code."""
-    from polarguide.errors import InputError
-    from polarguide.cube.query import load_guide
+    from polarguide.cube.query import (
+        load_guide,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.errors import (
+        InputError,  # imported on use: keeps the command line's start-up short
+    )
 
     if not 0 <= args.port <= 65535:
         raise InputError("must be a TCP port 0-65535", field="--port", value=args.port)
@@ -49,8 +53,12 @@ def run_cli(args) -> int:
           file=sys.stderr)
     hub = None
     if getattr(args, "monitor", None):
-        from polarguide.ship.model import load_ship
-        from polarguide.dashboard.monitor_pane import MonitorHub
+        from polarguide.dashboard.monitor_pane import (
+            MonitorHub,  # imported on use: keeps the command line's start-up short
+        )
+        from polarguide.ship.model import (
+            load_ship,  # imported on use: keeps the command line's start-up short
+        )
 
         hub = MonitorHub(args.monitor, ship=load_ship(args.ship or "demo")).start()
     try:

@@ -84,7 +84,7 @@ def run_import_grid(args: argparse.Namespace) -> int:
 
 def report_written(path, as_json: bool) -> int:
     """Print what an importer wrote (one JSON object with ``as_json``); returns 0."""
-    import tomllib
+    import tomllib  # imported on use: keeps the command line's start-up short
 
     doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
     csv_path = Path(path).parent / doc["hull"]["offsets"]
@@ -174,8 +174,12 @@ def _add_bem(subparsers) -> argparse.ArgumentParser:
 
 def run_bem(args) -> int:
     """Run ``polarguide ship bem``; InputError propagates (exit 2)."""
-    from polarguide.hydro import bem  # capytaine is optional: imported only for this command
-    from polarguide.ship.model import load_ship
+    from polarguide.hydro import (
+        bem,  # capytaine is optional: imported only for this command
+    )
+    from polarguide.ship.model import (
+        load_ship,  # imported on use: keeps the command line's start-up short
+    )
 
     ship = load_ship(args.ship)
     for name in args.loading or [ld.name for ld in ship.loadings]:

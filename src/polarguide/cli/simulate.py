@@ -4,21 +4,24 @@ calm-water forced-heave experiment.
 
 from __future__ import annotations
 
-
 import argparse
 import math
 
 import numpy as np
 
-from polarguide.errors import InputError
 from polarguide.cli.common import _check_gm_flag, _float_list, _positive, print_json
+from polarguide.errors import InputError
 
 __all__ = []
 
 
 def cmd_simulate(args):
-    from polarguide.roll import simulate as S
-    from polarguide.ship.model import load_ship
+    from polarguide.roll import (
+        simulate as S,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.ship.model import (
+        load_ship,  # imported on use: keeps the command line's start-up short
+    )
 
     ship = load_ship(args.ship)
     _check_gm_flag(args.gm)
@@ -60,7 +63,9 @@ def cmd_simulate(args):
             raise InputError("expected AMP_M,OMEGA_RAD_S", field="--forced-heave",
                              value=args.forced_heave)
         amp, omega = vals
-        from polarguide.roll import threedof
+        from polarguide.roll import (
+            threedof,  # imported on use: keeps the command line's start-up short
+        )
 
         start = ({} if args.initial_roll_deg is None
                  else {"initial_roll_rad": math.radians(args.initial_roll_deg)})
@@ -94,10 +99,19 @@ def cmd_simulate(args):
 
 def _irregular(ship, args, duration):
     """Exposure statistics of an irregular (short-crested, optionally two-system) sea."""
-    from polarguide.risk import exposure
-    from polarguide.roll import simulate as S
-    from polarguide.sea.shortcrested import WaveSystem
-    from polarguide.risk.zones import DEFAULT_CONFIDENCE, DEFAULT_EXPOSURE_H
+    from polarguide.risk import (
+        exposure,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.risk.zones import (  # imported on use: keeps the command line's start-up short
+        DEFAULT_CONFIDENCE,
+        DEFAULT_EXPOSURE_H,
+    )
+    from polarguide.roll import (
+        simulate as S,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.sea.shortcrested import (
+        WaveSystem,  # imported on use: keeps the command line's start-up short
+    )
 
     if args.long_crested and args.spreading_s is not None:
         raise InputError("give --spreading-s or --long-crested, not both", field="--spreading-s",
@@ -118,7 +132,9 @@ def _irregular(ship, args, duration):
     systems = [WaveSystem(_positive(args.hs, "--hs"), _positive(args.tp, "--tp"),
                           args.heading_deg, spreading_s=spreading)]
     if swell[0] is not None:
-        from polarguide.sea.shortcrested import DEFAULT_SWELL_SPREADING_S
+        from polarguide.sea.shortcrested import (
+            DEFAULT_SWELL_SPREADING_S,  # imported on use: keeps the command line's start-up short
+        )
 
         systems.append(WaveSystem(_positive(args.swell_hs, "--swell-hs"),
                                   _positive(args.swell_tp, "--swell-tp"),
@@ -153,7 +169,9 @@ def _irregular(ship, args, duration):
     out["time_to_capsize_s"] = min(caps) if caps else None
     out["statistic"] = ("max_roll_deg: most probable maximum within the exposure; "
                         + out["statistic"])
-    from polarguide.constants import KNOT
+    from polarguide.constants import (
+        KNOT,  # imported on use: keeps the command line's start-up short
+    )
 
     out["encounter_period_s"] = float(S.peak_encounter_period(
         args.tp, args.speed_kn * KNOT, math.radians(abs(args.heading_deg))))
@@ -163,7 +181,9 @@ def _irregular(ship, args, duration):
 
 
 def _regular(ship, args, duration):
-    from polarguide.roll import simulate as S
+    from polarguide.roll import (
+        simulate as S,  # imported on use: keeps the command line's start-up short
+    )
     phi0 = {} if args.initial_roll_deg is None else {"initial_roll_deg": args.initial_roll_deg}
     if args.model == "1.5dof":
         return S.simulate_regular(ship, args.loading, args.gm, args.wave_height, args.speed_kn,
@@ -198,9 +218,9 @@ def _degrees(out: dict) -> dict:
 
 def _write_series(path, series, meta):
     """Time series to CSV or netCDF, atomically."""
-    import os
-    import tempfile
-    from pathlib import Path
+    import os  # imported on use: keeps the command line's start-up short
+    import tempfile  # imported on use: keeps the command line's start-up short
+    from pathlib import Path  # imported on use: keeps the command line's start-up short
 
     p = Path(path)
     if p.suffix.lower() not in (".csv", ".nc"):
@@ -217,7 +237,7 @@ def _write_series(path, series, meta):
                 rows = np.column_stack([np.asarray(series[k][:n], float) for k in keys])
                 np.savetxt(f, rows, delimiter=",", fmt="%.6g")
         else:
-            import xarray as xr
+            import xarray as xr  # imported on use: keeps the command line's start-up short
 
             t = np.asarray(series.get("time_s", np.arange(n)), float)[:n]
             ds = xr.Dataset({k: (("time_s",), np.asarray(v[:n], float)) for k, v in series.items()

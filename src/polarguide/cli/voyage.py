@@ -71,9 +71,15 @@ def add_arguments(p):
 
 def load_inputs(args):
     """Route, plan, forecast and cube from the parsed arguments."""
-    from polarguide.cube.query import load_guide
-    from polarguide.voyage import route as rt
-    from polarguide.voyage.forecast import read_forecasts
+    from polarguide.cube.query import (
+        load_guide,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.voyage import (
+        route as rt,  # imported on use: keeps the command line's start-up short
+    )
+    from polarguide.voyage.forecast import (
+        read_forecasts,  # imported on use: keeps the command line's start-up short
+    )
 
     name = args.route
     forecasts = args.forecast
@@ -124,7 +130,10 @@ def _one_line(exc) -> str:
 
 
 def _run(args) -> int:
-    from polarguide.voyage import assess, report
+    from polarguide.voyage import (  # imported on use: keeps the command line's start-up short
+        assess,
+        report,
+    )
 
     if not (args.step_h > 0 and args.step_h <= 24):
         raise InputError("must lie in (0, 24] h", field="--step-h", value=args.step_h)
@@ -139,7 +148,9 @@ def _run(args) -> int:
     n = assess.step_times(plan, args.step_h).size
     bar = None
     if not args.no_progress:
-        from tqdm import tqdm
+        from tqdm import (
+            tqdm,  # imported on use: keeps the command line's start-up short
+        )
 
         bar = tqdm(total=n, unit="step", desc="voyage", file=sys.stderr, disable=None,
                    leave=False)

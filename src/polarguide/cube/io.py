@@ -11,8 +11,10 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from polarguide.errors import CubeFileError
+from polarguide.ship.model import data_dir
 
 DIMS = ("loading", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg")
 
@@ -80,7 +82,6 @@ def write_atomic_netcdf(ds, path) -> Path:
 
 def resolve_cube_path(path_or_name) -> Path:
     """A cube file path, or the name of a cube shipped under ``data/cubes/`` (``demo``)."""
-    from polarguide.ship.model import data_dir
 
     p = Path(path_or_name)
     if p.exists():
@@ -105,7 +106,6 @@ def open_cube(path_or_name):
     polarguide.errors.CubeFileError
         Missing or corrupt file, or a file that is not a polarguide cube.
     """
-    import xarray as xr
 
     path = resolve_cube_path(path_or_name)
     try:
@@ -262,7 +262,6 @@ def cube_ship_reference(attrs) -> str | None:
         Something :func:`polarguide.ship.model.load_ship` accepts, or None when the ship file
         cannot be found.
     """
-    from polarguide.ship.model import data_dir
 
     key = str(attrs.get("ship_key") or "")
     if key and (data_dir() / "ships" / key).is_dir():

@@ -9,20 +9,31 @@ A polar cell takes the worst zone of its four corners.
 
 from __future__ import annotations
 
-
+import json
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from polarguide import units
-from polarguide.constants import G, KNOT
-from polarguide.cube.io import DIMS, cube_ship_reference, open_cube
+from polarguide.constants import KNOT, G
+from polarguide.cube.io import DIMS, cube_ship_reference, open_cube, resolve_cube_path
 from polarguide.errors import CubeFileError
-from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, Thresholds,
-                    classify, classify_probability, threshold_index)
+from polarguide.risk import zones
+from polarguide.risk.zones import (
+    CAPSIZE,
+    CAUTION,
+    DANGER,
+    NO_DATA,
+    SAFE,
+    Thresholds,
+    classify,
+    classify_probability,
+    threshold_index,
+)
+from polarguide.ship.model import Ship, load_ship
 
 __all__ = ["Note", "CubeGuide", "PolarSlice", "load_guide", "worst_zone", "INTERPOLATION_TEXT", "node_zones", "cell_zones", "INTERPOLATION_RULES", "loading_roll_limits", "thresholds_for_loading", "cube_thresholds", "legend_entries"]
 
@@ -124,7 +135,6 @@ def legend_entries(thresholds: Thresholds = Thresholds(), probability=False):
     """(zone, text) for the legends of the screen and the sheets: the words of
     :func:`polarguide.risk.zones.legend_entries` for maximum-roll cubes, the probability rule's
     for cubes with exceedance probabilities."""
-    from polarguide.risk import zones
     if not probability:
         return zones.legend_entries(thresholds)
     t = thresholds
@@ -175,7 +185,6 @@ def loading_roll_limits(attrs, ship=None) -> dict:
     (a Ship, a ship file or name; by default the cube's ``ship_path`` if it exists). Loadings
     without a limit are left out; an unreadable source gives an empty dict.
     """
-    import json
 
     raw = attrs.get("max_roll_deg_by_loading")
     out = {}
@@ -188,8 +197,6 @@ def loading_roll_limits(attrs, ship=None) -> dict:
             out = {}
         return out
     try:
-        from polarguide.ship.model import Ship, load_ship
-
         if ship is None:
             ship = cube_ship_reference(attrs)
             if ship is None:
@@ -210,7 +217,6 @@ def thresholds_for_loading(base: Thresholds, loading, limits) -> Thresholds:
 
     The caution angle is kept when it stays below the limit, else set to 60 % of it.
     """
-    from dataclasses import replace
 
     lim = limits.get(loading) if limits else None
     if lim is None:
@@ -708,7 +714,6 @@ def load_guide(path_or_name="demo") -> CubeGuide:
     polarguide.errors.CubeFileError
         Missing, corrupt or not a cube.
     """
-    from polarguide.cube.io import resolve_cube_path
 
     path = resolve_cube_path(path_or_name)
     try:

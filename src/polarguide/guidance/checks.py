@@ -4,12 +4,11 @@ cubes built for another ship.
 
 from __future__ import annotations
 
-
-
 import numpy as np
 
 from polarguide.cube.io import cube_ship_reference
-from polarguide.cube.query import CubeGuide, Note, _EPS
+from polarguide.cube.query import _EPS, CubeGuide, Note
+from polarguide.ship.model import Ship, load_ship
 
 __all__ = ["check_inputs", "check_ship", "roll_period_beyond_cube"]
 
@@ -69,7 +68,6 @@ def check_ship(guide: CubeGuide, ship=None):
     -------
     list of Note
     """
-    from polarguide.ship.model import Ship, load_ship
 
     notes = []
     a = guide.attrs

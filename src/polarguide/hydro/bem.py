@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import math
 import re
 import warnings
@@ -47,9 +48,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from polarguide.constants import G
 from polarguide.errors import InputError
+from polarguide.ship.hydrostatics import hull_reference_x, resolve_loading
 
 #: Degrees of freedom computed, in capytaine's names, and their short names here.
 DOFS = ("Sway", "Heave", "Roll", "Pitch")
@@ -287,7 +290,6 @@ class RestState:
 
 def rest_state(ship, loading_name: str) -> RestState:
     """Rest state of a loading (balanced draft and trim, LCG = LCB). [SI]"""
-    from polarguide.ship.hydrostatics import hull_reference_x, resolve_loading
 
     st = resolve_loading(ship, loading_name)
     up = st.upright
@@ -323,7 +325,7 @@ def wetted_mesh(ship, loading_name: str, *, n_girth: int = DEFAULT_N_GIRTH,
 
 def _capytaine():
     try:
-        import capytaine as cpt
+        import capytaine as cpt  # optional extra "bem"
     except ImportError as exc:  # pragma: no cover - depends on the environment
         raise HydrodynamicsUnavailable(
             "capytaine is not installed: pip install 'polarguide[bem]'", field="capytaine"
@@ -360,7 +362,6 @@ def solve_radiation(vertices, faces, rotation_centre, omegas_rad_s, *, rho_kg_m3
         ``omega``, ``radiating_dof``, ``influenced_dof``.
     """
     cpt = _capytaine()
-    import xarray as xr
 
     omegas = np.atleast_1d(np.asarray(omegas_rad_s, float))
     if omegas.size == 0 or np.any(np.isnan(omegas)) or np.any(omegas <= 0):
@@ -375,7 +376,6 @@ def solve_radiation(vertices, faces, rotation_centre, omegas_rad_s, *, rho_kg_m3
     body = body.keep_only_dofs(list(dofs))
     test = xr.Dataset(coords={"omega": omegas, "radiating_dof": list(dofs),
                               "water_depth": [np.inf], "rho": [float(rho_kg_m3)]})
-    import logging
 
     logging.getLogger("capytaine").setLevel(logging.WARNING)
     solver = cpt.BEMSolver()
@@ -482,7 +482,6 @@ def ensure_coefficients(ship, loading_name: str, *, omegas_rad_s=DEFAULT_OMEGAS_
     -------
     RadiationCoefficients
     """
-    import xarray as xr
 
     digest = input_hash(ship, loading_name, n_girth=n_girth, station_step=station_step,
                         omegas=omegas_rad_s)
@@ -528,7 +527,6 @@ _MEMO: dict = {}
 
 
 def _read_cache(ship, loading_name, path):
-    import xarray as xr
 
     try:
         with xr.open_dataset(path) as ds:

@@ -43,6 +43,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 
 FS_HZ = 2.0
 """Resampling rate of the detector. [Hz]"""
@@ -230,7 +231,6 @@ def features_series(t_s, roll_rad, pitch_rad, heave_m=None, *, step_s: float = S
     stride = max(1, int(round(step_s * fs_hz)))
     if tu.size < n:
         return np.empty(0), Features(*(np.empty(0),) * 8)
-    from numpy.lib.stride_tricks import sliding_window_view
 
     rw = sliding_window_view(r, n)[::stride]
     pw = sliding_window_view(p, n)[::stride]

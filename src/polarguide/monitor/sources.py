@@ -232,7 +232,7 @@ class NmeaDecoder:
 
     def decode(self, line: str):
         """(roll_deg, pitch_deg, heave_m) of a sentence, None if it gives no full sample."""
-        import pynmea2
+        import pynmea2  # imported on use: only NMEA sensor sources need it
 
         line = line.strip()
         if not line:
@@ -254,7 +254,7 @@ class NmeaDecoder:
             return None
 
     def _values(self, msg):
-        import pynmea2
+        import pynmea2  # imported on use: only NMEA sensor sources need it
 
         if isinstance(msg, pynmea2.types.talker.XDR):
             got = False
@@ -399,7 +399,7 @@ def iter_lines_udp(host: str, port: int, *, timeout_s: float = 1.0, stop=None):
 
 def iter_lines_serial(device: str, baud: int, *, timeout_s: float = 1.0, stop=None):
     """Lines from a serial port; yields None on each timeout."""
-    import serial
+    import serial  # imported on use: only serial sensor sources need it
 
     try:
         port = serial.serial_for_url(device, baudrate=baud, timeout=timeout_s)

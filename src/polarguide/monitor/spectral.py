@@ -33,7 +33,10 @@ import numpy as np
 from scipy import signal
 
 from polarguide.constants import G, recalled_note
+from polarguide.hydro import damping
 from polarguide.hydro.damping import imo_roll_coefficient
+from polarguide.risk.zones import DEFAULT_DANGER_DEG
+from polarguide.ship import hydrostatics as H
 
 IMO_GM_CONSTANTS = ("IMO_ROLL_C0", "IMO_ROLL_C_BD", "IMO_ROLL_C_L")
 """The registered constants of the IMO rolling-period relation the implied GM uses."""
@@ -344,9 +347,6 @@ class ShipRollData:
         """From a ship file's loading: upright hydrostatics, ``kxx`` and the added roll inertia
         the roll models use (:func:`polarguide.roll.simulate.roll_parameters`): the loading's cached
         BEM value when there is one, else :func:`polarguide.hydro.damping.added_roll_inertia`."""
-        from polarguide.hydro import damping
-        from polarguide.ship import hydrostatics as H
-        from polarguide.risk.zones import DEFAULT_DANGER_DEG
 
         st = H.resolve_loading(ship, loading, gm_m)
         ld = ship.loading(loading)
@@ -354,7 +354,9 @@ class ShipRollData:
         gm = float(st.gm_m)
         rad = None
         try:
-            from polarguide.hydro.bem import ship_roll_radiation
+            from polarguide.hydro.bem import (
+                ship_roll_radiation,  # imported on use: capytaine is optional
+            )
 
             rad = ship_roll_radiation(ship, loading, mass, ld.kxx_m, gm, st.kg_m)
         except ImportError:          # pragma: no cover - older installs without the module

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.stats import beta
 
 from polarguide.constants import const
 
@@ -98,7 +99,6 @@ def clopper_pearson_upper(k, n, confidence=DEFAULT_CONFIDENCE):
     numpy.ndarray
         Upper bound. [-]
     """
-    from scipy.stats import beta
 
     k, n = np.broadcast_arrays(np.asarray(k, float), np.asarray(n, float))
     out = np.full(k.shape, np.nan)
@@ -112,7 +112,6 @@ def clopper_pearson_upper(k, n, confidence=DEFAULT_CONFIDENCE):
 
 def clopper_pearson_lower(k, n, confidence=DEFAULT_CONFIDENCE):
     """One-sided Clopper-Pearson lower confidence bound (0 when ``k = 0``). [-]"""
-    from scipy.stats import beta
 
     k, n = np.broadcast_arrays(np.asarray(k, float), np.asarray(n, float))
     out = np.full(k.shape, np.nan)

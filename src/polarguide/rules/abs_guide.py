@@ -4,14 +4,23 @@ wave length Lpp over the speed range in head and following seas.
 
 from __future__ import annotations
 
-
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from polarguide.constants import G, KNOT
-from polarguide.rules.stability import ABS_CREST_STEPS, ABS_DESIGN_WAVE_STEEPNESS, ABS_SPEED_STEP_KN, MATHIEU_ROLL_AMPLITUDE_DEG, _state, gm_on_waves, roll_properties
+from polarguide.constants import KNOT, G
+from polarguide.roll import mathieu_unstable
+from polarguide.rules.stability import (
+    ABS_CREST_STEPS,
+    ABS_DESIGN_WAVE_STEEPNESS,
+    ABS_SPEED_STEP_KN,
+    MATHIEU_ROLL_AMPLITUDE_DEG,
+    _state,
+    gm_on_waves,
+    roll_properties,
+)
+from polarguide.sea.encounter import encounter_frequency
 
 __all__ = []
 
@@ -76,8 +85,6 @@ def abs_susceptibility(ship, loading: str, *, gm_m: float | None = None,
     -------
     ABSResult
     """
-    from polarguide.roll import mathieu_unstable
-    from polarguide.sea.encounter import encounter_frequency
 
     st = _state(ship, loading, gm_m)
     L = ship.lpp_m

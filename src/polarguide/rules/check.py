@@ -4,15 +4,22 @@ with the constants used and their status.
 
 from __future__ import annotations
 
-
 from dataclasses import dataclass
 
 import numpy as np
 
 from polarguide.constants import KNOT, REGISTRY, recalled_names
 from polarguide.rules.abs_guide import ABSResult, abs_susceptibility
-from polarguide.rules.sgisc import C1Result, C2Result, Level1Result, level1, level2_c1, level2_c2
+from polarguide.rules.sgisc import (
+    C1Result,
+    C2Result,
+    Level1Result,
+    level1,
+    level2_c1,
+    level2_c2,
+)
 from polarguide.rules.stability import R_PR2
+from polarguide.ship.model import load_ship
 
 __all__ = []
 
@@ -102,7 +109,6 @@ def check(ship, loading: str, *, gm_m: float | None = None, c2: bool = True) -> 
     CheckResult
     """
     if not hasattr(ship, "hull"):
-        from polarguide.ship.model import load_ship
 
         ship = load_ship(ship)
     l1 = level1(ship, loading, gm_m=gm_m)

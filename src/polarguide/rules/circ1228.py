@@ -4,13 +4,13 @@ the encounter period against the natural roll period, and the resonance speed li
 
 from __future__ import annotations
 
-
 import math
 
 import numpy as np
 
 from polarguide import units
-from polarguide.constants import G, KNOT, const, recalled_note
+from polarguide.constants import KNOT, G, const, recalled_note
+from polarguide.sea.encounter import encounter_period
 
 _EPS = 1e-9
 
@@ -60,7 +60,6 @@ def encounter_period_s(tw_s, speed_kn, heading_deg):
     numpy.ndarray
         Encounter period, inf when the ship rides with the wave. [s]
     """
-    from polarguide.sea.encounter import encounter_period
 
     return encounter_period(tw_s, units.kn_to_ms(speed_kn), np.deg2rad(heading_deg))
 

@@ -8,17 +8,54 @@ stands in :data:`polarguide.constants.REGISTRY` and in every report.
 
 from __future__ import annotations
 
-
 import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from polarguide.ship import hydrostatics as H
-from polarguide.constants import G, KNOT
+from polarguide.constants import KNOT, G
 from polarguide.errors import InputError
-from polarguide.rules.stability import C1_CREST_STEPS, C2_CREST_NODES, C2_DURATION_ROLL_PERIODS, C2_EFFECTIVE_WAVE_FACTOR, C2_HEEL_MAX_DEG, C2_HEEL_STEP_DEG, C2_HEIGHT_STEP_M, C2_INITIAL_ROLL_DEG, C2_ROLL_THRESHOLD_DEG, C2_SPEED_FACTORS, C2_STEPS_PER_PERIOD, DECK_LEVEL_OFFSET_M, LEVEL1_LIGHT_DRAFT_FRACTION, LEVEL1_MAX_CREST_SPACING, LEVEL1_VALIDITY_LIMIT, R_PR1, R_PR2, R_PR_BASE, R_PR_BILGE_KEEL_CAP, R_PR_CM_HIGH, R_PR_CM_LOW, R_PR_FACTOR_HIGH_CM, R_PR_FACTOR_LOW_CM, R_PR_INTERP_OFFSET, R_PR_INTERP_SLOPE, R_PR_SHARP_BILGE, S_W, WALL_SIDED_TOL, _state, bilge_keel_area, full_load_draft, gm_on_waves, midship_coefficient, natural_roll_period, roll_properties
+from polarguide.roll import simulate_15dof
+from polarguide.rules.stability import (
+    C1_CREST_STEPS,
+    C2_CREST_NODES,
+    C2_DURATION_ROLL_PERIODS,
+    C2_EFFECTIVE_WAVE_FACTOR,
+    C2_HEEL_MAX_DEG,
+    C2_HEEL_STEP_DEG,
+    C2_HEIGHT_STEP_M,
+    C2_INITIAL_ROLL_DEG,
+    C2_ROLL_THRESHOLD_DEG,
+    C2_SPEED_FACTORS,
+    C2_STEPS_PER_PERIOD,
+    DECK_LEVEL_OFFSET_M,
+    LEVEL1_LIGHT_DRAFT_FRACTION,
+    LEVEL1_MAX_CREST_SPACING,
+    LEVEL1_VALIDITY_LIMIT,
+    R_PR1,
+    R_PR2,
+    R_PR_BASE,
+    R_PR_BILGE_KEEL_CAP,
+    R_PR_CM_HIGH,
+    R_PR_CM_LOW,
+    R_PR_FACTOR_HIGH_CM,
+    R_PR_FACTOR_LOW_CM,
+    R_PR_INTERP_OFFSET,
+    R_PR_INTERP_SLOPE,
+    R_PR_SHARP_BILGE,
+    S_W,
+    WALL_SIDED_TOL,
+    _state,
+    bilge_keel_area,
+    full_load_draft,
+    gm_on_waves,
+    midship_coefficient,
+    natural_roll_period,
+    roll_properties,
+)
 from polarguide.rules.tables import c1_wave_cases, rec34_table
+from polarguide.sea import effective as effective_mod
+from polarguide.ship import hydrostatics as H
 
 __all__ = []
 
@@ -277,7 +314,6 @@ def effective_wave_heights(lpp_m: float, hs_m, tz_s) -> np.ndarray:
     ``C2_EFFECTIVE_WAVE_FACTOR * 4 sigma_eff``, sigma_eff from
     :func:`polarguide.sea.effective.effective_wave_std` (length L, head or following seas).
     """
-    from polarguide.sea import effective as effective_mod
     sig = effective_mod.effective_wave_std(lpp_m, hs_m, tz_s=tz_s, spectrum="bretschneider",
                                heading_rad=np.pi)
     return C2_EFFECTIVE_WAVE_FACTOR * 4.0 * np.asarray(sig, float)
@@ -404,7 +440,6 @@ def level2_c2(ship, loading: str, *, gm_m: float | None = None, cells=None,
     -------
     C2Result
     """
-    from polarguide.roll import simulate_15dof
 
     st = _state(ship, loading, gm_m)
     L = ship.lpp_m

@@ -7,15 +7,15 @@ balanced, and the roll inertia, period and damping (the one place that talks to
 
 from __future__ import annotations
 
-
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from polarguide.ship import hydrostatics as H
 from polarguide.constants import const
 from polarguide.errors import InputError
+from polarguide.hydro import damping as DMP  # noqa: N812
+from polarguide.ship import hydrostatics as H
 
 __all__ = []
 
@@ -185,7 +185,6 @@ class RollProperties:
 
 def _inertia_and_period(ship, state) -> tuple[float, float, float]:
     """(I_xx + A44 [kg m²], calm-water natural roll period [s], A44 [kg m²]) of a loading."""
-    from polarguide.hydro import damping as DMP  # noqa: N812
 
     gm = state.gm_m
     if not (math.isfinite(gm) and gm > 0):
@@ -203,7 +202,9 @@ def _inertia_and_period(ship, state) -> tuple[float, float, float]:
 def _radiation(ship, state, mass_kg, kxx_m):
     """The loading's BEM roll radiation (added inertia, wave damping) at the state's GM, or None
     without a valid cache (then the assumed 20 % added inertia and Ikeda's wave damping)."""
-    from polarguide.hydro.bem import ship_roll_radiation
+    from polarguide.hydro.bem import (
+        ship_roll_radiation,  # imported on use: capytaine is optional
+    )
 
     if not (math.isfinite(state.gm_m) and state.gm_m > 0):
         return None
@@ -239,7 +240,6 @@ def roll_properties(ship, state, speed_m_s: float = 0.0, *,
         ``b1`` [N m s], ``b2`` [N m s²], ``b3`` [N m s³] and the equivalent linear damping
         ratio ``zeta`` at ``roll_amplitude_rad`` [-].
     """
-    from polarguide.hydro import damping as DMP  # noqa: N812
 
     up = state.upright
     mass = state.displacement_t * 1000.0

@@ -4,7 +4,6 @@ scatter table, read from ``data/tables`` (copies with their provenance).
 
 from __future__ import annotations
 
-
 import csv
 from dataclasses import dataclass
 from functools import lru_cache
@@ -14,6 +13,7 @@ import numpy as np
 
 from polarguide.constants import const
 from polarguide.errors import InputError
+from polarguide.ship.model import data_dir
 
 __all__ = []
 
@@ -23,7 +23,6 @@ __all__ = []
 
 def tables_dir() -> Path:
     """Folder of the shipped reference tables (``data/tables``)."""
-    from polarguide.ship.model import data_dir
 
     return data_dir() / "tables"
 

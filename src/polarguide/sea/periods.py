@@ -4,11 +4,11 @@ cube's peak period for the spectrum used.
 
 from __future__ import annotations
 
-
 from dataclasses import dataclass
 
 import numpy as np
 
+from polarguide.sea import spectra
 
 __all__ = ["PERIOD_KINDS", "WavePeriod", "wave_period"]
 
@@ -73,7 +73,6 @@ def wave_period(period_s, kind="tp", spectrum="jonswap", gamma=3.3) -> WavePerio
     ValueError
         Unknown kind.
     """
-    from polarguide.sea import spectra
     if kind not in PERIOD_KINDS:
         raise ValueError(f"wave period kind must be one of {sorted(PERIOD_KINDS)}, got {kind!r}")
     x = float(period_s) if period_s is not None else float("nan")

@@ -4,21 +4,48 @@ A4 vector PDF (or single sheets as PNG).
 
 from __future__ import annotations
 
-
 import math
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
-
 from polarguide import __version__
-
-from polarguide.risk import zones
 from polarguide.constants import REGISTRY, STATUS_WORDS
 from polarguide.cube.io import describe_cube
+from polarguide.risk import zones
 from polarguide.sheets.polar import draw_polar
-from polarguide.sheets.selection import Selection, SheetsInputError, _attr, _check_thresholds, _fmt_list, _info, _loading_thresholds, _natural_period, _open, _selection_args, _sheet_data, _sheet_stats, _text, select
-from polarguide.sheets.style import A4_PORTRAIT_IN, COVER_WRAP, RC_PARAMS, SUPPORTING_TOOL, _PDF_METADATA, _atomic, _figure, _footer, _hline, _legend, _legend_entries, _palette, _wrap_lines, zone_rule_text
+from polarguide.sheets.selection import (
+    Selection,
+    SheetsInputError,
+    _attr,
+    _check_thresholds,
+    _fmt_list,
+    _info,
+    _loading_thresholds,
+    _natural_period,
+    _open,
+    _selection_args,
+    _sheet_data,
+    _sheet_stats,
+    _text,
+    select,
+)
+from polarguide.sheets.style import (
+    _PDF_METADATA,
+    A4_PORTRAIT_IN,
+    COVER_WRAP,
+    RC_PARAMS,
+    SUPPORTING_TOOL,
+    _atomic,
+    _figure,
+    _footer,
+    _hline,
+    _legend,
+    _legend_entries,
+    _palette,
+    _wrap_lines,
+    zone_rule_text,
+)
 
 __all__ = ["ManualResult", "make_manual", "make_sheet_png", "sheet_figures"]
 
@@ -210,7 +237,9 @@ def _short(text, n):
 
 
 def _draw_cover(fig, ds, sel, thresholds, info, n_pages):
-    from matplotlib.patches import FancyBboxPatch
+    from matplotlib.patches import (
+        FancyBboxPatch,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     pal = _palette(False)
     _text(fig, 0.08, 0.93, "Parametric roll guidance", fontsize=22, weight="bold")
@@ -347,8 +376,10 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
     SheetsInputError
         A loading, GM or sea state not in the cube, a bad date or output path.
     """
-    import matplotlib
-    from matplotlib.backends.backend_pdf import PdfPages
+    import matplotlib  # imported on use: keeps start-up short where no figure is drawn
+    from matplotlib.backends.backend_pdf import (
+        PdfPages,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     ds, path = _open(cube)
     thresholds = _check_thresholds(thresholds)
@@ -455,7 +486,7 @@ def make_sheet_png(cube, loading, gm, out_png, *, hs=None, tp=None, sea_states=N
     list of pathlib.Path
         The files written.
     """
-    import matplotlib
+    import matplotlib  # imported on use: keeps start-up short where no figure is drawn
 
     if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and 20 <= dpi <= 1200):
         raise SheetsInputError("dpi must lie in 20..1200", field="dpi (--png-dpi)", value=dpi)

@@ -4,16 +4,14 @@ zone of each cell drawn as a wedge, hatched for monochrome print.
 
 from __future__ import annotations
 
-
 import math
 
 import numpy as np
 
-
 from polarguide.risk import zones
-from polarguide.units import screen_angles_from_wave_heading
 from polarguide.sheets.selection import _text
 from polarguide.sheets.style import _hatch, _hatch_color, _palette, _set_hatchcolor
+from polarguide.units import screen_angles_from_wave_heading
 
 __all__ = ["ANGLE_LABELS", "draw_polar", "polar_cells", "screen_intervals"]
 
@@ -24,7 +22,8 @@ ANGLE_LABELS = (
     (135.0, "stern quartering"),
     (180.0, "following seas"),
 )
-"""(angle of the waves off the bow [deg], words) printed around every polar diagram."""
+"""(angle of the waves off the bow [deg], words) round every polar diagram; the number printed
+is the cube's wave heading ``180 - off_bow`` (180 = head seas), as on the screen."""
 
 
 # ----------------------------------------------------------------------------------------------
@@ -79,7 +78,9 @@ def _wedge(a0_deg, a1_deg, r0, r1):
     arcs (Bezier curves) in matplotlib's polar transform, so a cell needs 4 vertices instead
     of a polyline, and the PDF stays small.
     """
-    from matplotlib.path import Path
+    from matplotlib.path import (
+        Path,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     t0, t1 = math.radians(a0_deg), math.radians(a1_deg)
     if r0 <= 0.0:
@@ -195,8 +196,12 @@ def draw_polar(ax, speed_kn, heading_deg, zone, *, monochrome=False, fontsize=5.
     are drawn as plain artists rather than through the axes' tick machinery, which costs
     several times more on a page of twelve diagrams.
     """
-    from matplotlib.collections import PathCollection
-    from matplotlib.path import Path
+    from matplotlib.collections import (
+        PathCollection,  # imported on use: keeps start-up short where no figure is drawn
+    )
+    from matplotlib.path import (
+        Path,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     pal = _palette(monochrome)
     cells, r_max = polar_cells(speed_kn, heading_deg, zone)
@@ -230,10 +235,11 @@ def draw_polar(ax, speed_kn, heading_deg, zone, *, monochrome=False, fontsize=5.
     if angle_labels:
         for off_bow, words in ANGLE_LABELS:
             for screen in sorted({off_bow, (360.0 - off_bow) % 360.0}):
+                mu = 180.0 - off_bow              # the cube's wave heading: 180 = head seas
                 if off_bow in (0.0, 180.0):
-                    text = f"{words} {off_bow:g}°"
+                    text = f"{words} {mu:g}°"
                 else:
-                    text = words.replace(" ", "\n") + f"\n{off_bow:g}°"
+                    text = words.replace(" ", "\n") + f"\n{mu:g}°"
                 ha, va = _label_alignment(screen)
                 _text(ax, math.radians(screen), r_max * 1.05, text, fontsize=fontsize, ha=ha,
                       va=va, ma="center", color=pal.foreground, clip_on=False,

@@ -4,21 +4,20 @@ its zones per sheet, and the cube's provenance for the cover and footers.
 
 from __future__ import annotations
 
-
 import datetime as _dt
 import hashlib
 import math
 import os
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-
-from polarguide.risk import zones
 from polarguide.cube.io import open_cube
+from polarguide.cube.query import CubeGuide, cube_thresholds, thresholds_for_loading
 from polarguide.errors import InputError
+from polarguide.risk import zones
 
 __all__ = ["Selection", "SheetsInputError", "file_sha256", "select"]
 
@@ -240,7 +239,6 @@ _GUIDES: dict = {}
 
 def _guide(ds):
     """The dashboard's reader of this cube (kept while the dataset lives)."""
-    from polarguide.cube.query import CubeGuide
 
     key = id(ds)
     hit = _GUIDES.get(key)
@@ -289,9 +287,6 @@ def _natural_period(ds, loading, gm):
 def _loading_thresholds(ds, loading, thresholds, info=None):
     """The thresholds of one loading's sheets: the cube's exposure, confidence and probability
     limit, and (unless the danger angle was given) the loading's roll limit as danger angle."""
-    from dataclasses import replace
-
-    from polarguide.cube.query import cube_thresholds, thresholds_for_loading
 
     c = cube_thresholds(ds.attrs, thresholds.caution_deg, thresholds.danger_deg)
     t = replace(thresholds, exposure_h=c.exposure_h, confidence=c.confidence, p_limit=c.p_limit)
@@ -315,7 +310,7 @@ def _sheet_stats(ds, sel, loading, gm, thresholds):
 
 
 def _info(ds, path, date, monochrome):
-    import matplotlib
+    import matplotlib  # imported on use: keeps start-up short where no figure is drawn
 
     label = _manual_date(ds, date)
     sha = file_sha256(path) if path is not None else "not computed (cube not read from a file)"

@@ -4,15 +4,13 @@ monochrome print, footer, legend and the atomic PDF write.
 
 from __future__ import annotations
 
-
 import os
 import tempfile
 import textwrap
 from pathlib import Path
 
-
 from polarguide import __version__
-
+from polarguide.cube.query import legend_entries
 from polarguide.risk import zones
 from polarguide.sheets.selection import SheetsInputError, _text
 
@@ -67,7 +65,9 @@ def _set_hatchcolor(artist, color):
 
 
 def _figure():
-    from matplotlib.figure import Figure
+    from matplotlib.figure import (
+        Figure,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     return Figure(figsize=A4_PORTRAIT_IN)
 
@@ -82,13 +82,14 @@ def _footer(fig, ds, info, page, n_pages, pal):
 
 
 def _hline(fig, y, color):
-    from matplotlib.lines import Line2D
+    from matplotlib.lines import (
+        Line2D,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     return Line2D([0.06, 0.94], [y, y], transform=fig.transFigure, color=color, linewidth=0.5)
 
 
 def _legend_entries(thresholds, probability):
-    from polarguide.cube.query import legend_entries
 
     return legend_entries(thresholds, probability)
 
@@ -104,11 +105,12 @@ def zone_rule_text(thresholds, probability):
 
 
 def _legend(fig, thresholds, monochrome, y_top, probability=False):
-    from matplotlib.patches import Patch
+    from matplotlib.patches import (
+        Patch,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     pal = _palette(monochrome)
     handles, labels = [], []
-    from polarguide.cube.query import legend_entries
 
     for z, text in legend_entries(thresholds, probability):
         p = Patch(facecolor=pal.zone[z], edgecolor=pal.grid, linewidth=0.4,

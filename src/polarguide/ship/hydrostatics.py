@@ -18,9 +18,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import xarray as xr
 
-from polarguide.ship import _section_kernel as K
 from polarguide.errors import InputError
+from polarguide.ship import _section_kernel as K
 from polarguide.ship.hull import Hull
 
 _NEWTON_MAX_ITER = 40
@@ -566,7 +567,6 @@ def gz_wave_table(ship, loading_name: str, heel_deg, wave_height_m, crest,
         ``gz_m`` with dims (heel_deg, wave_height_m, crest); coordinate-free extras in attrs and
         the KN table as the ``kn_m`` coordinate.
     """
-    import xarray as xr
 
     st = resolve_loading(ship, loading_name, gm_m)
     lam = ship.lpp_m if wave_length_m is None else float(wave_length_m)

@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from polarguide.ship import gridimport as GI
 from polarguide.errors import InputError
+from polarguide.ship import gridimport as GI
 from polarguide.ship.model import STATION_OVERHANG_FRACTION
 
 __all__ = ["UNITS", "parse_axes", "read_mesh", "mesh_triangles", "cut_mesh_sections",
@@ -72,7 +72,7 @@ def read_mesh(path):
     polarguide.errors.InputError
         Missing, unreadable or empty file, or a file trimesh cannot read as a triangle mesh.
     """
-    import trimesh
+    import trimesh  # imported on use: only the mesh importer needs it
 
     src = str(path)
     p = Path(path)

@@ -34,17 +34,32 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from polarguide import units
-
 from polarguide.cube import query as query_mod
-from polarguide.guidance import advice as advice_mod
 from polarguide.errors import InputError
-from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES, Thresholds
-from polarguide.voyage.forecast import PERIOD_KINDS, SYSTEM_NAMES, Forecast, tp_from_period
-from polarguide.voyage.route import Plan, format_time, positions_at
+from polarguide.guidance import advice as advice_mod
+from polarguide.guidance import live as live_mod
+from polarguide.risk.zones import (
+    CAPSIZE,
+    CAUTION,
+    DANGER,
+    NO_DATA,
+    SAFE,
+    ZONE_NAMES,
+    Thresholds,
+)
+from polarguide.voyage.forecast import (
+    PERIOD_KINDS,
+    SYSTEM_NAMES,
+    Forecast,
+    interp_field,
+    tp_from_period,
+)
+from polarguide.voyage.route import Plan, format_time, positions_at, with_leg_speed
 
 __all__ = [
     "BOTH_MATTER_RATIO",
@@ -388,7 +403,6 @@ def _systems_at(forecast, chosen, lat, lon, t, spectrum, gamma):
     fields = {}
     for name in chosen:
         s = forecast.systems[name]
-        from polarguide.voyage.forecast import interp_field
         hs = interp_field(s.hs, lat, lon, t)
         frm = interp_field(s.direction, lat, lon, t, angle=True)
         per = interp_field(s.period, lat, lon, t)
@@ -616,7 +630,6 @@ def leg_speed_changes(voy: Voyage, guide, *, step_h=3.0, max_candidates=6):
     -------
     list of LegChange
     """
-    from polarguide.voyage.route import with_leg_speed
 
     out = []
     plan = voy.plan
@@ -693,7 +706,6 @@ def _safe_later(guide, loading, gm_m, thr, order, fields, j, course, speed):
 
 
 def _live(voy, guide, ship, live_points, budget_s, realizations, simulate):
-    from polarguide.guidance import live as live_mod
     cand = [s for s in voy.steps if s.forecast and s.sailing and s.zone != NO_DATA]
     both = []
     for s in cand:
@@ -707,7 +719,6 @@ def _live(voy, guide, ship, live_points, budget_s, realizations, simulate):
         return
     if ship is None:
         a = guide.attrs
-        from pathlib import Path
         p = a.get("ship_path")
         ship = str(p) if p and Path(str(p)).exists() else a.get("ship_key")
     if ship is None:

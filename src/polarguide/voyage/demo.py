@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from polarguide.ship.model import data_dir
+
 DEMO_LOADING = "light load"
 """The demo voyage's loading (the demo ship's, in the demo cube)."""
 
@@ -17,6 +19,5 @@ DEMO_FORECAST = "demo_forecast.nc"
 
 def demo_dir() -> Path:
     """The folder of the shipped demo voyage."""
-    from polarguide.ship.model import data_dir
 
     return data_dir() / "voyage"

@@ -42,8 +42,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from polarguide.errors import InputError
+from polarguide.sea import periods as periods_mod
+from polarguide.voyage.route import format_time, parse_time
 
 __all__ = [
     "CF_STANDARD_NAMES",
@@ -171,7 +174,6 @@ def tp_from_period(period_s, kind, spectrum="jonswap", gamma=3.3):
     tuple
         ``(tp_s, text)``; NaN where the period is missing.
     """
-    from polarguide.sea import periods as periods_mod
     wp = periods_mod.wave_period(period_s, _GUIDANCE_KIND[kind], spectrum, gamma)
     return wp.tp_s, wp.text
 
@@ -244,7 +246,6 @@ class Forecast:
     notes: list = field(default_factory=list)
 
     def describe(self) -> str:
-        from polarguide.voyage.route import format_time
 
         return (f"{self.centre} run {format_time(self.run_time_s)} ("
                 + ", ".join(Path(s).name for s in self.sources) + ")")
@@ -362,7 +363,7 @@ def _index_kwargs(path):
 
 def _scan_grib(path):
     """(edition, centre, shortName, typeOfLevel, discipline, category, number) of each message."""
-    import eccodes as ec
+    import eccodes as ec  # imported on use: only GRIB forecasts need it
 
     keys = []
     with open(path, "rb") as f:
@@ -460,7 +461,6 @@ def _to_grid(da, name, src, area=None):
 def _read_grib(path, area=None):
     """Product variables of a GRIB file: {product name: (Grid, attrs)}, the centre, run time
     and a description of the variant."""
-    import xarray as xr
 
     src = str(path)
     try:
@@ -554,7 +554,6 @@ def _read_grib(path, area=None):
         finally:
             ds.close()
     if len(set(runs.values())) > 1:
-        from polarguide.voyage.route import format_time
         variant_runs = "; ".join(f"{k} run {format_time(v)}" for k, v in sorted(runs.items()))
         warnings_.append(f"{Path(src).name}: fields from different runs ({variant_runs})")
     eds = sorted({m["edition"] for m in msgs})
@@ -565,7 +564,6 @@ def _read_grib(path, area=None):
 
 
 def _read_netcdf(path, area=None):
-    import xarray as xr
 
     src = str(path)
     try:
@@ -616,7 +614,6 @@ def _read_netcdf(path, area=None):
             run = float(np.asarray(v.values).astype("datetime64[ns]").astype("int64").max() / 1e9)
             break
         if txt:
-            from polarguide.voyage.route import parse_time
             run = parse_time(txt, source=src, field=k)
             break
     variant = (f"{Path(src).name}: netCDF, {centre}, fields "

@@ -6,13 +6,16 @@ it came from, and the zone rule. Files are written atomically (a temporary file,
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
 import tempfile
+import textwrap
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
 
 from polarguide.errors import InputError
 from polarguide.risk.zones import LABEL, MPL_HATCH, NO_DATA, PALETTES, SAFE, ZONE_NAMES
@@ -162,7 +165,6 @@ def table_text(voy: Voyage, width=None) -> str:
 
 def write_csv(voy: Voyage, path):
     """One row per step; systems as column groups; provenance in ``#`` comment lines."""
-    import csv
 
     rows = step_rows(voy)
     names = []
@@ -195,7 +197,6 @@ def write_csv(voy: Voyage, path):
 def write_netcdf(voy: Voyage, path):
     """CF netCDF: time series along the route (dimension ``time``, per system variables),
     zones as integer flags with their meanings; provenance in the global attributes."""
-    import xarray as xr
 
     t = (np.array([s.time_s for s in voy.steps]) * 1e9).astype("datetime64[ns]")
     data = {
@@ -270,12 +271,16 @@ def write_pdf(voy: Voyage, path):
     """The printed voyage page (A4 landscape): the route on a plain latitude/longitude chart
     coloured by zone, the timeline strip (zone, Hs and Tp of each system), the advised changes,
     and the provenance. Zones carry a hatch and a letter besides their colour."""
-    import matplotlib
+    import matplotlib  # imported on use: keeps start-up short where no figure is drawn
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.backends.backend_pdf import PdfPages
-    from matplotlib.patches import Patch
+    import matplotlib.pyplot as plt  # imported on use: keeps start-up short where no figure is drawn
+    from matplotlib.backends.backend_pdf import (
+        PdfPages,  # imported on use: keeps start-up short where no figure is drawn
+    )
+    from matplotlib.patches import (
+        Patch,  # imported on use: keeps start-up short where no figure is drawn
+    )
 
     pal = PALETTES["day"].zone
     st = voy.steps
@@ -330,7 +335,6 @@ def write_pdf(voy: Voyage, path):
     lines = [f"Whole leg: {c.text}" for c in voy.leg_changes] + lines
     more = len(lines) - 22
     lines = lines[:22] + ([f"... and {more} more (see the CSV/JSON output)"] if more > 0 else [])
-    import textwrap
     wrapped = []
     for ln in lines:
         wrapped += textwrap.wrap(ln, 88, subsequent_indent=" " * 22)

@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass, field, replace
-from datetime import UTC
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -67,7 +68,6 @@ class RouteFileError(InputError):
 # time
 def parse_time(text, *, source=None, field=None) -> float:
     """An ISO 8601 date-time (``Z`` or an offset; none = UTC) to seconds since 1970 UTC. [s]"""
-    from datetime import datetime
 
     s = str(text).strip()
     try:
@@ -82,7 +82,6 @@ def parse_time(text, *, source=None, field=None) -> float:
 
 def format_time(t_s) -> str:
     """Seconds since 1970 UTC as ``YYYY-MM-DDTHH:MMZ`` (``-`` when not finite)."""
-    from datetime import datetime
 
     if t_s is None or not np.isfinite(t_s):
         return "-"
@@ -91,7 +90,6 @@ def format_time(t_s) -> str:
 
 def _duration_s(text, *, source, field) -> float:
     """An xs:duration such as ``PT2H30M`` or ``P1DT6H``. [s]"""
-    import re
 
     m = re.fullmatch(r"P(?:(\d+(?:\.\d*)?)D)?(?:T(?:(\d+(?:\.\d*)?)H)?(?:(\d+(?:\.\d*)?)M)?"
                      r"(?:(\d+(?:\.\d*)?)S)?)?", str(text).strip())
@@ -370,7 +368,7 @@ def read_rtz(path) -> Route:
         schedule naming an unknown waypoint or giving a bad time or speed. The message names
         the file, the element (with its line) and the value.
     """
-    from lxml import etree
+    from lxml import etree  # imported on use: only route files need it
 
     src = str(path)
     try:

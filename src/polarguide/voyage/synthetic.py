@@ -13,6 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import xarray as xr
+
+from polarguide.sea.spectra import spectral_period_ratios
 
 __all__ = [
     "ECMWF_SET",
@@ -151,7 +154,6 @@ def _total(sea: SyntheticSea):
 
 
 def _ratios(spectrum="jonswap", gamma=3.3):
-    from polarguide.sea.spectra import spectral_period_ratios
 
     rz, r1 = spectral_period_ratios(spectrum, gamma)
     return float(rz), float(r1)
@@ -227,7 +229,7 @@ def write_grib(sea: SyntheticSea, path, product="ecmwf", edition=2, *, fields=No
     -------
     pathlib.Path
     """
-    import eccodes as ec
+    import eccodes as ec  # imported on use: only GRIB forecasts need it
 
     if edition == 1 and product != "ecmwf":
         raise ValueError("GRIB1 is written for the ECMWF parameter set only")
@@ -326,7 +328,6 @@ def write_netcdf(sea: SyntheticSea, path, *, institution="polarguide synthetic f
     -------
     pathlib.Path
     """
-    import xarray as xr
 
     times = (np.asarray(sea.time_s) * 1e9).astype("datetime64[ns]")
     data = {}
