@@ -93,7 +93,8 @@ def test_no_parametric_growth_without_gm_variation():
 @pytest.mark.independent
 @pytest.mark.parametrize("r", [0.98, 0.99, 1.0, 1.01])
 def test_steady_amplitude_matches_averaging(r):
-    """Small h and zeta near tuning: simulated steady max roll within 6 % of the averaging a."""
+    """Small h and zeta near tuning: simulated steady max roll within 6 % of the averaging a
+    (measured 2.6-3.1 % below it, the first-order averaging's error at h = 0.1)."""
     h, zeta, phi_v = 0.1, 0.01, 1.0
     res = simulate_1dof(1.0, zeta, h, 2.0 * r, phi_v=phi_v, dt=0.05, duration=3000.0,
                         skip=2000.0, phi_0=0.05)
@@ -242,17 +243,18 @@ def test_numba_matches_scipy_reference():
 
 @pytest.mark.regression
 def test_time_step_convergence():
-    """Halving dt (series kept at 0.5 s, interpolated in the kernel) moves max roll < 0.1 deg."""
+    """Halving dt (series kept at 0.5 s, interpolated in the kernel) moves max roll < 0.005 deg
+    (measured 0.0015 deg for the 1.5-DOF, 0.0016 deg for the 1-DOF: RK4's error at 0.25 s)."""
     kn, heel, amp = amplitude_table()
     zeta_eff = random_phase_series(4, 1200.0, 0.5, 1.5, 2 * W0, seed=21)
     kw = ship_kwargs(duration=1200.0, b2=1e9, phi_0=2 * DEG, s_series=zeta_eff, series_dt=0.5)
     coarse = simulate_15dof(kn, heel, amp, **dict(kw, dt=0.25))
     fine = simulate_15dof(kn, heel, amp, **dict(kw, dt=0.125))
     assert np.sort(coarse.max_roll)[-2] > 25 * DEG and not coarse.capsized.any()
-    assert np.degrees(np.abs(coarse.max_roll - fine.max_roll)).max() < 0.1
+    assert np.degrees(np.abs(coarse.max_roll - fine.max_roll)).max() < 0.005
     r_coarse = simulate_1dof(W0, 0.02, 0.3, 2 * W0, phi_v=PHI_V, dt=0.25, duration=1800.0)
     r_fine = simulate_1dof(W0, 0.02, 0.3, 2 * W0, phi_v=PHI_V, dt=0.125, duration=1800.0)
-    assert abs(np.degrees(r_coarse.max_roll - r_fine.max_roll)[0]) < 0.1
+    assert abs(np.degrees(r_coarse.max_roll - r_fine.max_roll)[0]) < 0.005
 
 
 @pytest.mark.equivalence
@@ -283,7 +285,8 @@ def test_beam_sea_moment_gives_linear_forced_response():
                                                       s_series=np.zeros((3, t.size)),
                                                       moment=wave_slope_moment(MASS, GM, slope)))
     expected = W0**2 * slope_a / np.sqrt((W0**2 - w**2) ** 2 + (2 * zeta * W0 * w) ** 2)
-    np.testing.assert_allclose(res.max_roll, expected, rtol=2e-3)
+    # measured 0.02-0.05 % below the textbook amplitude (RK4 at 0.25 s); bound twice that
+    np.testing.assert_allclose(res.max_roll, expected, rtol=1e-3)
     assert wave_slope_moment(MASS, GM, 0.01) == pytest.approx(MASS * G * GM * 0.01)
 
 
