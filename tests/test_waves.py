@@ -44,7 +44,8 @@ def test_dispersion_closed_forms():
 def test_jonswap_hs_and_peak(gamma):
     """JONSWAP against quadrature: Hs from m0, the peak frequency and the peak value."""
     s = spectra_mod.jonswap(OM, 5.0, 11.0, gamma)
-    assert 4 * np.sqrt(m_n(s)) == pytest.approx(5.0, rel=2e-4)
+    # measured 1.4-3.2e-6 (the quadrature grid's truncation at 12 rad/s); bound 3 times that
+    assert 4 * np.sqrt(m_n(s)) == pytest.approx(5.0, rel=1e-5)
     assert OM[np.argmax(s)] == pytest.approx(2 * np.pi / 11.0, abs=1e-4)
     # the peak value is gamma times the Pierson-Moskowitz shape, times the normalisation
     wp = 2 * np.pi / 11.0
@@ -82,7 +83,7 @@ def test_bretschneider_tz_formula_and_periods():
     wz4 = (2 * np.pi / tz) ** 4
     np.testing.assert_allclose(s, hs**2 / (4 * np.pi) * wz4 * OM**-5 * np.exp(-wz4 / np.pi * OM**-4),
                                rtol=1e-12)
-    assert 4 * np.sqrt(m_n(s)) == pytest.approx(hs, rel=2e-4)
+    assert 4 * np.sqrt(m_n(s)) == pytest.approx(hs, rel=5e-6)   # measured 1e-6
     assert 2 * np.pi * np.sqrt(m_n(s) / m_n(s, 2)) == pytest.approx(tz, rel=2e-3)  # Tz back
     t1 = 2 * np.pi * m_n(s) / m_n(s, 1)
     assert t1 / tz == pytest.approx(1.086, abs=1e-3)
@@ -427,8 +428,10 @@ def test_effective_wave_series_std():
     zeta = realisation.effective_wave(real, 262.0)
     sigma = effective_mod.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
     weights = effective_mod.rho(np.nan_to_num(real.omega), 262.0, np.pi) * real.amplitude
-    assert np.sqrt(0.5 * np.sum(weights**2)) == pytest.approx(sigma, rel=5e-3)  # realised spectrum
-    assert zeta.std() == pytest.approx(sigma, rel=0.1)                          # one record
+    # the realised spectrum: amplitudes from the spectrum, so only its discretisation (measured
+    # 2e-6); one record: random phases over a record shorter than the FFT period (measured 0.23 %)
+    assert np.sqrt(0.5 * np.sum(weights**2)) == pytest.approx(sigma, rel=1e-5)
+    assert zeta.std() == pytest.approx(sigma, rel=0.01)
     assert np.allclose(realisation.effective_wave(realisation.irregular_sea(5.0, 10.0, 3.0, np.pi / 2, 100.0, 0.5, seed=1),
                                         262.0), 0.0, atol=1e-12)
 
