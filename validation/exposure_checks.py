@@ -2,7 +2,9 @@
 the number of realisations and the time step, on the demo ship in the issue's sea (full load,
 GM 1.0 m, Hs 9 m, Tp 14 s, 0 kn, head seas, cos-2s s = 10, exposure 1 h).
 
-The same comparisons run as tests (tests/test_exposure.py) with fewer realisations.
+These figures are of the 1.5-DOF model (simulate_statistics' default). The tests
+(tests/test_exposure.py) make the same comparisons with the cube's model "hp", 64 realisations
+each and p at 22 deg, near the median maximum in that model.
 
 Run:  python validation/exposure_checks.py [--realizations 40]
 """
