@@ -10,7 +10,9 @@ sheets show the status of every recalled value they use (:func:`recalled_note`).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 G = 9.80665
 """Standard gravity. [m s⁻²]"""
@@ -189,17 +191,17 @@ REGISTRY: dict[str, Constant] = {c.name: c for c in (
 )}
 
 
-def const(name: str):
+def const(name: str) -> Any:
     """The value of a registered constant (raises KeyError for an unknown name)."""
     return REGISTRY[name].value
 
 
-def recalled_names(names) -> list[str]:
+def recalled_names(names: Iterable[str]) -> list[str]:
     """The names among ``names`` whose values are not verified against their texts."""
     return [n for n in names if REGISTRY[n].recalled]
 
 
-def recalled_note(names, what: str = "") -> str:
+def recalled_note(names: Iterable[str], what: str = "") -> str:
     """One line naming the recalled constants among ``names``, or "" when every one is verified.
 
     Parameters

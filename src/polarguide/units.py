@@ -14,11 +14,12 @@ Conventions (interfaces section 1):
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.constants import KNOT
 
 
-def kn_to_ms(speed_kn):
+def kn_to_ms(speed_kn: ArrayLike) -> np.ndarray:
     """Convert a speed from knots to metres per second.
 
     Parameters
@@ -34,7 +35,7 @@ def kn_to_ms(speed_kn):
     return np.asarray(speed_kn, dtype=float) * KNOT
 
 
-def ms_to_kn(speed_m_s):
+def ms_to_kn(speed_m_s: ArrayLike) -> np.ndarray:
     """Convert a speed from metres per second to knots.
 
     Parameters
@@ -50,17 +51,17 @@ def ms_to_kn(speed_m_s):
     return np.asarray(speed_m_s, dtype=float) / KNOT
 
 
-def wrap180(angle_deg):
+def wrap180(angle_deg: ArrayLike) -> np.ndarray:
     """Wrap an angle to [-180, 180). [deg]"""
     return (np.asarray(angle_deg, dtype=float) + 180.0) % 360.0 - 180.0
 
 
-def wrap360(angle_deg):
+def wrap360(angle_deg: ArrayLike) -> np.ndarray:
     """Wrap an angle to [0, 360). [deg]"""
     return np.asarray(angle_deg, dtype=float) % 360.0
 
 
-def wave_heading_from_true(course_deg, wave_from_deg):
+def wave_heading_from_true(course_deg: ArrayLike, wave_from_deg: ArrayLike) -> np.ndarray:
     """Wave heading mu from the ship's true course and the true direction waves come from.
 
     Parameters
@@ -78,12 +79,12 @@ def wave_heading_from_true(course_deg, wave_from_deg):
     return 180.0 - np.abs(wrap180(np.asarray(course_deg) - np.asarray(wave_from_deg)))
 
 
-def relative_wave_bearing(course_deg, wave_from_deg):
+def relative_wave_bearing(course_deg: ArrayLike, wave_from_deg: ArrayLike) -> np.ndarray:
     """Bearing of the wave origin relative to the bow, clockwise, 0 = from ahead. [deg]"""
     return wrap360(np.asarray(wave_from_deg) - np.asarray(course_deg))
 
 
-def screen_angle_from_true(course_deg, wave_from_deg):
+def screen_angle_from_true(course_deg: ArrayLike, wave_from_deg: ArrayLike) -> np.ndarray:
     """Screen angle of the own-ship speed vector on a polar with the waves coming from the top.
 
     Parameters
@@ -101,17 +102,17 @@ def screen_angle_from_true(course_deg, wave_from_deg):
     return wrap360(np.asarray(course_deg) - np.asarray(wave_from_deg))
 
 
-def wave_heading_from_screen(screen_deg):
+def wave_heading_from_screen(screen_deg: ArrayLike) -> np.ndarray:
     """Wave heading mu (0..180) of a direction drawn at a screen angle. [deg]"""
     return 180.0 - np.abs(wrap180(screen_deg))
 
 
-def course_from_screen(screen_deg, wave_from_deg):
+def course_from_screen(screen_deg: ArrayLike, wave_from_deg: ArrayLike) -> np.ndarray:
     """True course that points the speed vector at a screen angle. [deg]"""
     return wrap360(np.asarray(screen_deg) + np.asarray(wave_from_deg))
 
 
-def screen_angles_from_wave_heading(heading_deg):
+def screen_angles_from_wave_heading(heading_deg: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """The two screen angles (starboard half, port half) of a wave heading mu. [deg]
 
     Returns
@@ -124,7 +125,7 @@ def screen_angles_from_wave_heading(heading_deg):
 
 # ----------------------------------------------------------------------------------------------
 # screen geometry for plotting libraries
-def screen_to_math_rad(screen_deg):
+def screen_to_math_rad(screen_deg: ArrayLike) -> np.ndarray:
     """Screen angle (0 = up, clockwise) [deg] -> plotting angle (0 = +x, anticlockwise) [rad].
 
     Parameters
@@ -140,7 +141,7 @@ def screen_to_math_rad(screen_deg):
     return np.deg2rad(90.0 - np.asarray(screen_deg, dtype=float))
 
 
-def polar_xy(speed_kn, screen_deg):
+def polar_xy(speed_kn: ArrayLike, screen_deg: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Cartesian position of a speed vector's tip on the polar (head seas up).
 
     Parameters

@@ -16,7 +16,10 @@ intermittent parametric roll).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.risk.zones import (DEFAULT_CONFIDENCE, DEFAULT_P_LIMIT, clopper_pearson_lower,
                     clopper_pearson_upper)
@@ -36,7 +39,8 @@ DEFAULT_THRESHOLDS_DEG = (10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)
 """Roll angles at which the cube tabulates exceedance probabilities. [deg]"""
 
 
-def exceedance_counts(max_roll_deg, capsized, thresholds_deg, axis=-1):
+def exceedance_counts(max_roll_deg: ArrayLike, capsized: ArrayLike, thresholds_deg: ArrayLike,
+                      axis: int = -1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Number of realisations exceeding each angle (capsize exceeds every angle).
 
     Parameters
@@ -67,7 +71,7 @@ def exceedance_counts(max_roll_deg, capsized, thresholds_deg, axis=-1):
             (cap & done).sum(axis=-1).astype(np.int64))
 
 
-def most_probable_maximum(max_roll_deg, axis=-1):
+def most_probable_maximum(max_roll_deg: ArrayLike, axis: int = -1) -> np.ndarray | float:
     """Most probable maximum over the exposure: the exp(-1) quantile of the maxima. [deg]
 
     NaN entries (not simulated) are ignored.
@@ -77,8 +81,10 @@ def most_probable_maximum(max_roll_deg, axis=-1):
         return np.nanquantile(roll, MPM_QUANTILE, axis=-1) if roll.size else np.nan
 
 
-def summarise(max_roll_deg, capsized, thresholds_deg=DEFAULT_THRESHOLDS_DEG,
-              confidence=DEFAULT_CONFIDENCE, capsize_angle_deg=90.0, quantile=None):
+def summarise(max_roll_deg: ArrayLike, capsized: ArrayLike,
+              thresholds_deg: Sequence[float] = DEFAULT_THRESHOLDS_DEG,
+              confidence: float = DEFAULT_CONFIDENCE, capsize_angle_deg: ArrayLike = 90.0,
+              quantile: float | None = None) -> dict[str, np.ndarray]:
     """Probabilities within the exposure, their bounds and the most probable maximum.
 
     Parameters
@@ -121,7 +127,8 @@ def summarise(max_roll_deg, capsized, thresholds_deg=DEFAULT_THRESHOLDS_DEG,
     return out
 
 
-def verdict_unclear(k, n, p_limit=DEFAULT_P_LIMIT, confidence=DEFAULT_CONFIDENCE):
+def verdict_unclear(k: ArrayLike, n: ArrayLike, p_limit: float = DEFAULT_P_LIMIT,
+                    confidence: float = DEFAULT_CONFIDENCE) -> np.ndarray:
     """True where the confidence interval of p straddles the zone limit.
 
     The verdict of an angle is clear when the upper bound lies below ``p_limit`` (the zone does

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.stats import beta
 
 from polarguide.constants import const
@@ -78,7 +79,8 @@ ZoneRule = Thresholds
 """The same class under the name the probability zones use."""
 
 
-def clopper_pearson_upper(k, n, confidence=DEFAULT_CONFIDENCE):
+def clopper_pearson_upper(k: ArrayLike, n: ArrayLike,
+                          confidence: float = DEFAULT_CONFIDENCE) -> np.ndarray:
     """One-sided Clopper-Pearson upper confidence bound of a binomial probability.
 
     ``p_u`` with ``P(X <= k | n, p_u) = 1 - confidence``: the beta quantile
@@ -110,7 +112,8 @@ def clopper_pearson_upper(k, n, confidence=DEFAULT_CONFIDENCE):
     return out
 
 
-def clopper_pearson_lower(k, n, confidence=DEFAULT_CONFIDENCE):
+def clopper_pearson_lower(k: ArrayLike, n: ArrayLike,
+                          confidence: float = DEFAULT_CONFIDENCE) -> np.ndarray:
     """One-sided Clopper-Pearson lower confidence bound (0 when ``k = 0``). [-]"""
 
     k, n = np.broadcast_arrays(np.asarray(k, float), np.asarray(n, float))
@@ -123,12 +126,13 @@ def clopper_pearson_lower(k, n, confidence=DEFAULT_CONFIDENCE):
     return out
 
 
-def realizations_for_clear_safe(p_limit=DEFAULT_P_LIMIT, confidence=DEFAULT_CONFIDENCE) -> int:
+def realizations_for_clear_safe(p_limit: float = DEFAULT_P_LIMIT,
+                                confidence: float = DEFAULT_CONFIDENCE) -> int:
     """Fewest event-free realisations whose upper bound falls below ``p_limit``. [-]"""
     return int(np.floor(np.log(1.0 - confidence) / np.log(1.0 - p_limit))) + 1
 
 
-def threshold_index(threshold_axis_deg, angle_deg) -> int:
+def threshold_index(threshold_axis_deg: ArrayLike, angle_deg: float) -> int:
     """Index of the largest tabulated threshold at or below an angle (the conservative choice).
 
     Exceeding a lower angle is at least as likely, so the probability there bounds the wanted
@@ -142,8 +146,9 @@ def threshold_index(threshold_axis_deg, angle_deg) -> int:
     return int(i[-1])
 
 
-def classify_probability(p_upper_caution, p_upper_danger, p_capsize=None,
-                         thresholds: Thresholds = Thresholds()):
+def classify_probability(p_upper_caution: ArrayLike, p_upper_danger: ArrayLike,
+                         p_capsize: ArrayLike | None = None,
+                         thresholds: Thresholds = Thresholds()) -> np.ndarray:
     """Zones from exceedance probabilities within the exposure (THE zone rule of the cube).
 
     A cell is in the danger zone when the one-sided upper confidence bound of the probability
@@ -191,7 +196,8 @@ def zone_definition_text(thresholds: Thresholds = Thresholds()) -> str:
             f"no data: outside the cube, not assessed")
 
 
-def classify(max_roll_deg, p_capsize=None, thresholds: Thresholds = Thresholds()):
+def classify(max_roll_deg: ArrayLike, p_capsize: ArrayLike | None = None,
+             thresholds: Thresholds = Thresholds()) -> np.ndarray:
     """Zone of each cell from its predicted maximum roll and capsize probability.
 
     Parameters
@@ -253,13 +259,13 @@ PALETTES = {
 PALETTES["print"] = PALETTES["day"]
 
 
-def zone_colors(zones, palette: str = "day"):
+def zone_colors(zones: ArrayLike, palette: str = "day") -> np.ndarray:
     """Fill colours of an array of zones."""
     pal = PALETTES[palette].zone
     return np.vectorize(pal.get, otypes=[object])(np.asarray(zones))
 
 
-def legend_entries(thresholds: Thresholds = Thresholds()):
+def legend_entries(thresholds: Thresholds = Thresholds()) -> list[tuple[int, str]]:
     """(zone, label text) for legends, thresholds written out in words."""
     return [
         (SAFE, f"max roll below {thresholds.caution_deg:g} deg"),
