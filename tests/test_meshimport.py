@@ -57,8 +57,10 @@ def test_units_scale_and_axes(tmp_path):
                        lpp_m=100.0)
     hull = read_offsets(toml.parent / "w_offsets.csv", 100.0, 10.0, 10.0)
     up = H.upright_particulars(hull, 6.25)
-    assert up.volume_m3 == pytest.approx(4 / 9 * 100 * 10 * 6.25, rel=1e-2)
-    assert up.kb_m == pytest.approx(5 / 8 * 6.25, rel=1e-2)
+    # measured -0.11 % (volume) and 2e-6 (KB) off the closed forms on this coarser mesh; bounds
+    # about 3 times that, tight enough that a wrong unit, scale or axis fails
+    assert up.volume_m3 == pytest.approx(4 / 9 * 100 * 10 * 6.25, rel=3e-3)
+    assert up.kb_m == pytest.approx(5 / 8 * 6.25, rel=1e-5)
     # the axes matter: read as x,y,z the same file is another (wrong) hull
     t2 = import_mesh(p, name="w2", out_dir=tmp_path, units="mm", scale=2.0, axes="x,y,z",
                      lpp_m=100.0, deck_z_m=10.0)
