@@ -14,6 +14,7 @@ import importlib
 import logging
 import math
 import os
+import re
 from functools import lru_cache, partial
 
 import numpy as np
@@ -316,20 +317,49 @@ class BridgeDashboard:
             self._ready_cb = None
 
     # ------------------------------------------------------------------------------------
+    def print_view_content(self):
+        """What "Print this view" prints: the screen's texts (advice, status, method, header)
+        and its drawn elements (own ship, options, Circ.1228 bands, true courses round the
+        rim), read from the panes and the polar's sources as they are on screen."""
+        def words(obj):
+            t = re.sub(r"<br\s*/?>|</div>|</tr>", "\n", str(obj or ""))
+            t = html.unescape(re.sub(r"<[^>]+>", " ", t))
+            return [re.sub(r"[ \t]+", " ", x).strip() for x in t.split("\n") if x.strip()]
+
+        lines = []
+        for pane in (self.recommendation, self.status, self.live_result, self.method,
+                     self.legend):
+            lines += words(pane.object)
+        p = self.polar
+        od = p.own.data
+        own = None
+        if len(od["x"]):
+            x, y = float(od["x"][0]), float(od["y"][0])
+            own = (math.hypot(x, y), math.degrees(math.atan2(x, y)), str(od["text"][0]))
+        opts = [(math.hypot(x, y), math.degrees(math.atan2(x, y)), str(t))
+                for x, y, t in zip(p.options.data["x"], p.options.data["y"],
+                                   p.options.data["text"])]
+        sd = p.screen.data
+        bands = [{"xs": list(xs), "ys": list(ys), "text": str(t), "dash": str(d)}
+                 for xs, ys, t, d, al in zip(sd["xs"], sd["ys"], sd["text"], sd["dash"],
+                                             sd["alpha"]) if al > 0]
+        cd = p.compass.data
+        compass = [(math.degrees(math.atan2(lx, ly)), str(t), math.hypot(lx, ly) / p.radius)
+                   for lx, ly, t in zip(cd["lx"], cd["ly"], cd["text"]) if str(t).strip()]
+        header = words(self.header.object)
+        return {"lines": lines, "own": own, "options": opts, "bands": bands,
+                "compass": compass, "header": header, "title": p.fig.title.text}
+
     def _print_view_pdf(self):
-        """The current polar as a one-page vector PDF (the sheets' renderer)."""
+        """The current view as a vector PDF (the sheets' renderer): everything on screen."""
         import io
-        import re
 
         from polarguide.sheets import view as print_view_mod
-        a = self.advice
-        lines = [re.sub(r"<[^>]+>", " ", a.text) if a is not None else ""]
-        lines += [f"{n.level}: {n.text}" for n in getattr(self, "notes", [])]
-        i = self.inputs()
-        lines.append(f"own course {i['course_deg']:g} deg true, speed {i['speed_kn']:g} kn, "
-                     f"waves from {i['wave_from_deg']:g} deg true")
-        pdf = print_view_mod.view_pdf(self.pslice, ship_name=self.guide.ship_name, lines=lines,
-                              monochrome=False)
+        c = self.print_view_content()
+        pdf = print_view_mod.view_pdf(
+            self.pslice, ship_name=self.guide.ship_name, lines=c["lines"], monochrome=False,
+            header=c["header"], own=c["own"], options=c["options"], bands=c["bands"],
+            compass=c["compass"], thresholds=self.thresholds)
         return io.BytesIO(pdf)
 
     def _defaults(self):

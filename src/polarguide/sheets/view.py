@@ -81,11 +81,11 @@ def view_pdf(pslice, *, ship_name: str, lines=(), thresholds=None, monochrome=Fa
     thr = pslice.thresholds if thresholds is None else thresholds
     pal = _palette(monochrome)
     buf = io.BytesIO()
-    wrapped = []
+    paragraphs = []                 # a paragraph is never split across pages
     for line in lines:
         for part in str(line).split("\n"):
-            wrapped += textwrap.wrap(part, VIEW_WRAP_CHARS, break_long_words=False,
-                                     break_on_hyphens=False) or [""]
+            paragraphs.append(textwrap.wrap(part, VIEW_WRAP_CHARS, break_long_words=False,
+                                            break_on_hyphens=False) or [""])
     dash_mpl = {"dashed": (0, (4, 2)), "dotdash": (0, (4, 2, 1, 2)), "dotted": (0, (1, 2)),
                 "solid": "solid"}
 
@@ -158,15 +158,18 @@ def view_pdf(pslice, *, ship_name: str, lines=(), thresholds=None, monochrome=Fa
                 y -= 0.010
             y -= 0.006
             bottom = 0.075 + 0.011 * (len(footer) + 2)
+            step = 0.0125
             k = 0
             while True:
-                while k < len(wrapped) and y > bottom:
-                    _text(fig, 0.06, y, wrapped[k], fontsize=7.5, color=pal.foreground)
-                    y -= 0.0125
+                while k < len(paragraphs) and (y - step * len(paragraphs[k]) > bottom - step
+                                               or y > 0.9):
+                    for ln in paragraphs[k]:
+                        _text(fig, 0.06, y, ln, fontsize=7.5, color=pal.foreground)
+                        y -= step
                     k += 1
                 foot(fig)
                 pdf.savefig(fig)
-                if k >= len(wrapped):
+                if k >= len(paragraphs):
                     break
                 fig = _figure()                         # the text continues, never cut
                 fig.patch.set_facecolor(pal.background)
