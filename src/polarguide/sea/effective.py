@@ -7,6 +7,7 @@ from __future__ import annotations
 
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.sea.spectra import _resolve_tp, bretschneider, jonswap, wave_number
 
@@ -15,7 +16,8 @@ __all__ = ["effective_wave_ratio", "rho", "effective_wave_std"]
 
 # ------------------------------------------------------------------------------------------------
 # Grim's effective wave
-def effective_wave_ratio(omega, lpp_m, heading_rad=np.pi):
+def effective_wave_ratio(omega: ArrayLike, lpp_m: ArrayLike,
+                         heading_rad: ArrayLike = np.pi) -> np.ndarray:
     """Grim's effective wave amplitude ratio ``rho = zeta_eff / zeta_a`` (methods-reference §8).
 
     ``rho = 2 x sin(x) / (pi^2 - x^2)`` with ``x = k |cos mu| L / 2`` (k = omega^2/g), the least-squares
@@ -54,8 +56,10 @@ rho = effective_wave_ratio
 """Alias of :func:`effective_wave_ratio` (the rho(omega) of methods-reference §8)."""
 
 
-def effective_wave_std(lpp_m, hs_m, tp_s=None, *, tz_s=None, spectrum="jonswap", gamma=3.3,
-                       heading_rad=np.pi, n_omega=6000):
+def effective_wave_std(lpp_m: ArrayLike, hs_m: ArrayLike, tp_s: ArrayLike | None = None, *,
+                       tz_s: ArrayLike | None = None, spectrum: str = "jonswap",
+                       gamma: ArrayLike = 3.3, heading_rad: ArrayLike = np.pi,
+                       n_omega: int = 6000) -> np.ndarray:
     """Standard deviation of Grim's effective wave, ``sigma_eff = sqrt(int rho^2 S d omega)``.
 
     Parameters

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.constants import G
 
@@ -18,7 +19,8 @@ __all__ = ["encounter_frequency", "encounter_frequency_signed", "encounter_perio
 
 # ------------------------------------------------------------------------------------------------
 # encounter
-def encounter_frequency_signed(omega, speed_m_s, heading_rad):
+def encounter_frequency_signed(omega: ArrayLike, speed_m_s: ArrayLike,
+                               heading_rad: ArrayLike) -> np.ndarray:
     """Signed encounter frequency ``omega - omega^2 U cos(mu) / g`` (deep water).
 
     Negative in following seas when the ship overtakes the waves (``U cos mu`` above the phase
@@ -42,7 +44,8 @@ def encounter_frequency_signed(omega, speed_m_s, heading_rad):
     return omega - omega**2 * np.asarray(speed_m_s, dtype=float) * np.cos(heading_rad) / G
 
 
-def encounter_frequency(omega, speed_m_s, heading_rad):
+def encounter_frequency(omega: ArrayLike, speed_m_s: ArrayLike,
+                        heading_rad: ArrayLike) -> np.ndarray:
     """Encounter frequency ``|omega - omega^2 U cos(mu) / g|`` (deep water, heading 0 = following).
 
     Head seas (mu = pi) raise the frequency, following seas lower it.
@@ -64,7 +67,8 @@ def encounter_frequency(omega, speed_m_s, heading_rad):
     return np.abs(encounter_frequency_signed(omega, speed_m_s, heading_rad))
 
 
-def encounter_period(period_s, speed_m_s, heading_rad):
+def encounter_period(period_s: ArrayLike, speed_m_s: ArrayLike,
+                     heading_rad: ArrayLike) -> np.ndarray:
     """Encounter period of a regular wave of period ``period_s`` (inf when the ship rides the wave). [s]"""
     omega = 2.0 * np.pi / np.asarray(period_s, dtype=float)
     we = encounter_frequency(omega, speed_m_s, heading_rad)

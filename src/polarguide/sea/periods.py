@@ -50,7 +50,8 @@ class WavePeriod:
     text: str
 
 
-def wave_period(period_s, kind="tp", spectrum="jonswap", gamma=3.3) -> WavePeriod:
+def wave_period(period_s: float, kind: str = "tp", spectrum: str = "jonswap",
+                gamma: float = 3.3) -> WavePeriod:
     """Convert an entered wave period to the cube's Tp and the Circ.1228 TW, explicitly.
 
     Parameters

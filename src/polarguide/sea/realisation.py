@@ -31,10 +31,12 @@ is ever summed component by component at each time step.
 from __future__ import annotations
 
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import fft as _fft
 
 from polarguide.sea._kernels import bin_spectrum as _bin_spectrum
@@ -57,12 +59,12 @@ class EncounterGrid:
     series_dtype = "float64"
 
     @property
-    def time_s(self):
+    def time_s(self) -> np.ndarray:
         """Sample times. [s]"""
         return np.arange(self.n_t) * self.dt_s
 
     @property
-    def d_omega_e(self):
+    def d_omega_e(self) -> float:
         """Encounter-frequency spacing ``2 pi / (n_fft dt)``. [rad s⁻¹]"""
         return 2.0 * np.pi / (self.n_fft * self.dt_s)
 
@@ -140,7 +142,7 @@ class SeaRealisation(EncounterGrid):
         return on, cell, ph, self.k[on], s, mu
 
     @property
-    def phasor(self):
+    def phasor(self) -> np.ndarray:
         """Complex midship component ``a exp(-i s eps)`` of every root (0 where none). [m]"""
         on, _, ph, *_ = self._active
         out = np.zeros(self.amplitude.shape, dtype=complex)
@@ -148,7 +150,7 @@ class SeaRealisation(EncounterGrid):
         return out
 
     @property
-    def variance_m2(self):
+    def variance_m2(self) -> np.ndarray:
         """Variance carried by the components, ``sum a^2 / 2``; compare with ``(Hs/4)^2``. [m²]"""
         return 0.5 * np.sum(self.amplitude**2, axis=(-2, -1))
 
@@ -275,8 +277,10 @@ def _check_run(duration_s, dt_s):
         raise InputError("must be finite and >= dt_s", field="duration_s", value=duration_s)
 
 
-def irregular_sea(hs_m, tp_s, speed_m_s, heading_rad, duration_s, dt_s, seed, spectrum="jonswap",
-                  gamma=3.3, tz_s=None, omega_max_factor=8.0):
+def irregular_sea(hs_m: float, tp_s: float | None, speed_m_s: float, heading_rad: float,
+                  duration_s: float, dt_s: float, seed: int | Sequence[int],
+                  spectrum: str = "jonswap", gamma: float = 3.3, tz_s: float | None = None,
+                  omega_max_factor: float = 8.0) -> SeaRealisation:
     """A seeded realisation of a long-crested irregular sea, built for FFT synthesis in the ship frame.
 
     The encounter axis is ``omega_e = j d_omega_e``, ``d_omega_e = 2 pi/(n_fft dt)``, with
@@ -337,8 +341,11 @@ def irregular_sea(hs_m, tp_s, speed_m_s, heading_rad, duration_s, dt_s, seed, sp
 _CASE_FIELDS = {"omega", "k", "amplitude", "phase", "sign", "speed_m_s", "heading_rad", "hs_m", "tp_s"}
 
 
-def irregular_sea_batch(hs_m, tp_s, speed_m_s, heading_rad, seeds, duration_s, dt_s,
-                        spectrum="jonswap", gamma=3.3, tz_s=None, omega_max_factor=8.0):
+def irregular_sea_batch(hs_m: ArrayLike, tp_s: ArrayLike | None, speed_m_s: ArrayLike,
+                        heading_rad: ArrayLike, seeds: Sequence[int | Sequence[int]],
+                        duration_s: float, dt_s: float, spectrum: str = "jonswap",
+                        gamma: ArrayLike = 3.3, tz_s: ArrayLike | None = None,
+                        omega_max_factor: float = 8.0) -> SeaRealisation:
     """Many realisations at once (different seeds and/or sea states, speeds, headings).
 
     Case ``i`` equals ``irregular_sea(hs_m[i], ..., seeds[i])`` exactly; all cases share one encounter
@@ -418,7 +425,7 @@ def _synthesise(real, values):
     return _fft.irfft(out, n=real.n_fft, axis=-1, overwrite_x=True)[..., :real.n_t]
 
 
-def elevation(realisation, x_m):
+def elevation(realisation: SeaRealisation, x_m: ArrayLike) -> np.ndarray:
     """Wave elevation at ship-fixed points along the centreline. [m]
 
     ``eta(xi, t) = sum a cos(k xi cos mu - omega_e,s t + eps)``: at mu = pi crests move from bow to stern.
@@ -443,7 +450,7 @@ def elevation(realisation, x_m):
     return _synthesise(realisation, values)
 
 
-def effective_wave(realisation, lpp_m):
+def effective_wave(realisation: SeaRealisation, lpp_m: ArrayLike) -> np.ndarray:
     """Time series of Grim's effective wave amplitude ``zeta_eff(t)``, positive = crest amidships. [m]
 
     Each component is weighted by ``rho(omega_r)`` of :func:`effective_wave_ratio` with
@@ -471,7 +478,7 @@ def effective_wave(realisation, lpp_m):
     return _synthesise(r, _rho_of_x(k * np.abs(np.cos(mu)) * lpp / 2.0) * ph)
 
 
-def wave_slope_midship(realisation):
+def wave_slope_midship(realisation: SeaRealisation) -> np.ndarray:
     """Transverse wave slope ``d eta / d y`` at midship on the centreline (y to port). [rad]
 
     ``sum a k sin(mu) sin(omega_e,s t - eps)``; zero in head and following seas.  The slope variance
@@ -493,7 +500,8 @@ def wave_slope_midship(realisation):
     return _synthesise(realisation, -1j * s * k * np.sin(mu) * ph)
 
 
-def wave_slope_hull_averaged(realisation, lpp_m, breadth_m):
+def wave_slope_hull_averaged(realisation: SeaRealisation, lpp_m: float,
+                             breadth_m: float) -> np.ndarray:
     """Transverse wave slope averaged over the waterplane of a ship of length L and beam B. [rad]
 
     As :func:`wave_slope_midship`, with each component weighted by the mean of

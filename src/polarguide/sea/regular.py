@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 from polarguide.sea.encounter import encounter_frequency_signed
@@ -55,7 +56,7 @@ class RegularWave:
     crest_speed_m_s: float
     crest_x0_m: float
 
-    def crest_position(self, t_s):
+    def crest_position(self, t_s: ArrayLike) -> np.ndarray:
         """Crest position along the hull, from AP, modulo the apparent length (NaN in beam seas). [m]
 
         Parameters
@@ -68,7 +69,7 @@ class RegularWave:
             return np.full_like(t, np.nan)
         return np.mod(self.crest_x0_m + self.crest_speed_m_s * t, self.apparent_length_m)
 
-    def elevation(self, x_m, t_s):
+    def elevation(self, x_m: ArrayLike, t_s: ArrayLike) -> np.ndarray:
         """Elevation at ship-fixed points (x from AP) and times, broadcast together. [m]"""
         x = np.asarray(x_m, dtype=float)
         t = np.asarray(t_s, dtype=float)
@@ -76,7 +77,9 @@ class RegularWave:
         return 0.5 * self.height_m * np.cos(phase)
 
 
-def regular_wave(height_m, speed_m_s, heading_rad, *, length_m=None, period_s=None, crest_x0_m=0.0):
+def regular_wave(height_m: float, speed_m_s: float, heading_rad: float, *,
+                 length_m: float | None = None, period_s: float | None = None,
+                 crest_x0_m: float = 0.0) -> RegularWave:
     """A regular wave given by its length or its period, with its encounter and crest kinematics.
 
     Parameters

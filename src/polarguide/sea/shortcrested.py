@@ -28,10 +28,12 @@ The objects returned quack like :class:`polarguide.sea.realisation.SeaRealisatio
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import special
 
 from polarguide.sea import encounter as encounter_mod
@@ -111,19 +113,19 @@ class WaveSystem:
         return math.isinf(self.spreading)
 
 
-def cos2s_normalisation(s):
+def cos2s_normalisation(s: ArrayLike) -> np.ndarray:
     """``C(s) = Gamma(s + 1) / (2 sqrt(pi) Gamma(s + 1/2))`` so that D integrates to 1. [rad⁻¹]"""
     s = np.asarray(s, float)
     return np.exp(special.gammaln(s + 1) - special.gammaln(s + 0.5)) / (2.0 * np.sqrt(np.pi))
 
 
-def cos2s(theta_rad, s):
+def cos2s(theta_rad: ArrayLike, s: ArrayLike) -> np.ndarray:
     """cos-2s spreading function D(theta) on -pi..pi. [rad⁻¹]"""
     th = np.asarray(theta_rad, float)
     return cos2s_normalisation(s) * np.cos(0.5 * th) ** (2.0 * np.asarray(s, float))
 
 
-def cos2s_moment(s, n=1):
+def cos2s_moment(s: float, n: int = 1) -> float:
     """``int D(theta) cos(n theta) d theta`` of the cos-2s spreading, closed form. [-]
 
     ``Gamma(s + 1)^2 / (Gamma(s + 1 - n) Gamma(s + 1 + n))``: s / (s + 1) for n = 1,
@@ -198,7 +200,7 @@ class ComponentSea(realisation_mod.EncounterGrid):
     series_dtype: str = "float64"
 
     @property
-    def omega_e_signed(self):
+    def omega_e_signed(self) -> np.ndarray:
         """Signed encounter frequency of each component. [rad s⁻¹]"""
         return encounter_mod.encounter_frequency_signed(self.omega, self.speed_m_s[self.case], self.mu)
 
@@ -219,29 +221,31 @@ class ComponentSea(realisation_mod.EncounterGrid):
         return c, cell, ph, self.k[keep], s[keep], self.mu[keep]
 
     @cached_property
-    def n_bins(self):
+    def n_bins(self) -> int:
         """Encounter bins up to the highest occupied one (at most n_fft/2)."""
         _, b, keep = self._bins
         return int(b[keep].max()) + 1 if keep.any() else 1
 
     @property
-    def cell_shape(self):
+    def cell_shape(self) -> tuple[int, int]:
         """Shape of the bin-coefficient array: (n_case, n_bins)."""
         return (self.n_case, self.n_bins)
 
     @property
-    def variance_m2(self):
+    def variance_m2(self) -> np.ndarray:
         """Variance carried by the components of each case, ``sum a^2 / 2``. [m²]"""
         return np.bincount(self.case, 0.5 * self.amplitude**2, self.n_case)
 
-    def component_case_values(self, per_case):
+    def component_case_values(self, per_case: ArrayLike) -> np.ndarray:
         """A per-case value broadcast to the kept components."""
         c = self._active[0]
         return np.broadcast_to(np.asarray(per_case, float), (self.n_case,))[c]
 
 
-def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spectrum="jonswap",
-                            n_components=N_COMPONENTS, series_dtype="float64"):
+def short_crested_sea_batch(systems: Sequence[Sequence[WaveSystem]], speed_m_s: ArrayLike,
+                            seeds: Sequence[int | Sequence[int]], duration_s: float, dt_s: float,
+                            *, spectrum: str = "jonswap", n_components: int = N_COMPONENTS,
+                            series_dtype: str = "float64") -> ComponentSea:
     """Realisations of multi-system, short-crested seas for a batch of cases.
 
     Parameters
@@ -316,7 +320,8 @@ def short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s, *, spec
                         n_t=n_t, n_fft=n_fft, speed_m_s=speed, series_dtype=series_dtype)
 
 
-def directional_moments(sea: ComponentSea, case: int = 0, system: int | None = None):
+def directional_moments(sea: ComponentSea, case: int = 0,
+                        system: int | None = None) -> dict[str, float]:
     """Carried omnidirectional and directional moments of one case.
 
     Returns

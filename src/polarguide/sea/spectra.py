@@ -8,6 +8,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.special import gamma as _gamma_fn
 
 from polarguide.constants import G
@@ -24,7 +25,7 @@ _PM_B = 1.25
 
 # ------------------------------------------------------------------------------------------------
 # dispersion
-def wave_number(omega):
+def wave_number(omega: ArrayLike) -> np.ndarray:
     """Deep-water wave number ``k = omega^2 / g``.
 
     Parameters
@@ -41,7 +42,7 @@ def wave_number(omega):
     return omega * omega / G
 
 
-def wave_length(period_s):
+def wave_length(period_s: ArrayLike) -> np.ndarray:
     """Deep-water wave length of a wave period, ``lambda = g T^2 / (2 pi)``.
 
     Parameters
@@ -58,7 +59,7 @@ def wave_length(period_s):
     return G * period_s**2 / (2.0 * np.pi)
 
 
-def wave_period(length_m):
+def wave_period(length_m: ArrayLike) -> np.ndarray:
     """Deep-water wave period of a wave length, ``T = sqrt(2 pi lambda / g)``.
 
     Parameters
@@ -74,7 +75,7 @@ def wave_period(length_m):
     return np.sqrt(2.0 * np.pi * np.asarray(length_m, dtype=float) / G)
 
 
-def wave_omega(length_m):
+def wave_omega(length_m: ArrayLike) -> np.ndarray:
     """Deep-water wave frequency of a wave length, ``omega = sqrt(2 pi g / lambda)``.
 
     Parameters
@@ -139,7 +140,8 @@ def _check_positive(name, value):
     return v
 
 
-def jonswap(omega, hs_m, tp_s, gamma=3.3, normalisation="exact"):
+def jonswap(omega: ArrayLike, hs_m: ArrayLike, tp_s: ArrayLike, gamma: ArrayLike = 3.3,
+            normalisation: str = "exact") -> np.ndarray:
     """JONSWAP spectral density, normalised so that ``4 sqrt(m0) = Hs``.
 
     ``S(omega) = N(gamma) (5/16) Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega_p/omega)^4) gamma^r`` with
@@ -178,7 +180,7 @@ def jonswap(omega, hs_m, tp_s, gamma=3.3, normalisation="exact"):
     return norm * base * _peak_factor(omega, omega_p, gamma)
 
 
-def bretschneider(omega, hs_m, tp_s):
+def bretschneider(omega: ArrayLike, hs_m: ArrayLike, tp_s: ArrayLike) -> np.ndarray:
     """Bretschneider (ITTC two-parameter, Pierson-Moskowitz form) spectral density from Hs and Tp.
 
     ``S(omega) = (5/16) Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega_p/omega)^4)``, ``omega_p = 2 pi/Tp``;
@@ -203,7 +205,7 @@ def bretschneider(omega, hs_m, tp_s):
     return (5.0 / 16.0) * hs**2 / omega_p * _pm_shape(omega, omega_p)
 
 
-def bretschneider_tz(omega, hs_m, tz_s):
+def bretschneider_tz(omega: ArrayLike, hs_m: ArrayLike, tz_s: ArrayLike) -> np.ndarray:
     """Bretschneider spectrum in Hs and zero-crossing period, as used with IACS Rec.34 (methods-reference §7).
 
     ``S(omega) = Hs^2/(4 pi) (2 pi/Tz)^4 omega^-5 exp(-(1/pi) (2 pi/Tz)^4 omega^-4)``.
@@ -232,7 +234,9 @@ def bretschneider_tz(omega, hs_m, tz_s):
     return np.where(pos, s, 0.0)
 
 
-def wave_spectrum(omega, hs_m, tp_s=None, spectrum="jonswap", gamma=3.3, tz_s=None):
+def wave_spectrum(omega: ArrayLike, hs_m: ArrayLike, tp_s: ArrayLike | None = None,
+                  spectrum: str = "jonswap", gamma: ArrayLike = 3.3,
+                  tz_s: ArrayLike | None = None) -> np.ndarray:
     """Spectral density of a named spectrum from Hs and Tp (or Tz, converted for that spectrum).
 
     Parameters
@@ -261,7 +265,7 @@ def wave_spectrum(omega, hs_m, tp_s=None, spectrum="jonswap", gamma=3.3, tz_s=No
     return bretschneider(omega, hs_m, tp)
 
 
-def spectral_moment(omega, s, n=0):
+def spectral_moment(omega: ArrayLike, s: ArrayLike, n: int = 0) -> np.ndarray:
     """Spectral moment ``m_n = int omega^n S(omega) d omega`` by the trapezoidal rule on the given grid.
 
     Parameters
@@ -284,7 +288,8 @@ def spectral_moment(omega, s, n=0):
 
 # ------------------------------------------------------------------------------------------------
 # period conversions
-def spectral_period_ratios(spectrum="jonswap", gamma=3.3):
+def spectral_period_ratios(spectrum: str = "jonswap",
+                           gamma: ArrayLike = 3.3) -> tuple[np.ndarray, np.ndarray]:
     """Ratios ``Tz/Tp`` and ``T1/Tp`` of a spectrum, from its spectral moments.
 
     ``Tz = 2 pi sqrt(m0/m2)``, ``T1 = 2 pi m0/m1``.  For Bretschneider (and JONSWAP with gamma = 1)
@@ -324,22 +329,22 @@ def _ratios_scalar(gamma):
     return np.float64(np.sqrt(i0 / i2)), np.float64(i0 / i1)
 
 
-def tz_from_tp(tp_s, spectrum="jonswap", gamma=3.3):
+def tz_from_tp(tp_s: ArrayLike, spectrum: str = "jonswap", gamma: ArrayLike = 3.3) -> np.ndarray:
     """Zero up-crossing period of a spectrum with peak period ``tp_s``. [s]"""
     return np.asarray(tp_s, dtype=float) * spectral_period_ratios(spectrum, gamma)[0]
 
 
-def tp_from_tz(tz_s, spectrum="jonswap", gamma=3.3):
+def tp_from_tz(tz_s: ArrayLike, spectrum: str = "jonswap", gamma: ArrayLike = 3.3) -> np.ndarray:
     """Peak period of a spectrum with zero up-crossing period ``tz_s`` (Bretschneider: 1.408 Tz). [s]"""
     return np.asarray(tz_s, dtype=float) / spectral_period_ratios(spectrum, gamma)[0]
 
 
-def t1_from_tp(tp_s, spectrum="jonswap", gamma=3.3):
+def t1_from_tp(tp_s: ArrayLike, spectrum: str = "jonswap", gamma: ArrayLike = 3.3) -> np.ndarray:
     """Mean period ``T1 = 2 pi m0/m1`` of a spectrum with peak period ``tp_s``. [s]"""
     return np.asarray(tp_s, dtype=float) * spectral_period_ratios(spectrum, gamma)[1]
 
 
-def tp_from_t1(t1_s, spectrum="jonswap", gamma=3.3):
+def tp_from_t1(t1_s: ArrayLike, spectrum: str = "jonswap", gamma: ArrayLike = 3.3) -> np.ndarray:
     """Peak period of a spectrum with mean period ``T1 = 2 pi m0/m1``. [s]"""
     return np.asarray(t1_s, dtype=float) / spectral_period_ratios(spectrum, gamma)[1]
 
