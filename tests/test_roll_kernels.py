@@ -94,7 +94,8 @@ def test_no_parametric_growth_without_gm_variation():
 @pytest.mark.parametrize("r", [0.98, 0.99, 1.0, 1.01])
 def test_steady_amplitude_matches_averaging(r):
     """Small h and zeta near tuning: simulated steady max roll within 6 % of the averaging a
-    (measured 2.6-3.1 % below it, the first-order averaging's error at h = 0.1)."""
+    (measured 2.6-3.1 % below it, the first-order averaging's error at h = 0.1). The averaging
+    formula itself is checked against its closed form in tests/test_roll_mathieu.py."""
     h, zeta, phi_v = 0.1, 0.01, 1.0
     res = simulate_1dof(1.0, zeta, h, 2.0 * r, phi_v=phi_v, dt=0.05, duration=3000.0,
                         skip=2000.0, phi_0=0.05)
