@@ -35,9 +35,11 @@ import os
 import re
 import shutil
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError, ShipFileError
 from polarguide.ship.model import STATION_OVERHANG_FRACTION, SCHEMA_VERSION, load_ship, read_offsets
@@ -161,7 +163,7 @@ def _careful_parse(text: str, src: str, zones: list) -> np.ndarray:
     return np.asarray(pts, dtype=float)
 
 
-def read_tecplot_points(path) -> list[np.ndarray]:
+def read_tecplot_points(path: str | os.PathLike) -> list[np.ndarray]:
     """Read a structured surface grid of ``x y z`` triples into blocks.
 
     Parameters
@@ -388,8 +390,9 @@ def station_positions(x_min: float, x_max: float, lpp_m: float, n_stations: int)
     return xs[keep]
 
 
-def cut_sections(blocks, stations_x, deck_z_m: float, tol_m: float = 1e-4,
-                 simplify_m: float = 1e-3, top_tol_m: float = 1e-3):
+def cut_sections(blocks: Sequence[np.ndarray], stations_x: ArrayLike, deck_z_m: float,
+                 tol_m: float = 1e-4, simplify_m: float = 1e-3, top_tol_m: float = 1e-3
+                 ) -> list[tuple[float, np.ndarray, np.ndarray]]:
     """Half-section contours of a surface grid (in ship axes) at the given stations.
 
     Parameters
@@ -463,7 +466,8 @@ def _fmt(v: float, nd: int = 4) -> str:
     return s + "0" if s.endswith(".") else s
 
 
-def import_grid(files, lpp_m: float, *, name: str, out_dir, x_aft: bool = False,
+def import_grid(files: Sequence[str | os.PathLike], lpp_m: float, *, name: str,
+                out_dir: str | os.PathLike, x_aft: bool = False,
                 deck_z_m: float | None = None, scale: float | None = None,
                 x_origin: str = "midship", n_stations: int = DEFAULT_STATIONS,
                 service_speed_kn: float | None = None, draft_m: float | None = None,
@@ -604,7 +608,9 @@ def import_grid(files, lpp_m: float, *, name: str, out_dir, x_aft: bool = False,
 
 
 
-def write_ship_files(out_dir, name: str, stations, *, tool: str, description: str, lpp_m: float,
+def write_ship_files(out_dir: str | os.PathLike, name: str,
+                     stations: Sequence[tuple[float, ArrayLike, ArrayLike]], *, tool: str,
+                     description: str, lpp_m: float,
                      breadth_m: float, deck_m: float, service_speed_kn: float | None,
                      loading: dict | None, overwrite: bool, source: str) -> Path:
     """Write a ship TOML and its offsets CSV atomically (shared by the hull importers).

@@ -9,9 +9,11 @@ hydrostatic kernels can loop over plain arrays (zero-length padding edges integr
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,7 +41,8 @@ class Hull:
     """Midship (Lpp/2) where drafts are measured; midway between end stations if None. [m]"""
 
     @classmethod
-    def from_stations(cls, stations, depth_m: float, x_mid_m: float | None = None) -> "Hull":
+    def from_stations(cls, stations: Sequence[tuple[float, ArrayLike, ArrayLike]], depth_m: float,
+                      x_mid_m: float | None = None) -> "Hull":
         """Build a hull from ``[(x, y_array, z_array), ...]`` (aft to fore, keel to deck)."""
         xs = np.array([s[0] for s in stations], dtype=float)
         hy = tuple(np.asarray(s[1], dtype=float) for s in stations)
@@ -68,7 +71,7 @@ class Hull:
     def x_fwd(self) -> float:
         return float(self.x[-1])
 
-    def deck_edges(self):
+    def deck_edges(self) -> tuple[np.ndarray, np.ndarray]:
         """Deck-edge half-breadth and height of each station. [m]"""
         y = np.array([hy[-1] for hy in self.half_y])
         z = np.array([hz[-1] for hz in self.half_z])
@@ -105,7 +108,7 @@ class Hull:
         return Hull.from_stations(stations, self.depth_m, self.x_mid_m)
 
 
-def section_polygon(half_y, half_z):
+def section_polygon(half_y: ArrayLike, half_z: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Closed section polygon from half-breadth points (keel to deck edge). [m]
 
     Returns
@@ -131,7 +134,8 @@ BOTTOM_PARAMETER = 0.1
 """Share of the section shape parameter given to the flat bottom in :func:`resample_section`."""
 
 
-def resample_section(half_y, half_z, n_points: int):
+def resample_section(half_y: ArrayLike, half_z: ArrayLike,
+                     n_points: int) -> tuple[np.ndarray, np.ndarray]:
     """Resample a half-section contour at equal steps of a corner-preserving shape parameter. [m]
 
     Points on the flat bottom (at the lowest height) take the parameter
@@ -154,7 +158,8 @@ def resample_section(half_y, half_z, n_points: int):
     return np.interp(t, par, y), np.interp(t, par, z)
 
 
-def resample_girth(half_y, half_z, n_points: int):
+def resample_girth(half_y: ArrayLike, half_z: ArrayLike,
+                   n_points: int) -> tuple[np.ndarray, np.ndarray]:
     """Resample a half-section contour at equal fractions of its girth. [m]"""
     y = np.asarray(half_y, dtype=float)
     z = np.asarray(half_z, dtype=float)

@@ -17,12 +17,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 from polarguide.ship import _section_kernel as K
 from polarguide.ship.hull import Hull
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 _NEWTON_MAX_ITER = 40
 _VOLUME_RTOL = 1e-10
@@ -60,7 +66,8 @@ class HullIntegrals:
     wl_xxi: np.ndarray
 
 
-def hull_integrals(hull: Hull, heel_rad, level_m, tan_trim, zeta_m=None,
+def hull_integrals(hull: Hull, heel_rad: ArrayLike, level_m: ArrayLike, tan_trim: ArrayLike,
+                   zeta_m: ArrayLike | None = None,
                    x_ref_m: float | None = None) -> HullIntegrals:
     """Integrate the immersed hull for many positions at once.
 
@@ -133,9 +140,10 @@ class Equilibrium:
     integrals: HullIntegrals
 
 
-def balance(hull: Hull, volume_m3, lcg_m, heel_rad=0.0, zeta_m=None, level_guess_m=None,
-            tan_trim_guess=None, fixed_trim: bool = False, x_ref_m: float | None = None
-            ) -> Equilibrium:
+def balance(hull: Hull, volume_m3: ArrayLike, lcg_m: ArrayLike, heel_rad: ArrayLike = 0.0,
+            zeta_m: ArrayLike | None = None, level_guess_m: ArrayLike | None = None,
+            tan_trim_guess: ArrayLike | None = None, fixed_trim: bool = False,
+            x_ref_m: float | None = None) -> Equilibrium:
     """Free-trim equilibrium: sinkage and trim that carry a volume with its LCG at fixed heel.
 
     Newton iteration on (level, trim) with the analytic Jacobian from the waterline integrals,
@@ -233,7 +241,7 @@ class Upright:
 
 
 def upright_particulars(hull: Hull, draft_m: float, trim_m: float = 0.0,
-                        lpp_m: float | None = None, zeta_m=None) -> Upright:
+                        lpp_m: float | None = None, zeta_m: ArrayLike | None = None) -> Upright:
     """Upright hydrostatics at a midship draft and trim.
 
     Parameters
@@ -274,7 +282,7 @@ def _upright_from(it: HullIntegrals, draft_m, trim_m) -> Upright:
                    waterplane_area_m2=awp, lcf_m=lcf, i_t_m4=i_t, i_l_m4=i_l)
 
 
-def gm_from_integrals(it: HullIntegrals, kg_eff_m) -> np.ndarray:
+def gm_from_integrals(it: HullIntegrals, kg_eff_m: ArrayLike) -> np.ndarray:
     """Initial GM of upright balanced positions (flat or wavy surface), for a symmetric hull.
 
     At zero heel ``dKN/dheel = KB + I_T/V``: the vertical moment of the immersed volume plus the
@@ -288,7 +296,8 @@ def kn_from_integrals(it: HullIntegrals) -> np.ndarray:
     return it.mom_xi / it.volume
 
 
-def wave_profile(x_m, wave_height_m, wave_length_m, crest_x_m, heading_deg=180.0):
+def wave_profile(x_m: ArrayLike, wave_height_m: ArrayLike, wave_length_m: float,
+                 crest_x_m: ArrayLike, heading_deg: float = 180.0) -> np.ndarray:
     """Elevation of a sinusoidal regular wave along the hull. [m]
 
     A heading mu stretches the wave along the hull to ``wave_length / |cos mu|``.
@@ -335,7 +344,7 @@ class LoadingState:
         return self.kg_m + self.free_surface_correction_m
 
 
-def resolve_loading(ship, loading_name: str, gm_m: float | None = None) -> LoadingState:
+def resolve_loading(ship: Ship, loading_name: str, gm_m: float | None = None) -> LoadingState:
     """Resolve a loading of a ship: volume, LCG (= LCB at the given trim), KG and GM.
 
     Parameters
@@ -429,8 +438,8 @@ def _first_crossing(x, f, direction):
     return float("nan")
 
 
-def stability_curve(hull: Hull, volume_m3: float, lcg_m: float, kg_eff_m: float, heel_rad,
-                    zeta_m=None) -> StabilityCurve:
+def stability_curve(hull: Hull, volume_m3: float, lcg_m: float, kg_eff_m: float,
+                    heel_rad: ArrayLike, zeta_m: ArrayLike | None = None) -> StabilityCurve:
     """Balanced KN and GZ over heel (free trim), deck-edge immersion and vanishing angles.
 
     Parameters
@@ -465,8 +474,9 @@ def stability_curve(hull: Hull, volume_m3: float, lcg_m: float, kg_eff_m: float,
                           tan_trim=eq.tan_trim, deck_edge_immersion_rad=dei, vanishing_rad=avs)
 
 
-def full_stability_curve(hull: Hull, volume_m3, lcg_m, kg_eff_m, step_deg: float = 1.0,
-                         zeta_m=None) -> StabilityCurve:
+def full_stability_curve(hull: Hull, volume_m3: float, lcg_m: float, kg_eff_m: float,
+                         step_deg: float = 1.0,
+                         zeta_m: ArrayLike | None = None) -> StabilityCurve:
     """GZ from 0 to 90 deg, continued to 180 deg when GZ is still positive at 90 deg."""
     heel = np.deg2rad(np.arange(0.0, 90.0 + step_deg / 2, step_deg))
     c = stability_curve(hull, volume_m3, lcg_m, kg_eff_m, heel, zeta_m)
@@ -476,8 +486,9 @@ def full_stability_curve(hull: Hull, volume_m3, lcg_m, kg_eff_m, step_deg: float
     return c
 
 
-def gm_in_waves(hull: Hull, volume_m3, lcg_m, kg_eff_m, wave_height_m, wave_length_m,
-                crest_x_m, heading_deg: float = 180.0):
+def gm_in_waves(hull: Hull, volume_m3: float, lcg_m: float, kg_eff_m: float,
+                wave_height_m: ArrayLike, wave_length_m: float, crest_x_m: ArrayLike,
+                heading_deg: float = 180.0) -> np.ndarray:
     """Upright GM on a regular wave for crest positions (balanced in sinkage and trim). [m]
 
     Parameters
@@ -499,8 +510,9 @@ def gm_in_waves(hull: Hull, volume_m3, lcg_m, kg_eff_m, wave_height_m, wave_leng
     return gm_from_integrals(eq.integrals, kg_eff_m)
 
 
-def kn_wave_table(hull: Hull, volume_m3: float, lcg_m: float, heel_deg, wave_height_m, crest,
-                  wave_length_m: float, lpp_m: float, heading_deg: float = 180.0):
+def kn_wave_table(hull: Hull, volume_m3: float, lcg_m: float, heel_deg: ArrayLike,
+                  wave_height_m: ArrayLike, crest: ArrayLike, wave_length_m: float, lpp_m: float,
+                  heading_deg: float = 180.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """KN over heel x wave height x crest position, balanced in sinkage and trim.
 
     Parameters
@@ -536,9 +548,9 @@ def kn_wave_table(hull: Hull, volume_m3: float, lcg_m: float, heel_deg, wave_hei
     return kn, eq.converged, km
 
 
-def gz_wave_table(ship, loading_name: str, heel_deg, wave_height_m, crest,
-                  wave_length_m: float | None = None, heading_deg: float = 180.0,
-                  gm_m: float | None = None):
+def gz_wave_table(ship: Ship, loading_name: str, heel_deg: ArrayLike, wave_height_m: ArrayLike,
+                  crest: ArrayLike, wave_length_m: float | None = None,
+                  heading_deg: float = 180.0, gm_m: float | None = None) -> xr.DataArray:
     """GZ over heel x wave height x crest position for one loading, as an xarray DataArray.
 
     The geometry is balanced once (KN, independent of KG); ``GZ = KN - KG_eff sin(heel)``, so a
@@ -596,7 +608,7 @@ def gz_wave_table(ship, loading_name: str, heel_deg, wave_height_m, crest,
     })
 
 
-def regz(table, gm_m: float):
+def regz(table: xr.DataArray, gm_m: float) -> xr.DataArray:
     """The same GZ table for another GM (KG moved), from its KN coordinate. [m]"""
     kg_eff = table.attrs["kg_eff_m"] + (table.attrs["gm_m"] - gm_m)
     gz = table["kn_m"] - kg_eff * np.sin(np.deg2rad(table["heel_deg"]))
@@ -606,7 +618,7 @@ def regz(table, gm_m: float):
     return out
 
 
-def sectional_table(hull: Hull, heel_deg, level_m):
+def sectional_table(hull: Hull, heel_deg: ArrayLike, level_m: ArrayLike) -> np.ndarray:
     """Immersed-section integrals of every station over heel x local water level.
 
     The input of the 3-DOF model, which integrates buoyancy and Froude-Krylov forces station by

@@ -24,9 +24,11 @@ from __future__ import annotations
 
 import math
 import re
+import os
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 from polarguide.ship import gridimport as GI
@@ -64,7 +66,7 @@ def parse_axes(text: str) -> tuple[tuple[int, float], ...]:
     return tuple(out)
 
 
-def read_mesh(path):
+def read_mesh(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarray]:
     """Vertices (n, 3) and triangles (m, 3) of a mesh file read with trimesh.
 
     Raises
@@ -94,7 +96,8 @@ def read_mesh(path):
     return v, f
 
 
-def mesh_triangles(vertices, faces, *, axes="x,y,z", units="m", scale=1.0):
+def mesh_triangles(vertices: ArrayLike, faces: ArrayLike, *, axes: str = "x,y,z",
+                   units: str = "m", scale: float = 1.0) -> np.ndarray:
     """Triangles (m, 3, 3) in metres, ship-axis directions (origin not yet moved)."""
     if units not in UNITS:
         raise InputError("must be m, mm or ft", field="--units", value=units)
@@ -107,7 +110,9 @@ def mesh_triangles(vertices, faces, *, axes="x,y,z", units="m", scale=1.0):
     return w[np.asarray(faces, int)]
 
 
-def cut_mesh_sections(tris, stations_x, deck_z_m, tol_m=1e-4, simplify_m=1e-3, top_tol_m=1e-3):
+def cut_mesh_sections(tris: np.ndarray, stations_x: ArrayLike, deck_z_m: float,
+                      tol_m: float = 1e-4, simplify_m: float = 1e-3, top_tol_m: float = 1e-3
+                      ) -> list[tuple[float, np.ndarray, np.ndarray]]:
     """Half-section contours of a triangle mesh in ship axes at the given stations.
 
     As :func:`polarguide.ship.gridimport.cut_sections`, for triangles instead of grid blocks.
@@ -138,7 +143,8 @@ def cut_mesh_sections(tris, stations_x, deck_z_m, tol_m=1e-4, simplify_m=1e-3, t
     return out
 
 
-def import_mesh(path, *, name: str, out_dir, units: str = "m", scale: float = 1.0,
+def import_mesh(path: str | os.PathLike, *, name: str, out_dir: str | os.PathLike,
+                units: str = "m", scale: float = 1.0,
                 axes: str = "x,y,z", lpp_m: float | None = None, x_ap_m: float | None = None,
                 deck_z_m: float | None = None, n_stations: int = DEFAULT_STATIONS,
                 service_speed_kn: float | None = None, draft_m: float | None = None,

@@ -175,7 +175,7 @@ def _check_value(v, kind, src, where):
     return v
 
 
-def resolve_ship_path(path_or_name) -> Path:
+def resolve_ship_path(path_or_name: str | os.PathLike) -> Path:
     """Path of a ship TOML, or of a shipped ship ``data/ships/NAME/``."""
     p = Path(path_or_name)
     if p.suffix.lower() == ".toml" or p.exists():
@@ -198,7 +198,7 @@ def resolve_ship_path(path_or_name) -> Path:
                         source=str(path_or_name))
 
 
-def load_ship(path_or_name) -> Ship:
+def load_ship(path_or_name: str | os.PathLike) -> Ship:
     """Load and validate a ship file.
 
     Parameters
@@ -324,7 +324,8 @@ def load_ship(path_or_name) -> Ship:
                 minimum_speed_kn=s.get("minimum_speed_kn", 0.0))
 
 
-def read_offsets(path, lpp_m: float, depth_m: float, breadth_m: float) -> Hull:
+def read_offsets(path: str | os.PathLike, lpp_m: float, depth_m: float,
+                 breadth_m: float) -> Hull:
     """Read and validate an offsets CSV (header ``x,y,z``, metres) into a :class:`Hull`.
 
     Parameters
