@@ -42,17 +42,25 @@ import hashlib
 import json
 import logging
 import math
+import os
 import re
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike
 
 from polarguide.constants import G
 from polarguide.errors import InputError
 from polarguide.ship.hydrostatics import hull_reference_x, resolve_loading
+
+if TYPE_CHECKING:
+    from polarguide.ship.hull import Hull
+    from polarguide.ship.model import Ship
 
 #: Degrees of freedom computed, in capytaine's names, and their short names here.
 DOFS = ("Sway", "Heave", "Roll", "Pitch")
@@ -115,8 +123,9 @@ def _girth(y, z, n):
     return np.interp(t, s, y), np.interp(t, s, z)
 
 
-def hull_surface(hull, levels_m=None, *, n_girth: int = DEFAULT_N_GIRTH,
-                 station_step: int = DEFAULT_STATION_STEP, half: bool = False):
+def hull_surface(hull: Hull, levels_m: ArrayLike | None = None, *,
+                 n_girth: int = DEFAULT_N_GIRTH, station_step: int = DEFAULT_STATION_STEP,
+                 half: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Quadrilateral surface mesh of a hull from its stations, in ship axes.
 
     Parameters
@@ -239,18 +248,18 @@ def _clean(v, f):
     return v, f[keep]
 
 
-def panel_normals(v, f):
+def panel_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     """Area vectors of the panels (normal times area, right-hand rule on the vertex order)."""
     a, b, c, d = (v[f[:, k]] for k in range(4))
     return 0.5 * np.cross(c - a, d - b)
 
 
-def panel_areas(v, f):
+def panel_areas(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     """Panel areas. [m2]"""
     return np.linalg.norm(panel_normals(v, f), axis=1)
 
 
-def panel_centres(v, f):
+def panel_centres(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     """Panel centres (vertex means, a triangle's repeated vertex counted once). [m]"""
     tri = f[:, 2] == f[:, 3]
     c = v[f].mean(axis=1)
@@ -258,7 +267,7 @@ def panel_centres(v, f):
     return c
 
 
-def mesh_volume(v, f, z_surface: float | None = None) -> float:
+def mesh_volume(v: np.ndarray, f: np.ndarray, z_surface: float | None = None) -> float:
     """Volume enclosed by the mesh and, if open, the plane z = ``z_surface``: sum (z - z0) n_z dS.
 
     With outward normals the result is positive. [m3]
@@ -288,7 +297,7 @@ class RestState:
     rho_kg_m3: float
 
 
-def rest_state(ship, loading_name: str) -> RestState:
+def rest_state(ship: Ship, loading_name: str) -> RestState:
     """Rest state of a loading (balanced draft and trim, LCG = LCB). [SI]"""
 
     st = resolve_loading(ship, loading_name)
@@ -303,8 +312,9 @@ def rest_state(ship, loading_name: str) -> RestState:
                      volume_m3=float(st.volume_m3), rho_kg_m3=ship.density_t_m3 * 1000.0)
 
 
-def wetted_mesh(ship, loading_name: str, *, n_girth: int = DEFAULT_N_GIRTH,
-                station_step: int = DEFAULT_STATION_STEP, half: bool = True):
+def wetted_mesh(ship: Ship, loading_name: str, *, n_girth: int = DEFAULT_N_GIRTH,
+                station_step: int = DEFAULT_STATION_STEP,
+                half: bool = True) -> tuple[np.ndarray, np.ndarray, RestState]:
     """Wetted hull of a loading at rest in the earth frame (z up from the free surface).
 
     Returns ``(vertices, faces, rest)``; see :func:`hull_surface` and :class:`RestState`.
@@ -333,8 +343,10 @@ def _capytaine():
     return cpt
 
 
-def solve_radiation(vertices, faces, rotation_centre, omegas_rad_s, *, rho_kg_m3=1025.0,
-                    symmetric: bool = True, dofs=DOFS, n_jobs: int = 1):
+def solve_radiation(vertices: np.ndarray, faces: np.ndarray,
+                    rotation_centre: tuple[float, float, float], omegas_rad_s: ArrayLike, *,
+                    rho_kg_m3: float = 1025.0, symmetric: bool = True,
+                    dofs: Sequence[str] = DOFS, n_jobs: int = 1) -> xr.Dataset:
     """Added mass and radiation damping of a rigid body from its wetted mesh (capytaine).
 
     Parameters
@@ -412,7 +424,8 @@ def loading_slug(name: str) -> str:
     return s or "loading"
 
 
-def cache_path(ship, loading_name: str, cache_dir=None) -> Path | None:
+def cache_path(ship: Ship, loading_name: str,
+               cache_dir: str | os.PathLike | None = None) -> Path | None:
     """``hydro_<slug>.nc`` beside the ship file, or in ``cache_dir`` (None for a ship without a
     file and no ``cache_dir``)."""
     if cache_dir is None:
@@ -422,7 +435,8 @@ def cache_path(ship, loading_name: str, cache_dir=None) -> Path | None:
     return Path(cache_dir) / f"hydro_{loading_slug(loading_name)}.nc"
 
 
-def input_hash(ship, loading_name: str, *, n_girth: int, station_step: int, omegas) -> str:
+def input_hash(ship: Ship, loading_name: str, *, n_girth: int, station_step: int,
+               omegas: ArrayLike) -> str:
     """sha256 of what the coefficients depend on: hull stations, loading, density, mesh,
     frequencies and the cache format."""
     h = hashlib.sha256()
@@ -441,9 +455,10 @@ def input_hash(ship, loading_name: str, *, n_girth: int, station_step: int, omeg
     return h.hexdigest()
 
 
-def compute_coefficients(ship, loading_name: str, *, omegas_rad_s=DEFAULT_OMEGAS_RAD_S,
+def compute_coefficients(ship: Ship, loading_name: str, *,
+                         omegas_rad_s: ArrayLike = DEFAULT_OMEGAS_RAD_S,
                          n_girth: int = DEFAULT_N_GIRTH,
-                         station_step: int = DEFAULT_STATION_STEP, n_jobs: int = 1):
+                         station_step: int = DEFAULT_STATION_STEP, n_jobs: int = 1) -> xr.Dataset:
     """Radiation coefficients of a loading at rest, about its G (no cache).
 
     Returns
@@ -472,9 +487,11 @@ def _valid(ds, digest) -> bool:
     return str(ds.attrs.get("input_sha256", "")) == digest
 
 
-def ensure_coefficients(ship, loading_name: str, *, omegas_rad_s=DEFAULT_OMEGAS_RAD_S,
+def ensure_coefficients(ship: Ship, loading_name: str, *,
+                        omegas_rad_s: ArrayLike = DEFAULT_OMEGAS_RAD_S,
                         n_girth: int = DEFAULT_N_GIRTH, station_step: int = DEFAULT_STATION_STEP,
-                        n_jobs: int = 1, write: bool = True, cache_dir=None):
+                        n_jobs: int = 1, write: bool = True,
+                        cache_dir: str | os.PathLike | None = None) -> RadiationCoefficients:
     """The coefficients of a loading: from the cache when its hash matches, else computed (and
     written beside the ship, or in ``cache_dir``, when ``write``).
 
@@ -500,7 +517,9 @@ def ensure_coefficients(ship, loading_name: str, *, omegas_rad_s=DEFAULT_OMEGAS_
     return RadiationCoefficients(ds)
 
 
-def cached_coefficients(ship, loading_name: str, cache_dir=None):
+def cached_coefficients(ship: Ship, loading_name: str,
+                        cache_dir: str | os.PathLike | None = None
+                        ) -> RadiationCoefficients | None:
     """The cached coefficients of a loading if a valid cache exists (beside the ship file or in
     ``cache_dir``), else None.
 
@@ -689,8 +708,9 @@ def roll_radiation(rc: RadiationCoefficients, inertia_kg_m2: float, stiffness_nm
                          source=src)
 
 
-def ship_roll_radiation(ship, loading_name: str, mass_kg: float, kxx_m: float, gm_m: float,
-                        kg_m: float, cache_dir=None) -> RollRadiation | None:
+def ship_roll_radiation(ship: Ship, loading_name: str, mass_kg: float, kxx_m: float, gm_m: float,
+                        kg_m: float,
+                        cache_dir: str | os.PathLike | None = None) -> RollRadiation | None:
     """:func:`roll_radiation` from the loading's cached coefficients; None without a valid cache
     (the caller then keeps its assumed added inertia and Ikeda's wave damping).
 

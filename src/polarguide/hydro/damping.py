@@ -17,12 +17,17 @@ import dataclasses
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import nnls
 
 from polarguide.constants import G, NU_SEAWATER, RHO_SEAWATER, const
 from polarguide.errors import InputError, ValidityRangeWarning
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 __all__ = [
     "IKEDA_VALIDITY", "check_ikeda_validity", "IkedaDamping", "ikeda_damping",
@@ -46,8 +51,9 @@ IKEDA_VALIDITY = {
 """Ranges of the regression formulas (Kawahara et al. 2009, eqs. 24, 31, 38; methods-reference §1)."""
 
 
-def check_ikeda_validity(*, cb, b_over_d, og_over_d, cm, omega_hat, bbk_over_b=None, lbk_over_l=None,
-                         stacklevel=2):
+def check_ikeda_validity(*, cb: ArrayLike, b_over_d: ArrayLike, og_over_d: ArrayLike,
+                         cm: ArrayLike, omega_hat: ArrayLike, bbk_over_b: ArrayLike | None = None,
+                         lbk_over_l: ArrayLike | None = None, stacklevel: int = 2) -> list[str]:
     """Warn (:class:`~polarguide.errors.ValidityRangeWarning`) for every parameter outside its range.
 
     Parameters
@@ -94,7 +100,9 @@ def _hat_factor(lpp, breadth, draft, cb):
     return np.sqrt(breadth / (2.0 * G)) / (cb * lpp * breadth * draft * breadth**2)
 
 
-def friction_hat(lpp_m, breadth_m, draft_m, cb, og_m, phi_a_rad, omega_rad_s, nu=NU_SEAWATER):
+def friction_hat(lpp_m: ArrayLike, breadth_m: ArrayLike, draft_m: ArrayLike, cb: ArrayLike,
+                 og_m: ArrayLike, phi_a_rad: ArrayLike, omega_rad_s: ArrayLike,
+                 nu: float = NU_SEAWATER) -> np.ndarray:
     """Frictional component (Kato), ``B_F_hat`` at zero speed (eqs. 20-23). [-]
 
     Parameters
@@ -122,7 +130,8 @@ def friction_hat(lpp_m, breadth_m, draft_m, cb, og_m, phi_a_rad, omega_rad_s, nu
     return b_f * _hat_factor(lpp, b, d, cb)
 
 
-def wave_hat(b_over_d, cb, cm, og_over_d, omega_hat):
+def wave_hat(b_over_d: ArrayLike, cb: ArrayLike, cm: ArrayLike, og_over_d: ArrayLike,
+             omega_hat: ArrayLike) -> np.ndarray:
     """Wave component ``B_W_hat`` at zero speed (eq. 24). [-]
 
     Parameters
@@ -185,7 +194,8 @@ def wave_hat(b_over_d, cb, cm, og_over_d, omega_hat):
     return a1 / x5 * np.exp(-a2 * (np.log(x5) - a3) ** 2 / 1.44)
 
 
-def eddy_hat(b_over_d, cb, cm, og_over_d, omega_hat, phi_a_rad):
+def eddy_hat(b_over_d: ArrayLike, cb: ArrayLike, cm: ArrayLike, og_over_d: ArrayLike,
+             omega_hat: ArrayLike, phi_a_rad: ArrayLike) -> np.ndarray:
     """Eddy-making component ``B_E_hat`` at zero speed (eq. 31). [-]
 
     Parameters
@@ -206,7 +216,9 @@ def eddy_hat(b_over_d, cb, cm, og_over_d, omega_hat, phi_a_rad):
     return 4.0 * np.asarray(omega_hat) * np.asarray(phi_a_rad) / (3.0 * np.pi * x2 * x1**3) * c_r
 
 
-def bilge_keel_hat(b_over_d, cb, cm, og_over_d, omega_hat, phi_a_rad, bbk_over_b, lbk_over_l):
+def bilge_keel_hat(b_over_d: ArrayLike, cb: ArrayLike, cm: ArrayLike, og_over_d: ArrayLike,
+                   omega_hat: ArrayLike, phi_a_rad: ArrayLike, bbk_over_b: ArrayLike,
+                   lbk_over_l: ArrayLike) -> np.ndarray:
     """Bilge-keel component ``B_BK_hat`` (eq. 38); 0 without bilge keels. [-]
 
     Parameters
@@ -233,12 +245,14 @@ def bilge_keel_hat(b_over_d, cb, cm, og_over_d, omega_hat, phi_a_rad, bbk_over_b
 
 # ------------------------------------------------------------------------------------------------
 # forward speed (methods-reference §9.7)
-def friction_speed_factor(omega_rad_s, speed_m_s, lpp_m):
+def friction_speed_factor(omega_rad_s: ArrayLike, speed_m_s: ArrayLike,
+                          lpp_m: ArrayLike) -> np.ndarray:
     """``B_F(V)/B_F0 = 1 + 4.1 V/(omega L)`` (Ikeda). [-]"""
     return 1.0 + 4.1 * np.asarray(speed_m_s, float) / (np.asarray(omega_rad_s, float) * lpp_m)
 
 
-def wave_speed_factor(omega_rad_s, speed_m_s, draft_m, *, form="ikeda", ratio_max=None):
+def wave_speed_factor(omega_rad_s: ArrayLike, speed_m_s: ArrayLike, draft_m: ArrayLike, *,
+                      form: str = "ikeda", ratio_max: float | None = None) -> np.ndarray:
     """Speed factor of the wave component, ``B_W(V)/B_W0``.
 
     With ``Omega = omega V/g``, ``zeta_d = omega^2 d/g``, ``A1 = 1 + zeta_d^-1.2 exp(-2 zeta_d)``,
@@ -286,14 +300,15 @@ def wave_speed_factor(omega_rad_s, speed_m_s, draft_m, *, form="ikeda", ratio_ma
     return np.where(v > 0, ratio, 1.0)
 
 
-def eddy_speed_factor(omega_rad_s, speed_m_s, lpp_m):
+def eddy_speed_factor(omega_rad_s: ArrayLike, speed_m_s: ArrayLike,
+                      lpp_m: ArrayLike) -> np.ndarray:
     """``B_E(V)/B_E0 = (0.04 K)^2 / (1 + (0.04 K)^2)``, ``K = omega L / V`` (Ikeda); 1 at V = 0. [-]"""
     v = np.asarray(speed_m_s, dtype=float)
     kk = 0.04 * np.asarray(omega_rad_s, dtype=float) * lpp_m / np.where(v > 0, v, 1.0)
     return np.where(v > 0, kk**2 / (1.0 + kk**2), 1.0)
 
 
-def lift_kappa(cm, form="ikeda"):
+def lift_kappa(cm: ArrayLike, form: str = "ikeda") -> np.ndarray:
     """Coefficient kappa of the hull-lift slope ``k_N``. [-]
 
     ``"ikeda"``: Ikeda's steps, 0 for Cm <= 0.92, 0.1 for 0.92 < Cm <= 0.97, 0.3 above (the original
@@ -308,7 +323,9 @@ def lift_kappa(cm, form="ikeda"):
     raise InputError("must be 'ikeda' or 'polynomial'", field="kappa", value=form)
 
 
-def lift_hat(lpp_m, breadth_m, draft_m, cb, cm, og_m, speed_m_s, kappa="ikeda"):
+def lift_hat(lpp_m: ArrayLike, breadth_m: ArrayLike, draft_m: ArrayLike, cb: ArrayLike,
+             cm: ArrayLike, og_m: ArrayLike, speed_m_s: ArrayLike,
+             kappa: str = "ikeda") -> np.ndarray:
     """Hull-lift component ``B_L_hat`` (Ikeda), zero at V = 0. [-]
 
     ``B_L = (rho/2) V L d k_N l_o l_R [1 - 1.4 OG/l_R + 0.7 OG^2/(l_o l_R)]`` with ``l_o = 0.3 d``,
@@ -351,14 +368,17 @@ class IkedaDamping:
     omega_hat: np.ndarray
 
     @property
-    def b44(self):
+    def b44(self) -> np.ndarray:
         """Total ``B44_hat``. [-]"""
         return self.friction + self.wave + self.eddy + self.bilge_keel + self.lift
 
 
-def ikeda_damping(lpp_m, breadth_m, draft_m, cb, cm, og_m, phi_a_rad, omega_rad_s, bk_breadth_m=0.0,
-                  bk_length_m=0.0, speed_m_s=0.0, *, kappa="ikeda", wave_form="ikeda",
-                  wave_ratio_max=None, wave_hat_max=None, nu=NU_SEAWATER, check=True):
+def ikeda_damping(lpp_m: ArrayLike, breadth_m: ArrayLike, draft_m: ArrayLike, cb: ArrayLike,
+                  cm: ArrayLike, og_m: ArrayLike, phi_a_rad: ArrayLike, omega_rad_s: ArrayLike,
+                  bk_breadth_m: ArrayLike = 0.0, bk_length_m: ArrayLike = 0.0,
+                  speed_m_s: ArrayLike = 0.0, *, kappa: str = "ikeda", wave_form: str = "ikeda",
+                  wave_ratio_max: float | None = None, wave_hat_max: float | None = None,
+                  nu: float = NU_SEAWATER, check: bool = True) -> IkedaDamping:
     """Simplified Ikeda roll damping (Kawahara, Maekawa & Ikeda 2009) with Ikeda's speed corrections.
 
     Zero speed: B_F (Kato), B_W (eq. 24), B_E (eq. 31), B_BK (eq. 38), exactly as in methods-reference
@@ -421,7 +441,8 @@ def ikeda_damping(lpp_m, breadth_m, draft_m, cb, cm, og_m, phi_a_rad, omega_rad_
 
 # ------------------------------------------------------------------------------------------------
 # conversions
-def b44_from_hat(b44_hat, volume_m3, breadth_m, rho=RHO_SEAWATER):
+def b44_from_hat(b44_hat: ArrayLike, volume_m3: ArrayLike, breadth_m: ArrayLike,
+                 rho: float = RHO_SEAWATER) -> np.ndarray:
     """Dimensional damping ``B44 = B44_hat rho Vol B^2 sqrt(2g/B)``. [N m s]
 
     For Ikeda values use ``Vol = Cb L B d``, the volume the regression was made with.
@@ -430,13 +451,15 @@ def b44_from_hat(b44_hat, volume_m3, breadth_m, rho=RHO_SEAWATER):
     return np.asarray(b44_hat) * rho * np.asarray(volume_m3) * b**2 * np.sqrt(2.0 * G / b)
 
 
-def b44_hat_from_b44(b44_nms, volume_m3, breadth_m, rho=RHO_SEAWATER):
+def b44_hat_from_b44(b44_nms: ArrayLike, volume_m3: ArrayLike, breadth_m: ArrayLike,
+                     rho: float = RHO_SEAWATER) -> np.ndarray:
     """Nondimensional ``B44_hat = B44 / (rho Vol B^2) sqrt(B/(2g))`` of a dimensional damping. [-]"""
     b = np.asarray(breadth_m, dtype=float)
     return np.asarray(b44_nms) / (rho * np.asarray(volume_m3) * b**2) * np.sqrt(b / (2.0 * G))
 
 
-def zeta_from_b44_hat(b44_hat, breadth_m, gm_m, omega0_rad_s):
+def zeta_from_b44_hat(b44_hat: ArrayLike, breadth_m: ArrayLike, gm_m: ArrayLike,
+                      omega0_rad_s: ArrayLike) -> np.ndarray:
     """Equivalent linear damping ratio ``zeta = B44_hat B omega_hat_0 / GM`` (methods-reference §9.1).
 
     Follows from ``zeta = B44/(2 (Ixx + A44) omega0)`` with ``(Ixx + A44) omega0^2 = rho g Vol GM``,
@@ -462,12 +485,14 @@ def zeta_from_b44_hat(b44_hat, breadth_m, gm_m, omega0_rad_s):
     return np.asarray(b44_hat) * b * _omega_hat(np.asarray(omega0_rad_s, float), b) / np.asarray(gm_m)
 
 
-def zeta_from_b44(b44_nms, inertia_kgm2, omega0_rad_s):
+def zeta_from_b44(b44_nms: ArrayLike, inertia_kgm2: ArrayLike,
+                  omega0_rad_s: ArrayLike) -> np.ndarray:
     """Damping ratio ``zeta = B44 / (2 I omega0)``, I = Ixx + A44 (virtual inertia). [-]"""
     return np.asarray(b44_nms) / (2.0 * np.asarray(inertia_kgm2) * np.asarray(omega0_rad_s))
 
 
-def equivalent_linear_b44(omega_rad_s, phi_a_rad, b1_nms=0.0, b2_nms2=0.0, b3_nms3=0.0):
+def equivalent_linear_b44(omega_rad_s: ArrayLike, phi_a_rad: ArrayLike, b1_nms: ArrayLike = 0.0,
+                          b2_nms2: ArrayLike = 0.0, b3_nms3: ArrayLike = 0.0) -> np.ndarray:
     """Equivalent linear damping of ``b1 p + b2 p|p| + b3 p^3`` in harmonic roll (energy balance).
 
     ``B_eq = b1 + (8/(3 pi)) b2 omega phi_a + (3/4) b3 omega^2 phi_a^2`` dissipates per cycle what the
@@ -491,7 +516,8 @@ def equivalent_linear_b44(omega_rad_s, phi_a_rad, b1_nms=0.0, b2_nms2=0.0, b3_nm
     return b1_nms + 8.0 / (3.0 * np.pi) * b2_nms2 * a + 0.75 * b3_nms3 * a**2
 
 
-def fit_damping_coefficients(phi_a_rad, b_eq_nms, omega_rad_s, cubic=False):
+def fit_damping_coefficients(phi_a_rad: ArrayLike, b_eq_nms: ArrayLike, omega_rad_s: float,
+                             cubic: bool = False) -> tuple[float, ...]:
     """Fit ``b1 (+ b2 p|p|) (+ b3 p^3)`` to an amplitude-dependent equivalent damping.
 
     Non-negative least squares of :func:`equivalent_linear_b44` on ``(phi_a, B_eq)`` pairs (e.g.
@@ -525,7 +551,8 @@ def fit_damping_coefficients(phi_a_rad, b_eq_nms, omega_rad_s, cubic=False):
 
 # ------------------------------------------------------------------------------------------------
 # inertia and roll period
-def imo_roll_coefficient(breadth_m, draft_m, lwl_m):
+def imo_roll_coefficient(breadth_m: ArrayLike, draft_m: ArrayLike,
+                         lwl_m: ArrayLike) -> np.ndarray:
     """IMO roll-period coefficient ``C = 0.373 + 0.023 B/d - 0.043 Lwl/100`` (Lwl in m). [-]
 
     IS Code 2008 (MSC.267(85)), Part A, 2.3.4; the three numbers are
@@ -536,7 +563,8 @@ def imo_roll_coefficient(breadth_m, draft_m, lwl_m):
             / np.asarray(draft_m) + const("IMO_ROLL_C_L") * np.asarray(lwl_m) / 100.0)
 
 
-def imo_roll_period(breadth_m, draft_m, lwl_m, gm_m):
+def imo_roll_period(breadth_m: ArrayLike, draft_m: ArrayLike, lwl_m: ArrayLike,
+                    gm_m: ArrayLike) -> np.ndarray:
     """Roll period of the IMO weather criterion, ``T = 2 C B / sqrt(GM)``. [s]
 
     IS Code 2008 (MSC.267(85)), Part A, 2.3.4; C from :func:`imo_roll_coefficient`.  An empirical fit
@@ -547,8 +575,10 @@ def imo_roll_period(breadth_m, draft_m, lwl_m, gm_m):
     return 2.0 * c * np.asarray(breadth_m) / np.sqrt(np.asarray(gm_m, dtype=float))
 
 
-def added_roll_inertia(displacement_kg, kxx_m, *, method="fraction", fraction=0.2, breadth_m=None,
-                       draft_m=None, lwl_m=None):
+def added_roll_inertia(displacement_kg: ArrayLike, kxx_m: ArrayLike, *, method: str = "fraction",
+                       fraction: float = 0.2, breadth_m: ArrayLike | None = None,
+                       draft_m: ArrayLike | None = None,
+                       lwl_m: ArrayLike | None = None) -> np.ndarray:
     """Estimate of the added (hydrodynamic) roll moment of inertia A44. [kg m²]
 
     ``method="fraction"`` (default): ``A44 = fraction * Delta * kxx^2``, a fixed share of the dry
@@ -597,7 +627,8 @@ def added_roll_inertia(displacement_kg, kxx_m, *, method="fraction", fraction=0.
     raise InputError("must be 'fraction' or 'imo'", field="method", value=method)
 
 
-def natural_roll_period(displacement_kg, gm_m, kxx_m, a44_kgm2=0.0):
+def natural_roll_period(displacement_kg: ArrayLike, gm_m: ArrayLike, kxx_m: ArrayLike,
+                        a44_kgm2: ArrayLike = 0.0) -> np.ndarray:
     """Undamped small-angle natural roll period ``T = 2 pi sqrt((Delta kxx^2 + A44) / (Delta g GM))``. [s]
 
     Parameters
@@ -661,8 +692,10 @@ _PARTICULARS_OPTIONAL = ("kg_m", "og_m", "displacement_kg", "displacement_t", "b
                          "bilge_keel_breadth_m", "speed_m_s", "a44_kgm2", "wave_b44_nms")
 
 
-def roll_damping_from_particulars(particulars: Mapping, phi_a_rad=None, *, fit_amplitudes_rad=None,
-                                  a44_fraction=0.2, check=True, **ikeda_options):
+def roll_damping_from_particulars(particulars: Mapping, phi_a_rad: float | None = None, *,
+                                  fit_amplitudes_rad: ArrayLike | None = None,
+                                  a44_fraction: float = 0.2, check: bool = True,
+                                  **ikeda_options: Any) -> RollDampingEstimate:
     """Equivalent linear zeta and ``b1, b2`` of a loading from its particulars (simplified Ikeda).
 
     The roll frequency is the natural one, ``omega0 = 2 pi / T``, with A44 given or estimated by
@@ -781,8 +814,10 @@ class ShipRollDamping:
     source: str
 
 
-def ship_roll_damping(ship, *, mass_kg, kxx_m, draft_m, cb, cm, gm_m, kg_m, speed_m_s=0.0,
-                      phi_a_rad=np.radians(10.0), a44_kgm2=None, wave_b44_nms=None):
+def ship_roll_damping(ship: Ship, *, mass_kg: float, kxx_m: float, draft_m: float, cb: float,
+                      cm: float, gm_m: float, kg_m: float, speed_m_s: float = 0.0,
+                      phi_a_rad: float = np.radians(10.0), a44_kgm2: float | None = None,
+                      wave_b44_nms: float | None = None) -> ShipRollDamping:
     """Damping of a ship: its file's ``[damping]`` table, else the simplified Ikeda method.
 
     The one place where the roll models and the regulatory checks turn a ship file into roll
