@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -53,7 +54,7 @@ REQUIRED_VARS = ("max_roll_deg", "p_exceed", "p_capsize", "natural_roll_period_s
 ENCODING = {"zlib": True, "complevel": 4, "shuffle": True}
 
 
-def encoding_for(ds):
+def encoding_for(ds: xr.Dataset) -> dict[str, dict]:
     """netCDF4 encoding: compressed float32 for data variables."""
     enc = {}
     for name, var in ds.data_vars.items():
@@ -62,7 +63,7 @@ def encoding_for(ds):
     return enc
 
 
-def write_atomic_netcdf(ds, path) -> Path:
+def write_atomic_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     """Write a Dataset to netCDF4 under a temporary name in the same folder, then rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -80,7 +81,7 @@ def write_atomic_netcdf(ds, path) -> Path:
     return path
 
 
-def resolve_cube_path(path_or_name) -> Path:
+def resolve_cube_path(path_or_name: str | os.PathLike) -> Path:
     """A cube file path, or the name of a cube shipped under ``data/cubes/`` (``demo``)."""
 
     p = Path(path_or_name)
@@ -93,7 +94,7 @@ def resolve_cube_path(path_or_name) -> Path:
                         source=str(path_or_name))
 
 
-def open_cube(path_or_name):
+def open_cube(path_or_name: str | os.PathLike) -> xr.Dataset:
     """Open and check a cube: readable netCDF, the schema's dimensions and variables.
 
     Returns
@@ -161,7 +162,7 @@ def _hours(seconds):
     return f"{h:g} h" if abs(h - round(h, 2)) < 1e-9 and h >= 0.5 else f"{seconds:g} s"
 
 
-def describe_cube(ds) -> str:
+def describe_cube(ds: xr.Dataset) -> str:
     """The method that made a cube, in words, from the cube's own attributes only.
 
     The printed manual's cover, the sheets, the dashboard header and ``polarguide cube info``
@@ -244,7 +245,7 @@ def describe_cube(ds) -> str:
     return text
 
 
-def cube_ship_reference(attrs) -> str | None:
+def cube_ship_reference(attrs: Mapping) -> str | None:
     """The ship a cube was built for, as a ship file path or a shipped ship's name.
 
     Cubes store the ship without the building machine's absolute paths: a shipped ship by its
@@ -275,7 +276,8 @@ def cube_ship_reference(attrs) -> str | None:
     return str(p) if p.exists() else None
 
 
-def portable_provenance(ship_path, ship_key: str, grid_source, cube_path) -> dict:
+def portable_provenance(ship_path: str | os.PathLike, ship_key: str,
+                        grid_source: str | os.PathLike, cube_path: str | os.PathLike) -> dict:
     """``ship_path`` and the history's command line without absolute paths of this machine.
 
     Parameters

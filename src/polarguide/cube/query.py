@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide import units
 from polarguide.constants import KNOT, G
@@ -59,7 +61,7 @@ _RANK = np.zeros(int(_BY_RANK.max()) + 1, dtype=int)
 _RANK[_BY_RANK] = np.arange(_BY_RANK.size)
 
 
-def worst_zone(*zones):
+def worst_zone(*zones: ArrayLike) -> np.ndarray:
     """Element-wise worst of several zone arrays (capsize > danger > no data > caution > safe).
 
     Parameters
@@ -76,8 +78,9 @@ def worst_zone(*zones):
     return _BY_RANK[ranks].astype(np.int8)
 
 
-def node_zones(max_roll_deg, p_capsize, thresholds: Thresholds = Thresholds(), *,
-               p_upper=None, threshold_deg=None):
+def node_zones(max_roll_deg: ArrayLike, p_capsize: ArrayLike,
+               thresholds: Thresholds = Thresholds(), *, p_upper: ArrayLike | None = None,
+               threshold_deg: ArrayLike | None = None) -> np.ndarray:
     """THE zone of each grid node, for the dashboard, "print this view" and the sheets alike.
 
     Cubes with exceedance probabilities (``p_exceed_upper``) are classified by
@@ -115,7 +118,7 @@ def node_zones(max_roll_deg, p_capsize, thresholds: Thresholds = Thresholds(), *
     return classify_probability(pu[..., ic], pu[..., idg], p_capsize, thresholds)
 
 
-def cell_zones(node_z):
+def cell_zones(node_z: ArrayLike) -> np.ndarray:
     """THE cell rule: a polar cell between neighbouring grid speeds and headings takes the
     worst zone of its four corners (conservative; no data is never safe).
 
@@ -131,7 +134,8 @@ def cell_zones(node_z):
     return worst_zone(z[..., :-1, :-1], z[..., 1:, :-1], z[..., :-1, 1:], z[..., 1:, 1:])
 
 
-def legend_entries(thresholds: Thresholds = Thresholds(), probability=False):
+def legend_entries(thresholds: Thresholds = Thresholds(),
+                   probability: bool = False) -> list[tuple[int, str]]:
     """(zone, text) for the legends of the screen and the sheets: the words of
     :func:`polarguide.risk.zones.legend_entries` for maximum-roll cubes, the probability rule's
     for cubes with exceedance probabilities."""
@@ -151,7 +155,8 @@ def legend_entries(thresholds: Thresholds = Thresholds(), probability=False):
     ]
 
 
-def cube_thresholds(attrs, caution_deg=None, danger_deg=None) -> Thresholds:
+def cube_thresholds(attrs: Mapping, caution_deg: float | None = None,
+                    danger_deg: float | None = None) -> Thresholds:
     """Thresholds with the exposure, confidence and probability limit a cube was built with.
 
     Parameters
@@ -178,7 +183,8 @@ def cube_thresholds(attrs, caution_deg=None, danger_deg=None) -> Thresholds:
         return Thresholds(**{k: v for k, v in kw.items() if k.endswith("_deg")})
 
 
-def loading_roll_limits(attrs, ship=None) -> dict:
+def loading_roll_limits(attrs: Mapping,
+                        ship: Ship | str | os.PathLike | None = None) -> dict[str, float]:
     """Roll limit (``max_roll_deg`` of a ship file's ``[[loading]]``) per loading name. [deg]
 
     From the cube's ``max_roll_deg_by_loading`` attribute (a JSON object), else from the ship
@@ -212,7 +218,8 @@ def loading_roll_limits(attrs, ship=None) -> dict:
     return out
 
 
-def thresholds_for_loading(base: Thresholds, loading, limits) -> Thresholds:
+def thresholds_for_loading(base: Thresholds, loading: str,
+                           limits: Mapping[str, float] | None) -> Thresholds:
     """``base`` with the danger angle set to the loading's roll limit, when it has one.
 
     The caution angle is kept when it stays below the limit, else set to 60 % of it.
@@ -335,16 +342,16 @@ class PolarSlice:
     threshold_deg: np.ndarray | None = None
 
     @property
-    def node_zones(self):
+    def node_zones(self) -> np.ndarray:
         """Zone at each grid node, shape (n_speed, n_heading) (:func:`node_zones`)."""
         return node_zones(self.max_roll_deg, self.p_capsize, self.thresholds,
                           p_upper=self.p_upper, threshold_deg=self.threshold_deg)
 
-    def cell_zones(self):
+    def cell_zones(self) -> np.ndarray:
         """Zone of each cell (:func:`cell_zones`), shape (n_speed - 1, n_heading - 1)."""
         return cell_zones(self.node_zones)
 
-    def cell_values(self):
+    def cell_values(self) -> tuple[np.ndarray, np.ndarray]:
         """Worst maximum roll and capsize fraction of each cell's corners (NaN if all missing).
 
         Returns
@@ -360,7 +367,7 @@ class PolarSlice:
             return out
         return corner_max(self.max_roll_deg), corner_max(self.p_capsize)
 
-    def zone_at(self, speed_kn, heading_deg):
+    def zone_at(self, speed_kn: ArrayLike, heading_deg: ArrayLike) -> np.ndarray:
         """Zone of the cell holding each point (the worst cell when it lies on a border).
 
         Parameters
@@ -378,7 +385,7 @@ class PolarSlice:
         return _zone_in_cells(self.cell_zones(), self.speed_kn, self.heading_deg, speed_kn,
                               heading_deg)
 
-    def value_at(self, speed_kn, heading_deg):
+    def value_at(self, speed_kn: ArrayLike, heading_deg: ArrayLike) -> np.ndarray:
         """Worst maximum roll over the cell(s) holding each point (NaN = no data). [deg]"""
         v, mu = np.broadcast_arrays(np.asarray(speed_kn, float), np.asarray(heading_deg, float))
         roll, _ = self.cell_values()
@@ -391,7 +398,7 @@ class PolarSlice:
         return np.where(sin & hin, out, np.nan)
 
 
-    def p_upper_at(self, speed_kn, heading_deg, angle_deg):
+    def p_upper_at(self, speed_kn: float, heading_deg: float, angle_deg: float) -> float:
         """Worst upper confidence bound of P(roll > angle within the exposure) over the corners
         of the cell(s) holding a point, at the largest tabulated threshold <= the angle; NaN
         for cubes without probabilities or no data. [-]"""
@@ -485,7 +492,8 @@ class CubeGuide:
         self.source_path = str(src)
         self.roll_limits = loading_roll_limits(self.attrs)
 
-    def thresholds(self, loading=None, caution_deg=None, danger_deg=None) -> Thresholds:
+    def thresholds(self, loading: str | None = None, caution_deg: float | None = None,
+                   danger_deg: float | None = None) -> Thresholds:
         """The zone rule of this cube: its exposure, confidence and probability limit, the given
         angles, and by default the loading's roll limit as the danger angle. [deg]"""
         t = cube_thresholds(self.attrs, caution_deg, danger_deg)
@@ -494,13 +502,13 @@ class CubeGuide:
         return t
 
     # -- ranges ---------------------------------------------------------------------------
-    def ranges(self):
+    def ranges(self) -> dict[str, tuple[float, float]]:
         """(min, max) of each numeric coordinate, e.g. ``{"gm_m": (1.0, 2.5), ...}``."""
         return {n: (float(g[0]), float(g[-1])) for n, g in (
             ("gm_m", self.gm_m), ("hs_m", self.hs_m), ("tp_s", self.tp_s),
             ("speed_kn", self.speed_kn), ("heading_deg", self.heading_deg))}
 
-    def speed_limits(self):
+    def speed_limits(self) -> tuple[float, float]:
         """Speeds the recommendations may use: ``(lowest, highest)``. [kn]
 
         Never below the ship's minimum (steerage) speed nor the cube's lowest speed, never above
@@ -510,7 +518,8 @@ class CubeGuide:
         hi = min(self.service_speed_kn, float(self.speed_kn[-1]))
         return lo, hi
 
-    def gm_series(self, loading, gms_m, hs_m, tp_s):
+    def gm_series(self, loading: str, gms_m: ArrayLike, hs_m: float,
+                  tp_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """Node values at many GMs for one sea state (the query's interpolation), vectorised.
 
         Parameters
@@ -607,7 +616,7 @@ class CubeGuide:
             out.append(np.where(okk, val, np.nan))
         return out
 
-    def roll_period_at(self, loading, gm_m):
+    def roll_period_at(self, loading: str, gm_m: float) -> float:
         """Natural roll period, linear in GM (NaN outside the cube). [s]"""
         if loading not in self.loadings:
             return float("nan")
@@ -618,7 +627,8 @@ class CubeGuide:
         return float(sum(w * self.roll_period[li, i] for i, w in b))
 
     # -- queries --------------------------------------------------------------------------
-    def query(self, loading, gm_m, hs_m, tp_s, thresholds: Thresholds = Thresholds()):
+    def query(self, loading: str, gm_m: float, hs_m: float, tp_s: float,
+              thresholds: Thresholds = Thresholds()) -> PolarSlice:
         """The polar at one loading, GM, Hs and Tp (linear in GM, Hs and Tp).
 
         Parameters
@@ -703,7 +713,7 @@ def _load_cached(path: str, mtime: float, size: int) -> CubeGuide:
     return CubeGuide(open_cube(path))
 
 
-def load_guide(path_or_name="demo") -> CubeGuide:
+def load_guide(path_or_name: str | os.PathLike = "demo") -> CubeGuide:
     """Open a cube (a path or a shipped cube's name) as a :class:`CubeGuide`, cached per file.
 
     The cache is keyed on the file's path, modification time and size, so that many browser

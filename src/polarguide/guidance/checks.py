@@ -4,6 +4,8 @@ cubes built for another ship.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from polarguide.cube.io import cube_ship_reference
@@ -15,7 +17,8 @@ __all__ = ["check_inputs", "check_ship", "roll_period_beyond_cube"]
 
 # ----------------------------------------------------------------------------------------------
 # honesty checks
-def check_inputs(guide: CubeGuide, loading, gm_m, hs_m, tp_s, speed_kn=None):
+def check_inputs(guide: CubeGuide, loading: str, gm_m: float | None, hs_m: float | None,
+                 tp_s: float | None, speed_kn: float | None = None) -> list[Note]:
     """Warnings about inputs the cube does not cover or the ship cannot do.
 
     Parameters
@@ -54,7 +57,8 @@ def check_inputs(guide: CubeGuide, loading, gm_m, hs_m, tp_s, speed_kn=None):
     return notes
 
 
-def check_ship(guide: CubeGuide, ship=None):
+def check_ship(guide: CubeGuide,
+               ship: Ship | str | os.PathLike | None = None) -> list[Note]:
     """Warnings when the cube was built for another ship, or another version of its file.
 
     Parameters
@@ -97,7 +101,7 @@ def check_ship(guide: CubeGuide, ship=None):
     return notes
 
 
-def roll_period_beyond_cube(guide: CubeGuide, loading, gm_m):
+def roll_period_beyond_cube(guide: CubeGuide, loading: str, gm_m: float) -> tuple[float, str]:
     """The natural roll period at a GM outside the cube, for the Circ.1228 screening only.
 
     Scaled from the nearest GM of the cube by ``TR ~ 1 / sqrt(GM)`` (the roll period
