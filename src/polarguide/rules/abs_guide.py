@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +22,9 @@ from polarguide.rules.stability import (
     roll_properties,
 )
 from polarguide.sea.encounter import encounter_frequency
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 __all__ = []
 
@@ -62,7 +66,7 @@ class ABSResult:
         }
 
 
-def abs_susceptibility(ship, loading: str, *, gm_m: float | None = None,
+def abs_susceptibility(ship: Ship, loading: str, *, gm_m: float | None = None,
                        wave_height_m: float | None = None) -> ABSResult:
     """ABS susceptibility criterion: damped Mathieu instability at wave length Lpp.
 

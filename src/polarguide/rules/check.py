@@ -4,9 +4,11 @@ with the constants used and their status.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.constants import KNOT, REGISTRY, recalled_names
 from polarguide.rules.abs_guide import ABSResult, abs_susceptibility
@@ -19,7 +21,7 @@ from polarguide.rules.sgisc import (
     level2_c2,
 )
 from polarguide.rules.stability import R_PR2
-from polarguide.ship.model import load_ship
+from polarguide.ship.model import Ship, load_ship
 
 __all__ = []
 
@@ -91,7 +93,8 @@ def constants_dict() -> dict:
             "recalled": recalled_names(USED_CONSTANTS)}
 
 
-def check(ship, loading: str, *, gm_m: float | None = None, c2: bool = True) -> CheckResult:
+def check(ship: Ship | str | os.PathLike, loading: str, *, gm_m: float | None = None,
+          c2: bool = True) -> CheckResult:
     """Run SGISC Level 1, Level 2 (C1, C2) and the ABS susceptibility check on one loading.
 
     Parameters
@@ -172,7 +175,7 @@ def format_report(res: CheckResult) -> str:
     return "\n".join(lines)
 
 
-def speed_ranges(speed_kn, mask) -> str:
+def speed_ranges(speed_kn: ArrayLike, mask: ArrayLike) -> str:
     """Contiguous runs of flagged speeds as text, e.g. ``"4.5..19.0, 24.0 kn"`` (``"none"``)."""
     v = np.asarray(speed_kn, float)
     m = np.asarray(mask, bool)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide import units
 from polarguide.constants import KNOT, G, const, recalled_note
@@ -43,7 +44,7 @@ CIRC1228_LABELS = {
 }
 
 
-def encounter_period_s(tw_s, speed_kn, heading_deg):
+def encounter_period_s(tw_s: ArrayLike, speed_kn: ArrayLike, heading_deg: ArrayLike) -> np.ndarray:
     """Exact deep-water encounter period of a regular wave, via :mod:`polarguide.sea.encounter`.
 
     Parameters
@@ -64,8 +65,9 @@ def encounter_period_s(tw_s, speed_kn, heading_deg):
     return encounter_period(tw_s, units.kn_to_ms(speed_kn), np.deg2rad(heading_deg))
 
 
-def circ1228_zones(tw_s, speed_kn, heading_deg, roll_period_s, lpp_m, hs_m,
-                   tolerance=DEFAULT_TOLERANCE):
+def circ1228_zones(tw_s: float, speed_kn: ArrayLike, heading_deg: ArrayLike, roll_period_s: float,
+                   lpp_m: float, hs_m: float,
+                   tolerance: float = DEFAULT_TOLERANCE) -> dict[str, np.ndarray]:
     """IMO MSC.1/Circ.1228 screening zones at points of the polar.
 
     Parameters
@@ -133,7 +135,8 @@ def _te_band_y(tw_s, te_lo_s, te_hi_s):
     return bands
 
 
-def circ1228_bands(tw_s, roll_period_s, lpp_m, hs_m, tolerance=DEFAULT_TOLERANCE):
+def circ1228_bands(tw_s: float, roll_period_s: float, lpp_m: float, hs_m: float,
+                   tolerance: float = DEFAULT_TOLERANCE) -> list[dict]:
     """The Circ.1228 zones as regions of the polar's plane, for drawing.
 
     On the polar (head seas up) ``y = V cos(alpha) = -V cos(mu)`` [kn]; every encounter-period
@@ -166,7 +169,8 @@ def circ1228_bands(tw_s, roll_period_s, lpp_m, hs_m, tolerance=DEFAULT_TOLERANCE
     return out
 
 
-def resonance_line_kn(tw_s, roll_period_s, k=0.5, form="exact"):
+def resonance_line_kn(tw_s: float, roll_period_s: float, k: float = 0.5,
+                      form: str = "exact") -> float:
     """Speed component into the waves ``V cos(alpha)`` where TE = k TR (positive branch).
 
     Parameters

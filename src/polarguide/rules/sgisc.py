@@ -9,9 +9,12 @@ stands in :data:`polarguide.constants.REGISTRY` and in every report.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.constants import KNOT, G
 from polarguide.errors import InputError
@@ -57,6 +60,9 @@ from polarguide.rules.tables import c1_wave_cases, rec34_table
 from polarguide.sea import effective as effective_mod
 from polarguide.ship import hydrostatics as H
 
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
+
 __all__ = []
 
 
@@ -98,7 +104,7 @@ def r_pr(lpp_m: float, breadth_m: float, cm: float, bilge_keel_area_m2: float,
     return R_PR_BASE + factor * term
 
 
-def ship_r_pr(ship, draft_m: float) -> tuple[float, float]:
+def ship_r_pr(ship: Ship, draft_m: float) -> tuple[float, float]:
     """(R_PR, C_m) of a ship at a midship draft. [-]"""
     cm = midship_coefficient(ship, draft_m)
     return r_pr(ship.lpp_m, ship.breadth_m, cm, bilge_keel_area(ship), ship.sharp_bilge), cm
@@ -137,7 +143,7 @@ class Level1Result:
         return asdict(self)
 
 
-def level1(ship, loading: str, *, gm_m: float | None = None, d_full_m: float | None = None,
+def level1(ship: Ship, loading: str, *, gm_m: float | None = None, d_full_m: float | None = None,
            method: str = "auto") -> Level1Result:
     """SGISC Level 1 vulnerability to parametric roll of one loading.
 
@@ -233,7 +239,8 @@ class C1Result:
         return d
 
 
-def resonance_speed(wave_length_m, gm_wave_m, gm_m: float, natural_period_s: float):
+def resonance_speed(wave_length_m: ArrayLike, gm_wave_m: ArrayLike, gm_m: float,
+                    natural_period_s: float) -> np.ndarray:
     """Speed of principal parametric resonance in a regular wave, V_PR. [m s⁻¹]
 
     ``V_PR = |(2 lambda / T_phi) sqrt(GM(H, lambda) / GM) - sqrt(g lambda / (2 pi))|``: the
@@ -259,7 +266,8 @@ def resonance_speed(wave_length_m, gm_wave_m, gm_m: float, natural_period_s: flo
                       - np.sqrt(G * lam / (2.0 * np.pi)))
 
 
-def level2_c1(ship, loading: str, *, gm_m: float | None = None, r_pr_value: float | None = None,
+def level2_c1(ship: Ship, loading: str, *, gm_m: float | None = None,
+              r_pr_value: float | None = None,
               natural_period_s: float | None = None) -> C1Result:
     """SGISC Level 2 check C1: weighted share of the 16 wave cases with parametric roll.
 
@@ -308,7 +316,7 @@ def level2_c1(ship, loading: str, *, gm_m: float | None = None, r_pr_value: floa
 # ----------------------------------------------------------------------------------------------
 # Level 2, C2
 
-def effective_wave_heights(lpp_m: float, hs_m, tz_s) -> np.ndarray:
+def effective_wave_heights(lpp_m: float, hs_m: ArrayLike, tz_s: ArrayLike) -> np.ndarray:
     """Regular-wave height of Grim's effective wave for sea states (Bretschneider in Hs, Tz). [m]
 
     ``C2_EFFECTIVE_WAVE_FACTOR * 4 sigma_eff``, sigma_eff from
@@ -356,7 +364,7 @@ def c2_conditions(service_speed_kn: float) -> list[tuple[str, float, float]]:
     return out
 
 
-def crest_phase_rate(lpp_m: float, speed_m_s, heading_rad):
+def crest_phase_rate(lpp_m: float, speed_m_s: ArrayLike, heading_rad: ArrayLike) -> np.ndarray:
     """Rate of the crest phase s = x_crest / L on a wave of length L, s per second. [s⁻¹]
 
     Head seas: crests run aft at c + V (negative rate); following seas: forward at c - V.
@@ -367,7 +375,8 @@ def crest_phase_rate(lpp_m: float, speed_m_s, heading_rad):
     return np.sign(cos_mu) * (omega - k * np.asarray(speed_m_s, float) * cos_mu) / (2.0 * np.pi)
 
 
-def kn_wave_tables(ship, state, heel_rad, wave_height_m, crest) -> np.ndarray:
+def kn_wave_tables(ship: Ship, state: H.LoadingState, heel_rad: ArrayLike,
+                   wave_height_m: ArrayLike, crest: ArrayLike) -> np.ndarray:
     """KN over heel x wave height x crest phase on waves of length L, balanced in sinkage and trim.
 
     The same quantity as :func:`polarguide.ship.hydrostatics.kn_wave_table`, balanced heel by heel
@@ -408,8 +417,9 @@ def kn_wave_tables(ship, state, heel_rad, wave_height_m, crest) -> np.ndarray:
     return kn
 
 
-def level2_c2(ship, loading: str, *, gm_m: float | None = None, cells=None,
-              conditions=None, duration_roll_periods: float = C2_DURATION_ROLL_PERIODS,
+def level2_c2(ship: Ship, loading: str, *, gm_m: float | None = None,
+              cells: ArrayLike | None = None, conditions: Sequence[int] | None = None,
+              duration_roll_periods: float = C2_DURATION_ROLL_PERIODS,
               parallel: bool = True) -> C2Result:
     """SGISC Level 2 check C2: probability-weighted share of sea states with roll above 25 deg.
 

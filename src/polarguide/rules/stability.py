@@ -9,13 +9,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.constants import const
 from polarguide.errors import InputError
 from polarguide.hydro import damping as DMP  # noqa: N812
 from polarguide.ship import hydrostatics as H
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 __all__ = []
 
@@ -117,17 +122,17 @@ def _state(ship, loading: str, gm_m: float | None = None):
     return st
 
 
-def full_load_draft(ship) -> float:
+def full_load_draft(ship: Ship) -> float:
     """The deepest midship draft over the ship's loadings, taken as the full-load draft. [m]"""
     return max(H.resolve_loading(ship, ld.name).upright.draft_m for ld in ship.loadings)
 
 
-def midship_coefficient(ship, draft_m: float) -> float:
+def midship_coefficient(ship: Ship, draft_m: float) -> float:
     """Midship-section coefficient C_m = A_M / (B d) at a midship draft. [-]"""
     return H.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, draft_m)
 
 
-def bilge_keel_area(ship) -> float:
+def bilge_keel_area(ship: Ship) -> float:
     """Total projected bilge-keel area A_k (both sides), 0 without appendages. [m²]"""
     return 0.0 if ship.appendages is None else float(ship.appendages.bilge_keel_area_total_m2)
 
@@ -135,7 +140,8 @@ def bilge_keel_area(ship) -> float:
 # ----------------------------------------------------------------------------------------------
 # GM in waves
 
-def gm_on_waves(ship, state, wave_length_m, wave_height_m, n_crest: int,
+def gm_on_waves(ship: Ship, state: H.LoadingState, wave_length_m: ArrayLike,
+                wave_height_m: ArrayLike, n_crest: int,
                 heading_deg: float = 180.0) -> np.ndarray:
     """GM at ``n_crest`` crest positions spaced lambda / n_crest, for one or more waves. [m]
 
@@ -211,12 +217,12 @@ def _radiation(ship, state, mass_kg, kxx_m):
     return ship_roll_radiation(ship, state.name, mass_kg, kxx_m, state.gm_m, state.kg_m)
 
 
-def natural_roll_period(ship, state) -> float:
+def natural_roll_period(ship: Ship, state: H.LoadingState) -> float:
     """Calm-water natural roll period with added inertia (:mod:`polarguide.hydro.damping`). [s]"""
     return _inertia_and_period(ship, state)[1]
 
 
-def roll_properties(ship, state, speed_m_s: float = 0.0, *,
+def roll_properties(ship: Ship, state: H.LoadingState, speed_m_s: float = 0.0, *,
                     roll_amplitude_rad: float = math.radians(DAMPING_REFERENCE_ROLL_DEG),
                     ) -> RollProperties:
     """Roll inertia (with added inertia), calm-water natural period and damping at a speed.
