@@ -44,6 +44,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
+from numpy.typing import ArrayLike
 
 FS_HZ = 2.0
 """Resampling rate of the detector. [Hz]"""
@@ -213,8 +214,10 @@ def _prominence(x_win: np.ndarray) -> np.ndarray:
     return np.where(med > 0, p.max(axis=1) / np.maximum(med, 1e-300), 0.0)
 
 
-def features_series(t_s, roll_rad, pitch_rad, heave_m=None, *, step_s: float = STEP_S,
-                    window_s: float = WINDOW_S, fs_hz: float = FS_HZ, chunk: int = 1500):
+def features_series(t_s: ArrayLike, roll_rad: ArrayLike, pitch_rad: ArrayLike,
+                    heave_m: ArrayLike | None = None, *, step_s: float = STEP_S,
+                    window_s: float = WINDOW_S, fs_hz: float = FS_HZ,
+                    chunk: int = 1500) -> tuple[np.ndarray, Features]:
     """Detector features at every ``step_s`` of a whole record, each from the past window only.
 
     Returns
@@ -297,7 +300,7 @@ class AlarmLogic:
         return self.state != "normal"
 
 
-def alarm_series(t_eval, evidence) -> np.ndarray:
+def alarm_series(t_eval: ArrayLike, evidence: ArrayLike) -> np.ndarray:
     """Alarm on/off (bool) at each evaluation time of a whole record (no acknowledgement)."""
     logic = AlarmLogic()
     out = np.zeros(len(t_eval), dtype=bool)
@@ -307,7 +310,7 @@ def alarm_series(t_eval, evidence) -> np.ndarray:
     return out
 
 
-def alarm_onsets(t_eval, on) -> np.ndarray:
+def alarm_onsets(t_eval: ArrayLike, on: ArrayLike) -> np.ndarray:
     """Times at which the alarm rises. [s]"""
     on = np.asarray(on, bool)
     rise = on & ~np.concatenate([[False], on[:-1]])

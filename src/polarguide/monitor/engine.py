@@ -11,12 +11,17 @@ import json
 import math
 import sys
 import threading
+from collections.abc import Callable
+from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
 
 from polarguide.monitor import detector as D
 from polarguide.monitor import spectral as P
 from polarguide.monitor.sources import Sample, SourceStats, open_source
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 BUFFER_S = 1200.0
 """Motion history kept. [s]"""
@@ -168,9 +173,11 @@ def _r(v, nd):
     return round(v, nd) if math.isfinite(v) else None
 
 
-def run_monitor(source: str, *, ship=None, loading=None, gm_m=None, replay="fast",
-                json_out=False, out=sys.stdout, stop=None, monitor: MotionMonitor | None = None,
-                every_s: float = D.STEP_S):
+def run_monitor(source: str, *, ship: Ship | None = None, loading: str | None = None,
+                gm_m: float | None = None, replay: str = "fast", json_out: bool = False,
+                out: TextIO = sys.stdout, stop: Callable[[], bool] | None = None,
+                monitor: MotionMonitor | None = None,
+                every_s: float = D.STEP_S) -> MotionMonitor:
     """Run a monitor over a SOURCE until it ends (CSV) or ``stop()`` is true (live).
 
     Returns

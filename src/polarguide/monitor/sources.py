@@ -40,10 +40,13 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import socket
 import time
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 from urllib.parse import parse_qs, urlparse
 
 from polarguide.errors import InputError
@@ -119,7 +122,8 @@ class _TimeChecks:
 # CSV logs
 
 
-def iter_csv(path, *, replay: str = "fast", stats: SourceStats | None = None, sleep=time.sleep):
+def iter_csv(path: str | os.PathLike, *, replay: str = "fast", stats: SourceStats | None = None,
+             sleep: Callable[[float], Any] = time.sleep) -> Iterator[Sample]:
     """Samples of a CSV motion log.
 
     Parameters
@@ -230,7 +234,7 @@ class NmeaDecoder:
         self._pitch = None
         self._heave = None
 
-    def decode(self, line: str):
+    def decode(self, line: str) -> tuple[float, float, float] | None:
         """(roll_deg, pitch_deg, heave_m) of a sentence, None if it gives no full sample."""
         import pynmea2  # imported on use: only NMEA sensor sources need it
 
@@ -308,7 +312,7 @@ def _angle(text, limit: float = 180.0) -> float:
     return v
 
 
-def parse_source(source: str):
+def parse_source(source: str) -> tuple[str, Any, dict]:
     """``("csv", path, {})``, ``("udp", (host, port), {})`` or ``("serial", device, {baud})``.
 
     Raises
@@ -374,7 +378,8 @@ class _LiveClock:
         return m
 
 
-def iter_lines_udp(host: str, port: int, *, timeout_s: float = 1.0, stop=None):
+def iter_lines_udp(host: str, port: int, *, timeout_s: float = 1.0,
+                   stop: Callable[[], bool] | None = None) -> Iterator[str | None]:
     """Lines received as UDP datagrams; yields None on each timeout (lets callers check stop)."""
     try:
         sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -397,7 +402,8 @@ def iter_lines_udp(host: str, port: int, *, timeout_s: float = 1.0, stop=None):
         sock.close()
 
 
-def iter_lines_serial(device: str, baud: int, *, timeout_s: float = 1.0, stop=None):
+def iter_lines_serial(device: str, baud: int, *, timeout_s: float = 1.0,
+                      stop: Callable[[], bool] | None = None) -> Iterator[str | None]:
     """Lines from a serial port; yields None on each timeout."""
     import serial  # imported on use: only serial sensor sources need it
 
@@ -417,7 +423,8 @@ def iter_lines_serial(device: str, baud: int, *, timeout_s: float = 1.0, stop=No
         port.close()
 
 
-def iter_nmea(lines, decoder: NmeaDecoder, clock=None):
+def iter_nmea(lines: Iterable[str | None], decoder: NmeaDecoder,
+              clock: Any = None) -> Iterator[Sample | None]:
     """Samples from an iterable of NMEA lines (None items pass through as None)."""
     clock = clock or _LiveClock(decoder.stats)
     check = _TimeChecks(decoder.stats)
@@ -434,7 +441,8 @@ def iter_nmea(lines, decoder: NmeaDecoder, clock=None):
 
 
 def open_source(source: str, *, replay: str = "fast", stats: SourceStats | None = None,
-                stop=None):
+                stop: Callable[[], bool] | None = None
+                ) -> tuple[Iterator[Sample | None], SourceStats, str]:
     """Iterator of :class:`Sample` (and None while a live source is silent) of a SOURCE string.
 
     Returns

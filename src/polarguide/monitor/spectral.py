@@ -27,9 +27,12 @@ short, or when the roll is too small against the sensor noise.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import signal
 
 from polarguide.constants import G, recalled_note
@@ -37,6 +40,9 @@ from polarguide.hydro import damping
 from polarguide.hydro.damping import imo_roll_coefficient
 from polarguide.risk.zones import DEFAULT_DANGER_DEG
 from polarguide.ship import hydrostatics as H
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 IMO_GM_CONSTANTS = ("IMO_ROLL_C0", "IMO_ROLL_C_BD", "IMO_ROLL_C_L")
 """The registered constants of the IMO rolling-period relation the implied GM uses."""
@@ -66,7 +72,8 @@ COVERAGE_K = 2.0
 """Coverage factor of the disagreement test (about 95 %). [-]"""
 
 
-def gm_from_period_imo(period_s, breadth_m: float, draft_m: float, lwl_m: float):
+def gm_from_period_imo(period_s: ArrayLike, breadth_m: float, draft_m: float,
+                       lwl_m: float) -> np.ndarray:
     """GM from the roll period by the IMO relation, ``GM = (2 C B / T)^2``. [m]
 
     Parameters
@@ -80,7 +87,8 @@ def gm_from_period_imo(period_s, breadth_m: float, draft_m: float, lwl_m: float)
     return (2.0 * c * breadth_m / np.asarray(period_s, float)) ** 2
 
 
-def gm_from_period_model(period_s, inertia_kgm2: float, mass_kg: float):
+def gm_from_period_model(period_s: ArrayLike, inertia_kgm2: float,
+                         mass_kg: float) -> np.ndarray:
     """GM from the roll period by the natural-period model, ``GM = 4 pi^2 I / (Delta g T^2)``. [m]
 
     Parameters
@@ -136,7 +144,10 @@ def _uniform(t_s, x, fs_hz):
     return np.interp(tt, t, x)
 
 
-def welch_peak(x, fs_hz: float, segment_s: float = SEGMENT_S, band_s=PERIOD_BAND, exclude_hz=()):
+def welch_peak(x: ArrayLike, fs_hz: float, segment_s: float = SEGMENT_S,
+               band_s: tuple[float, float] = PERIOD_BAND,
+               exclude_hz: Sequence[tuple[float, float]] = ()
+               ) -> tuple[np.ndarray, np.ndarray, float, float, float, float]:
     """Welch spectrum and its dominant peak: (f, psd, f_centroid, f_sd, f_peak, k_eff).
 
     ``exclude_hz``: frequency intervals ``(lo, hi)`` [Hz] left out of the peak search (the
@@ -195,7 +206,8 @@ FORCED_BAND = (0.8, 1.25)
 forced roll and left out of the natural-period search. [-]"""
 
 
-def encounter_peak_hz(t_s, x, *, window_s: float = DEFAULT_WINDOW_S, fs_hz: float = 2.0):
+def encounter_peak_hz(t_s: ArrayLike, x: ArrayLike, *, window_s: float = DEFAULT_WINDOW_S,
+                      fs_hz: float = 2.0) -> tuple[float, float]:
     """Spectral peak of pitch or heave (the dominant encounter frequency) and its prominence.
 
     Returns
@@ -217,8 +229,9 @@ def encounter_peak_hz(t_s, x, *, window_s: float = DEFAULT_WINDOW_S, fs_hz: floa
     return fpk, (float(p[band].max()) / med if med > 0 else 0.0)
 
 
-def roll_period(t_s, roll_rad, *, window_s: float = DEFAULT_WINDOW_S, fs_hz: float = 2.0,
-                pitch_rad=None, heave_m=None) -> PeriodEstimate:
+def roll_period(t_s: ArrayLike, roll_rad: ArrayLike, *, window_s: float = DEFAULT_WINDOW_S,
+                fs_hz: float = 2.0, pitch_rad: ArrayLike | None = None,
+                heave_m: ArrayLike | None = None) -> PeriodEstimate:
     """Natural roll period from the last ``window_s`` of a roll record, with its uncertainty.
 
     At sea a large ship's roll is often dominated by the roll forced at the encounter frequency
@@ -343,7 +356,7 @@ class ShipRollData:
     danger_deg: float = 25.0
 
     @classmethod
-    def from_ship(cls, ship, loading: str, gm_m: float | None = None) -> "ShipRollData":
+    def from_ship(cls, ship: Ship, loading: str, gm_m: float | None = None) -> "ShipRollData":
         """From a ship file's loading: upright hydrostatics, ``kxx`` and the added roll inertia
         the roll models use (:func:`polarguide.roll.simulate.roll_parameters`): the loading's cached
         BEM value when there is one, else :func:`polarguide.hydro.damping.added_roll_inertia`."""
