@@ -33,8 +33,10 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -60,6 +62,9 @@ from polarguide.voyage.forecast import (
     tp_from_period,
 )
 from polarguide.voyage.route import Plan, format_time, positions_at, with_leg_speed
+
+if TYPE_CHECKING:
+    from polarguide.ship.model import Ship
 
 __all__ = [
     "BOTH_MATTER_RATIO",
@@ -191,7 +196,7 @@ class LegChange:
     text: str = ""
 
     @property
-    def clears(self):
+    def clears(self) -> bool:
         return self.after == 0
 
 
@@ -217,11 +222,11 @@ class VoyageStep:
     text: str = ""
 
     @property
-    def zone_name(self):
+    def zone_name(self) -> str:
         return ZONE_NAMES[self.zone]
 
     @property
-    def advice_text(self):
+    def advice_text(self) -> str:
         if self.zone == SAFE:
             return ""
         if not self.changes:
@@ -247,7 +252,7 @@ class Voyage:
     leg_changes: list = field(default_factory=list)
 
     @property
-    def zones(self):
+    def zones(self) -> np.ndarray:
         return np.array([s.zone for s in self.steps], int)
 
     def worst(self) -> int:
@@ -270,7 +275,7 @@ class Voyage:
 
 
 # ----------------------------------------------------------------------------------------------
-def step_times(plan: Plan, step_h=3.0):
+def step_times(plan: Plan, step_h: float = 3.0) -> np.ndarray:
     """Times from departure to arrival every ``step_h`` hours (arrival included). [s]"""
     if not (np.isfinite(step_h) and step_h > 0):
         raise InputError("must be > 0", field="--step-h", value=step_h)
@@ -282,7 +287,8 @@ def step_times(plan: Plan, step_h=3.0):
     return t
 
 
-def voyage_thresholds(guide, loading, max_roll_deg=None, source=None) -> Thresholds:
+def voyage_thresholds(guide: query_mod.CubeGuide, loading: str, max_roll_deg: float | None = None,
+                      source: str | None = None) -> Thresholds:
     """The cube's zone rule with the danger angle: the given roll limit (RTZ ``vesselMaxRoll``),
     else the loading's ``max_roll_deg`` (the cube's record of it), else the cube's default."""
     if max_roll_deg is None or not np.isfinite(max_roll_deg):
@@ -327,9 +333,11 @@ def _slice_zone(pslice, speed_kn, mu, thr):
     return z, pc, pd, r
 
 
-def clear_options(slices, course_deg, speed_kn, *, min_speed_kn, max_speed_kn,
-                  course_step_deg=1.0, speed_step_kn=0.5, course_margin_deg=None,
-                  speed_margin_kn=None):
+def clear_options(slices: Sequence[tuple[query_mod.PolarSlice, float]], course_deg: float,
+                  speed_kn: float, *, min_speed_kn: float, max_speed_kn: float,
+                  course_step_deg: float = 1.0, speed_step_kn: float = 0.5,
+                  course_margin_deg: float | None = None,
+                  speed_margin_kn: float | None = None) -> list[advice_mod.Option]:
     """Course and speed changes safe for every wave system, found and ranked as
     :func:`polarguide.guidance.advice.recommend` finds and ranks its options.
 
@@ -457,10 +465,14 @@ def _assess_point(guide, loading, gm_m, thr, chosen, fields, j, course, speed):
     return seas, True, slices
 
 
-def assess_voyage(plan: Plan, forecast: Forecast, guide, loading, gm_m, *, step_h=3.0,
-                  thresholds=None, max_delay_h=DEFAULT_MAX_DELAY_H, live=False,
-                  live_points=10, live_budget_s=120.0, ship=None, live_realizations=None,
-                  simulate=None, progress=None, advise=True, window_s=None) -> Voyage:
+def assess_voyage(plan: Plan, forecast: Forecast, guide: query_mod.CubeGuide, loading: str,
+                  gm_m: float, *, step_h: float = 3.0, thresholds: Thresholds | None = None,
+                  max_delay_h: float = DEFAULT_MAX_DELAY_H, live: bool = False,
+                  live_points: int = 10, live_budget_s: float = 120.0,
+                  ship: Ship | str | None = None, live_realizations: int | None = None,
+                  simulate: Callable[..., Any] | None = None,
+                  progress: Callable[..., Any] | None = None, advise: bool = True,
+                  window_s: tuple[float, float] | None = None) -> Voyage:
     """Screen a planned voyage against the forecast and the cube.
 
     Parameters
@@ -617,7 +629,8 @@ def _not_clear(steps, leg):
     return sum(1 for s in steps if s.leg == leg and s.sailing and s.zone != SAFE)
 
 
-def leg_speed_changes(voy: Voyage, guide, *, step_h=3.0, max_candidates=6):
+def leg_speed_changes(voy: Voyage, guide: query_mod.CubeGuide, *, step_h: float = 3.0,
+                      max_candidates: int = 6) -> list[LegChange]:
     """For every leg with steps not safe: the speed on that leg, nearest the planned one first,
     that clears every step of the leg when the voyage is screened again with it.
 

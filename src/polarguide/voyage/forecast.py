@@ -38,11 +38,13 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 from polarguide.sea import periods as periods_mod
@@ -165,7 +167,8 @@ CF_TO_DIRECTION = {k.replace("from_direction", "to_direction"): v
 """Directions the waves travel TO: turned by 180 deg on reading."""
 
 
-def tp_from_period(period_s, kind, spectrum="jonswap", gamma=3.3):
+def tp_from_period(period_s: float, kind: str, spectrum: str = "jonswap",
+                   gamma: float = 3.3) -> tuple[float, str]:
     """A forecast period of a kind (:data:`PERIOD_KINDS`) as the cube's peak period Tp, through
     :func:`polarguide.sea.periods.wave_period` (the bridge page's conversion). [s]
 
@@ -250,11 +253,12 @@ class Forecast:
         return (f"{self.centre} run {format_time(self.run_time_s)} ("
                 + ", ".join(Path(s).name for s in self.sources) + ")")
 
-    def time_range_s(self):
+    def time_range_s(self) -> tuple[float, float]:
         ts = [g.time_s for s in self.systems.values() for g in (s.hs, s.direction, s.period)]
         return float(min(t.min() for t in ts)), float(max(t.max() for t in ts))
 
-    def at(self, lat_deg, lon_deg, time_s):
+    def at(self, lat_deg: ArrayLike, lon_deg: ArrayLike,
+           time_s: ArrayLike) -> dict[str, dict[str, np.ndarray]]:
         """Every system at points (:func:`interp_field`).
 
         Returns
@@ -295,7 +299,8 @@ def _weights(grid, x, periodic=False):
     return i, i + 1, w
 
 
-def interp_field(grid: Grid, lat_deg, lon_deg, time_s, angle=False):
+def interp_field(grid: Grid, lat_deg: ArrayLike, lon_deg: ArrayLike, time_s: ArrayLike,
+                 angle: bool = False) -> np.ndarray:
     """A field at points: linear in time, bilinear in space.
 
     Parameters
@@ -628,7 +633,8 @@ def _is_grib(path):
     return head == b"GRIB"
 
 
-def read_forecasts(paths, area=None) -> Forecast:
+def read_forecasts(paths: Sequence[str | os.PathLike],
+                   area: tuple[float, float, float, float] | None = None) -> Forecast:
     """Read and merge forecast files (GRIB 1/2 or CF netCDF) into one :class:`Forecast`.
 
     ``area`` = ``(lat_min, lat_max, lon_min, lon_max)`` [deg] keeps only the part of each field
@@ -715,6 +721,7 @@ def read_forecasts(paths, area=None) -> Forecast:
                     sources=[str(p) for p in paths], variants=variants, notes=notes)
 
 
-def read_forecast(path, area=None) -> Forecast:
+def read_forecast(path: str | os.PathLike,
+                  area: tuple[float, float, float, float] | None = None) -> Forecast:
     """One forecast file (:func:`read_forecasts`)."""
     return read_forecasts([path], area)

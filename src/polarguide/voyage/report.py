@@ -58,7 +58,7 @@ def _atomic(path, write):
     return p
 
 
-def step_rows(voy: Voyage):
+def step_rows(voy: Voyage) -> list[dict]:
     """One flat dict per step (the CSV and JSON rows)."""
     rows = []
     for s in voy.steps:
@@ -105,7 +105,7 @@ def to_json(voy: Voyage) -> dict:
             "period_kinds": PERIOD_KINDS, "leg_changes": leg_rows(voy), "steps": step_rows(voy)}
 
 
-def leg_rows(voy: Voyage):
+def leg_rows(voy: Voyage) -> list[dict]:
     """The speed changes for whole legs (:func:`polarguide.voyage.assess.leg_speed_changes`)."""
     return [{"leg": c.leg + 1, "planned_kn": _f(c.planned_kn), "speed_kn": _f(c.speed_kn),
              "clears": c.clears, "steps_not_safe_before": c.before,
@@ -113,7 +113,7 @@ def leg_rows(voy: Voyage):
              "arrival": format_time(c.arrival_s), "text": c.text} for c in voy.leg_changes]
 
 
-def table_text(voy: Voyage, width=None) -> str:
+def table_text(voy: Voyage, width: int | None = None) -> str:
     """The timeline as a text table for the terminal (zone in words, never colour alone)."""
     p = voy.provenance()
     lines = [f"Voyage: {p['route']} ({p['route_format']}), {p['schedule']}",
@@ -163,7 +163,7 @@ def table_text(voy: Voyage, width=None) -> str:
     return "\n".join(lines)
 
 
-def write_csv(voy: Voyage, path):
+def write_csv(voy: Voyage, path: str | os.PathLike) -> Path:
     """One row per step; systems as column groups; provenance in ``#`` comment lines."""
 
     rows = step_rows(voy)
@@ -194,7 +194,7 @@ def write_csv(voy: Voyage, path):
     return _atomic(path, write)
 
 
-def write_netcdf(voy: Voyage, path):
+def write_netcdf(voy: Voyage, path: str | os.PathLike) -> Path:
     """CF netCDF: time series along the route (dimension ``time``, per system variables),
     zones as integer flags with their meanings; provenance in the global attributes."""
 
@@ -257,7 +257,7 @@ def write_netcdf(voy: Voyage, path):
     return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"))
 
 
-def write_output(voy: Voyage, path):
+def write_output(voy: Voyage, path: str | os.PathLike) -> Path:
     """``.csv`` or ``.nc`` by the file's suffix."""
     suf = Path(path).suffix.lower()
     if suf == ".csv":
@@ -267,7 +267,7 @@ def write_output(voy: Voyage, path):
     raise InputError("must end in .csv or .nc", field="--out", value=str(path))
 
 
-def write_pdf(voy: Voyage, path):
+def write_pdf(voy: Voyage, path: str | os.PathLike) -> Path:
     """The printed voyage page (A4 landscape): the route on a plain latitude/longitude chart
     coloured by zone, the timeline strip (zone, Hs and Tp of each system), the advised changes,
     and the provenance. Zones carry a hatch and a letter besides their colour."""

@@ -16,12 +16,14 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 import re
 from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 
@@ -66,7 +68,7 @@ class RouteFileError(InputError):
 
 # ----------------------------------------------------------------------------------------------
 # time
-def parse_time(text, *, source=None, field=None) -> float:
+def parse_time(text: str, *, source: str | None = None, field: str | None = None) -> float:
     """An ISO 8601 date-time (``Z`` or an offset; none = UTC) to seconds since 1970 UTC. [s]"""
 
     s = str(text).strip()
@@ -80,7 +82,7 @@ def parse_time(text, *, source=None, field=None) -> float:
     return d.timestamp()
 
 
-def format_time(t_s) -> str:
+def format_time(t_s: float) -> str:
     """Seconds since 1970 UTC as ``YYYY-MM-DDTHH:MMZ`` (``-`` when not finite)."""
 
     if t_s is None or not np.isfinite(t_s):
@@ -106,14 +108,16 @@ def _rad(*a):
     return [np.deg2rad(np.asarray(x, float)) for x in a]
 
 
-def gc_distance_m(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
+def gc_distance_m(lat1_deg: ArrayLike, lon1_deg: ArrayLike, lat2_deg: ArrayLike,
+                  lon2_deg: ArrayLike) -> np.ndarray:
     """Great-circle distance (haversine). [m]"""
     p1, l1, p2, l2 = _rad(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
     h = np.sin((p2 - p1) / 2) ** 2 + np.cos(p1) * np.cos(p2) * np.sin((l2 - l1) / 2) ** 2
     return 2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
 
 
-def gc_course_deg(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
+def gc_course_deg(lat1_deg: ArrayLike, lon1_deg: ArrayLike, lat2_deg: ArrayLike,
+                  lon2_deg: ArrayLike) -> np.ndarray:
     """Initial true course of the great circle from point 1 to point 2, 0..360. [deg]"""
     p1, l1, p2, l2 = _rad(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
     y = np.sin(l2 - l1) * np.cos(p2)
@@ -121,7 +125,8 @@ def gc_course_deg(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
     return np.rad2deg(np.arctan2(y, x)) % 360.0
 
 
-def gc_point(lat1_deg, lon1_deg, lat2_deg, lon2_deg, fraction):
+def gc_point(lat1_deg: ArrayLike, lon1_deg: ArrayLike, lat2_deg: ArrayLike, lon2_deg: ArrayLike,
+             fraction: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Point at a fraction of the great-circle arc (spherical interpolation), and the true
     course there. Returns ``(lat_deg, lon_deg, course_deg)``; longitudes in -180..180."""
     p1, l1, p2, l2 = _rad(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
@@ -158,19 +163,23 @@ def _rhumb_parts(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
     return p1, l1, dp, dl, dpsi, q
 
 
-def rhumb_distance_m(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
+def rhumb_distance_m(lat1_deg: ArrayLike, lon1_deg: ArrayLike, lat2_deg: ArrayLike,
+                     lon2_deg: ArrayLike) -> np.ndarray:
     """Rhumb-line (loxodrome) distance. [m]"""
     _, _, dp, dl, _, q = _rhumb_parts(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
     return EARTH_RADIUS_M * np.hypot(dp, q * dl)
 
 
-def rhumb_course_deg(lat1_deg, lon1_deg, lat2_deg, lon2_deg):
+def rhumb_course_deg(lat1_deg: ArrayLike, lon1_deg: ArrayLike, lat2_deg: ArrayLike,
+                     lon2_deg: ArrayLike) -> np.ndarray:
     """Constant true course of the rhumb line from point 1 to point 2, 0..360. [deg]"""
     _, _, _, dl, dpsi, _ = _rhumb_parts(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
     return np.rad2deg(np.arctan2(dl, dpsi)) % 360.0
 
 
-def rhumb_point(lat1_deg, lon1_deg, lat2_deg, lon2_deg, fraction):
+def rhumb_point(lat1_deg: ArrayLike, lon1_deg: ArrayLike, lat2_deg: ArrayLike,
+                lon2_deg: ArrayLike,
+                fraction: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Point at a fraction of the rhumb line's length, and its (constant) course.
     Returns ``(lat_deg, lon_deg, course_deg)``; longitudes in -180..180."""
     p1, l1, dp, dl, dpsi, _ = _rhumb_parts(lat1_deg, lon1_deg, lat2_deg, lon2_deg)
@@ -277,14 +286,14 @@ class Route:
     schedules: tuple = ()
 
     @property
-    def lat_deg(self):
+    def lat_deg(self) -> np.ndarray:
         return np.array([w.lat_deg for w in self.waypoints])
 
     @property
-    def lon_deg(self):
+    def lon_deg(self) -> np.ndarray:
         return np.array([w.lon_deg for w in self.waypoints])
 
-    def leg_lengths_m(self):
+    def leg_lengths_m(self) -> np.ndarray:
         """Length of each leg (n_waypoint - 1) along its geometry. [m]"""
         out = []
         for a, b in zip(self.waypoints[:-1], self.waypoints[1:]):
@@ -293,7 +302,8 @@ class Route:
         return np.array(out)
 
 
-def leg_track(route: Route, leg: int, fraction):
+def leg_track(route: Route, leg: int,
+              fraction: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Positions and courses at fractions of a leg's length (leg ``i`` ends at waypoint
     ``i + 1``). Returns ``(lat_deg, lon_deg, course_deg)``."""
     a, b = route.waypoints[leg], route.waypoints[leg + 1]
@@ -301,7 +311,8 @@ def leg_track(route: Route, leg: int, fraction):
     return f(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg, fraction)
 
 
-def route_area(route: Route, pad_deg=2.0, n_per_leg=64):
+def route_area(route: Route, pad_deg: float = 2.0,
+               n_per_leg: int = 64) -> tuple[float, float, float, float]:
     """The latitudes and longitudes a route covers, along its legs' geometry (a great circle
     bulges poleward of its waypoints), with a margin.
 
@@ -349,7 +360,7 @@ def _line(el):
     return f" (line {n})" if n else ""
 
 
-def read_rtz(path) -> Route:
+def read_rtz(path: str | os.PathLike) -> Route:
     """Read an RTZ 1.0, 1.1 or 1.2 route file.
 
     Parameters
@@ -498,7 +509,7 @@ _CSV_COLUMNS = {"lat": ("lat", "lat_deg", "latitude"), "lon": ("lon", "lon_deg",
                 "name": ("name",), "geometry": ("geometry", "geometrytype")}
 
 
-def read_csv_route(path) -> Route:
+def read_csv_route(path: str | os.PathLike) -> Route:
     """Read a CSV of waypoints: header with ``lat``, ``lon`` [deg] and optionally ``name``,
     ``speed_kn`` (on the leg ending at the row), ``eta``/``etd`` (ISO 8601) and ``geometry``
     (``loxodrome``/``orthodrome``, default loxodrome).
@@ -574,7 +585,7 @@ def read_csv_route(path) -> Route:
     return Route(Path(src).stem, "csv", src, tuple(wps), schedules=sched)
 
 
-def read_route(path) -> Route:
+def read_route(path: str | os.PathLike) -> Route:
     """Read a route: ``.rtz`` (or XML content) as RTZ, ``.csv`` as CSV waypoints."""
     p = Path(path)
     if not p.exists():
@@ -611,11 +622,11 @@ class Plan:
     schedule: str
 
     @property
-    def departure_s(self):
+    def departure_s(self) -> float:
         return float(self.depart_s[0])
 
     @property
-    def arrival_s(self):
+    def arrival_s(self) -> float:
         return float(self.arrive_s[-1])
 
 
@@ -634,8 +645,9 @@ def _times_from_speeds(lengths_m, speeds_kn, dep_s, eta=None, stay=None, etd=Non
     return arrive, depart
 
 
-def plan_voyage(route: Route, *, departure_s=None, speed_kn=None, schedule=None,
-                leg_speeds_kn=None) -> Plan:
+def plan_voyage(route: Route, *, departure_s: float | None = None, speed_kn: float | None = None,
+                schedule: str | int | None = None,
+                leg_speeds_kn: ArrayLike | None = None) -> Plan:
     """Times at the waypoints from the route's schedule, or from a departure and speeds.
 
     Parameters
@@ -742,7 +754,7 @@ def plan_voyage(route: Route, *, departure_s=None, speed_kn=None, schedule=None,
     return Plan(route, arrive, depart, real, lengths, what)
 
 
-def positions_at(plan: Plan, times_s):
+def positions_at(plan: Plan, times_s: ArrayLike) -> dict[str, np.ndarray]:
     """The ship's position, course and speed at given times.
 
     Parameters

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike
 
 from polarguide.sea.spectra import spectral_period_ratios
 
@@ -82,14 +84,18 @@ class SyntheticSea:
     systems: dict
 
 
-def grid_axes(lat_range=(35.0, 60.0), lon_range=(-75.0, 5.0), step_deg=1.0):
+def grid_axes(lat_range: tuple[float, float] = (35.0, 60.0),
+              lon_range: tuple[float, float] = (-75.0, 5.0),
+              step_deg: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Ascending latitude and longitude axes. [deg]"""
     lat = np.round(np.arange(lat_range[0], lat_range[1] + 1e-9, step_deg), 6)
     lon = np.round(np.arange(lon_range[0], lon_range[1] + 1e-9, step_deg), 6)
     return lat, lon
 
 
-def uniform_fields(times_s, lat_deg, lon_deg, systems, run_time_s=None) -> SyntheticSea:
+def uniform_fields(times_s: ArrayLike, lat_deg: ArrayLike, lon_deg: ArrayLike,
+                   systems: Mapping[str, tuple[float, float, float]],
+                   run_time_s: float | None = None) -> SyntheticSea:
     """Fields that are the same everywhere and always: ``systems`` maps a system name to
     ``(hs_m, from_deg, tp_s)``."""
     t = np.asarray(times_s, float)
@@ -100,7 +106,8 @@ def uniform_fields(times_s, lat_deg, lon_deg, systems, run_time_s=None) -> Synth
                         np.asarray(lat_deg, float), np.asarray(lon_deg, float), out)
 
 
-def storm_fields(run_time_s, hours, lat_deg, lon_deg) -> SyntheticSea:
+def storm_fields(run_time_s: float, hours: ArrayLike, lat_deg: ArrayLike,
+                 lon_deg: ArrayLike) -> SyntheticSea:
     """A North Atlantic winter scene: a long westerly swell from a storm, highest over the
     mid-ocean around the fifth day, under a wind sea that turns with a passing low.
 
@@ -206,8 +213,9 @@ def _field_arrays(sea: SyntheticSea, product):
     return rows
 
 
-def write_grib(sea: SyntheticSea, path, product="ecmwf", edition=2, *, fields=None,
-               missing_mask=None, lon_0_360=False):
+def write_grib(sea: SyntheticSea, path: str | os.PathLike, product: str = "ecmwf",
+               edition: int = 2, *, fields: Sequence[str] | None = None,
+               missing_mask: np.ndarray | None = None, lon_0_360: bool = False) -> Path:
     """Write synthetic fields as GRIB with ecCodes, from its own ``GRIB2`` / ``GRIB1`` samples.
 
     Parameters
@@ -319,8 +327,9 @@ _CF_TM02 = {"total": "sea_surface_wave_mean_period_from_variance_spectral_densit
                         "second_frequency_moment"}
 
 
-def write_netcdf(sea: SyntheticSea, path, *, institution="polarguide synthetic forecast",
-                 period="peak", title="synthetic wave forecast (not a real forecast)"):
+def write_netcdf(sea: SyntheticSea, path: str | os.PathLike, *,
+                 institution: str = "polarguide synthetic forecast", period: str = "peak",
+                 title: str = "synthetic wave forecast (not a real forecast)") -> Path:
     """Write the systems as a CF-1.8 netCDF forecast (peak periods, or ``period="tm02"`` for
     zero-crossing periods where CF names them).
 
