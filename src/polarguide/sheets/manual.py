@@ -4,10 +4,14 @@ A4 vector PDF (or single sheets as PNG).
 
 from __future__ import annotations
 
+import datetime
 import math
+import os
 import textwrap
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from polarguide import __version__
 from polarguide.constants import REGISTRY, STATUS_WORDS
@@ -46,6 +50,10 @@ from polarguide.sheets.style import (
     _wrap_lines,
     zone_rule_text,
 )
+
+if TYPE_CHECKING:
+    import xarray as xr
+    from matplotlib.figure import Figure
 
 __all__ = ["ManualResult", "make_manual", "make_sheet_png", "sheet_figures"]
 
@@ -332,9 +340,15 @@ class ManualResult:
     selection: Selection
 
 
-def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=None, tp=None,
-                monochrome=False, thresholds=zones.Thresholds(), date=None,
-                loading_limits=True) -> ManualResult:
+def make_manual(cube: str | os.PathLike | xr.Dataset, out_path: str | os.PathLike,
+                loadings: str | Sequence[str] | None = None,
+                gms: float | Sequence[float] | None = None,
+                sea_states: Sequence[tuple[float, float]] | None = None, *,
+                hs: float | Sequence[float] | None = None,
+                tp: float | Sequence[float] | None = None, monochrome: bool = False,
+                thresholds: zones.Thresholds = zones.Thresholds(),
+                date: str | datetime.date | None = None,
+                loading_limits: bool = True) -> ManualResult:
     """Write the polar sheets of a cube as a multi-page A4 vector PDF.
 
     Parameters
@@ -425,8 +439,13 @@ def make_manual(cube, out_path, loadings=None, gms=None, sea_states=None, *, hs=
                         sel)
 
 
-def sheet_figures(cube, loading, gm, *, hs=None, tp=None, sea_states=None, monochrome=False,
-                  thresholds=zones.Thresholds(), date=None, loading_limits=True):
+def sheet_figures(cube: str | os.PathLike | xr.Dataset, loading: str, gm: float, *,
+                  hs: float | Sequence[float] | None = None,
+                  tp: float | Sequence[float] | None = None,
+                  sea_states: Sequence[tuple[float, float]] | None = None,
+                  monochrome: bool = False, thresholds: zones.Thresholds = zones.Thresholds(),
+                  date: str | datetime.date | None = None,
+                  loading_limits: bool = True) -> list[Figure]:
     """The page figures of one sheet (one per part), without cover and index.
 
     Parameters
@@ -461,9 +480,13 @@ def sheet_figures(cube, loading, gm, *, hs=None, tp=None, sea_states=None, monoc
     return figs
 
 
-def make_sheet_png(cube, loading, gm, out_png, *, hs=None, tp=None, sea_states=None,
-                   monochrome=False, thresholds=zones.Thresholds(), date=None,
-                   dpi=150, loading_limits=True) -> list[Path]:
+def make_sheet_png(cube: str | os.PathLike | xr.Dataset, loading: str, gm: float,
+                   out_png: str | os.PathLike, *, hs: float | Sequence[float] | None = None,
+                   tp: float | Sequence[float] | None = None,
+                   sea_states: Sequence[tuple[float, float]] | None = None,
+                   monochrome: bool = False, thresholds: zones.Thresholds = zones.Thresholds(),
+                   date: str | datetime.date | None = None, dpi: float = 150,
+                   loading_limits: bool = True) -> list[Path]:
     """Export one sheet (one loading and GM) as PNG.
 
     Parameters

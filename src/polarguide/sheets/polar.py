@@ -5,13 +5,18 @@ zone of each cell drawn as a wedge, hatched for monochrome print.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.risk import zones
 from polarguide.sheets.selection import _text
 from polarguide.sheets.style import _hatch, _hatch_color, _palette, _set_hatchcolor
 from polarguide.units import screen_angles_from_wave_heading
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = ["ANGLE_LABELS", "draw_polar", "polar_cells", "screen_intervals"]
 
@@ -43,7 +48,7 @@ def _edges(values, lo=None, hi=None, single_half_width=1.0):
     return e
 
 
-def screen_intervals(mu_lo, mu_hi):
+def screen_intervals(mu_lo: float, mu_hi: float) -> list[tuple[float, float]]:
     """Screen-angle intervals of a wave-heading cell and its mirror image.
 
     Parameters
@@ -92,7 +97,8 @@ def _wedge(a0_deg, a1_deg, r0, r1):
     return Path(np.array(verts, float), codes, _interpolation_steps=2)
 
 
-def polar_cells(speed_kn, heading_deg, zone):
+def polar_cells(speed_kn: ArrayLike, heading_deg: ArrayLike,
+                zone: ArrayLike) -> tuple[dict[int, list], float]:
     """Cells of a polar diagram grouped by zone.
 
     Parameters
@@ -169,8 +175,9 @@ def _label_alignment(screen_deg):
     return ha, va
 
 
-def draw_polar(ax, speed_kn, heading_deg, zone, *, monochrome=False, fontsize=5.5,
-               ring_labels=True, angle_labels=True):
+def draw_polar(ax: Axes, speed_kn: ArrayLike, heading_deg: ArrayLike, zone: ArrayLike, *,
+               monochrome: bool = False, fontsize: float = 5.5, ring_labels: bool = True,
+               angle_labels: bool = True) -> None:
     """Draw one polar diagram of zones on a matplotlib polar axes.
 
     Parameters

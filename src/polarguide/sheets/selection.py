@@ -9,8 +9,10 @@ import hashlib
 import math
 import os
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,6 +20,9 @@ from polarguide.cube.io import open_cube
 from polarguide.cube.query import CubeGuide, cube_thresholds, thresholds_for_loading
 from polarguide.errors import InputError
 from polarguide.risk import zones
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["Selection", "SheetsInputError", "file_sha256", "select"]
 
@@ -110,7 +115,10 @@ def _match_numbers(ds, coord: str, wanted, field: str, unit: str) -> list[float]
     return [float(have[i]) for i in sorted(idx)]
 
 
-def select(cube, loadings=None, gms=None, hs=None, tp=None, sea_states=None) -> Selection:
+def select(cube: xr.Dataset, loadings: str | Sequence[str] | None = None,
+           gms: float | Sequence[float] | None = None, hs: float | Sequence[float] | None = None,
+           tp: float | Sequence[float] | None = None,
+           sea_states: Sequence[tuple[float, float]] | None = None) -> Selection:
     """Check a selection of loadings, GMs and sea states against a cube.
 
     Parameters
@@ -196,7 +204,7 @@ def _open(cube):
     return ds, path
 
 
-def file_sha256(path) -> str:
+def file_sha256(path: str | os.PathLike) -> str:
     """SHA-256 of a file's bytes, as hex."""
     h = hashlib.sha256()
     with open(path, "rb") as f:
@@ -249,7 +257,8 @@ def _guide(ds):
     return hit[1]
 
 
-def sheet_cell_zones(ds, loading, gm, hs, tp, thresholds):
+def sheet_cell_zones(ds: xr.Dataset, loading: str, gm: float, hs: float, tp: float,
+                     thresholds: zones.Thresholds) -> np.ndarray:
     """Zones of the cells of one printed polar, the dashboard's cell rule at a computed point.
 
     Parameters

@@ -94,7 +94,7 @@ def _legend_entries(thresholds, probability):
     return legend_entries(thresholds, probability)
 
 
-def zone_rule_text(thresholds, probability):
+def zone_rule_text(thresholds: zones.Thresholds, probability: bool) -> str:
     """The zone rule in words: the probability rule of :mod:`polarguide.risk.zones` for cubes with
     exceedance probabilities, else the maximum-roll thresholds (as on the dashboard)."""
     if probability:

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import io
 import textwrap
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from polarguide import __version__
 from polarguide.sheets.polar import draw_polar
@@ -17,6 +19,10 @@ from polarguide.sheets.style import (
     _palette,
     zone_rule_text,
 )
+
+if TYPE_CHECKING:
+    from polarguide.cube.query import PolarSlice
+    from polarguide.risk.zones import Thresholds
 
 __all__ = []
 
@@ -32,9 +38,12 @@ def _to_polar(x, y):
     return np.arctan2(x, y), np.hypot(x, y)
 
 
-def view_pdf(pslice, *, ship_name: str, lines=(), thresholds=None, monochrome=False,
-             stamp: str = "", header=(), own=None, options=(), bands=(), compass=(),
-             footer=()) -> bytes:
+def view_pdf(pslice: PolarSlice, *, ship_name: str, lines: Sequence[str] = (),
+             thresholds: Thresholds | None = None, monochrome: bool = False,
+             stamp: str = "", header: Sequence[str] = (),
+             own: tuple[float, float, str] | None = None,
+             options: Sequence[tuple[float, float, str]] = (), bands: Sequence[dict] = (),
+             compass: Sequence[tuple] = (), footer: Sequence[str] = ()) -> bytes:
     """The bridge view on A4 ("print this view"): everything the screen shows.
 
     Parameters
