@@ -13,7 +13,7 @@ from polarguide.errors import InputError
 from polarguide.rules import check as rules_check
 
 
-def run_check(args) -> int:
+def run_check(args: argparse.Namespace) -> int:
     """Runner of ``polarguide check``: prints the report or the JSON object; exit code 0.
 
     Bad input raises :class:`~polarguide.errors.InputError` (the CLI prints it and exits 2).
@@ -38,7 +38,7 @@ def run_check(args) -> int:
     return 0
 
 
-def add_subparser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``check SHIP --loading NAME [--gm M] [--no-c2] [--json]``."""
     p = subparsers.add_parser(
         "check", help="IMO SGISC parametric-roll Level 1 and 2 (C1, C2) and ABS susceptibility",

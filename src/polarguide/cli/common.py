@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import warnings
+from typing import Any
 
 import numpy as np
 
@@ -70,5 +71,5 @@ def _clean(obj):
     return obj
 
 
-def print_json(obj):
+def print_json(obj: Any) -> None:
     print(json.dumps(_clean(obj), default=_json_default))

@@ -12,7 +12,7 @@ from polarguide.cli.common import print_json
 __all__ = []
 
 
-def cmd_cube_build(args):
+def cmd_cube_build(args: argparse.Namespace) -> int:
     from polarguide.cube.build import (
         build_cube,  # imported on use: keeps the command line's start-up short
     )
@@ -23,7 +23,7 @@ def cmd_cube_build(args):
     return 0
 
 
-def cmd_cube_info(args):
+def cmd_cube_info(args: argparse.Namespace) -> int:
     from polarguide.cube.build import (
         cube_info,  # imported on use: keeps the command line's start-up short
     )
@@ -45,7 +45,7 @@ def cmd_cube_info(args):
     return 0
 
 
-def add_subparser(sub) -> argparse.ArgumentParser:
+def add_subparser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``cube`` on the command line's subparsers."""
     c = sub.add_parser("cube", help="build or inspect a roll cube")
     csub = c.add_subparsers(dest="cube_command", metavar="CUBECOMMAND")

@@ -16,7 +16,7 @@ __all__ = []
 
 
 # ----------------------------------------------------------------------------------------------
-def cmd_hydrostatics(args):
+def cmd_hydrostatics(args: argparse.Namespace) -> int:
     from polarguide.ship import (
         hydrostatics as H,  # imported on use: keeps the command line's start-up short
     )
@@ -102,7 +102,7 @@ def cmd_hydrostatics(args):
     return 0
 
 
-def add_subparser(sub) -> argparse.ArgumentParser:
+def add_subparser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``hydrostatics`` on the command line's subparsers."""
     h = sub.add_parser("hydrostatics", help="hydrostatics and GZ of a loading, on a flat sea or a wave")
     h.add_argument("ship", metavar="SHIP", help="ship TOML file or shipped ship name (demo)")

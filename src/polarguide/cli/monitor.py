@@ -9,7 +9,7 @@ import sys
 from polarguide.errors import InputError
 
 
-def add_subparser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``monitor`` on the CLI's subparsers."""
     p = subparsers.add_parser(
         "monitor", help="read the ship's motion sensors: roll period, GM check, parametric-roll alarm",
@@ -34,7 +34,7 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def run_cli(args) -> int:
+def run_cli(args: argparse.Namespace) -> int:
     from polarguide.monitor.engine import (
         run_monitor,  # imported on use: keeps the command line's start-up short
     )

@@ -8,7 +8,7 @@ import sys
 from polarguide.dashboard.server import APP_PATH, DEFAULT_ADDRESS, DEFAULT_PORT, serve
 
 
-def add_subparser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``serve`` on the CLI's subparsers; sets ``func=run_cli``."""
     p = subparsers.add_parser(
         "serve", help="the bridge dashboard (offline web app)",
@@ -32,7 +32,7 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def run_cli(args) -> int:
+def run_cli(args: argparse.Namespace) -> int:
     """Run ``polarguide serve`` from parsed arguments; returns the exit code."""
     from polarguide.cube.query import (
         load_guide,  # imported on use: keeps the command line's start-up short

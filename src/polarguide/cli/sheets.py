@@ -54,7 +54,7 @@ def _pair(text: str):
     return tuple(vals)
 
 
-def add_subparser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``sheets`` command on the top-level subparsers; sets ``func=run_cli``."""
     p = subparsers.add_parser(
         "sheets", help="print polar sheets (A4 vector PDF) for the operating manual",

@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
 from polarguide.ship import gridimport, meshimport
 
 
-def add_subparser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``ship`` with its subcommands on the command line's subparsers."""
     s = subparsers.add_parser("ship", help="ship file tools: import a hull, compute BEM coefficients")
     ssub = s.add_subparsers(dest="ship_command", metavar="SHIPCOMMAND")
@@ -82,7 +83,7 @@ def run_import_grid(args: argparse.Namespace) -> int:
     return report_written(path, args.json)
 
 
-def report_written(path, as_json: bool) -> int:
+def report_written(path: str | os.PathLike, as_json: bool) -> int:
     """Print what an importer wrote (one JSON object with ``as_json``); returns 0."""
     import tomllib  # imported on use: keeps the command line's start-up short
 
@@ -147,7 +148,7 @@ def _add_import_mesh(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def run_import_mesh(args) -> int:
+def run_import_mesh(args: argparse.Namespace) -> int:
     """Run an ``import-mesh`` command from parsed arguments; InputError propagates."""
     path = meshimport.import_mesh(args.mesh, name=args.name, out_dir=args.out, units=args.units,
                        scale=args.scale, axes=args.axes, lpp_m=args.lpp, x_ap_m=args.x_ap,
@@ -172,7 +173,7 @@ def _add_bem(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def run_bem(args) -> int:
+def run_bem(args: argparse.Namespace) -> int:
     """Run ``polarguide ship bem``; InputError propagates (exit 2)."""
     from polarguide.hydro import (
         bem,  # capytaine is optional: imported only for this command

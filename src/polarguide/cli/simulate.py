@@ -15,7 +15,7 @@ from polarguide.errors import InputError
 __all__ = []
 
 
-def cmd_simulate(args):
+def cmd_simulate(args: argparse.Namespace) -> int:
     from polarguide.roll import (
         simulate as S,  # imported on use: keeps the command line's start-up short
     )
@@ -252,7 +252,7 @@ def _write_series(path, series, meta):
             os.unlink(tmp)
 
 
-def add_subparser(sub) -> argparse.ArgumentParser:
+def add_subparser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``simulate`` on the command line's subparsers."""
     r = sub.add_parser("simulate", help="roll in regular or irregular seas, or forced heave")
     r.add_argument("ship", metavar="SHIP", help="ship TOML file or shipped ship name (demo)")

@@ -16,16 +16,22 @@ import math
 import sys
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from polarguide.errors import InputError
 from polarguide.voyage.demo import DEMO_FORECAST, DEMO_LOADING, DEMO_ROUTE, demo_dir
+
+if TYPE_CHECKING:
+    from polarguide.cube.query import CubeGuide
+    from polarguide.voyage.forecast import Forecast
+    from polarguide.voyage.route import Plan, Route
 
 __all__ = ["add_subparser", "run"]
 
 EXIT_INPUT = 2
 
 
-def add_subparser(subparsers) -> argparse.ArgumentParser:
+def add_subparser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``voyage`` on the CLI's subparsers."""
     p = subparsers.add_parser(
         "voyage", help="screen a planned route against a wave forecast, step by step",
@@ -38,7 +44,7 @@ def add_subparser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def add_arguments(p):
+def add_arguments(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
     p.add_argument("route", metavar="ROUTE", help="RTZ route (1.0-1.2), CSV waypoints, or demo")
     p.add_argument("--forecast", nargs="+", metavar="FILE",
                    help="wave forecast files: GRIB 1/2 or CF netCDF (several: merged)")
@@ -69,7 +75,8 @@ def add_arguments(p):
     return p
 
 
-def load_inputs(args):
+def load_inputs(args: argparse.Namespace
+                ) -> tuple[Route, Plan, Forecast, CubeGuide, str, float]:
     """Route, plan, forecast and cube from the parsed arguments."""
     from polarguide.cube.query import (
         load_guide,  # imported on use: keeps the command line's start-up short
@@ -109,7 +116,7 @@ def load_inputs(args):
     return r, plan, fc, guide, loading, float(gm)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     """Run ``polarguide voyage`` from parsed arguments; returns the exit status."""
     try:
         with warnings.catch_warnings():
