@@ -96,11 +96,16 @@ def main(argv=None) -> int:
                     help="heel axes of the hp tables: a uniform step [deg], or FINEnuDENSE: "
                          "FINE deg nodes to DENSE deg, 2 deg beyond")
     ap.add_argument("--heel-max", type=float, default=60.0)
+    ap.add_argument("--on-xdyn-motions", action="store_true",
+                    help="hp's roll driven by xdyn's own heave and pitch (cached runs): "
+                         "results/flare100/on_xdyn_motions.md")
     a = ap.parse_args(argv)
     from polarguide.roll import hproll
 
     use_this_ship()
     ship, st, rc = load()
+    if a.on_xdyn_motions:
+        return on_xdyn_motions(ship, st, rc)
     OUT.mkdir(parents=True, exist_ok=True)
     cs = cases(ship)
     stl = OUT / "hull.stl"
@@ -148,6 +153,45 @@ def main(argv=None) -> int:
                 row[f"hp{label}{tag}_steady_deg"] = X.steady_amplitude(t, roll)
         built = {k: v for k, v in built.items() if k == 0.5}
     write(rows, steps, decay, mesh)
+    return 0
+
+
+def on_xdyn_motions(ship, st, rc) -> int:
+    """hp (2 deg tables) on xdyn's heave and pitch of each cached run
+    (:func:`xdyn_compare.hp_on_xdyn_motions`), with xdyn's pitch only, and the first-harmonic
+    ratios of xdyn's motions to hp's linear ones."""
+    rows = []
+    with open(OUT / "compare.csv") as fh:
+        base = {r["case"]: r for r in csv.DictReader(fh)}
+    for c in cases(ship):
+        path = X.RUNS / f"{c['case']}.csv"
+        both, rz, rth = X.hp_on_xdyn_motions(ship, st, rc, c, path, DURATION_S)
+        pitch, _, _ = X.hp_on_xdyn_motions(ship, st, rc, c, path, DURATION_S, use=("pitch",))
+        b = base[c["case"]]
+        rows.append((c, float(b["xdyn_steady_deg"]), float(b["hp2_steady_deg"]), both, pitch,
+                     rz, rth))
+        print(c["case"], f"{both:.2f} {pitch:.2f} heave {rz:.3f} pitch {rth:.3f}", flush=True)
+    lines = ["# flare100: hp's roll on xdyn's own heave and pitch", "",
+             "Made by `python validation/flare100_compare.py --on-xdyn-motions`. hp's tables "
+             "(2 deg heel step) driven by the heave and pitch of xdyn's run of the same case "
+             "(`xdyn_compare.hp_on_xdyn_motions`: hp's wave phased onto xdyn's heave, the "
+             "motion difference put into the station levels); steady roll [deg] as in "
+             "`compare.md`; ratios: xdyn's first harmonic over hp's linear one.", "",
+             "| case | Te [s] | xdyn | hp | hp on xdyn's heave and pitch | hp on xdyn's pitch | "
+             "heave xdyn/hp | pitch xdyn/hp |", "|---|---|---|---|---|---|---|---|"]
+    for c, x, h, both, pitch, rz, rth in rows:
+        lines.append(f"| {c['case']} | {c['Te_s']:g} | {x:.2f} | {h:.2f} | {both:.2f} | "
+                     f"{pitch:.2f} | {rz:.2f} | {rth:.2f} |")
+    sel = lambda hh, i: [r for r in rows if r[0]["H_m"] == hh]  # noqa: E731
+    lines += ["", "Band edges [s] (steady roll above 10 deg):", ""]
+    for hh in HEIGHTS:
+        rr = sel(hh, 0)
+        te = [r[0]["Te_s"] for r in rr]
+        lines.append(f"- H {hh:g} m: xdyn {X.band_edges(te, [r[1] for r in rr])}, hp "
+                     f"{X.band_edges(te, [r[2] for r in rr])}, hp on xdyn's heave and pitch "
+                     f"{X.band_edges(te, [r[3] for r in rr])}, on xdyn's pitch "
+                     f"{X.band_edges(te, [r[4] for r in rr])}")
+    (OUT / "on_xdyn_motions.md").write_text("\n".join(lines) + "\n")
     return 0
 
 
