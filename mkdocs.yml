@@ -5,6 +5,9 @@ site_dir: site
 # file:// browsing of the built site on a ship's computer, without a web server
 use_directory_urls: false
 strict: true
+# fragments included by others with --8<-- (not pages of their own)
+exclude_docs: |
+  naval-architect-cluster.md
 
 theme:
   name: material
@@ -82,6 +85,8 @@ nav:
       - validation/xdyn-irregular.md
       - validation/hp-table-bias.md
       - validation/heel-convergence.md
+      - validation/demo-report.md
+      - validation/flare100-compare.md
       - validation/exposure-checks.md
       - validation/interpolation.md
       - validation/independent-checks.md
@@ -102,6 +107,7 @@ nav:
           - reference/api/monitor.md
           - reference/api/sheets.md
           - reference/api/dashboard.md
+          - reference/api/voyage.md
           - reference/api/cli.md
           - reference/api/modules.md
   - Changelog: changelog.md

@@ -86,6 +86,7 @@ class Page:
     images: list[str] = field(default_factory=list)
     code_block: bool = False
     image_dir: Path = RESULTS
+    embedded: dict = field(default_factory=dict)     # image link in the file -> name on the page
 
 
 PAGES = [
@@ -163,7 +164,8 @@ def discovered_pages() -> list[Page]:
     found = []
     for path in sorted(RESULTS.rglob("*.md")):
         src = path.relative_to(ROOT).as_posix()
-        if src in shown or "xdyn_runs" in path.parts:
+        if src in shown or "xdyn_runs" in path.parts or (TRACKED is not None
+                                                         and src not in TRACKED):
             continue
         text = path.read_text()
         m = MADE_BY.search(text)
@@ -178,10 +180,18 @@ def discovered_pages() -> list[Page]:
         while name in names:
             name += "-results"
         names.add(name)
-        images = [img.name for img in sorted(path.parent.glob(path.stem + "*.png"))]
+        embedded = {ln: f"{name}-{ln.replace('/', '-')}"
+                    for ln in re.findall(r"!\[[^\]]*\]\(([^)\s:]+\.png)\)", text)
+                    if (path.parent / ln).is_file()}
+        images = [img.name for img in sorted(path.parent.glob(path.stem + "*.png"))
+                  if img.name not in embedded]
         found.append(Page(name, heading[:1].upper() + heading[1:], "", [cmd], [src],
-                          images=images, image_dir=path.parent))
+                          images=images, image_dir=path.parent, embedded=embedded))
     return found
+
+
+TRACKED: set | None = None
+"""With ``--tracked-only``: the result files git tracks (others are left out)."""
 
 
 def all_pages() -> list[Page]:
@@ -211,6 +221,8 @@ def render(page: Page) -> str:
         parts.append(f"![{img}]({img})\n\n")
     for src in page.sources:
         text = reword((ROOT / src).read_text())
+        for link, new in page.embedded.items():
+            text = text.replace(f"]({link})", f"]({new})")
         if page.code_block:
             parts.append("```text\n" + text.rstrip() + "\n```\n")
         else:
@@ -461,6 +473,9 @@ def generate(out: Path, with_markers: bool = True) -> list[Path]:
         for img in p.images:
             shutil.copyfile(p.image_dir / img, out / img)
             written.append(out / img)
+        for link, new in p.embedded.items():
+            shutil.copyfile(p.image_dir / link, out / new)
+            written.append(out / new)
     if with_markers:
         path = out / "independent-checks.md"
         path.write_text(checks_page(collect_all()))
@@ -475,9 +490,16 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="folder to write (docs/validation)")
     ap.add_argument("--api", action="store_true", help="write only the API pages")
+    ap.add_argument("--tracked-only", action="store_true",
+                    help="only result files that git tracks (before a commit, while other "
+                         "results are still being made)")
     ap.add_argument("--no-markers", action="store_true",
                     help="skip the pytest collection (the independent-checks page is not written)")
     args = ap.parse_args(argv)
+    if args.tracked_only:
+        global TRACKED
+        TRACKED = set(subprocess.run(["git", "ls-files", "validation/results"], cwd=ROOT,
+                                     capture_output=True, text=True, check=True).stdout.split())
     for path in write_api_pages():
         print(path.relative_to(ROOT))
     if args.api:
