@@ -294,7 +294,9 @@ def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
     assert "GM" in text and "Hs" in text and "Tp" in text
     assert "supporting tool" in text.lower()
     info = subprocess.run(["pdfinfo", str(p)], capture_output=True, text=True).stdout
-    assert re.search(r"^Pages:\s+1$", info, re.M)
+    # the whole view, continued on a second page rather than cut
+    assert re.search(r"^Pages:\s+[12]$", info, re.M)
+    assert "Smallest changes to safe water" in text
     images = subprocess.run(["pdfimages", "-list", str(p)], capture_output=True, text=True).stdout
     assert len(images.strip().splitlines()) <= 2          # header lines only: no raster images
 

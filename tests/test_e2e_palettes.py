@@ -177,7 +177,11 @@ def test_layout_fits_the_screen(danger_page, size):
     polar = page.locator(".pg-polar").first.bounding_box()
     assert rec["x"] + rec["width"] <= w
     assert polar["width"] >= 400
-    if w >= 1920:         # the extra width goes to the advice, not to empty margins
-        assert rec["width"] >= 700, rec
+    if w >= 1920:         # the extra width goes to the polar and the advice, not to margins
+        assert polar["width"] >= 700, polar
+        assert rec["width"] >= 600, rec
         assert rec["x"] + rec["width"] >= 0.95 * w, rec
+    for css in ("pg-assess-now", "pg-print-view", "pg-palette"):   # buttons inside the page
+        b = page.locator(f".{css}").first.bounding_box()
+        assert b["x"] + b["width"] <= rec["x"] + 1, (css, b, rec)
     assert errors == [] and external == [], (errors, external)

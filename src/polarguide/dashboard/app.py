@@ -46,8 +46,10 @@ HISTORY_SEED = 1
 LIVE_BUDGET_S = 30.0
 """Time budget of "assess this sea now" (own ship first, then the options). [s]"""
 LIVE_MAX_OPTIONS = 4
-POLAR_PX = 480
-"""Frame size of the bridge polar: the page fits 1280 px without a horizontal scroll. [px]"""
+POLAR_PX = 500
+"""Smallest size of the bridge polar: the page fits 1280 px without a horizontal scroll. [px]"""
+POLAR_MAX_PX = 820
+"""Largest size of the bridge polar, reached on wide screens (1920 px). [px]"""
 
 _LEVEL_WORD = {"error": "ERROR", "warning": "WARNING", "info": "NOTE"}
 _ZONE_CSS = {SAFE: "pg-zone-safe", CAUTION: "pg-zone-caution", DANGER: "pg-zone-danger",
@@ -195,7 +197,7 @@ class BridgeDashboard:
         self.swell_dir = F(label="Swell from, true [deg]", value=None, lo=0.0, hi=360.0,
                            decimals=1, unit="deg", css="pg-swell-dir-input", allow_empty=True)
         self.assess_button = pn.widgets.Button(
-            label=f"Assess this sea now (live simulation, about {LIVE_BUDGET_S:g} s)",
+            label=f"Assess this sea now (about {LIVE_BUDGET_S:g} s)",
             width=2 * W + 10, css_classes=["pg-assess-now"])
         self.live_result = pn.pane.HTML("", css_classes=["pg-live-result"],
                                         sizing_mode="stretch_width")
@@ -208,7 +210,8 @@ class BridgeDashboard:
             callback=self._print_view_pdf, filename="polarguide_view.pdf",
             label="Print this view (PDF)", width=2 * W + 10,
             css_classes=["pg-print-view"])
-        self.polar = PolarPlot(guide, "polar", size=POLAR_PX, legend=False)
+        self.polar = PolarPlot(guide, "polar", size=POLAR_PX, legend=False,
+                               max_size=POLAR_MAX_PX)
         # the loading-office tab (two more polars, the time history) is built when first opened
         self.polar_a = self.polar_b = self.history_fig = None
         self.history_src = ColumnDataSource({"t": [], "roll": []}, name="history-src")
@@ -250,8 +253,11 @@ class BridgeDashboard:
             self.assess_button, width=2 * W + 30)
         bridge = pn.Row(
             inputs,
-            pn.Column(_plot(self.polar.fig, "pg-polar"), self.legend,
-                      width=POLAR_PX + 60),
+            pn.Column(pn.Column(pn.pane.Bokeh(self.polar.fig, sizing_mode="stretch_width"),
+                                css_classes=["pg-polar"], margin=0,
+                                sizing_mode="stretch_width"), self.legend,
+                      sizing_mode="stretch_width", min_width=POLAR_PX + 20,
+                      max_width=POLAR_MAX_PX + 20),
             pn.Column(self.recommendation, self.status, self.live_result, self.method,
                       min_width=300,
                       sizing_mode="stretch_width"),

@@ -83,14 +83,16 @@ class PolarPlot:
         Draw the zone legend (Bokeh) below the polar; the dashboard uses an HTML legend.
     """
 
-    def __init__(self, guide, prefix="polar", size=560, legend=False):
+    def __init__(self, guide, prefix="polar", size=560, legend=False, max_size=None):
         self.guide = guide
         self.prefix = prefix
         self.radius = float(guide.speed_kn[-1])
         R = self.radius
         self.size = size
         self.pad = pad = 1.45
-        self.fig = figure(name=f"{prefix}-figure", frame_width=size, frame_height=size,
+        scale = {} if not max_size else {"sizing_mode": "scale_width", "aspect_ratio": 1,
+                                          "min_width": size, "max_width": max_size}
+        self.fig = figure(name=f"{prefix}-figure", width=size, height=size, **scale,
                           match_aspect=True, x_axis_type=None, y_axis_type=None,
                           x_range=Range1d(-R * pad, R * pad), y_range=Range1d(-R * pad, R * pad),
                           tools="pan,wheel_zoom,reset,save", toolbar_location="right",

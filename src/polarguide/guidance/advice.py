@@ -342,8 +342,8 @@ def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_sp
               f"±{speed_margin_kn:g} kn of speed; changes smaller than {min_course_change:g}° "
               f"or {min_speed_change:g} kn are not offered.")
     if options:
-        text = (head + "Smallest changes to safe water, smallest first. " + margin + "\n"
-                + "\n".join(lines))
+        text = (head.rstrip() + "\nSmallest changes to safe water, smallest first. " + margin
+                + "\n" + "\n".join(lines))
         status = "change"
     else:
         text = head + "No safe course or speed found within the ship's speed limits."
