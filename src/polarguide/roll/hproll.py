@@ -423,7 +423,7 @@ def _table_values(ship, tables, st, heel_deg, lpp_m, out):
     return axes
 
 
-def table_axes(lpp_m: float):
+def table_axes(lpp_m: float) -> list:
     """The c0 [m], c1 [-], c2 [m], c3 [m] axes of the tables of a ship of length Lpp [m]."""
     c2_max = C2_MAX_LPP * lpp_m
     wave_axis = np.linspace(-c2_max, c2_max, N_C2)

@@ -918,7 +918,8 @@ def calm_decay_period(ship, loading: str, gm_m: float | None = None, model: str 
     return _period_from_crossings(res.history_time[0], res.history[0], cycles)
 
 
-def add_model_periods(out: dict, ship, loading: str, gm_m, model: str, speed_kn: float) -> dict:
+def add_model_periods(out: dict, ship, loading: str, gm_m: float | None, model: str,
+                      speed_kn: float) -> dict:
     """A result with ``natural_roll_period_s`` the model's own calm-decay period
     (:func:`calm_decay_period`) and the linear estimate ``2 pi sqrt((I44 + A44) / (m g GM))``
     (the result's former ``natural_roll_period_s``) beside it as
