@@ -1,4 +1,4 @@
-"""Linear heave and pitch, and the relative-level fit (polarguide.hydro.heavepitch).
+"""Linear heave and pitch, and the relative-level fit (polarguide.roll.heavepitch).
 
 Independent checks: closed-form limits (long-wave heave and pitch follow the wave; a rigid
 motion lies in the span of the fit), the exact sums against their table, and the forward-speed
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import polarguide
-from polarguide.hydro import heavepitch as HP
+from polarguide.roll import heavepitch as HP
 from polarguide.hydro.bem import cached_coefficients
 from polarguide.roll.threedof import build_model
 

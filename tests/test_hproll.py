@@ -36,7 +36,7 @@ from polarguide.roll import hproll
 from polarguide.roll.kernels_hproll import _axis_weight
 from support.roll_reference_hproll import reference_hproll, simplex_gz
 from polarguide.roll.threedof import section_tables
-from polarguide.hydro.heavepitch import fit_shapes
+from polarguide.roll.heavepitch import fit_shapes
 
 from conftest import REPO, SHARED
 
@@ -331,7 +331,7 @@ def test_hp_on_xdyn_motions_reproduces_hp_when_given_its_own_motions(tmp_path):
 
     sys.path.insert(0, str(REPO / "validation"))
     import xdyn_compare as X
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model
 
     ship, st, rc = X.load()

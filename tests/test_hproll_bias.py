@@ -31,7 +31,7 @@ import pytest
 
 import polarguide
 from polarguide.ship import hydrostatics as H
-from polarguide.hydro.heavepitch import fit_shapes, regular_relative_series
+from polarguide.roll.heavepitch import fit_shapes, regular_relative_series
 from polarguide.roll import hproll
 from support.roll_reference_hproll import simplex_gz
 from polarguide.roll.threedof import section_tables

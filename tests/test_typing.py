@@ -16,7 +16,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 
 # Modules held to the rule. Still to be added to this list: polarguide.dashboard.*,
 # polarguide.roll.*, polarguide.cube.build, polarguide.guidance.advice,
-# polarguide.guidance.loading, polarguide.guidance.live, polarguide.hydro.heavepitch and the
+# polarguide.guidance.loading, polarguide.guidance.live, polarguide.roll.heavepitch and the
 # package's own __init__ and __main__. The compiled kernels of the private modules
 # polarguide.sea._kernels and polarguide.ship._section_kernel are not public.
 TYPED_MODULES = (

@@ -158,7 +158,7 @@ def direct_sums(ship, st) -> DirectSums:
     DirectSums
     """
     from polarguide.ship import hydrostatics as H
-    from polarguide.hydro.heavepitch import fit_shapes
+    from polarguide.roll.heavepitch import fit_shapes
     from polarguide.roll import hproll
     from polarguide.roll.threedof import section_tables
 
@@ -304,7 +304,7 @@ def head_case(s: Setup, te_s: float, height_m: float) -> dict:
 def series(s: Setup, case: dict, dt_s: float, duration_s: float = DURATION_S,
            crest_x0_m: float | None = None) -> np.ndarray:
     """(c0, c1, c2, c3) at ``dt_s * n`` from t = 0, n_t = duration / dt + 2 ([m, -, m, m])."""
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
 
     t = dt_s * np.arange(int(round(duration_s / dt_s)) + 2)
     return regular_relative_series(s.model.heave_pitch, case["H_m"], case["length_m"],
@@ -363,7 +363,7 @@ def gm_cycle(s: Setup) -> dict:
     """Mean GM, its first-harmonic amplitude and extremes over one encounter cycle, from the
     table (the kernel's interpolation, ``reference_hproll.simplex_gz``) and from the direct sums,
     with the bias of linear interpolation along each coefficient axis alone."""
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
     from support.roll_reference_hproll import simplex_gz
 
     case = head_case(s, TE_CHECK_S, round(s.ship.lpp_m / 60, 3))

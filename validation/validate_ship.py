@@ -104,8 +104,8 @@ class Setup:
     @functools.lru_cache(maxsize=None)
     def hp_model(self, level="centreline"):
         """The loading's hp tables with the heave-pitch model of a transverse level
-        (:data:`polarguide.hydro.heavepitch.TRANSVERSE_LEVEL`)."""
-        from polarguide.hydro.heavepitch import heave_pitch_model
+        (:data:`polarguide.roll.heavepitch.TRANSVERSE_LEVEL`)."""
+        from polarguide.roll.heavepitch import heave_pitch_model
         from polarguide.roll.hproll import hproll_model
         from polarguide.roll.threedof import build_model
 
@@ -226,7 +226,7 @@ def hp_case(su: Setup, case, fsc_as_moment: bool, dt_s=0.1, level="centreline"):
     """hp in the case's regular wave (linear heave and pitch, the slope moment of the beam
     component), with the inputs given to xdyn. ``fsc_as_moment``: the loading's free-surface
     correction as hp's constant weight moment (the cube's treatment) instead of a KG rise."""
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
     from polarguide.roll import simulate as S
     from polarguide.roll.hproll import simulate_hproll
     from polarguide.sea import regular as regular_mod

@@ -555,7 +555,7 @@ def hp_run(ship, st, rc, case, duration_s, dt_s=0.1, model=None):
     pitch [rad]). Heave and pitch are its linear steady response (from t = 0). ``model``: the
     loading's hp tables instead of :func:`~polarguide.roll.hproll.hproll_model`'s (another
     heel axis)."""
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model = hproll_model(ship, LOADING, rc) if model is None else model
@@ -586,7 +586,7 @@ def hp_on_xdyn_motions(ship, st, rc, case, xdyn_csv: Path, duration_s, dt_s=0.1,
     ``dr_s = -(z_x - z) + (x_G - x_s)(theta_x - theta)``, projected on the four shapes. ``use``
     picks heave, pitch or both. Returns (steady roll [deg], xdyn/hp first-harmonic heave ratio,
     the same for pitch)."""
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model = hproll_model(ship, LOADING, rc)

@@ -350,9 +350,9 @@ def hp_run(case, inp, comp, t, x_track):
     Each component's elevation at body offset xi from x_ref is Re(C(t) e^{-i q xi}) with
     C(t) = conj(B) or B, B = -i a e^{i phase} e^{i (kc (x_track + x_ref - x_G) - omega t)},
     whichever turns with e^{+i |we| t} (q = sign(we) kc); the relative-position series are then
-    Re(T C(t)) summed over the components, T from :func:`polarguide.hydro.heavepitch.transfer`.
+    Re(T C(t)) summed over the components, T from :func:`polarguide.roll.heavepitch.transfer`.
     """
-    from polarguide.hydro.heavepitch import transfer
+    from polarguide.roll.heavepitch import transfer
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     m = inp["m"]

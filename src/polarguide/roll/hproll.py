@@ -19,7 +19,7 @@ are taken at the local levels
   exactly the calm-water GZ curve, so the model keeps the 1.5-DOF's still-water stability; the
   heave and trim that follow the heel are quasi-static (the roll is much slower than heave);
 * ``c = (c0, c1, c2, c3)``: the wave minus the ship's LINEAR DYNAMIC heave and pitch, fitted along
-  the hull (:mod:`polarguide.hydro.heavepitch`): each wave component gets its own heave and pitch
+  the hull (:mod:`polarguide.roll.heavepitch`): each wave component gets its own heave and pitch
   response with the BEM added mass and damping at its encounter frequency, the Smith-corrected
   Froude-Krylov force and the forward-speed term of the heave damping.
 
@@ -95,7 +95,7 @@ class HpRollModel:
     Attributes
     ----------
     loading : str
-    heave_pitch : polarguide.hydro.heavepitch.HeavePitch
+    heave_pitch : polarguide.roll.heavepitch.HeavePitch
         The loading's linear heave-pitch model.
     volume_m3 : float
         Rest displacement volume V0. [m3]
@@ -297,7 +297,7 @@ def _part(stem: Path, kind: str) -> Path:
 @functools.lru_cache(maxsize=1)
 def _code_digest() -> str:
     """sha256 of the source of the functions that make the tables."""
-    from polarguide.hydro import heavepitch
+    from polarguide.roll import heavepitch
     from polarguide.ship import hydrostatics as H
     from polarguide.roll import threedof
 
@@ -403,7 +403,7 @@ def _table_values(ship, tables, st, heel_deg, lpp_m, out):
     """Fill ``out`` (float32[n0, n1, n2, n3, n_heel, 2]) with the M and V tables at heels
     ``heel_deg`` (nodes of ``tables``' heel axis); returns the c axes."""
     from polarguide.ship import hydrostatics as H
-    from polarguide.hydro.heavepitch import fit_shapes
+    from polarguide.roll.heavepitch import fit_shapes
 
     heel = np.radians(heel_deg)
     eq = H.balance(ship.hull, st.volume_m3, st.lcg_m, heel, x_ref_m=tables.x_ref_m)
@@ -434,7 +434,7 @@ def table_axes(lpp_m: float) -> list:
 def _build_model(ship, loading_name, radiation, heel_step_deg=HEEL_STEP_DEG,
                  heel_max_deg=HEEL_MAX_DEG, cache=True, cache_dir=None):
     from polarguide.ship import hydrostatics as H
-    from polarguide.hydro.heavepitch import heave_pitch_model
+    from polarguide.roll.heavepitch import heave_pitch_model
     from polarguide.roll.threedof import _radiation, build_model, section_tables
 
     # without a valid BEM cache beside the ship file the 3-DOF's assumed coefficients are used

@@ -7,7 +7,7 @@ The validated entry point is :func:`polarguide.roll.hproll.simulate_hproll`. Per
     GZ = M(phi, c) - KG sin(phi) V(phi, c) - FSC sin(phi)
 
 ``M = sum w S_xi / V0`` and ``V = sum w A / V0`` are tables of one loading on uniform axes: the
-four relative-position coefficients c = (c0, c1, c2, c3) (:mod:`polarguide.hydro.heavepitch`) and heel
+four relative-position coefficients c = (c0, c1, c2, c3) (:mod:`polarguide.roll.heavepitch`) and heel
 ``|phi|`` (odd in phi), float32, laid out ``mv[j0, j1, j2, j3, i, (M, V)]`` so that the two heel
 nodes of a vertex are adjacent in memory; KG and FSC are per member (GM), so every GM of a loading
 reads the same table. In c they are interpolated on the Kuhn simplex holding the point (5 reads

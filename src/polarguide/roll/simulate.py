@@ -322,7 +322,7 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
     """Relative-position series of each loading and the slope series, for a batch of seas.
 
     The sea of each case is synthesised once (:func:`polarguide.sea.shortcrested.short_crested_sea_batch`);
-    every loading gets its own heave-pitch response to it (:func:`polarguide.hydro.heavepitch.relative_series`).
+    every loading gets its own heave-pitch response to it (:func:`polarguide.roll.heavepitch.relative_series`).
     The series are single precision by default (:data:`SERIES_DTYPE_HP`).
 
     Parameters
@@ -343,7 +343,7 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
         Hull-averaged wave slope. [rad]
     """
     from polarguide.sea import shortcrested as seas
-    from polarguide.hydro.heavepitch import relative_series
+    from polarguide.roll.heavepitch import relative_series
 
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum, series_dtype=series_dtype)
@@ -730,7 +730,7 @@ def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: f
     point (default: on it) [m]: the start's wave phase, on which the build-up of parametric
     roll from a small angle depends (its steady amplitude does not).
     """
-    from polarguide.hydro.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series
     from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,

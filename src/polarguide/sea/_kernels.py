@@ -164,7 +164,7 @@ def interp_columns(x, xp, fp, out):
 def heave_pitch_response(ints, w, u, coef, mass, i55, c33, c35, c55, x_arm, speed_coupling,
                          fused, out):
     """Heave z, pitch theta and (c0, c1, c2, c3) per unit wave of each component, the float64
-    operations of :func:`polarguide.hydro.heavepitch.transfer`'s numpy expressions in their order.
+    operations of :func:`polarguide.roll.heavepitch.transfer`'s numpy expressions in their order.
 
     ``ints`` complex[n, 6]: (F3, F5, P0, P1, P2, P3); ``w`` |we| [rad s-1], ``u`` speed [m s-1]
     (float64[n]); ``coef`` float64[n, 4]: a33, b33, a55, b55 at w; ``x_arm`` = x_G - x_ref [m];
