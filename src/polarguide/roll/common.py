@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike, DTypeLike, NDArray
 
 from polarguide.errors import InputError
 
@@ -64,7 +64,7 @@ def case_count(**arrays: ArrayLike) -> int:
     return int(shape[0]) if shape else 1
 
 
-def per_case(name: str, value: ArrayLike, n_case: int, *, dtype=np.float64,
+def per_case(name: str, value: ArrayLike, n_case: int, *, dtype: DTypeLike = np.float64,
              finite: bool = True, positive: bool = False,
              nonnegative: bool = False) -> np.ndarray:
     """``value`` broadcast to a contiguous array of shape (n_case,), checked."""
@@ -135,7 +135,8 @@ def history_rows(record: ArrayLike, n_case: int) -> tuple[np.ndarray, np.ndarray
     return rec, rows
 
 
-def new_history(record: np.ndarray, dt: np.ndarray, n_steps: np.ndarray):
+def new_history(record: np.ndarray, dt: np.ndarray,
+                n_steps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """NaN-filled history and its time axis for the recorded cases."""
     n_max = int(n_steps.max()) if n_steps.size else 0
     history = np.full((record.size, n_max + 1), np.nan)
