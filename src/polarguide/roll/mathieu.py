@@ -69,7 +69,8 @@ def floquet_multiplier(frequency_ratio: ArrayLike, h: ArrayLike, zeta: ArrayLike
     return out.reshape(ratio.shape)
 
 
-def mathieu_unstable(frequency_ratio: ArrayLike, h: ArrayLike, zeta: ArrayLike):
+def mathieu_unstable(frequency_ratio: ArrayLike, h: ArrayLike,
+                     zeta: ArrayLike) -> np.ndarray | np.bool_:
     """Damped Mathieu (Ince-Strutt) instability test of upright roll.
 
     For phi'' + 2 zeta w0 phi' + w0^2 (1 + h cos(we t)) phi = 0: True where the upright
