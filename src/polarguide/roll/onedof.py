@@ -29,7 +29,7 @@ def simulate_1dof(omega_0: ArrayLike, zeta: ArrayLike, h: ArrayLike, omega_e: Ar
                   cubic_damping: ArrayLike = 0.0, phi_0: ArrayLike = np.radians(5.0),
                   phi_dot_0: ArrayLike = 0.0, capsize_angle: ArrayLike | None = None,
                   skip: ArrayLike = 0.0, moment: ArrayLike | None = None,
-                  moment_dt: ArrayLike | None = None, record=(),
+                  moment_dt: ArrayLike | None = None, record: ArrayLike = (),
                   parallel: bool = True) -> RollResult:
     """Simulate a batch of 1-DOF parametric-roll cases with fixed-step RK4.
 
@@ -104,9 +104,11 @@ def simulate_1dof(omega_0: ArrayLike, zeta: ArrayLike, h: ArrayLike, omega_e: Ar
     return RollResult(max_abs, capsized, t_cap, record, history, history_time)
 
 
-def prepare_1dof(n_case, omega_0, zeta, h, omega_e, dt, duration, phase, phi_v,
-                 quadratic_damping, cubic_damping, phi_0, phi_dot_0, capsize_angle, skip,
-                 moment, moment_dt) -> dict:
+def prepare_1dof(n_case: int, omega_0: ArrayLike, zeta: ArrayLike, h: ArrayLike, omega_e: ArrayLike,
+                 dt: ArrayLike, duration: ArrayLike, phase: ArrayLike, phi_v: ArrayLike,
+                 quadratic_damping: ArrayLike, cubic_damping: ArrayLike, phi_0: ArrayLike,
+                 phi_dot_0: ArrayLike, capsize_angle: ArrayLike | None, skip: ArrayLike,
+                 moment: ArrayLike | None, moment_dt: ArrayLike | None) -> dict:
     """Checked, flat per-case arrays for the 1-DOF kernel (shared with the scipy reference)."""
     out = {
         "omega_0": per_case("omega_0", omega_0, n_case, positive=True),
