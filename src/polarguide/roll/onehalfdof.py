@@ -66,7 +66,7 @@ def wave_slope_moment(mass: ArrayLike, gm_still: ArrayLike, slope: ArrayLike) ->
 
 
 def table_axes(kn_table: ArrayLike, heel_axis: ArrayLike, s_axis: ArrayLike, *,
-               periodic: bool):
+               periodic: bool) -> tuple[np.ndarray, float, float, float]:
     """Checked KN table float64[n_tables, n_heel, n_s] and its axis steps.
 
     Parameters
@@ -186,15 +186,14 @@ def heel_polynomials(table: np.ndarray) -> np.ndarray:
 
 
 def simulate_15dof(kn_table: ArrayLike, heel_axis: ArrayLike, s_axis: ArrayLike, *,
-                   inertia: ArrayLike, mass: ArrayLike, kg_eff: ArrayLike,
-                   capsize_angle: ArrayLike, dt: ArrayLike, duration: ArrayLike,
-                   table_index: ArrayLike = 0, b1: ArrayLike = 0.0, b2: ArrayLike = 0.0,
-                   b3: ArrayLike = 0.0, phi_0: ArrayLike = np.radians(5.0),
-                   phi_dot_0: ArrayLike = 0.0, skip: ArrayLike = 0.0,
-                   crest_phase_0: ArrayLike = 0.0, crest_phase_rate: ArrayLike | None = None,
-                   s_series: ArrayLike | None = None, moment: ArrayLike | None = None,
-                   series_dt: ArrayLike | None = None, record=(),
-                   parallel: bool = True) -> RollResult:
+                   inertia: ArrayLike, mass: ArrayLike, kg_eff: ArrayLike, capsize_angle: ArrayLike,
+                   dt: ArrayLike, duration: ArrayLike, table_index: ArrayLike = 0,
+                   b1: ArrayLike = 0.0, b2: ArrayLike = 0.0, b3: ArrayLike = 0.0,
+                   phi_0: ArrayLike = np.radians(5.0), phi_dot_0: ArrayLike = 0.0,
+                   skip: ArrayLike = 0.0, crest_phase_0: ArrayLike = 0.0,
+                   crest_phase_rate: ArrayLike | None = None, s_series: ArrayLike | None = None,
+                   moment: ArrayLike | None = None, series_dt: ArrayLike | None = None,
+                   record: ArrayLike = (), parallel: bool = True) -> RollResult:
     """Simulate a batch of 1.5-DOF roll cases on KN tables with fixed-step RK4.
 
     Give either ``crest_phase_rate`` (regular waves, periodic ``s_axis``) or ``s_series``
@@ -272,9 +271,13 @@ def simulate_15dof(kn_table: ArrayLike, heel_axis: ArrayLike, s_axis: ArrayLike,
     return RollResult(max_abs, capsized, t_cap, record, history, history_time)
 
 
-def prepare_15dof(kn_table, heel_axis, s_axis, inertia, mass, kg_eff, capsize_angle, dt,
-                  duration, table_index, b1, b2, b3, phi_0, phi_dot_0, skip, crest_phase_0,
-                  crest_phase_rate, s_series, moment, series_dt) -> dict:
+def prepare_15dof(kn_table: ArrayLike, heel_axis: ArrayLike, s_axis: ArrayLike, inertia: ArrayLike,
+                  mass: ArrayLike, kg_eff: ArrayLike, capsize_angle: ArrayLike, dt: ArrayLike,
+                  duration: ArrayLike, table_index: ArrayLike, b1: ArrayLike, b2: ArrayLike,
+                  b3: ArrayLike, phi_0: ArrayLike, phi_dot_0: ArrayLike, skip: ArrayLike,
+                  crest_phase_0: ArrayLike, crest_phase_rate: ArrayLike | None,
+                  s_series: ArrayLike | None, moment: ArrayLike | None,
+                  series_dt: ArrayLike | None) -> dict:
     """Checked, flat per-case arrays for the 1.5-DOF kernel (shared with the scipy reference)."""
     if (s_series is None) == (crest_phase_rate is None):
         raise InputError("give exactly one of crest_phase_rate (regular waves) and s_series "
