@@ -205,6 +205,8 @@ def test_selection_reduces_pages(cube_path, tmp_path):
 def test_many_sea_states_continue_on_further_pages(cube_path, monkeypatch):
     ds = synthetic_cube()
     sel = selection.select(ds, ["full load"], [1.0])
+    monkeypatch.setattr(manual_mod, "MAX_COLS", 3)             # the split, whatever the layout
+    monkeypatch.setattr(manual_mod, "MAX_ROWS", 4)
     n_index, plan = manual_mod._plan(sel)
     assert n_index == 1 and len(plan) == 1                     # 3 Hs x 4 Tp fit on one page
     monkeypatch.setattr(manual_mod, "MAX_ROWS", 2)

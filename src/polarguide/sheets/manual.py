@@ -57,9 +57,10 @@ if TYPE_CHECKING:
 
 __all__ = ["ManualResult", "make_manual", "make_sheet_png", "sheet_figures"]
 
-MAX_COLS = 3
-"""Hs columns per page; more Hs values continue on another page."""
-MAX_ROWS = 4
+MAX_COLS = 2
+"""Hs columns per page; more Hs values continue on another page (two columns: polars about
+9 cm across, readable at arm's length)."""
+MAX_ROWS = 3
 """Tp rows per page; more Tp values continue on another page."""
 INDEX_ROWS_PER_PAGE = 40
 
@@ -96,8 +97,9 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
         "natural roll period not in the cube"
     _text(fig, 0.06, 0.928, f"Loading: {loading}.  GM {gm:.2f} m (free-surface corrected, "
           f"as computed).  Calm-water {tr_txt}.", fontsize=7.5, color=pal.foreground)
-    key = ("Angle: direction the waves come from, off the bow: 0° up = head seas (waves from "
-           "ahead), 90° = beam seas, 180° down = following seas; the left half mirrors the "
+    key = ("Angle: wave heading as on the bridge screen and in the cube: 180° up = head seas "
+           "(waves from ahead), 90° = beam seas, 0° down = following seas; the left half "
+           "mirrors the "
            "right (symmetric hull). Radius: ship speed through the water [kn], rings at the computed "
            "speeds, labelled on the left half. "
            "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell lies "
@@ -308,6 +310,20 @@ def _draw_index(fig, ds, sel, thresholds, info, rows, page, n_pages, first_sheet
         for (x, _, ha), v in zip(cols, vals):
             _text(fig, x, y, v, fontsize=8, ha=ha)
         y -= 0.018
+    parts = _parts(sel)
+    if len(parts) > 1 and page == 2:
+        # the sea-state index: which part of every sheet holds a sea state
+        y -= 0.012
+        _text(fig, 0.08, y, "Sea-state index: the part of every sheet (its first page + part "
+              "- 1) that holds a sea state", fontsize=8, weight="bold")
+        y -= 0.016
+        for p_no, (hss, tps) in enumerate(parts, start=1):
+            hs_txt = ", ".join(f"{h:g}" for h in hss)
+            tp_txt = ", ".join(f"{t:g}" for t in tps)
+            _text(fig, 0.08, y, f"part {p_no}: Hs {hs_txt} m  x  Tp {tp_txt} s", fontsize=7)
+            y -= 0.0125
+            if y < 0.12:
+                break
     note = ("Roll period: calm-water natural roll period of the loading at that GM. Highest "
             "roll: the largest value of the cube's maximum-roll statistic on the sheet. Danger "
             "cells: share of the sheet's cells (all its sea states, speeds and headings) in the "
