@@ -87,6 +87,8 @@ nav:
       - validation/heel-convergence.md
       - validation/demo-report.md
       - validation/flare100-compare.md
+      - validation/flare100-on-xdyn-motions.md
+      - validation/flare100-report.md
       - validation/exposure-checks.md
       - validation/interpolation.md
       - validation/independent-checks.md
