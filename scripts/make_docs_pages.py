@@ -252,7 +252,7 @@ def first_doc_line(nodeid: str, cache: dict) -> str:
     return " ".join(doc.strip().split("\n\n")[0].split())
 
 
-NODE = re.compile(r"^[\w./-]+\.py::\S+$")
+NODE = re.compile(r"^[\w./-]+\.py::\S.*$")     # parameter ids may hold spaces
 
 
 def collect_all(markers=MARKERS) -> dict[str, list[str]]:
@@ -268,7 +268,7 @@ def collect_all(markers=MARKERS) -> dict[str, list[str]]:
         out, err = proc.communicate()
         if proc.returncode not in (0, 5):          # 5: nothing selected
             raise SystemExit(f"pytest --collect-only -m {m} failed:\n{out}\n{err}")
-        found[m] = [ln.strip() for ln in out.splitlines() if NODE.match(ln.strip())]
+        found[m] = [ln.rstrip() for ln in out.splitlines() if NODE.match(ln.rstrip())]
     return found
 
 
