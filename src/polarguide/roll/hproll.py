@@ -60,12 +60,18 @@ import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 from polarguide.roll import kernels_hproll as K
 from polarguide.roll.common import RollResult, case_count, history_rows, new_history, per_case, step_counts
+
+if TYPE_CHECKING:
+    from polarguide.hydro.bem import RadiationCoefficients
+    from polarguide.ship.model import Ship
 
 #: Heel step of the tables; a multiple of the 3-DOF sectional table's step, so heel nodes
 #: coincide with its nodes. [deg]
@@ -167,7 +173,7 @@ class HpRollModel:
         return GzTables(self, np.array([float(kg_m)]),
                         np.array([float(free_surface_correction_m)]))
 
-    def gz_tables(self, kg_m, free_surface_correction_m: float = 0.0) -> "GzTables":
+    def gz_tables(self, kg_m: ArrayLike, free_surface_correction_m: float = 0.0) -> "GzTables":
         """The GZ tables of several solid KGs [m] with one free-surface correction [m]."""
         kg = np.atleast_1d(np.asarray(kg_m, float)).ravel()
         return GzTables(self, kg, np.full(kg.shape, float(free_surface_correction_m)))
@@ -201,9 +207,10 @@ class GzTables:
         return mt - (self.kg_m[k] * s) * self.model.volume_table - self.fsc_m[k] * s
 
 
-def hproll_model(ship, loading_name: str, radiation="auto", *, heel_step_deg: float | None = None,
-                 heel_max_deg: float | None = None, cache: bool = True,
-                 cache_dir=None) -> HpRollModel:
+def hproll_model(ship: Ship, loading_name: str,
+                 radiation: str | RadiationCoefficients | None = "auto", *,
+                 heel_step_deg: float | None = None, heel_max_deg: float | None = None,
+                 cache: bool = True, cache_dir: str | os.PathLike | None = None) -> HpRollModel:
     """The tables of a loading: from this process's memory, else the disk cache, else built
     (20-60 s of compiled sums, then written to the cache).
 
@@ -276,8 +283,8 @@ def _slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", str(text).lower()).strip("-") or "x"
 
 
-def table_cache_path(ship, loading_name: str, cache_dir=None, heel_step_deg: float | None = None,
-                     heel_max_deg: float | None = None) -> Path:
+def table_cache_path(ship: Ship, loading_name: str, cache_dir: str | os.PathLike | None = None,
+                     heel_step_deg: float | None = None, heel_max_deg: float | None = None) -> Path:
     """Cache of a loading's tables: ``<path>.json`` (provenance, with the input hash) beside
     ``<path>.mv.npy`` (M, V) and ``<path>.curv.npy`` (their second differences); one per ship
     file (or ship content when it has no file), loading and heel axis, so that a changed ship
@@ -309,7 +316,7 @@ def _code_digest() -> str:
     return h.hexdigest()
 
 
-def table_input_hash(ship, loading_name: str, heel_step_deg: float | None = None,
+def table_input_hash(ship: Ship, loading_name: str, heel_step_deg: float | None = None,
                      heel_max_deg: float | None = None) -> str:
     """sha256 of what a loading's tables are made from: the hull stations, the loading's volume
     and LCG, Lpp, the table axes, the sectional table's steps, the cache format, the polarguide
@@ -476,10 +483,12 @@ def _build_model(ship, loading_name, radiation, heel_step_deg=HEEL_STEP_DEG,
     return model
 
 
-def simulate_hproll(gz_tables, model: HpRollModel, *, inertia, mass, capsize_angle, dt,
-                    duration, rel, moment=None, table_index=0, b1=0.0, b2=0.0, b3=0.0,
-                    phi_0=0.0, phi_dot_0=0.0, skip=0.0, record=(), parallel: bool = True
-                    ) -> RollResult:
+def simulate_hproll(gz_tables: GzTables, model: HpRollModel, *, inertia: ArrayLike, mass: ArrayLike,
+                    capsize_angle: ArrayLike, dt: ArrayLike, duration: ArrayLike, rel: ArrayLike,
+                    moment: ArrayLike | None = None, table_index: ArrayLike = 0,
+                    b1: ArrayLike = 0.0, b2: ArrayLike = 0.0, b3: ArrayLike = 0.0,
+                    phi_0: ArrayLike = 0.0, phi_dot_0: ArrayLike = 0.0, skip: ArrayLike = 0.0,
+                    record: ArrayLike = (), parallel: bool = True) -> RollResult:
     """Run a batch of heave-pitch-driven roll cases.
 
     Parameters
@@ -588,10 +597,14 @@ def _checked_moment(moment, rel: np.ndarray, n: int) -> np.ndarray:
     return mom
 
 
-def simulate_hproll_members(gz_tables, model: HpRollModel, *, active, table_index, inertia, mass,
-                            capsize_angle, b1, b2, b3, dt, duration, rel, moment=None,
-                            moment_scale=1.0, phi_0=0.0, phi_dot_0=0.0, skip=0.0,
-                            parallel: bool = True):
+def simulate_hproll_members(gz_tables: GzTables, model: HpRollModel, *, active: ArrayLike,
+                            table_index: ArrayLike, inertia: ArrayLike, mass: ArrayLike,
+                            capsize_angle: ArrayLike, b1: ArrayLike, b2: ArrayLike, b3: ArrayLike,
+                            dt: ArrayLike, duration: ArrayLike, rel: ArrayLike,
+                            moment: ArrayLike | None = None, moment_scale: ArrayLike = 1.0,
+                            phi_0: ArrayLike = 0.0, phi_dot_0: ArrayLike = 0.0,
+                            skip: ArrayLike = 0.0,
+                            parallel: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run several members (GMs of one loading) on each sea's series, in lockstep.
 
     Member g of sea c is the case :func:`simulate_hproll` would run with the per-case values
