@@ -18,9 +18,12 @@ history all use it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.ship import hydrostatics as H
 from polarguide.sea import encounter as encounter_mod
@@ -28,6 +31,14 @@ from polarguide.sea import realisation as realisation_mod
 from polarguide.sea import regular as regular_mod
 from polarguide.constants import G, KNOT, const
 from polarguide.errors import InputError
+
+if TYPE_CHECKING:
+    import os
+
+    from polarguide.roll.common import RollResult
+    from polarguide.roll.hproll import HpRollModel
+    from polarguide.sea.shortcrested import WaveSystem
+    from polarguide.ship.model import Ship
 
 HEEL_STEP_DEG = 2.0
 """Heel spacing of the KN tables (uniform from 0; cubic Hermite interpolation in the solver)."""
@@ -114,7 +125,7 @@ class LoadingModel:
     lpp_m: float = 0.0
     waterline_length_m: float = 0.0
 
-    def kg_eff(self, gm_m):
+    def kg_eff(self, gm_m: ArrayLike) -> np.ndarray | float:
         """KG + free-surface correction that gives a GM. [m]"""
         return self.km_m - np.asarray(gm_m, float)
 
@@ -130,7 +141,7 @@ class LoadingModel:
         return float("nan")
 
 
-def loading_model(ship, loading_name: str) -> LoadingModel:
+def loading_model(ship: Ship, loading_name: str) -> LoadingModel:
     """Hydrostatic tables of a loading for the 1.5-DOF model (KN on Grim's effective wave)."""
     st = H.resolve_loading(ship, loading_name)
     ld = ship.loading(loading_name)
@@ -178,8 +189,8 @@ class RollParameters:
     damping_source: str
 
 
-def roll_parameters(ship, model: LoadingModel, gm_m: float, speed_m_s: float = 0.0
-                    ) -> RollParameters:
+def roll_parameters(ship: Ship, model: LoadingModel, gm_m: float,
+                    speed_m_s: float = 0.0) -> RollParameters:
     """Inertia (with added inertia), damping and capsize angle of a loading at a GM and speed.
 
     Damping comes from the ship file's ``[damping]`` (``zeta`` at the natural frequency, or
@@ -209,7 +220,8 @@ def roll_parameters(ship, model: LoadingModel, gm_m: float, speed_m_s: float = 0
                           damping_source=d.source)
 
 
-def effective_slope(real, lpp_m: float, breadth_m: float):
+def effective_slope(real: realisation_mod.SeaRealisation, lpp_m: float,
+                    breadth_m: float) -> np.ndarray:
     """Hull-averaged wave slope driving beam-sea roll (before the OG-dependent coefficient). [rad]
 
     Each component's transverse slope ``k sin(mu) a`` is averaged over the hull length and beam:
@@ -218,9 +230,10 @@ def effective_slope(real, lpp_m: float, breadth_m: float):
     return realisation_mod.wave_slope_hull_averaged(real, lpp_m, breadth_m)
 
 
-def irregular_drive(lpp_m: float, breadth_m: float, hs_m, tp_s, speed_m_s, heading_rad, seeds,
-                    duration_s: float, dt_s: float = DT_S, spectrum: str = "jonswap",
-                    gamma: float = 3.3):
+def irregular_drive(lpp_m: float, breadth_m: float, hs_m: ArrayLike, tp_s: ArrayLike,
+                    speed_m_s: ArrayLike, heading_rad: ArrayLike,
+                    seeds: Sequence[int | Sequence[int]], duration_s: float, dt_s: float = DT_S,
+                    spectrum: str = "jonswap", gamma: float = 3.3) -> tuple[np.ndarray, np.ndarray]:
     """Effective-wave and effective-slope series for a batch of realisations.
 
     Returns
@@ -237,8 +250,10 @@ def irregular_drive(lpp_m: float, breadth_m: float, hs_m, tp_s, speed_m_s, headi
     return zeta_eff, slope
 
 
-def sea_drive(lpp_m: float, breadth_m: float, systems, speed_m_s, seeds, duration_s: float,
-              dt_s: float = DT_S, spectrum: str = "jonswap"):
+def sea_drive(lpp_m: float, breadth_m: float,
+              systems: Sequence[WaveSystem] | Sequence[Sequence[WaveSystem]], speed_m_s: ArrayLike,
+              seeds: Sequence[int | Sequence[int]], duration_s: float, dt_s: float = DT_S,
+              spectrum: str = "jonswap") -> tuple[np.ndarray, np.ndarray]:
     """Effective-wave and slope series of short-crested, multi-system seas for a batch.
 
     Parameters
@@ -271,9 +286,11 @@ def _slope_coefficient(model: LoadingModel, kg_eff_m: float) -> float:
     return SLOPE_EFFECTIVENESS_INTERCEPT + SLOPE_EFFECTIVENESS_OG * og_over_d
 
 
-def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: float,
-                  dt_s: float = DT_S, record=(), parallel: bool = True,
-                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG, warmup_s: float = 0.0):
+def run_irregular(models: Sequence[LoadingModel], params: Sequence[RollParameters],
+                  table_index: ArrayLike, zeta_eff: ArrayLike, slope: ArrayLike, duration_s: float,
+                  dt_s: float = DT_S, record: ArrayLike = (), parallel: bool = True,
+                  initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG,
+                  warmup_s: float = 0.0) -> RollResult:
     """Run a batch of 1.5-DOF irregular-sea cases.
 
     Parameters
@@ -316,9 +333,11 @@ def run_irregular(models, params, table_index, zeta_eff, slope, duration_s: floa
                           record=record, parallel=parallel)
 
 
-def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seeds,
-             duration_s: float, dt_s: float = DT_S, spectrum: str = "jonswap",
-             series_dtype: str = SERIES_DTYPE_HP):
+def hp_drive(hp_models: Sequence[HpRollModel], lpp_m: float, breadth_m: float,
+             systems: Sequence[WaveSystem] | Sequence[Sequence[WaveSystem]], speed_m_s: ArrayLike,
+             seeds: Sequence[int | Sequence[int]], duration_s: float, dt_s: float = DT_S,
+             spectrum: str = "jonswap",
+             series_dtype: str = SERIES_DTYPE_HP) -> tuple[list[np.ndarray], np.ndarray]:
     """Relative-position series of each loading and the slope series, for a batch of seas.
 
     The sea of each case is synthesised once (:func:`polarguide.sea.shortcrested.short_crested_sea_batch`);
@@ -351,10 +370,11 @@ def hp_drive(hp_models, lpp_m: float, breadth_m: float, systems, speed_m_s, seed
             effective_slope(real, lpp_m, breadth_m))
 
 
-def run_irregular_hp(hp_model, loading: LoadingModel, params, rel, slope, duration_s: float,
-                     dt_s: float = DT_S, record=(), parallel: bool = True,
+def run_irregular_hp(hp_model: HpRollModel, loading: LoadingModel, params: Sequence[RollParameters],
+                     rel: ArrayLike, slope: ArrayLike, duration_s: float, dt_s: float = DT_S,
+                     record: ArrayLike = (), parallel: bool = True,
                      initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG,
-                     warmup_s: float = 0.0):
+                     warmup_s: float = 0.0) -> RollResult:
     """Run a batch of heave-pitch-driven roll cases of one loading (the cube's "hp" model).
 
     Parameters
@@ -418,10 +438,12 @@ def _hp_member_arrays(hp_model, loading: LoadingModel, params, active):
     return hp_model.gz_tables([kg - fsc for kg in kgs], fsc), ti, vals, scale
 
 
-def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, rel, slope,
-                             duration_s: float, dt_s: float = DT_S, parallel: bool = True,
+def run_irregular_hp_members(hp_model: HpRollModel, loading: LoadingModel,
+                             params: Sequence[Sequence[RollParameters | None]], active: ArrayLike,
+                             rel: ArrayLike, slope: ArrayLike, duration_s: float,
+                             dt_s: float = DT_S, parallel: bool = True,
                              initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG,
-                             warmup_s: float = 0.0):
+                             warmup_s: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run the members (GMs) of one loading on each sea in lockstep (the cube's "hp" path).
 
     Member g of sea c gives what :func:`run_irregular_hp` gives for ``params[c][g]`` on sea c
@@ -460,7 +482,8 @@ def run_irregular_hp_members(hp_model, loading: LoadingModel, params, active, re
         parallel=parallel)
 
 
-def peak_encounter_period(tp_s, speed_m_s, heading_rad):
+def peak_encounter_period(tp_s: ArrayLike, speed_m_s: ArrayLike,
+                          heading_rad: ArrayLike) -> np.ndarray:
     """Encounter period of the spectral peak wave (deep water; inf when it is zero). [s]"""
     we = encounter_mod.encounter_frequency(2 * np.pi / np.asarray(tp_s, float), speed_m_s, heading_rad)
     with np.errstate(divide="ignore"):
@@ -470,10 +493,10 @@ def peak_encounter_period(tp_s, speed_m_s, heading_rad):
 # ----------------------------------------------------------------------------------------------
 # single cases (CLI, dashboard)
 
-def simulate_case(ship_or_path, loading: str, gm_m: float | None, hs_m: float, tp_s: float,
-                  speed_kn: float, heading_deg: float, duration_s: float = 1800.0,
-                  seed: int = 1, dt_s: float = DT_S, spectrum: str = "jonswap",
-                  gamma: float = 3.3):
+def simulate_case(ship_or_path: Ship | str | os.PathLike, loading: str, gm_m: float | None,
+                  hs_m: float, tp_s: float, speed_kn: float, heading_deg: float,
+                  duration_s: float = 1800.0, seed: int = 1, dt_s: float = DT_S,
+                  spectrum: str = "jonswap", gamma: float = 3.3) -> dict:
     """One irregular-sea realisation with the 1.5-DOF model, with its roll time history.
 
     Parameters
@@ -522,12 +545,13 @@ def simulate_case(ship_or_path, loading: str, gm_m: float | None, hs_m: float, t
     }
 
 
-def simulate_statistics(ship_or_path, loading: str, gm_m: float | None, systems,
+def simulate_statistics(ship_or_path: Ship | str | os.PathLike, loading: str, gm_m: float | None,
+                        systems: Sequence[WaveSystem] | Sequence[Sequence[WaveSystem]],
                         speed_kn: float, *, realizations: int = 10, exposure_h: float = 3.0,
-                        warmup_s: float | None = None, initial_roll_deg: float = 0.0,
-                        seed: int = 1, thresholds_deg=(15.0, 25.0, 40.0),
-                        confidence: float = 0.90, dt_s: float = DT_S,
-                        spectrum: str = "jonswap", record: int = 0, model: str = "1.5dof"):
+                        warmup_s: float | None = None, initial_roll_deg: float = 0.0, seed: int = 1,
+                        thresholds_deg: Sequence[float] = (15.0, 25.0, 40.0),
+                        confidence: float = 0.90, dt_s: float = DT_S, spectrum: str = "jonswap",
+                        record: int = 0, model: str = "1.5dof") -> dict:
     """Roll statistics over an exposure from independent realisations of a (multi-system) sea.
 
     Parameters
@@ -676,10 +700,11 @@ def _regular_result(name, res, p, wave, gm):
     }
 
 
-def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: float,
+def simulate_regular(ship: Ship, loading: str, gm_m: float | None, wave_height_m: float,
                      speed_kn: float, heading_deg: float, *, wave_period_s: float | None = None,
                      wave_length_m: float | None = None, duration_s: float = 1200.0,
-                     dt_s: float = DT_S, initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG):
+                     dt_s: float = DT_S,
+                     initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG) -> dict:
     """1.5-DOF roll in a regular wave: KN over heel x crest position, crest moving along the hull.
 
     Returns
@@ -717,11 +742,11 @@ def simulate_regular(ship, loading: str, gm_m: float | None, wave_height_m: floa
     return _regular_result("1.5dof", res, p, wave, gm)
 
 
-def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: float,
-                        speed_kn: float, heading_deg: float, *, wave_length_m=None,
-                        wave_period_s=None, duration_s: float = 1800.0, dt_s: float = 0.1,
-                        initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG,
-                        crest_offset_m: float = 0.0):
+def simulate_regular_hp(ship: Ship, loading: str, gm_m: float | None, wave_height_m: float,
+                        speed_kn: float, heading_deg: float, *, wave_length_m: float | None = None,
+                        wave_period_s: float | None = None, duration_s: float = 1800.0,
+                        dt_s: float = 0.1, initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG,
+                        crest_offset_m: float = 0.0) -> dict:
     """The cube's "hp" model in a regular wave (steady linear heave and pitch from t = 0).
 
     Same inputs and outputs as :func:`simulate_regular`, plus ``heave_m``, ``pitch_deg`` (the
@@ -751,10 +776,10 @@ def simulate_regular_hp(ship, loading: str, gm_m: float | None, wave_height_m: f
                 heave_m=series[:n, 0], pitch_deg=np.rad2deg(series[:n, 1]))
 
 
-def simulate_regular_1dof(ship, loading: str, gm_m: float | None, wave_height_m: float,
+def simulate_regular_1dof(ship: Ship, loading: str, gm_m: float | None, wave_height_m: float,
                           speed_kn: float, heading_deg: float, *, wave_period_s: float,
                           duration_s: float = 1200.0, dt_s: float = DT_S,
-                          initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG):
+                          initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG) -> dict:
     """1-DOF Mathieu-type roll in a regular wave (the ITTC/ABS linearised model).
 
     ``phi'' + 2 zeta w0 phi' + (b2/I) phi'|phi'| + w_m^2 (1 + h cos(w_e t)) phi (1 - phi^2/phi_v^2)
@@ -804,7 +829,7 @@ DECAY_START_DEG = 1.0
 DECAY_CYCLES = 4
 
 
-def default_model(ship, loading: str) -> tuple[str, str]:
+def default_model(ship: Ship, loading: str) -> tuple[str, str]:
     """The roll model a cube of this ship would use, and why.
 
     The shipped grids build their cubes with "hp", which rests on the loading's BEM heave and
@@ -842,7 +867,7 @@ def _period_from_crossings(t, roll, cycles: int) -> float:
     return float(2.0 * (tc[-1] - tc[0]) / (tc.size - 1))
 
 
-def calm_decay_period(ship, loading: str, gm_m: float | None = None, model: str = "hp", *,
+def calm_decay_period(ship: Ship, loading: str, gm_m: float | None = None, model: str = "hp", *,
                       speed_kn: float = 0.0, initial_roll_deg: float = DECAY_START_DEG,
                       cycles: int = DECAY_CYCLES, dt_s: float = 0.05) -> float:
     """A roll model's own small-amplitude roll period from a calm-water decay. [s]
@@ -918,7 +943,7 @@ def calm_decay_period(ship, loading: str, gm_m: float | None = None, model: str 
     return _period_from_crossings(res.history_time[0], res.history[0], cycles)
 
 
-def add_model_periods(out: dict, ship, loading: str, gm_m: float | None, model: str,
+def add_model_periods(out: dict, ship: Ship, loading: str, gm_m: float | None, model: str,
                       speed_kn: float) -> dict:
     """A result with ``natural_roll_period_s`` the model's own calm-decay period
     (:func:`calm_decay_period`) and the linear estimate ``2 pi sqrt((I44 + A44) / (m g GM))``
@@ -935,9 +960,10 @@ def add_model_periods(out: dict, ship, loading: str, gm_m: float | None, model: 
     return out
 
 
-def simulate_regular_3dof(ship, loading: str, gm_m: float | None, wave_height_m: float,
-                          speed_kn: float, heading_deg: float, *, wave_period_s=None,
-                          wave_length_m=None, duration_s: float = 1200.0, dt_s: float = 0.1,
+def simulate_regular_3dof(ship: Ship, loading: str, gm_m: float | None, wave_height_m: float,
+                          speed_kn: float, heading_deg: float, *,
+                          wave_period_s: float | None = None, wave_length_m: float | None = None,
+                          duration_s: float = 1200.0, dt_s: float = 0.1,
                           initial_roll_deg: float = INITIAL_ROLL_REGULAR_DEG) -> dict:
     """The 3-DOF model (:func:`polarguide.roll.threedof.simulate_3dof`) in a regular wave, in
     the units of the other ``simulate_regular*`` front ends (degrees, knots).
