@@ -81,8 +81,31 @@ def _parts(sel: Selection):
     return out
 
 
+def _reset_page(fig, axes_cache):
+    """Empty a sheet page for the next one, keeping its polar axes (making a polar axes costs
+    more than drawing it): figure texts, legend and lines go, the axes lose their artists and
+    are hidden until used again."""
+    for art in list(fig.texts) + list(fig.legends) + list(fig.artists) + list(fig.lines):
+        art.remove()
+    for ax in axes_cache.values():
+        for art in list(ax.collections) + list(ax.texts) + list(ax.lines) + list(ax.patches):
+            art.remove()
+        ax.set_visible(False)
+
+
+def _polar_axes(fig, rect, axes_cache):
+    key = tuple(round(v, 6) for v in rect)
+    ax = axes_cache.get(key) if axes_cache is not None else None
+    if ax is None:
+        ax = fig.add_axes(rect, projection="polar")
+        if axes_cache is not None:
+            axes_cache[key] = ax
+    ax.set_visible(True)
+    return ax
+
+
 def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome, info,
-                     part, n_parts, sheet_no):
+                     part, n_parts, sheet_no, axes_cache=None):
     pal = _palette(monochrome)
     fig.patch.set_facecolor(pal.background)
     thresholds = _loading_thresholds(ds, loading, thresholds, info)
@@ -126,7 +149,7 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
                       va="center", fontsize=6.5, color=pal.grid)
                 continue
             sp, hd, z, _ = _sheet_data(ds, loading, gm, hs, tp, thresholds)
-            ax = fig.add_axes((cx - dw / 2, cy - dh / 2, dw, dh), projection="polar")
+            ax = _polar_axes(fig, (cx - dw / 2, cy - dh / 2, dw, dh), axes_cache)
             draw_polar(ax, sp, hd, z, monochrome=monochrome)
             _text(fig, cx, cy + dh / 2 + 0.024, f"Hs {hs:g} m, Tp {tp:g} s", ha="center",
                   va="bottom", fontsize=7.5, weight="bold", color=pal.foreground)
@@ -442,10 +465,11 @@ def make_manual(cube: str | os.PathLike | xr.Dataset, out_path: str | os.PathLik
                 _draw_index(fig, ds, sel, thresholds, info, chunk, 2 + i, n_pages,
                             1 + i * INDEX_ROWS_PER_PAGE, n_index)
                 pdf.savefig(fig)
+            fig, axes_cache = _figure(), {}
             for k, (ld, gm, hss, tps, part, nparts, sheet_no) in enumerate(plan):
-                fig = _figure()
+                _reset_page(fig, axes_cache)
                 _draw_sheet_page(fig, ds, sel, ld, gm, hss, tps, thresholds, monochrome, info,
-                                 part, nparts, sheet_no)
+                                 part, nparts, sheet_no, axes_cache)
                 _footer(fig, ds, info, 2 + n_index + k, n_pages, _palette(monochrome))
                 pdf.savefig(fig)
 
