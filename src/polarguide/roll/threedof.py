@@ -109,7 +109,9 @@ from __future__ import annotations
 import functools
 import math
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -121,6 +123,12 @@ from polarguide.ship.hydrostatics import (full_stability_curve, hull_reference_x
                             sectional_table, station_weights)
 from polarguide.roll import kernels3dof as K
 from polarguide.roll.common import RollResult, case_count, history_rows, per_case, step_counts
+
+if TYPE_CHECKING:
+    from polarguide.hydro.bem import RadiationCoefficients
+    from polarguide.roll.simulate import RollParameters
+    from polarguide.sea.realisation import SeaRealisation
+    from polarguide.ship.model import Ship
 
 #: Heel step of the sectional tables (axis 0..180 deg). [deg]
 HEEL_STEP_DEG = 1.0
@@ -503,12 +511,13 @@ def rest_levels(model: ThreeDofModel) -> np.ndarray:
     return model.level0_m + (t.x_ref_m - t.x_m) * model.tan_trim0
 
 
-def build_model(ship, loading_name: str, gm_m: float | None = None, *,
+def build_model(ship: Ship, loading_name: str, gm_m: float | None = None, *,
                 a44_kg_m2: float | None = None, roll_zeta: float | None = None,
                 b1: float | None = None, b2: float | None = None, b3: float | None = None,
                 heave_zeta: float | None = None, pitch_zeta: float | None = None,
                 speed_m_s: float = 0.0, capsize_angle_rad: float | None = None,
-                tables: SectionTables | None = None, radiation="auto",
+                tables: SectionTables | None = None,
+                radiation: str | RadiationCoefficients | None = "auto",
                 radiation_omega_rad_s: float | None = None) -> ThreeDofModel:
     """Set up the 3-DOF model of one loading: rest state, masses, stiffnesses, damping.
 
@@ -802,7 +811,7 @@ class ThreeDofResult(RollResult):
     pitch_history: np.ndarray = None
 
 
-def station_elevation(realisation, tables: SectionTables) -> np.ndarray:
+def station_elevation(realisation: SeaRealisation, tables: SectionTables) -> np.ndarray:
     """Elevation of an irregular sea at the stations, laid out for :func:`run_3dof`. [m]
 
     Parameters
@@ -823,13 +832,19 @@ def station_elevation(realisation, tables: SectionTables) -> np.ndarray:
     return np.ascontiguousarray(np.swapaxes(eta, 1, 2))
 
 
-def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=0.0,
-                 omega_e=0.0, crest_x0=0.0, elevation=None, elevation_dt=None, ramp=0.0,
-                 forced_heave_amplitude=None, forced_heave_omega=None, pitch_fixed=False,
-                 heave_0=0.0, heave_rate_0=0.0, pitch_0=0.0, pitch_rate_0=0.0,
-                 roll_0=DEFAULT_INITIAL_ROLL_RAD, roll_rate_0=0.0, skip=0.0,
-                 capsize_angle=None, smith=False, wave_number=None, speed=None,
-                 speed_coupling=True) -> dict:
+def prepare_3dof(models: ThreeDofModel | Sequence[ThreeDofModel], *, dt: ArrayLike,
+                 duration: ArrayLike, wave_amplitude: ArrayLike = 0.0,
+                 wave_number_along: ArrayLike = 0.0, omega_e: ArrayLike = 0.0,
+                 crest_x0: ArrayLike = 0.0, elevation: ArrayLike | None = None,
+                 elevation_dt: ArrayLike | None = None, ramp: ArrayLike = 0.0,
+                 forced_heave_amplitude: ArrayLike | None = None,
+                 forced_heave_omega: ArrayLike | None = None, pitch_fixed: ArrayLike = False,
+                 heave_0: ArrayLike = 0.0, heave_rate_0: ArrayLike = 0.0, pitch_0: ArrayLike = 0.0,
+                 pitch_rate_0: ArrayLike = 0.0, roll_0: ArrayLike = DEFAULT_INITIAL_ROLL_RAD,
+                 roll_rate_0: ArrayLike = 0.0, skip: ArrayLike = 0.0,
+                 capsize_angle: ArrayLike | None = None, smith: ArrayLike = False,
+                 wave_number: ArrayLike | None = None, speed: ArrayLike | None = None,
+                 speed_coupling: ArrayLike = True) -> dict:
     """Checked flat arrays for the 3-DOF kernel (shared with the scipy reference).
 
     Arguments as :func:`run_3dof`. Returns a dict with ``tables``, ``params``
@@ -975,19 +990,18 @@ def prepare_3dof(models, *, dt, duration, wave_amplitude=0.0, wave_number_along=
             "n_steps": n_steps, "elevation": elev, "smith": smith_c}
 
 
-def run_3dof(models, *, dt: ArrayLike, duration: ArrayLike, wave_amplitude: ArrayLike = 0.0,
-             wave_number_along: ArrayLike = 0.0, omega_e: ArrayLike = 0.0,
-             crest_x0: ArrayLike = 0.0, elevation: ArrayLike | None = None,
-             elevation_dt: ArrayLike | None = None, ramp: ArrayLike = 0.0,
-             forced_heave_amplitude: ArrayLike | None = None,
+def run_3dof(models: ThreeDofModel | Sequence[ThreeDofModel], *, dt: ArrayLike, duration: ArrayLike,
+             wave_amplitude: ArrayLike = 0.0, wave_number_along: ArrayLike = 0.0,
+             omega_e: ArrayLike = 0.0, crest_x0: ArrayLike = 0.0,
+             elevation: ArrayLike | None = None, elevation_dt: ArrayLike | None = None,
+             ramp: ArrayLike = 0.0, forced_heave_amplitude: ArrayLike | None = None,
              forced_heave_omega: ArrayLike | None = None, pitch_fixed: ArrayLike = False,
              heave_0: ArrayLike = 0.0, heave_rate_0: ArrayLike = 0.0, pitch_0: ArrayLike = 0.0,
              pitch_rate_0: ArrayLike = 0.0, roll_0: ArrayLike = DEFAULT_INITIAL_ROLL_RAD,
              roll_rate_0: ArrayLike = 0.0, skip: ArrayLike = 0.0,
-             capsize_angle: ArrayLike | None = None, record=(),
-             parallel: bool = True, smith: ArrayLike = False,
-             wave_number: ArrayLike | None = None, speed: ArrayLike | None = None,
-             speed_coupling: ArrayLike = True) -> ThreeDofResult:
+             capsize_angle: ArrayLike | None = None, record: ArrayLike = (), parallel: bool = True,
+             smith: ArrayLike = False, wave_number: ArrayLike | None = None,
+             speed: ArrayLike | None = None, speed_coupling: ArrayLike = True) -> ThreeDofResult:
     """Simulate a batch of 3-DOF heave-pitch-roll cases with fixed-step RK4 (numba).
 
     Per-case arguments are scalars or 1-D arrays over cases and broadcast together. The surface
@@ -1099,8 +1113,9 @@ IRREGULAR_DT_S = 0.25
 INITIAL_ROLL_IRREGULAR_DEG = 1.0
 
 
-def run_irregular(models, params, table_index, elevation, duration_s: float,
-                  dt_s: float = IRREGULAR_DT_S, record=(), parallel: bool = True,
+def run_irregular(models: Sequence[ThreeDofModel], params: Sequence[RollParameters],
+                  table_index: ArrayLike, elevation: ArrayLike, duration_s: float,
+                  dt_s: float = IRREGULAR_DT_S, record: ArrayLike = (), parallel: bool = True,
                   initial_roll_deg: float = INITIAL_ROLL_IRREGULAR_DEG, smith: ArrayLike = False,
                   wave_number: ArrayLike | None = None, speed_m_s: ArrayLike | None = None,
                   speed_coupling: ArrayLike = True) -> ThreeDofResult:
@@ -1196,7 +1211,7 @@ def _series_dict(res: ThreeDofResult, model: ThreeDofModel) -> dict:
     }
 
 
-def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
+def simulate_3dof(ship: Ship, loading_name: str, gm_m: float | None = None, *,
                   wave_height_m: float = 0.0, wave_length_m: float | None = None,
                   wave_period_s: float | None = None, hs_m: float | None = None,
                   tp_s: float | None = None, seed: int = 1, speed_m_s: float = 0.0,
@@ -1290,7 +1305,7 @@ def simulate_3dof(ship, loading_name: str, gm_m: float | None = None, *,
     return out
 
 
-def simulate_forced_heave(ship, loading_name: str, gm_m: float | None = None, *,
+def simulate_forced_heave(ship: Ship, loading_name: str, gm_m: float | None = None, *,
                           amplitude_m: float, omega_rad_s: float, duration_s: float = 1200.0,
                           dt_s: float = 0.1, initial_roll_rad: float = DEFAULT_INITIAL_ROLL_RAD,
                           pitch_free: bool = False, skip_s: float = 0.0,
