@@ -60,13 +60,21 @@ import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from polarguide.sea._kernels import (bilinear_complex, heave_pitch_response, interp_columns,
                             numpy_complex_product_is_fused)
 from polarguide.constants import G
 from polarguide.errors import InputError
+
+if TYPE_CHECKING:
+    from polarguide.hydro.bem import RadiationCoefficients
+    from polarguide.roll.threedof import ThreeDofModel
+    from polarguide.sea.realisation import SeaRealisation
+    from polarguide.sea.shortcrested import ComponentSea
 
 #: Wave-number step of the tabulated Smith factors. [rad m-1]
 SMITH_K_STEP = 0.002
@@ -157,7 +165,7 @@ class HeavePitch:
         """(n_stations, 4) the fitted shapes 1, x - x_ref, cos and sin(2 pi (x - x_ref) / Lpp)."""
         return fit_shapes(self.x_m - self.x_ref_m, self.lpp_m)
 
-    def coefficient_columns(self, omega_e_abs) -> np.ndarray:
+    def coefficient_columns(self, omega_e_abs: ArrayLike) -> np.ndarray:
         """(n, 4) a33, b33, a55, b55 at |we| (linear interpolation, clipped to the BEM range;
         compiled, the bits of ``np.interp``)."""
         w = np.clip(np.abs(np.atleast_1d(np.asarray(omega_e_abs, float))), self.omega_bem[0],
@@ -171,7 +179,7 @@ class HeavePitch:
         """(4, n_omega) a33, b33, a55, b55 as float64 rows (stacked once, not per call)."""
         return np.stack([self.a33, self.b33, self.a55, self.b55]).astype(float)
 
-    def coefficients_at(self, omega_e_abs):
+    def coefficients_at(self, omega_e_abs: ArrayLike) -> tuple[np.ndarray, ...]:
         """(a33, b33, a55, b55) at |we| (linear interpolation, clipped to the BEM range), each
         of the shape of ``omega_e_abs``."""
         shape = np.shape(omega_e_abs)
@@ -205,7 +213,8 @@ def fit_shapes(xi_m, lpp_m: float) -> np.ndarray:
     return np.stack([np.ones_like(xi), xi, np.cos(arg), np.sin(arg)], axis=1)
 
 
-def heave_pitch_model(model3, rc, lpp_m: float, cache_dir=None,
+def heave_pitch_model(model3: ThreeDofModel, rc: RadiationCoefficients, lpp_m: float,
+                      cache_dir: str | os.PathLike | None = None,
                       transverse_level: str | None = None) -> HeavePitch:
     """Linear heave-pitch model of a loading.
 
@@ -371,8 +380,9 @@ def _interp_integrals(hp: HeavePitch, q, ky):
     return out
 
 
-def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: bool = True,
-             sign=1.0, exact: bool = False):
+def transfer(hp: HeavePitch, k: ArrayLike, mu: ArrayLike, omega_e_abs: ArrayLike,
+             speed_m_s: ArrayLike, *, speed_coupling: bool = True, sign: ArrayLike = 1.0,
+             exact: bool = False) -> np.ndarray:
     """Complex responses per unit complex wave amplitude at x_ref, for each component.
 
     Parameters
@@ -420,7 +430,8 @@ def transfer(hp: HeavePitch, k, mu, omega_e_abs, speed_m_s, *, speed_coupling: b
     return out
 
 
-def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
+def relative_series(hp: HeavePitch, sea: ComponentSea | SeaRealisation, *,
+                    speed_coupling: bool = True) -> np.ndarray:
     """Series of (c0, c1, c2, c3) for every case of a component sea.
 
     Parameters
@@ -443,8 +454,8 @@ def relative_series(hp: HeavePitch, sea, *, speed_coupling: bool = True):
 
 
 def regular_relative_series(hp: HeavePitch, height_m: float, length_m: float, speed_m_s: float,
-                            heading_rad: float, time_s, *, speed_coupling: bool = True,
-                            crest_x0_m: float | None = None):
+                            heading_rad: float, time_s: ArrayLike, *, speed_coupling: bool = True,
+                            crest_x0_m: float | None = None) -> np.ndarray:
     """(z, theta, c0, c1, c2, c3) series in a regular wave (steady linear response).
 
     The elevation is ``a cos(k cos(mu) (x - x0) - we t)`` with ``x0`` the crest position at
