@@ -15,9 +15,10 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src"
 
 # Modules held to the rule. Still to be added to this list: polarguide.dashboard.*,
-# polarguide.roll.*, polarguide.cube.build, polarguide.guidance.advice,
-# polarguide.guidance.loading, polarguide.guidance.live, polarguide.roll.heavepitch and the
-# package's own __init__ and __main__. The compiled kernels of the private modules
+# polarguide.roll.kernels, polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll,
+# polarguide.cube.build, polarguide.guidance.advice, polarguide.guidance.loading,
+# polarguide.guidance.live, polarguide.roll.heavepitch and the package's own __init__ and
+# __main__. The compiled kernels of the private modules
 # polarguide.sea._kernels and polarguide.ship._section_kernel are not public.
 TYPED_MODULES = (
     "polarguide.constants",
@@ -39,6 +40,14 @@ TYPED_MODULES = (
     "polarguide.ship.model",
     "polarguide.hydro.bem",
     "polarguide.hydro.damping",
+    "polarguide.roll",
+    "polarguide.roll.common",
+    "polarguide.roll.hproll",
+    "polarguide.roll.mathieu",
+    "polarguide.roll.onedof",
+    "polarguide.roll.onehalfdof",
+    "polarguide.roll.simulate",
+    "polarguide.roll.threedof",
     "polarguide.rules.abs_guide",
     "polarguide.rules.check",
     "polarguide.rules.circ1228",
