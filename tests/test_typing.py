@@ -17,7 +17,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 # Modules held to the rule. Still to be added to this list: polarguide.dashboard.*,
 # polarguide.roll.kernels, polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll,
 # polarguide.cube.build, polarguide.guidance.advice, polarguide.guidance.loading,
-# polarguide.guidance.live, polarguide.roll.heavepitch and the package's own __init__ and
+# polarguide.guidance.live and the package's own __init__ and
 # __main__. The compiled kernels of the private modules
 # polarguide.sea._kernels and polarguide.ship._section_kernel are not public.
 TYPED_MODULES = (
@@ -48,6 +48,7 @@ TYPED_MODULES = (
     "polarguide.roll.onehalfdof",
     "polarguide.roll.simulate",
     "polarguide.roll.threedof",
+    "polarguide.roll.heavepitch",
     "polarguide.rules.abs_guide",
     "polarguide.rules.check",
     "polarguide.rules.circ1228",

@@ -185,7 +185,7 @@ class HeavePitch:
         shape = np.shape(omega_e_abs)
         return tuple(c.reshape(shape) for c in self.coefficient_columns(omega_e_abs).T)
 
-    def smith(self, k):
+    def smith(self, k: ArrayLike) -> np.ndarray:
         """Smith factors, shape (n, n_stations), at wave numbers ``k`` (n,). [-]"""
         u = np.clip(np.asarray(k, float) / SMITH_K_STEP, 0.0, self.smith_k.size - 1.000001)
         i = u.astype(np.int64)
@@ -206,7 +206,7 @@ class HeavePitch:
         return out[0], out[1]
 
 
-def fit_shapes(xi_m, lpp_m: float) -> np.ndarray:
+def fit_shapes(xi_m: ArrayLike, lpp_m: float) -> np.ndarray:
     """(n, 4) shapes of the relative-level fit at positions ``xi_m`` from x_ref. [m, m, -, -]"""
     xi = np.asarray(xi_m, float)
     arg = 2 * np.pi * xi / float(lpp_m)
