@@ -96,3 +96,27 @@ def test_errors_go_to_the_page(setup):
     tab.gm.value = 1.5
     assert tab.run() is None            # the CSV has a departure but no speeds
     assert "speed" in tab.status.object
+
+
+@pytest.mark.regression
+def test_the_bridge_page_has_a_voyage_tab_that_links_to_its_polar():
+    """The dashboard's third tab is the voyage screening, built when first opened; choosing a
+    step there sets the bridge tab's inputs to that time and place and shows the bridge tab."""
+    from polarguide.dashboard.app import BridgeDashboard
+
+    dash = BridgeDashboard(query.load_guide("demo"))
+    assert [t for t in dash.tabs._names] == ["Bridge", "Loading office what-if", "Voyage"]
+    assert dash.voyage_tab is None                      # not built until opened
+    dash.tabs.active = 2
+    tab = dash.voyage_tab
+    assert tab is not None and dash.voyage.objects[0] is tab.view
+    i = next(k for k, s in enumerate(tab.voyage.steps) if s.forecast and s.zone_cube != SAFE)
+    tab.step.value = i
+    s = tab.voyage.steps[i]
+    assert dash.tabs.active == 0                        # back on the bridge, at that step
+    assert dash.advice.zone == s.zone_cube
+    from polarguide.dashboard.voyage_tab import step_info
+
+    info = step_info(tab.voyage, i)
+    assert dash.hs.value == pytest.approx(round(info["hs_m"], 2))
+    assert dash.course.value == pytest.approx(round(info["course_deg"], 1))

@@ -264,8 +264,14 @@ class BridgeDashboard:
             sizing_mode="stretch_width")
         self.office = pn.Column(pn.Row(self.gm_a, self.gm_b), self.min_gm_text,
                                 sizing_mode="stretch_width", css_classes=["pg-office"])
+        # the voyage screening is built the first time its tab is opened (it screens the
+        # shipped demo voyage on this cube, a few seconds)
+        self.voyage = pn.Column(pn.pane.Markdown("Opening the voyage screening ..."),
+                                sizing_mode="stretch_width", css_classes=["pg-voyage"])
+        self.voyage_tab = None
         self.tabs = pn.Tabs(("Bridge", bridge), ("Loading office what-if", self.office),
-                            dynamic=False, sizing_mode="stretch_width")
+                            ("Voyage", self.voyage), dynamic=False,
+                            sizing_mode="stretch_width")
         self.tabs.param.watch(self._on_tab, "active")
         self.view = pn.Column(self.header, self.tabs, sizing_mode="stretch_width",
                               css_classes=["pg-app"], stylesheets=[_page_css("day")])
@@ -424,6 +430,27 @@ class BridgeDashboard:
     def _on_tab(self, event):
         if event.new == 1:
             self.build_office()
+        elif event.new == 2:
+            self.build_voyage()
+
+    def build_voyage(self):
+        """Build the voyage tab on first use: the route coloured by zone, the timeline strip;
+        choosing a step sets the bridge tab's inputs to that time and place and shows its polar."""
+        if self.voyage_tab is not None:
+            return
+        from polarguide.dashboard.voyage_tab import VoyageTab, apply_to_bridge
+
+        def show_on_bridge(info):
+            if apply_to_bridge(self, info):
+                self.tabs.active = 0
+
+        try:
+            self.voyage_tab = VoyageTab(self.guide, on_select=show_on_bridge,
+                                        palette=str(self.palette.value or "day"))
+        except InputError as exc:          # a cube the demo voyage cannot use: say so
+            self.voyage[:] = [pn.pane.Markdown(f"Voyage screening not available: {exc}")]
+            return
+        self.voyage[:] = [self.voyage_tab.view]
 
     def build_office(self):
         """Build the loading-office tab (two-GM polars, time history) on first use."""
