@@ -740,10 +740,12 @@ def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = N
         quiet.failed = True
         raise
     finally:
+        # after a failure the scheduler may be gone: do not wait long to say goodbye to it
+        wait = 2 if quiet.failed else 10
         if client is not None:
-            client.close(timeout=10)
+            client.close(timeout=wait)
         if cluster is not None:
-            cluster.close(timeout=10)
+            cluster.close(timeout=wait)
         quiet.__exit__(None, None, None)
     bar.close()
     ds = assemble(ship, grid, models, params, parts)
