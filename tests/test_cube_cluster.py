@@ -227,6 +227,9 @@ def faults_reference(tmp_path_factory):
 @pytest.mark.equivalence
 def test_hp_cube_on_two_worker_processes_equals_the_local_build(tmp_path, dask_procs,
                                                                 monkeypatch):
+    """An hp cube built by ``polarguide cube build --scheduler`` on a dask scheduler and two
+    dask worker processes equals the in-process build bit for bit (every data variable and
+    coordinate, and the attributes apart from the build's time)."""
     # the GZ tables made once here, into a cache of this test's own; the build on the cluster
     # reads them from there, and so do its workers
     monkeypatch.setenv("POLARGUIDE_CACHE_DIR", str(tmp_path / "tables"))
@@ -248,6 +251,8 @@ def test_hp_cube_on_two_worker_processes_equals_the_local_build(tmp_path, dask_p
 def test_a_worker_killed_mid_build_the_other_finishes_the_same_cube(tmp_path, dask_procs,
                                                                     popen_guard,
                                                                     faults_reference):
+    """A worker killed with SIGKILL while it runs a sea state: the build finishes on the other
+    worker, and the cube equals the in-process build bit for bit."""
     cl = dask_procs("kill")
     out = tmp_path / "cube.nc"
     parts = tmp_path / "cube.nc.parts"
@@ -273,6 +278,8 @@ def test_a_worker_killed_mid_build_the_other_finishes_the_same_cube(tmp_path, da
 @pytest.mark.regression
 def test_the_scheduler_killed_mid_build_the_same_command_resumes(tmp_path, dask_procs,
                                                                  popen_guard, faults_reference):
+    """The scheduler killed mid-build: one message and exit status 2, the finished sea states
+    kept; the same command on a new cluster runs only the missing ones, to the same cube."""
     first = dask_procs("first")
     out = tmp_path / "cube.nc"
     parts = tmp_path / "cube.nc.parts"
@@ -298,6 +305,8 @@ def test_the_scheduler_killed_mid_build_the_same_command_resumes(tmp_path, dask_
 
 @pytest.mark.regression
 def test_a_worker_of_another_version_is_refused_before_any_task_runs(tmp_path, dask_procs):
+    """A worker that reports another polarguide version: one line naming it and both
+    versions, exit status 2, no task run on any worker and nothing written."""
     assert polarguide.__version__ != OTHER_VERSION
     cl = dask_procs("version", preload_last=PRELOAD_OTHER)
     other = cl.workers()["w1"]
