@@ -20,10 +20,18 @@ import math
 import threading
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from polarguide import units
 from polarguide.errors import InputError
 from polarguide.risk.zones import NO_DATA, ZONE_NAMES, Thresholds, classify_probability
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping, Sequence
+    from os import PathLike
+    from typing import Any
+
+    from polarguide.ship.model import Ship
 
 log = logging.getLogger(__name__)
 
@@ -53,7 +61,7 @@ def _key(ship, loading, model):
     return (str(getattr(ship, "path", ship)), str(loading), str(model))
 
 
-def prepare(ship, loading, model="1.5dof"):
+def prepare(ship: Ship | str | PathLike[str], loading: str, model: str = "1.5dof") -> float:
     """Make the live model ready: the ship, the hp tables (from the disk cache, else built and
     cached) and the compiled kernels, by one tiny run. Returns the seconds it took."""
     from polarguide.roll.simulate import simulate_statistics
@@ -86,7 +94,8 @@ def prepare(ship, loading, model="1.5dof"):
         done.set()
 
 
-def prepare_in_background(ship, loadings, model="1.5dof"):
+def prepare_in_background(ship: Ship | str | PathLike[str], loadings: Sequence[str],
+                          model: str = "1.5dof") -> threading.Thread:
     """:func:`prepare` every loading in a daemon thread (the server calls it at start)."""
     def run():
         for ld in loadings:
@@ -99,7 +108,8 @@ def prepare_in_background(ship, loadings, model="1.5dof"):
     return t
 
 
-def readiness(ship, loading, model="1.5dof"):
+def readiness(ship: Ship | str | PathLike[str], loading: str,
+              model: str = "1.5dof") -> tuple[str, float]:
     """``("ready", seconds it took)``, ``("preparing", seconds so far)`` or
     ``("cold", 0)``."""
     key = _key(ship, loading, model)
@@ -112,7 +122,7 @@ def readiness(ship, loading, model="1.5dof"):
     return "cold", 0.0
 
 
-def signed_wave_heading_deg(course_deg, wave_from_deg):
+def signed_wave_heading_deg(course_deg: float, wave_from_deg: float) -> float:
     """Wave heading relative to the ship, signed: 180 = head seas, 0 = following, positive
     when the waves come from the starboard side (the convention of
     :class:`polarguide.sea.shortcrested.WaveSystem`). [deg]"""
@@ -120,7 +130,7 @@ def signed_wave_heading_deg(course_deg, wave_from_deg):
     return 180.0 - rel if rel <= 180.0 else -(rel - 180.0)
 
 
-def cube_spreading_s(attrs):
+def cube_spreading_s(attrs: Mapping[str, Any]) -> float:
     """The cube's wave spreading: its ``spreading_s`` (-1 or absent in a long-crested cube:
     ``math.inf``). [-]"""
     try:
@@ -200,11 +210,16 @@ class LiveResult:
     angles_deg: tuple = ()
 
 
-def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds, *,
-               realizations=DEFAULT_REALIZATIONS, exposure_h=None, spreading_s=math.inf,
-               budget_s=DEFAULT_BUDGET_S, seed=1, signature=(), simulate=None,
-               clock=time.perf_counter, model="1.5dof", progress=None,
-               min_realizations=MIN_OPTION_REALIZATIONS) -> LiveResult:
+def assess_now(ship: Ship | str | PathLike[str], loading: str, gm_m: float | None,
+               systems_true: Sequence[tuple[float, float, float]],
+               points: Sequence[tuple[str, float, float]], thresholds: Thresholds, *,
+               realizations: int = DEFAULT_REALIZATIONS, exposure_h: float | None = None,
+               spreading_s: float = math.inf, budget_s: float = DEFAULT_BUDGET_S,
+               seed: int = 1, signature: Sequence[Any] = (),
+               simulate: Callable[..., Mapping[str, Any]] | None = None,
+               clock: Callable[[], float] = time.perf_counter, model: str = "1.5dof",
+               progress: Callable[[int, int, float], object] | None = None,
+               min_realizations: int = MIN_OPTION_REALIZATIONS) -> LiveResult:
     """Simulate the sea now at several courses and speeds and classify each by the zone rule.
 
     Parameters
@@ -320,7 +335,7 @@ def assess_now(ship, loading, gm_m, systems_true, points, thresholds: Thresholds
     return res
 
 
-def result_rows(res: LiveResult):
+def result_rows(res: LiveResult) -> list[tuple[str, float, float, str, str]]:
     """(label, course, speed, zone name, texts) rows for a table. Zone words, never colour
     alone; not-assessed points say so."""
     rows = []
