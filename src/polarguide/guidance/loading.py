@@ -43,8 +43,9 @@ class GmAdvice:
     isolated_m: list = None
 
 
-def minimum_safe_gm(guide: CubeGuide, loading, hs_m, tp_s, speed_kn, heading_deg,
-                    thresholds: Thresholds = Thresholds(), step_m=0.01):
+def minimum_safe_gm(guide: CubeGuide, loading: str, hs_m: float, tp_s: float, speed_kn: float,
+                    heading_deg: float, thresholds: Thresholds = Thresholds(),
+                    step_m: float = 0.01) -> GmAdvice:
     """Smallest GM within the cube for which the given speed and wave heading are safe.
 
     Parameters
