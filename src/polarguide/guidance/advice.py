@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,6 +19,9 @@ from polarguide import units
 from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES)
 from polarguide.cube.query import _EPS, PolarSlice, _roll_txt, _state_txt
 from polarguide.rules.circ1228 import CIRC1228_LABELS
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping
 
 __all__ = ["sea_description", "zone_statement", "Option", "Advice", "recommend",
            "HELM_TOLERANCE_DEG", "speed_tolerance_kn"]
@@ -27,7 +31,7 @@ HELM_TOLERANCE_DEG = 5.0
 within +- this much, and smaller course changes are not offered. [deg]"""
 
 
-def speed_tolerance_kn(pslice, floor_kn=1.0):
+def speed_tolerance_kn(pslice: PolarSlice, floor_kn: float = 1.0) -> float:
     """Speed a recommended point must stay safe within: half a speed step of the cube's grid
     (the box then spans one whole step), at least ``floor_kn``. [kn]"""
     v = np.asarray(getattr(pslice, "speed_kn", []), float)
@@ -35,7 +39,8 @@ def speed_tolerance_kn(pslice, floor_kn=1.0):
     return max(floor_kn, 0.5 * step)
 
 
-def zone_statement(pslice, speed_kn, heading_deg, zone=None):
+def zone_statement(pslice: PolarSlice, speed_kn: float, heading_deg: float,
+                   zone: int | None = None) -> str:
     """What sets the zone at a point, in words.
 
     For probability cubes the chance of the zone's own angle with its bound: in danger (and
@@ -67,7 +72,7 @@ def zone_statement(pslice, speed_kn, heading_deg, zone=None):
     return txt
 
 
-def sea_description(course_deg, wave_from_deg):
+def sea_description(course_deg: float, wave_from_deg: float) -> str:
     """The seas in words: "head seas", "bow seas from starboard", ... .
 
     Parameters
@@ -206,9 +211,11 @@ def _safe_box(pslice, courses, speeds, wave_from_deg, course_margin, speed_margi
     return ok
 
 
-def recommend(pslice: PolarSlice, course_deg, speed_kn, wave_from_deg, *, min_speed_kn,
-              max_speed_kn, course_step_deg=1.0, speed_step_kn=0.5,
-              course_margin_deg=HELM_TOLERANCE_DEG, speed_margin_kn=None, screening=None):
+def recommend(pslice: PolarSlice, course_deg: float, speed_kn: float, wave_from_deg: float, *,
+              min_speed_kn: float, max_speed_kn: float, course_step_deg: float = 1.0,
+              speed_step_kn: float = 0.5, course_margin_deg: float = HELM_TOLERANCE_DEG,
+              speed_margin_kn: float | None = None,
+              screening: Callable[[float, float], Mapping[str, bool]] | None = None) -> Advice:
     """Smallest course and speed changes that take own ship from caution or danger to safe water.
 
     Parameters
