@@ -37,7 +37,7 @@ class Theme:
     option: str = "#145214"
 
     @property
-    def zone_fill(self):
+    def zone_fill(self) -> dict[int, str]:
         return PALETTES[self.name].zone
 
 
