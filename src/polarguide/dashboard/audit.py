@@ -12,6 +12,12 @@ enhanced level (WCAG 2.x success criterion 1.4.6).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+    from typing import Any
+
 MIN_CONTRAST = 7.0
 """Smallest contrast of any visible text against its background. [-]"""
 
@@ -213,11 +219,11 @@ JS_LIGHT_AREAS = "() => {" + _COMMON + r"""
 """Elements larger than 2000 px² with a background brighter than relative luminance 0.05."""
 
 
-def worst(items, n=5):
+def worst(items: Iterable[dict[str, Any]], n: int = 5) -> list[dict[str, Any]]:
     """The ``n`` items of lowest contrast, for messages."""
     return sorted(items, key=lambda d: d["ratio"])[:n]
 
 
-def summary(items):
+def summary(items: list[dict[str, Any]]) -> tuple[float, int]:
     """``(minimum ratio, number of items)``."""
     return (min((d["ratio"] for d in items), default=float("inf")), len(items))
