@@ -22,7 +22,8 @@ TYPING_PAUSE_MS = 900
 _NUMBER = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)$")
 
 
-def parse_number(text, lo, hi, *, allow_empty=False, unit=""):
+def parse_number(text: str | None, lo: float, hi: float, *, allow_empty: bool = False,
+                 unit: str = "") -> tuple[float | None, str | None]:
     """Read one number from ``text``.
 
     Parameters
@@ -61,7 +62,7 @@ def parse_number(text, lo, hi, *, allow_empty=False, unit=""):
     return v, None
 
 
-def format_number(v, decimals):
+def format_number(v: float | None, decimals: int) -> str:
     """``v`` rounded to ``decimals`` places, without trailing zeros (``1.45``, ``40``)."""
     if v is None or (isinstance(v, float) and not math.isfinite(v)):
         return ""
@@ -114,11 +115,11 @@ class NumberField(pn.viewable.Viewer):
         return self._layout
 
     @property
-    def css_classes(self):
+    def css_classes(self) -> list[str]:
         return self.box.css_classes
 
     @property
-    def name_text(self):
+    def name_text(self) -> str:
         return self.label.split(" [")[0]
 
     def _shown(self, v):
@@ -126,7 +127,7 @@ class NumberField(pn.viewable.Viewer):
                                                   else "")
 
     # ------------------------------------------------------------------------------------
-    def apply_text(self, text, *, rewrite=True):
+    def apply_text(self, text: str | None, *, rewrite: bool = True) -> bool:
         """Parse ``text``; accept it (value and normalised text) or refuse it (mark, reason)."""
         v, why = parse_number(text, self.lo, self.hi, allow_empty=self.allow_empty,
                               unit=self.unit)
@@ -147,7 +148,7 @@ class NumberField(pn.viewable.Viewer):
         self._mark(f"'{shown}' refused ({why}); using {kept}", why)
         return False
 
-    def refuse(self, text, why):
+    def refuse(self, text: str, why: str) -> None:
         """Mark ``text`` refused for a reason found outside the field (e.g. caution above
         danger); the value stays as it is."""
         self._set_box(str(text))
