@@ -18,8 +18,12 @@ import threading
 import time
 from datetime import datetime, timezone
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from panel.viewable import Viewable
 
 log = logging.getLogger(__name__)
 
@@ -34,7 +38,7 @@ _NOT_YET = {"no data", "no peak", "short record", "small roll", "weak peak",
 """Period qualities for which no period is shown: the record does not support one yet."""
 
 
-def clock_text(epoch_s):
+def clock_text(epoch_s: float) -> str:
     """``"03:12:45 UTC (ship's time 04:12:45, UTC+01:00)"``: UTC and this computer's clock,
     which the bridge keeps on ship's time."""
     u = datetime.fromtimestamp(epoch_s, tz=timezone.utc)
@@ -85,7 +89,7 @@ class MonitorHub:
         self._thread.start()
         return self
 
-    def stop(self):
+    def stop(self) -> None:
         self._stop.set()
 
     def _run(self):
@@ -154,7 +158,7 @@ class MonitorPane:
         self.hub.monitor.acknowledge()
         self.refresh()
 
-    def refresh(self):
+    def refresh(self) -> None:
         """Pull the monitor's latest state into the widgets."""
         snap = self.hub.monitor.snapshot()
         st = snap["status"]
@@ -281,7 +285,7 @@ class MonitorPane:
         return f"<div data-monitor='1'>{text}</div>"
 
 
-def attach(view, hub: MonitorHub | None):
+def attach(view: Viewable, hub: MonitorHub | None) -> Viewable:
     """The bridge page with the motion strip and alarm above it (unchanged without a hub)."""
     if hub is None:
         return view
