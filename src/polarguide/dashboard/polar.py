@@ -9,6 +9,8 @@ tests can find them with ``Bokeh.documents[0].get_model_by_name``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from bokeh.models import (ColumnDataSource, HoverTool, Legend, LegendItem, Range1d)
 from bokeh.plotting import figure
@@ -21,6 +23,12 @@ from polarguide import units as units_mod
 from polarguide.dashboard.theme import THEMES
 from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
                      Thresholds, legend_entries)
+
+if TYPE_CHECKING:
+    from typing import Any
+
+    from polarguide.cube.query import PolarSlice
+    from polarguide.guidance.advice import Advice
 
 ZONE_ORDER = (SAFE, CAUTION, DANGER, CAPSIZE, NO_DATA)
 ZONE_CODE = {name: z for z, name in ZONE_NAMES.items()}
@@ -204,7 +212,7 @@ class PolarPlot:
                            "ly": [r * np.cos(ang) for r in rs],
                            "text": [f"{r:g} kn" for r in rs]}
 
-    def set_palette(self, name):
+    def set_palette(self, name: str) -> None:
         """Switch the figure to the day, dusk or night palette (zone colours from zones.py)."""
         pal = PALETTES[name]
         self.palette = name
@@ -246,7 +254,7 @@ class PolarPlot:
                 r.glyph.hatch_color = pal.foreground
                 r.glyph.line_color = pal.grid
 
-    def set_thresholds(self, thresholds: Thresholds):
+    def set_thresholds(self, thresholds: Thresholds) -> None:
         """Write the thresholds into the legend."""
         if self.legend is None:
             return
@@ -254,8 +262,10 @@ class PolarPlot:
             item.label = {"value": f"[{LABEL[z] or ' '}] {text}"}
 
     # ------------------------------------------------------------------------------------
-    def update(self, pslice, course_deg, speed_kn, wave_from_deg, advice=None, bands=None,
-               title="", rev=0):
+    def update(self, pslice: PolarSlice, course_deg: float, speed_kn: float,
+               wave_from_deg: float, advice: Advice | None = None,
+               bands: list[dict[str, Any]] | None = None, title: str = "",
+               rev: int = 0) -> None:
         """Redraw from a :class:`polarguide.cube.query.PolarSlice` (one data push per source).
 
         Parameters
