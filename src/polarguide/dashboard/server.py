@@ -10,6 +10,17 @@ from __future__ import annotations
 import os
 import socket
 import time
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import threading
+    from collections.abc import Iterable
+    from typing import Any
+
+    from bokeh.server.server import Server
+    from panel.io.threads import StoppableThread
+
+    from polarguide.dashboard.monitor_pane import MonitorHub
 
 DEFAULT_PORT = 5006
 DEFAULT_ADDRESS = "127.0.0.1"
@@ -17,7 +28,7 @@ APP_PATH = "polarguide"
 """URL path of the app: ``http://ADDRESS:PORT/polarguide`` (``/`` redirects there)."""
 
 
-def websocket_origins(address, port, extra=()):
+def websocket_origins(address: str, port: int, extra: Iterable[str] | None = ()) -> list[str]:
     """Hosts the browser may open the websocket from.
 
     Parameters
@@ -52,8 +63,10 @@ def websocket_origins(address, port, extra=()):
     return out
 
 
-def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, threaded=False,
-          allow_websocket_origin=(), ship=None, monitor=None, **kwargs):
+def serve(cube: str | os.PathLike[str] | None = None, port: int = DEFAULT_PORT,
+          address: str = DEFAULT_ADDRESS, show: bool = False, *, threaded: bool = False,
+          allow_websocket_origin: Iterable[str] = (), ship: str | os.PathLike[str] | None = None,
+          monitor: MonitorHub | None = None, **kwargs: Any) -> Server | StoppableThread:
     """Serve the bridge dashboard with Panel.
 
     Parameters
@@ -122,7 +135,8 @@ def serve(cube=None, port=DEFAULT_PORT, address=DEFAULT_ADDRESS, show=False, *, 
     return server
 
 
-def prepare_live_model(cube=None, ship=None):
+def prepare_live_model(cube: str | os.PathLike[str] | None = None,
+                       ship: str | os.PathLike[str] | None = None) -> threading.Thread | None:
     """Start preparing the live assessment's model (ship, hp tables from their disk cache,
     compiled kernels) in a background thread, so that it is ready when the page is."""
     try:
