@@ -18,6 +18,7 @@ from __future__ import annotations
 import html
 import logging
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import panel as pn
@@ -25,6 +26,13 @@ from bokeh.models import ColumnDataSource, HoverTool, LinearAxis, Range1d
 from bokeh.plotting import figure
 
 from polarguide.risk.zones import HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+
+if TYPE_CHECKING:
+    from typing import Any
+
+    from polarguide.cube.query import CubeGuide
+    from polarguide.dashboard.app import BridgeDashboard
+    from polarguide.voyage.assess import Voyage
 
 log = logging.getLogger(__name__)
 
@@ -37,7 +45,7 @@ def _esc(s):
     return html.escape(str(s))
 
 
-def step_info(voy, index):
+def step_info(voy: Voyage, index: int) -> dict[str, Any]:
     """The sea, course and speed of one step, for the bridge polar.
 
     Returns
@@ -65,7 +73,7 @@ def step_info(voy, index):
             "advice": s.advice_text, "loading": voy.loading, "gm_m": voy.gm_m}
 
 
-def apply_to_bridge(dash, info):
+def apply_to_bridge(dash: BridgeDashboard, info: dict[str, Any]) -> bool:
     """Set a :class:`polarguide.dashboard.app.BridgeDashboard`'s inputs to a chosen step: the
     dominant system as the polar's sea (its period as the cube's Tp), the second as the swell
     inputs, the planned course and speed, the voyage's loading and GM. Nothing is set where the
@@ -222,7 +230,7 @@ class VoyageTab:
             self.step.value = int(new[0])
 
     # ------------------------------------------------------------------------------------
-    def run(self):
+    def run(self) -> Voyage | None:
         """Screen the voyage of the inputs (never raises: errors go to the status line)."""
         from polarguide.errors import InputError
         from polarguide.voyage import assess
@@ -252,7 +260,7 @@ class VoyageTab:
         self.show(voy)
         return voy
 
-    def show(self, voy):
+    def show(self, voy: Voyage) -> None:
         """Draw a screened voyage."""
         from polarguide.voyage.forecast import SYSTEM_NAMES
         from polarguide.voyage.route import format_time
@@ -334,7 +342,7 @@ class VoyageTab:
         else:
             self.step.value = first
 
-    def select(self, index):
+    def select(self, index: int) -> dict[str, Any] | None:
         """Choose a step: mark it, describe it and call ``on_select``."""
         from polarguide.voyage.forecast import SYSTEM_NAMES
 
@@ -366,12 +374,13 @@ class VoyageTab:
         return info
 
 
-def build_voyage_tab(guide, voyage=None, **kw) -> VoyageTab:
+def build_voyage_tab(guide: CubeGuide, voyage: Voyage | None = None, **kw: Any) -> VoyageTab:
     """A :class:`VoyageTab` on the bridge page's cube."""
     return VoyageTab(guide, voyage, **kw)
 
 
-def voyage_tab(guide, voyage=None, **kw):
+def voyage_tab(guide: CubeGuide, voyage: Voyage | None = None,
+               **kw: Any) -> tuple[str, pn.Column]:
     """``("Voyage", view)`` for ``pn.Tabs``; the :class:`VoyageTab` is ``view.voyage_tab``."""
     tab = VoyageTab(guide, voyage, **kw)
     tab.view.voyage_tab = tab
