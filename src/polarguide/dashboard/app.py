@@ -16,6 +16,7 @@ import math
 import os
 import re
 from functools import lru_cache, partial
+from typing import TYPE_CHECKING
 
 import numpy as np
 import panel as pn
@@ -35,6 +36,13 @@ from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALE
 from polarguide.dashboard.fields import NumberField
 from polarguide.dashboard.polar import PolarPlot
 from polarguide.dashboard.theme import COMPONENT_CSS, THEMES, page_css
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Mapping
+    from typing import Any
+
+    from polarguide.guidance.live import LiveResult
+    from polarguide.ship.model import Ship
 
 log = logging.getLogger(__name__)
 
@@ -100,7 +108,7 @@ WIDGET_CSS = COMPONENT_CSS
 """Component styling that follows the palette (:mod:`polarguide.dashboard.theme`)."""
 
 
-def style_all(viewable):
+def style_all(viewable: pn.viewable.Viewable) -> pn.viewable.Viewable:
     """Give every pane, widget and layout of ``viewable`` the palette-following styling."""
     for obj in viewable.select():
         if "stylesheets" in obj.param and COMPONENT_CSS not in (obj.stylesheets or []):
@@ -305,7 +313,8 @@ class BridgeDashboard:
         except Exception:  # no server session: the text is set once
             self._ready_cb = None
 
-    def set_monitor_alarm(self, active, since_text=None, acknowledged=False):
+    def set_monitor_alarm(self, active: bool, since_text: str | None = None,
+                          acknowledged: bool = False) -> None:
         """The motion monitor's alarm: while it is active the advice says so first."""
         new = (since_text, bool(acknowledged)) if active else None
         if new != self.monitor_alarm:
@@ -329,7 +338,7 @@ class BridgeDashboard:
             self._ready_cb = None
 
     # ------------------------------------------------------------------------------------
-    def print_view_content(self):
+    def print_view_content(self) -> dict[str, Any]:
         """What "Print this view" prints: the screen's texts (advice, status, method, header)
         and its drawn elements (own ship, options, Circ.1228 bands, true courses round the
         rim), read from the panes and the polar's sources as they are on screen."""
@@ -433,7 +442,7 @@ class BridgeDashboard:
         elif event.new == 2:
             self.build_voyage()
 
-    def build_voyage(self):
+    def build_voyage(self) -> None:
         """Build the voyage tab on first use: the route coloured by zone, the timeline strip;
         choosing a step sets the bridge tab's inputs to that time and place and shows its polar."""
         if self.voyage_tab is not None:
@@ -452,7 +461,7 @@ class BridgeDashboard:
             return
         self.voyage[:] = [self.voyage_tab.view]
 
-    def build_office(self):
+    def build_office(self) -> None:
         """Build the loading-office tab (two-GM polars, time history) on first use."""
         if self.polar_a is not None:
             return
@@ -475,7 +484,7 @@ class BridgeDashboard:
         self.apply_palette(self.palette.value)
 
     # ------------------------------------------------------------------------------------
-    def wave_period(self):
+    def wave_period(self) -> periods.WavePeriod:
         """The entered period converted explicitly (:func:`polarguide.sea.periods.wave_period`)."""
         a = self.guide.attrs
         try:
@@ -485,7 +494,7 @@ class BridgeDashboard:
         return periods.wave_period(_num(self.tp.value), self.period_kind.value or "tp",
                                     str(a.get("spectrum", "jonswap")), gamma)
 
-    def inputs(self):
+    def inputs(self) -> dict[str, Any]:
         """Current inputs as floats (NaN when empty); ``tp_s`` is the peak period the entered
         period converts to, ``tw_s`` the Circ.1228 wave period."""
         wp = self.wave_period()
@@ -521,7 +530,7 @@ class BridgeDashboard:
             self.update_whatif()
         self.update()
 
-    def field_notes(self):
+    def field_notes(self) -> list[query_mod.Note]:
         """Warnings for entries the page refused (each names the value still in use)."""
         return [query_mod.Note("warning", "input_refused", f.problem)
                 for f in self.fields if f.problem]
@@ -560,7 +569,7 @@ class BridgeDashboard:
     def _on_palette(self, event):
         self.apply_palette(event.new)
 
-    def apply_palette(self, name):
+    def apply_palette(self, name: str) -> None:
         """Day, dusk or night colours for the polars, the page and the inputs."""
         pal = PALETTES[name]
         for p in (self.polar, self.polar_a, self.polar_b):
@@ -596,7 +605,7 @@ class BridgeDashboard:
             self.update()
 
     # ------------------------------------------------------------------------------------
-    def update(self):
+    def update(self) -> None:
         """Recompute the polar, the recommendation and the status from the inputs.
 
         Everything is computed first; then the text panes go to the browser in one message and
@@ -768,7 +777,7 @@ class BridgeDashboard:
                 f"speed {ZONE_NAMES[z].upper()} "
                 f"({advice_mod.zone_statement(s2, i['speed_kn'], mu, z)}).")
 
-    def update_whatif(self):
+    def update_whatif(self) -> None:
         """The two-GM comparison and the smallest safe GM at the current course and speed."""
         with pn.io.hold():
             self._update_whatif()
@@ -911,14 +920,14 @@ class BridgeDashboard:
                 "changes.</div></div>")
 
     # ------------------------------------------------------------------------------------
-    def swell_inputs(self):
+    def swell_inputs(self) -> tuple[float, float, float] | None:
         """The second system ``(hs_m, tp_s, from_deg)`` when all three are given, else None."""
         v = tuple(_num(w.value) for w in (self.swell_hs, self.swell_tp, self.swell_dir))
         if all(np.isfinite(x) for x in v) and v[0] > 0 and v[1] > 0:
             return v
         return None
 
-    def live_signature(self):
+    def live_signature(self) -> tuple[Any, ...]:
         """The inputs a live assessment depends on."""
         i = self.inputs()
         t = self.thresholds
@@ -926,12 +935,12 @@ class BridgeDashboard:
                 i["course_deg"], i["speed_kn"], self.swell_inputs(), t.caution_deg,
                 t.danger_deg)
 
-    def live_model(self):
+    def live_model(self) -> tuple[Ship | str | os.PathLike[str] | None, str, str]:
         """(ship reference, loading, roll model) of the live assessment."""
         return (self.ship_reference(), self.loading.value,
                 str(self.guide.attrs.get("model", "1.5dof")))
 
-    def live_readiness_text(self):
+    def live_readiness_text(self) -> str:
         """The live model's state in words (ready when the server prepared it at start)."""
         from polarguide.guidance import live
         ship, ld, model = self.live_model()
@@ -945,8 +954,11 @@ class BridgeDashboard:
                     f"waits for it)")
         return f"live model ({model}): prepared on the first press"
 
-    def live_assessment(self, budget_s=LIVE_BUDGET_S, simulate=None, realizations=None,
-                        progress=None):
+    def live_assessment(self, budget_s: float = LIVE_BUDGET_S,
+                        simulate: Callable[..., Mapping[str, Any]] | None = None,
+                        realizations: int | None = None,
+                        progress: Callable[[int, int, float], object] | None = None
+                        ) -> LiveResult:
         """"Assess this sea now": a live simulation at the own course and speed and at the
         recommended alternatives (:func:`polarguide.guidance.live.assess_now`); never raises."""
         from polarguide.guidance import live
@@ -982,7 +994,7 @@ class BridgeDashboard:
             return live.LiveResult(ok=False, signature=sig, message=(
                 f"Live assessment failed ({type(exc).__name__}: {exc})"))
 
-    def show_live(self, res):
+    def show_live(self, res: LiveResult) -> None:
         """Put a live assessment on screen (a table in words; colour never alone)."""
         from polarguide.guidance import live
         if res.signature != self.live_signature():
@@ -1057,7 +1069,7 @@ class BridgeDashboard:
                 cb.stop()
             self.assess_button.disabled = False
 
-    def ship_reference(self):
+    def ship_reference(self) -> Ship | str | os.PathLike[str] | None:
         """The ship file for the time history: the cube's ``ship_path``, else ``ship_key``."""
         a = self.guide.attrs
         if self.ship is not None:
@@ -1066,7 +1078,7 @@ class BridgeDashboard:
 
         return cube_ship_reference(a)
 
-    def history_span(self):
+    def history_span(self) -> tuple[float, float]:
         """(warm-up, exposure) of the cube's own runs: what one realisation covers. [s]"""
         a = self.guide.attrs
         try:
@@ -1080,7 +1092,8 @@ class BridgeDashboard:
             warm = float(WARMUP_S)
         return warm, exposure
 
-    def time_history(self, duration_s=None, seed=HISTORY_SEED):
+    def time_history(self, duration_s: float | None = None,
+                     seed: int = HISTORY_SEED) -> dict[str, Any]:
         """One realisation of roll at the current point and exact GM, computed live with the
         cube's own model over the cube's own warm-up plus exposure.
 
@@ -1155,7 +1168,7 @@ class BridgeDashboard:
             f"{cap}. Another realisation of the same sea differs; the polar's zones are "
             f"statistics over several.")}
 
-    def show_time_history(self, res):
+    def show_time_history(self, res: Mapping[str, Any]) -> None:
         """Put a :meth:`time_history` result on screen."""
         if res.get("ok"):
             t, r = np.asarray(res["time_s"], float), np.asarray(res["roll_deg"], float)
@@ -1193,7 +1206,7 @@ class BridgeDashboard:
 
 
 # ----------------------------------------------------------------------------------------------
-def error_page(message, hint=""):
+def error_page(message: str, hint: str = "") -> pn.Column:
     """A clear page for a cube that cannot be used (never a traceback)."""
     body = (f"<h2>polarguide bridge dashboard: no cube</h2>"
             f"<div role='alert' data-level='error'><b>ERROR:</b> {_esc(message)}</div>"
@@ -1202,7 +1215,8 @@ def error_page(message, hint=""):
                      sizing_mode="stretch_width", css_classes=["pg-app", "pg-error-page"])
 
 
-def build_dashboard(cube_path=None, **kw):
+def build_dashboard(cube_path: str | os.PathLike[str] | None = None,
+                    **kw: Any) -> BridgeDashboard:
     """A :class:`BridgeDashboard` for a cube file or shipped cube name (default ``demo``).
 
     Raises
@@ -1214,7 +1228,8 @@ def build_dashboard(cube_path=None, **kw):
     return BridgeDashboard(guide, **kw)
 
 
-def create_app(cube_path=None, **kw):
+def create_app(cube_path: str | os.PathLike[str] | None = None,
+               **kw: Any) -> pn.viewable.Viewable:
     """The dashboard page for one browser session.
 
     Parameters
