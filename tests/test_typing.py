@@ -14,11 +14,9 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
-# Modules held to the rule. Still to be added to this list: polarguide.dashboard.*,
-# polarguide.roll.kernels, polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll,
-# polarguide.cube.build, polarguide.guidance.advice, polarguide.guidance.loading,
-# polarguide.guidance.live and the package's own __init__ and
-# __main__. The compiled kernels of the private modules
+# Modules held to the rule. Still to be added to this list: polarguide.roll.kernels,
+# polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll, polarguide.cube.build and the
+# package's own __init__ and __main__. The compiled kernels of the private modules
 # polarguide.sea._kernels and polarguide.ship._section_kernel are not public.
 TYPED_MODULES = (
     "polarguide.constants",
@@ -57,7 +55,10 @@ TYPED_MODULES = (
     "polarguide.rules.tables",
     "polarguide.cube.io",
     "polarguide.cube.query",
+    "polarguide.guidance.advice",
     "polarguide.guidance.checks",
+    "polarguide.guidance.live",
+    "polarguide.guidance.loading",
     "polarguide.monitor.detector",
     "polarguide.monitor.engine",
     "polarguide.monitor.sources",
@@ -84,6 +85,15 @@ TYPED_MODULES = (
     "polarguide.cli.ship",
     "polarguide.cli.simulate",
     "polarguide.cli.voyage",
+    "polarguide.dashboard",
+    "polarguide.dashboard.app",
+    "polarguide.dashboard.audit",
+    "polarguide.dashboard.fields",
+    "polarguide.dashboard.monitor_pane",
+    "polarguide.dashboard.polar",
+    "polarguide.dashboard.server",
+    "polarguide.dashboard.theme",
+    "polarguide.dashboard.voyage_tab",
 )
 
 _FUNCS = (ast.FunctionDef, ast.AsyncFunctionDef)
