@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from polarguide import units
-from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, NO_DATA, SAFE, ZONE_NAMES)
-from polarguide.cube.query import _EPS, PolarSlice, _roll_txt, _state_txt
+from polarguide.risk.zones import (CAPSIZE, DANGER, NO_DATA, SAFE, ZONE_NAMES)
+from polarguide.cube.query import _EPS, PolarSlice, _roll_txt
 from polarguide.rules.circ1228 import CIRC1228_LABELS
 
 if TYPE_CHECKING:
