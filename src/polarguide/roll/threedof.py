@@ -826,7 +826,6 @@ def station_elevation(realisation: SeaRealisation, tables: SectionTables) -> np.
         (n_case, n_t, n_stations), samples at ``k * realisation.dt_s``.
     """
     from polarguide.sea import realisation as realisation_mod
-    from polarguide.sea import regular as regular_mod
     eta = realisation_mod.elevation(realisation, tables.x_m - tables.x_ref_m)  # (..., n_st, n_t)
     eta = eta.reshape((-1,) + eta.shape[-2:])
     return np.ascontiguousarray(np.swapaxes(eta, 1, 2))
