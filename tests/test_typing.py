@@ -15,7 +15,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src"
 
 # Modules held to the rule. Still to be added to this list: polarguide.roll.kernels,
-# polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll, polarguide.cube.build and the
+# polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll and the
 # package's own __init__ and __main__. The compiled kernels of the private modules
 # polarguide.sea._kernels and polarguide.ship._section_kernel are not public.
 TYPED_MODULES = (
@@ -53,6 +53,7 @@ TYPED_MODULES = (
     "polarguide.rules.sgisc",
     "polarguide.rules.stability",
     "polarguide.rules.tables",
+    "polarguide.cube.build",
     "polarguide.cube.io",
     "polarguide.cube.query",
     "polarguide.guidance.advice",

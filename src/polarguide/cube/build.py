@@ -20,6 +20,7 @@ import tomllib
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +28,15 @@ from polarguide import __version__
 from polarguide.constants import KNOT
 from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, portable_provenance, write_atomic_netcdf
 from polarguide.errors import GridFileError, InputError
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import xarray as xr
+    from dask.distributed import Client, LocalCluster
+
+    from polarguide.roll.hproll import HpRollModel
+    from polarguide.ship.model import Ship
 
 MODELS = ("1.5dof", "hp")
 """Roll models of a cube: "1.5dof" (roll on KN tables with heave and pitch balanced
@@ -137,7 +147,7 @@ def _axis(tab, key, src, lo, hi, lo_open=False):
     return arr
 
 
-def load_grid(path_or_name, ship=None) -> Grid:
+def load_grid(path_or_name: str | os.PathLike, ship: Ship | None = None) -> Grid:
     """Read and validate a grid TOML (or a shipped grid name under ``data/grids/``).
 
     Parameters
@@ -295,7 +305,8 @@ def load_grid(path_or_name, ship=None) -> Grid:
                 caution_deg=caution, danger_deg=danger, text=text, source=src)
 
 
-def case_seed(base: int, hs, tp, speed_kn, heading_deg, r: int):
+def case_seed(base: int, hs: float, tp: float, speed_kn: float, heading_deg: float,
+              r: int) -> list[int]:
     """Seed of one realisation, keyed by the cell's VALUES so grids that share a cell share it."""
     return [int(base), int(r), int(round(hs * 1000)), int(round(tp * 1000)),
             int(round(speed_kn * 1000)), int(round(heading_deg * 1000))]
@@ -334,7 +345,7 @@ def _zone_angles(spec, il):
     return np.array([spec["caution_deg"], danger])
 
 
-def run_sea_state(spec: dict, hp_models=None) -> dict:
+def run_sea_state(spec: dict, hp_models: Sequence[HpRollModel] | None = None) -> dict:
     """Simulate every cell of one (Hs, Tp) with adaptive effort (runs on Dask workers).
 
     Each pass adds realisations to the cells whose verdict is still unclear (the confidence
@@ -537,7 +548,7 @@ def _specs(ship, grid: Grid, parallel: bool, with_hp: bool = True):
     return models, params, specs
 
 
-def danger_angle(ship, loading_name: str, grid: Grid) -> float:
+def danger_angle(ship: Ship, loading_name: str, grid: Grid) -> float:
     """Danger angle of a loading: its ``max_roll_deg`` (roll limit) if set, else the grid's. [deg]"""
     ld = ship.loading(loading_name)
     return float(ld.max_roll_deg) if ld.max_roll_deg is not None else grid.danger_deg
@@ -556,7 +567,7 @@ def _save_part(folder: Path, res: dict):
     os.replace(tmp, path)
 
 
-def local_cluster(n_workers: int):
+def local_cluster(n_workers: int) -> LocalCluster:
     """A local Dask cluster of single-threaded worker processes for cube builds, with
     :data:`WORKER_MALLOC_ENV` in their environment."""
     import dask
@@ -595,7 +606,7 @@ def _worker_address() -> str:
         return f"pid {os.getpid()}"
 
 
-def check_worker_versions(client) -> dict:
+def check_worker_versions(client: Client) -> dict:
     """Each worker's polarguide version; raises :class:`ClusterError` naming the first worker
     (by address) whose version differs from this process's, or that cannot import polarguide.
 
@@ -618,7 +629,7 @@ def check_worker_versions(client) -> dict:
     return found
 
 
-def connect(scheduler: str):
+def connect(scheduler: str) -> Client:
     """A client of the scheduler at ``scheduler`` with at least one worker, every worker
     running this polarguide version (:func:`check_worker_versions`)."""
     from dask.distributed import Client
@@ -642,9 +653,10 @@ def connect(scheduler: str):
     return client
 
 
-def build_cube(ship_path_or_name, grid_path, out_path, scheduler: str | None = None,
+def build_cube(ship_path_or_name: str | os.PathLike | Ship, grid_path: str | os.PathLike,
+               out_path: str | os.PathLike, scheduler: str | None = None,
                workers: int | None = None, progress: bool = True, in_process: bool = False,
-               stop_after: int | None = None, task_log: list | None = None):
+               stop_after: int | None = None, task_log: list | None = None) -> Path | None:
     """Build a cube and write it to ``out_path`` (netCDF4, atomically).
 
     Parameters
@@ -864,7 +876,7 @@ def _progress(total, done, enabled):
     return tqdm(total=total, initial=done, unit="sea state", desc="cube", smoothing=0.1)
 
 
-def assemble(ship, grid: Grid, models, params, parts: Path):
+def assemble(ship: Ship, grid: Grid, models: dict, params: dict, parts: Path) -> xr.Dataset:
     """Statistics over realisations and the cube Dataset with CF attributes and provenance."""
     import xarray as xr
 
@@ -962,7 +974,7 @@ def assemble(ship, grid: Grid, models, params, parts: Path):
     return ds
 
 
-def provenance(ship, grid: Grid) -> dict:
+def provenance(ship: Ship, grid: Grid) -> dict:
     """Dataset attributes: CF/ACDD provenance plus what the dashboard and sheets need."""
     from polarguide.ship.model import data_dir
 
@@ -989,7 +1001,7 @@ def provenance(ship, grid: Grid) -> dict:
     }
 
 
-def cube_info(path_or_name) -> dict:
+def cube_info(path_or_name: str | os.PathLike) -> dict:
     """Summary of a cube: axes, statistics, provenance."""
     from polarguide.cube.io import describe_cube, open_cube
 
