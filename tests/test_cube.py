@@ -33,6 +33,7 @@ def tiny_cube(tmp_path_factory):
     return out
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("edit,needle,key", [
     ('loadings = ["full load"]', 'loadings = ["heavy"]', "'heavy'"),
     ("gm_m = [1.2, 2.0]", "gm_m = []", "grid.gm_m"),
@@ -56,6 +57,7 @@ def test_grid_errors_name_field_and_value(tmp_path, demo, edit, needle, key):
     assert key in msg
 
 
+@pytest.mark.regression
 def test_grid_empty_loadings_means_all(tmp_path, demo):
     p = tmp_path / "g.toml"
     p.write_text(TINY.read_text().replace('loadings = ["full load"]', "loadings = []"))
@@ -63,6 +65,7 @@ def test_grid_empty_loadings_means_all(tmp_path, demo):
     assert g.loadings == ("full load", "light load")
 
 
+@pytest.mark.regression
 def test_cube_schema_units_and_provenance(tiny_cube, demo):
     ds = open_cube(tiny_cube)
     assert ds["max_roll_deg"].dims == ("loading", "gm_m", "hs_m", "tp_s", "speed_kn", "heading_deg")
@@ -97,12 +100,14 @@ def test_cube_schema_units_and_provenance(tiny_cube, demo):
     assert np.allclose(te, ds["tp_s"].values[:, None], rtol=1e-6)
 
 
+@pytest.mark.regression
 def test_cube_info(tiny_cube):
     info = cube_info(tiny_cube)
     assert info["cells"] == 1 * 2 * 1 * 2 * 2 * 3
     assert info["axes"]["heading_deg"] == [0.0, 90.0, 180.0]
 
 
+@pytest.mark.equivalence
 def test_dask_two_workers_equals_in_process(tmp_path, tiny_cube):
     out = tmp_path / "dask.nc"
     build_cube("demo", TINY, out, workers=2, progress=False)
@@ -111,6 +116,7 @@ def test_dask_two_workers_equals_in_process(tmp_path, tiny_cube):
         assert np.array_equal(a[v].values, b[v].values), v
 
 
+@pytest.mark.equivalence
 def test_interrupted_build_resumes_to_the_same_cube(tmp_path):
     grid = DATA / "grid_resume.toml"
     out = tmp_path / "resume.nc"
@@ -136,6 +142,7 @@ def test_interrupted_build_resumes_to_the_same_cube(tmp_path):
     b.close()
 
 
+@pytest.mark.regression
 def test_open_cube_errors(tmp_path):
     with pytest.raises(CubeFileError, match="not found"):
         open_cube(tmp_path / "missing.nc")
@@ -149,6 +156,7 @@ def test_open_cube_errors(tmp_path):
         open_cube(other)
 
 
+@pytest.mark.equivalence
 def test_embedded_demo_cube_is_reproducible_by_its_command(tmp_path):
     """A slice of data/grids/demo.toml rebuilt now equals the shipped data/cubes/demo.nc there
     (realisation seeds are keyed by the cell's values, so a sub-grid shares them)."""
@@ -174,6 +182,7 @@ def test_embedded_demo_cube_is_reproducible_by_its_command(tmp_path):
     assert float(ref["max_roll_deg"].max()) > 15.0     # a sea state with parametric roll
 
 
+@pytest.mark.regression
 def test_grid_new_simulation_keys(tmp_path, demo):
     base = TINY.read_text().replace("duration_s = 300\n", "").replace("realizations = 2\n", "")
     p = tmp_path / "g.toml"
@@ -202,6 +211,7 @@ def test_grid_new_simulation_keys(tmp_path, demo):
             load_grid(p, demo)
 
 
+@pytest.mark.regression
 def test_adaptive_effort_adds_realisations_only_where_the_verdict_is_unclear(demo):
     """run_sea_state: cells below the most realisations have a clear verdict at their count;
     cells at the most were unclear at the round before (recomputed from the stored maxima)."""

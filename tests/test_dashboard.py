@@ -61,6 +61,7 @@ def _text(pane):
     return html.unescape(str(pane.object))
 
 
+@pytest.mark.regression
 def test_gm_change_changes_the_data_source(dash):
     before = list(dash.polar.cells.data["roll"])
     colors = list(dash.polar.cells.data["color"])
@@ -77,6 +78,7 @@ def test_gm_change_changes_the_data_source(dash):
     np.testing.assert_allclose(shown, r.ravel(), atol=0.051)
 
 
+@pytest.mark.regression
 def test_recommendation_and_drawn_options(dash):
     rec = _text(dash.recommendation)
     assert "DANGER" in rec and "Smallest changes to safe water" in rec
@@ -93,6 +95,7 @@ def test_recommendation_and_drawn_options(dash):
     assert dash.polar.options.data["x"] == []
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("field, value", [("gm", 3.0), ("gm", 0.8), ("hs", 9.0),
                                           ("tp", 20.0), ("gm", None)])
 def test_outside_the_cube_warns_and_claims_nothing_safe(dash, field, value):
@@ -113,12 +116,14 @@ def test_outside_the_cube_warns_and_claims_nothing_safe(dash, field, value):
     assert "OUTSIDE THE CUBE" in dash.polar.fig.title.text
 
 
+@pytest.mark.regression
 def test_speed_outside_the_cube(dash):
     dash.speed.value = 30.0
     assert "speed 30 kn is outside the cube" in _text(dash.status)
     assert "NOT ASSESSED" in _text(dash.recommendation)
 
 
+@pytest.mark.regression
 def test_cells_colour_hatch_label_and_geometry(dash):
     d = dash.polar.cells.data
     pal = PALETTES["day"]
@@ -145,6 +150,7 @@ def test_cells_colour_hatch_label_and_geometry(dash):
     assert d["roll"][0].endswith("deg") and d["te"][0].endswith(" s")
 
 
+@pytest.mark.regression
 def test_palettes_switch_and_night_is_dim(dash):
     dash.palette.value = "night"
     pal = PALETTES["night"]
@@ -156,6 +162,7 @@ def test_palettes_switch_and_night_is_dim(dash):
     assert dash.polar.fig.background_fill_color == PALETTES["dusk"].background
 
 
+@pytest.mark.regression
 def test_thresholds_and_tolerance_on_screen(dash):
     assert "±10 %" in _text(dash.method)
     dash.tolerance.value = 15
@@ -172,6 +179,7 @@ def test_thresholds_and_tolerance_on_screen(dash):
     dash.caution.value = 15.0
 
 
+@pytest.mark.regression
 def test_what_if_two_gms_and_smallest_safe_gm(dash):
     dash.build_office()
     dash.gm_a.value = 1.2
@@ -186,6 +194,7 @@ def test_what_if_two_gms_and_smallest_safe_gm(dash):
     assert "outside the cube" in _text(dash.whatif_text_b)
 
 
+@pytest.mark.regression
 def test_time_history_not_available(dash, monkeypatch):
     monkeypatch.setitem(sys.modules, "polarguide.roll.simulate", None)
     res = dash.time_history()
@@ -195,6 +204,7 @@ def test_time_history_not_available(dash, monkeypatch):
     assert "not available" in _text(dash.history_note)
 
 
+@pytest.mark.regression
 def test_time_history_one_realisation(dash, monkeypatch):
     calls = {}
 
@@ -229,6 +239,7 @@ def test_time_history_one_realisation(dash, monkeypatch):
     assert "A SHORT SAMPLE of 600 s" in short["message"]
 
 
+@pytest.mark.regression
 def test_time_history_failure_is_a_message(dash, monkeypatch):
     fake = types.ModuleType("polarguide.roll.simulate")
 
@@ -241,12 +252,14 @@ def test_time_history_failure_is_a_message(dash, monkeypatch):
     assert not res["ok"] and "solver blew up" in res["message"]
 
 
+@pytest.mark.regression
 def test_cube_for_another_ship_warns(tmp_path):
     p = write_synthetic_cube(tmp_path / "other.nc", ship_name="Other ship", lpp_m=200.0)
     d = build_dashboard(p, ship="demo")
     assert "built for 'Other ship'" in _text(d.status)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("content", [None, b"garbage, not netCDF"])
 def test_missing_or_corrupt_cube_gives_a_clear_page(tmp_path, content):
     p = tmp_path / "cube.nc"
@@ -261,6 +274,7 @@ def test_missing_or_corrupt_cube_gives_a_clear_page(tmp_path, content):
     page.get_root(Document())
 
 
+@pytest.mark.regression
 def test_serve_subparser_and_origins():
     parser = argparse.ArgumentParser(prog="polarguide")
     sub = parser.add_subparsers(dest="command")
@@ -279,6 +293,7 @@ def test_serve_subparser_and_origins():
         run_cli(args)
 
 
+@pytest.mark.regression
 def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
     import re
     import shutil
@@ -303,6 +318,7 @@ def test_print_this_view_is_a_one_page_vector_pdf(dash, tmp_path):
 
 # ----------------------------------------------------------------------------------------------
 # which wave period; stale text; Hs below the cube
+@pytest.mark.regression
 def test_period_kind_is_converted_explicitly(dash):
     from polarguide.sea import spectra
     rz, r1 = (float(v) for v in spectra.spectral_period_ratios("jonswap", 3.3))
@@ -326,6 +342,7 @@ def test_period_kind_is_converted_explicitly(dash):
     dash.period_kind.value = "tp"
 
 
+@pytest.mark.regression
 def test_text_and_polar_carry_one_revision(dash):
     for gm in (0.5, 1.2, 9.0):
         dash.gm.value = gm
@@ -337,6 +354,7 @@ def test_text_and_polar_carry_one_revision(dash):
     assert dash.polar.meta.data["in_range"] == [0]
 
 
+@pytest.mark.regression
 def test_text_is_right_when_the_polar_fails(dash, monkeypatch):
     dash.gm.value = 1.2
     def boom(*a, **k):
@@ -347,6 +365,7 @@ def test_text_is_right_when_the_polar_fails(dash, monkeypatch):
     assert "polar could not be redrawn" in _text(dash.status)
 
 
+@pytest.mark.regression
 def test_screening_source_never_changes_length(dash):
     from polarguide.dashboard.polar import SCREEN_SLOTS
 
@@ -356,6 +375,7 @@ def test_screening_source_never_changes_length(dash):
         assert {len(v) for v in dash.polar.screen.data.values()} == {SCREEN_SLOTS}
 
 
+@pytest.mark.regression
 def test_hs_below_cube_is_assessed_and_said(dash):
     dash.hs.value = 2.0                                           # cube starts at 3 m
     assert dash.pslice.in_range
@@ -363,6 +383,7 @@ def test_hs_below_cube_is_assessed_and_said(dash):
     assert "NOT ASSESSED" not in _text(dash.recommendation)
 
 
+@pytest.mark.regression
 def test_probability_cube_hover_shows_the_bound(tmp_path):
     from polarguide.dashboard.polar import ZONE_CODE
     from polarguide.risk.zones import SAFE

@@ -60,6 +60,7 @@ def _scanned_files():
         yield rel, data.decode("utf-8", errors="replace")
 
 
+@pytest.mark.regression
 def test_no_development_history_in_the_product():
     """README, docs, src, tests, data (grid files included) and app carry no diary words: history
     that matters to users is in CHANGELOG.md, by version."""
@@ -73,6 +74,7 @@ def test_no_development_history_in_the_product():
                       "what the thing is):\n" + "\n".join(hits))
 
 
+@pytest.mark.regression
 def test_history_pattern_catches_the_diary_and_spares_ordinary_words():
     """The pattern itself: it must catch each kind of diary word and not the bare 'session'."""
     for bad in ("Session 9's rebuild", "the first round's cube", "this round", "round 2",
@@ -83,6 +85,7 @@ def test_history_pattern_catches_the_diary_and_spares_ordinary_words():
         assert not HISTORY.search(ok), ok
 
 
+@pytest.mark.regression
 def test_docs_build_strictly_offline(tmp_path):
     """`mkdocs build --strict` succeeds (every link, anchor, snippet and API directive resolves)
     and the site loads no script, style sheet or font from another host."""
@@ -108,6 +111,7 @@ def test_docs_build_strictly_offline(tmp_path):
         assert (site / page).is_file(), page
 
 
+@pytest.mark.regression
 def test_generated_validation_pages_follow_the_stored_results(tmp_path):
     """docs/validation/ equals what scripts/make_docs_pages.py makes now from validation/results/
     (rerun the script after a validation run)."""
@@ -130,6 +134,7 @@ def test_generated_validation_pages_follow_the_stored_results(tmp_path):
         assert f"validation/{page.name}.md" in nav, f"validation/{page.name}.md not in the nav"
 
 
+@pytest.mark.regression
 def test_api_pages_follow_the_package_layout():
     """docs/reference/api.md and api/*.md name every public module that exists, and only those
     (rerun scripts/make_docs_pages.py --api after moving a module; add a new subpackage's page
@@ -147,6 +152,7 @@ def test_api_pages_follow_the_package_layout():
     assert not missing, f"API pages missing from the nav of mkdocs.yml: {missing}"
 
 
+@pytest.mark.regression
 def test_constants_page_follows_the_registry():
     """docs/reference/constants.md is polarguide.constants.REGISTRY as it is now, every
     constant with its status (rerun scripts/make_docs_pages.py --api after changing one)."""
@@ -194,6 +200,7 @@ def _static_marked(marker):
     return found
 
 
+@pytest.mark.regression
 def test_independent_checks_page_lists_the_marked_tests():
     """docs/validation/independent-checks.md lists exactly the tests the sources mark
     independent, regression and equivalence (rerun scripts/make_docs_pages.py after marking)."""
@@ -211,6 +218,7 @@ def test_independent_checks_page_lists_the_marked_tests():
             assert "None marked." in section
 
 
+@pytest.mark.regression
 def test_master_guide_quotes_the_zone_rule_as_the_code_words_it():
     """The bridge guide quotes the zone rule exactly as polarguide prints it."""
     from polarguide.risk.zones import zone_definition_text
@@ -219,6 +227,7 @@ def test_master_guide_quotes_the_zone_rule_as_the_code_words_it():
     assert f"> {zone_definition_text()}\n" in text
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("guide", ["loading-office.md", "naval-architect.md", "master.md"])
 def test_python_examples_of_the_guides_run(guide):
     """Every ``python`` block of a guide runs as written against the installed package."""
@@ -228,6 +237,7 @@ def test_python_examples_of_the_guides_run(guide):
         exec(compile(code, f"docs/{guide}", "exec"), {"__name__": "__docs__"})
 
 
+@pytest.mark.regression
 def test_readme_is_a_front_page():
     """README.md: at most about 150 lines, the two commands CI and users run, links into docs/."""
     text = (REPO / "README.md").read_text()

@@ -85,6 +85,7 @@ def _enter(page, css, value):
     box.press("Enter")
 
 
+@pytest.mark.regression
 def test_page_loads_offline(page, served):
     seen, external = _watch_requests(page)
     page.goto(served)
@@ -97,6 +98,7 @@ def test_page_loads_offline(page, served):
     assert external == [], f"requests leaving 127.0.0.1: {external}"
 
 
+@pytest.mark.regression
 def test_new_gm_redraws_polar_and_recommends(page, served, tmp_path):
     seen, external = _watch_requests(page)
     page.goto(served)
@@ -130,6 +132,7 @@ def test_new_gm_redraws_polar_and_recommends(page, served, tmp_path):
     assert external == [], f"requests leaving 127.0.0.1: {external}"
 
 
+@pytest.mark.regression
 def test_two_sessions_are_independent(browser, served):
     a, b = browser.new_page(), browser.new_page()
     try:
@@ -147,6 +150,7 @@ def test_two_sessions_are_independent(browser, served):
         b.close()
 
 
+@pytest.mark.regression
 def test_corrupt_cube_gives_a_clear_page(page, tmp_path):
     bad = tmp_path / "corrupt.nc"
     bad.write_bytes(b"\x89HDF\r\n not really a cube")
@@ -381,6 +385,7 @@ def served_demo():
     return _serve(path).url, path
 
 
+@pytest.mark.equivalence
 def test_demo_cube_text_agrees_with_polar(page, served_demo):
     from polarguide.cube import query as query_mod
     url, path = served_demo
@@ -389,12 +394,14 @@ def test_demo_cube_text_agrees_with_polar(page, served_demo):
         warnings.warn("demo cube: " + "; ".join(missing))
 
 
+@pytest.mark.equivalence
 def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
     from polarguide.cube import query as query_mod
     cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
     assert _scenario(page, _serve(cube).url, query_mod.load_guide(cube)) == []
 
 
+@pytest.mark.equivalence
 def test_probability_cube_text_agrees_with_polar(page, tmp_path):
     from polarguide.cube import query as query_mod
     cube = write_synthetic_cube(tmp_path / "syn_prob.nc", layout="probability",
@@ -404,6 +411,7 @@ def test_probability_cube_text_agrees_with_polar(page, tmp_path):
     assert missing in ([], ["no point with danger and no safe option in this cube"])
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_demo_swell_and_live_assessment(page, served_demo):
     """Second wave system and 'assess this sea now' in the browser, the real simulation."""
@@ -437,6 +445,7 @@ def test_demo_swell_and_live_assessment(page, served_demo):
     assert errors == []
 
 
+@pytest.mark.regression
 def test_period_kind_in_the_browser(page, served):
     errors = _open(page, served)
     _step(page, errors, "pg-tp-input", 9.0)
@@ -448,6 +457,7 @@ def test_period_kind_in_the_browser(page, served):
     expect(page.locator(".pg-polar")).to_be_visible()
 
 
+@pytest.mark.regression
 def test_office_tab_updates_without_page_errors(page, served):
     errors = _open(page, served)
     page.get_by_text("Loading office what-if").click()

@@ -43,6 +43,7 @@ def make_slice(roll, speeds=(0.0, 10.0, 20.0), headings=(0.0, 45.0, 90.0, 135.0,
 
 # ----------------------------------------------------------------------------------------------
 # angles: wave heading <-> relative bearing <-> screen angle, all through units.py
+@pytest.mark.regression
 @pytest.mark.parametrize("course, wave_from, mu, rel, screen", [
     (0.0, 0.0, 180.0, 0.0, 0.0),        # steaming into the waves: head seas, drawn at the top
     (180.0, 0.0, 0.0, 180.0, 180.0),    # waves from astern: following seas, at the bottom
@@ -65,12 +66,14 @@ def test_angle_conventions(course, wave_from, mu, rel, screen):
     assert float(x) == pytest.approx(10.0 * math.sin(math.radians(th)))
 
 
+@pytest.mark.regression
 def test_screen_to_math_angle():
     # up = +y = pi/2 anticlockwise from +x; right (90 on the compass) = 0; left = pi
     np.testing.assert_allclose(units_mod.screen_to_math_rad([0, 90, 180, 270]),
                                [np.pi / 2, 0, -np.pi / 2, -np.pi])
 
 
+@pytest.mark.regression
 def test_both_screen_halves_of_a_wave_heading():
     right, left = units.screen_angles_from_wave_heading(150.0)
     assert float(right) == pytest.approx(30.0) and float(left) == pytest.approx(330.0)
@@ -78,6 +81,7 @@ def test_both_screen_halves_of_a_wave_heading():
     assert float(units.wave_heading_from_screen(left)) == pytest.approx(150.0)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("course, wave_from, words", [
     (0, 0, "head seas"), (180, 0, "following seas"), (45, 0, "bow seas from port"),
     (315, 0, "bow seas from starboard"), (90, 0, "beam seas from port"),
@@ -88,12 +92,14 @@ def test_sea_description(course, wave_from, words):
 
 # ----------------------------------------------------------------------------------------------
 # Circ.1228 against methods-reference §2.3
+@pytest.mark.independent
 def test_resonance_line_circ1228_form_hand_examples():
     # TW = 12 s, TR = 25 s: V cos(alpha) = 3 TW (TW / (k TR) - 1)
     assert circ1228_mod.resonance_line_kn(12.0, 25.0, 0.5, form="circ1228") == pytest.approx(-1.44)
     assert circ1228_mod.resonance_line_kn(12.0, 25.0, 1.0, form="circ1228") == pytest.approx(-18.72)
 
 
+@pytest.mark.independent
 def test_resonance_line_exact_form():
     # exact deep water: the factor 3 becomes g / (2 pi KNOT) = 3.034 -> -1.456 kn
     c = G / (2 * math.pi * KNOT)
@@ -105,6 +111,7 @@ def test_resonance_line_exact_form():
     assert float(circ1228_mod.encounter_period_s(12.0, -v, 0.0)) == pytest.approx(12.5, rel=1e-9)
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("tw, v, alpha, te_exact", [
     (12, 15, 0, 8.499), (12, 15, 180, 20.404), (10, 20, 30, 6.367), (14, 10, 150, 17.584)])
 def test_encounter_period_table(tw, v, alpha, te_exact):
@@ -117,6 +124,7 @@ def test_encounter_period_table(tw, v, alpha, te_exact):
     assert te_1228 == pytest.approx(float(circ1228_mod.encounter_period_s(tw, v, mu)), rel=0.01)
 
 
+@pytest.mark.regression
 def test_parametric_zone_and_tolerance():
     tw, tr = 12.0, 25.0
     v_line = -circ1228_mod.resonance_line_kn(tw, tr, 0.5)            # following-seas speed on the line
@@ -138,6 +146,7 @@ def test_parametric_zone_and_tolerance():
     assert not bool(z["synchronous"])
 
 
+@pytest.mark.regression
 def test_successive_high_waves_conditions():
     tw = 12.0                     # lambda = 224.8 m > 0.8 L = 209.6 m
     assert G * tw**2 / (2 * math.pi) > 0.8 * LPP
@@ -151,6 +160,7 @@ def test_successive_high_waves_conditions():
     assert not z["high_waves"].any()
 
 
+@pytest.mark.regression
 def test_surf_riding():
     vmin = 1.8 * math.sqrt(LPP)                             # 29.1 kn in following seas
     z = circ1228_mod.circ1228_zones(12.0, [30.0, 28.0, 35.0, 33.0, 40.0], [0.0, 0.0, 30.0, 30.0, 50.0],
@@ -160,6 +170,7 @@ def test_surf_riding():
     assert z["surf_riding"].tolist() == [True, False, True, False, False]
 
 
+@pytest.mark.equivalence
 def test_bands_match_point_zones():
     """The drawn bands (y = V cos alpha intervals) agree with the point-wise zones."""
     tw, tr, hs = 12.0, 25.0, 11.0
@@ -186,6 +197,7 @@ def test_bands_match_point_zones():
 
 # ----------------------------------------------------------------------------------------------
 # interpolation, cells, zones
+@pytest.mark.regression
 def test_interpolation_linear_in_gm_hs_tp(guide):
     ds = synthetic_cube()
     guide = query_mod.CubeGuide(ds)
@@ -207,6 +219,7 @@ def test_interpolation_linear_in_gm_hs_tp(guide):
         0.5 * float(tr.sel(gm_m=1.5) + tr.sel(gm_m=2.0)), rel=1e-6)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("gm, hs, tp, code", [
     (3.0, 5.0, 11.0, "gm_m_out_of_range"), (0.5, 5.0, 11.0, "gm_m_out_of_range"),
     (1.5, 9.0, 11.0, "hs_m_out_of_range"), (1.5, 5.0, 17.0, "tp_s_out_of_range"),
@@ -225,11 +238,13 @@ def test_out_of_range_is_no_data_never_safe(guide, gm, hs, tp, code):
     assert ("outside the cube" in text or "missing" in text) and "no zone is assessed" in text
 
 
+@pytest.mark.regression
 def test_unknown_loading(guide):
     s = guide.query("ballast", 1.5, 5.0, 11.0)
     assert not s.in_range and s.notes[0].code == "unknown_loading"
 
 
+@pytest.mark.regression
 def test_worst_zone_order():
     assert int(query_mod.worst_zone(SAFE, CAUTION)) == CAUTION
     assert int(query_mod.worst_zone(CAUTION, NO_DATA)) == NO_DATA     # unknown may hide danger
@@ -237,6 +252,7 @@ def test_worst_zone_order():
     assert int(query_mod.worst_zone(DANGER, CAPSIZE, SAFE)) == CAPSIZE
 
 
+@pytest.mark.regression
 def test_cells_take_the_worst_corner_and_borders_the_worst_cell():
     roll = np.full((3, 5), 5.0)
     roll[0, 0] = 30.0                         # one danger node at 0 kn, following seas
@@ -257,6 +273,7 @@ def test_cells_take_the_worst_corner_and_borders_the_worst_cell():
     assert r[1, 3] == 5.0                                      # worst known corner (one NaN)
 
 
+@pytest.mark.regression
 def test_capsize_zone():
     roll = np.full((3, 5), 5.0)
     pcap = np.zeros((3, 5))
@@ -267,6 +284,7 @@ def test_capsize_zone():
 
 # ----------------------------------------------------------------------------------------------
 # recommendations
+@pytest.mark.regression
 def test_course_change_hand_example():
     # danger in following and quartering seas (mu 0..45 nodes) at all speeds: the cells up to
     # mu = 90 are danger; mu > 90 is safe. From course 180 (waves from 0, mu = 0) a turn of D
@@ -288,6 +306,7 @@ def test_course_change_hand_example():
     assert {o.kind: o.change for o in a.options} == {"port": 91, "starboard": 91}
 
 
+@pytest.mark.regression
 def test_speed_change_hand_example():
     # danger only at 0 kn: the 0-10 kn cells are danger, 10-20 kn safe. The speed tolerance is
     # half the 10 kn grid step (5 kn): from 6 kn the first speed whose +-5 kn box clears 10 kn
@@ -313,6 +332,7 @@ def test_speed_change_hand_example():
     assert a.status == "no_safe_option" and a.options == []
 
 
+@pytest.mark.regression
 def test_slower_never_below_minimum_speed():
     roll = np.full((3, 5), 5.0)
     roll[1:, :] = 30.0                     # fast is dangerous, below 10 kn half-safe
@@ -323,6 +343,7 @@ def test_slower_never_below_minimum_speed():
     assert not any(o.kind == "slower" for o in a.options)
 
 
+@pytest.mark.regression
 def test_no_change_needed_when_safe_and_ranked_options(guide):
     s = guide.query("full load", 1.5, 5.0, 11.0)
     a = advice.recommend(s, 0.0, 14.5, 0.0, min_speed_kn=5.0, max_speed_kn=24.0)
@@ -338,6 +359,7 @@ def test_no_change_needed_when_safe_and_ranked_options(guide):
         assert 5.0 <= o.speed_kn <= 24.0
 
 
+@pytest.mark.regression
 def test_screening_named_in_advice(guide):
     s = guide.query("full load", 1.5, 7.0, 11.0)
     scr = lambda v, mu: {"parametric": np.ones(np.shape(v), bool)}  # noqa: E731
@@ -348,6 +370,7 @@ def test_screening_named_in_advice(guide):
 
 # ----------------------------------------------------------------------------------------------
 # what-if and honesty
+@pytest.mark.equivalence
 def test_minimum_safe_gm_matches_brute_force(guide):
     for hs, tp, v, mu in [(7.0, 13.0, 8.0, 0.0), (7.0, 11.0, 8.0, 10.0), (5.0, 11.0, 16.0, 180.0)]:
         res = loading_office.minimum_safe_gm(guide, "full load", hs, tp, v, mu)
@@ -373,6 +396,7 @@ def test_minimum_safe_gm_matches_brute_force(guide):
                    for a, b in res.safe_intervals)
 
 
+@pytest.mark.regression
 def test_minimum_safe_gm_none_and_out_of_range(guide):
     res = loading_office.minimum_safe_gm(guide, "full load", 7.0, 11.0, 6.0, 0.0, Thresholds(1.0, 2.0))
     assert res.gm_m is None and "No loadable GM" in res.text
@@ -380,6 +404,7 @@ def test_minimum_safe_gm_none_and_out_of_range(guide):
     assert res.gm_m is None and "not assessed" in res.text
 
 
+@pytest.mark.regression
 def test_check_inputs(guide):
     codes = {n.code for n in checks_mod.check_inputs(guide, "full load", 1.5, 5.0, 11.0, 14.0)}
     assert codes == set()
@@ -391,6 +416,7 @@ def test_check_inputs(guide):
     assert codes == {"gm_m_out_of_range", "gm_not_positive"}
 
 
+@pytest.mark.regression
 def test_check_ship_detects_another_ship(tmp_path, guide):
     assert checks_mod.check_ship(guide) == []              # no ship_path in the synthetic cube
     # same name as the demo ship, but a different ship file hash
@@ -403,6 +429,7 @@ def test_check_ship_detects_another_ship(tmp_path, guide):
     assert "Other ship" in checks_mod.check_ship(other, "demo")[0].text
 
 
+@pytest.mark.regression
 def test_load_guide_errors(tmp_path):
     from polarguide.errors import CubeFileError
 
@@ -436,6 +463,7 @@ def _flag_rates(full, reduced, gms, tps):
     return hit / tot, raised / n_safe
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("layout", ["max_roll", "probability"])
 def test_tuning_interpolation_follows_the_resonance(layout):
     full = query_mod.CubeGuide(synthetic_cube(gm=[1.0, 1.25, 1.5, 1.75, 2.0, 2.5],
@@ -450,6 +478,7 @@ def test_tuning_interpolation_follows_the_resonance(layout):
     assert flagged > flagged_lin                   # linear smears the resonance, tuning not
 
 
+@pytest.mark.regression
 def test_tuning_interpolation_exact_at_nodes_and_no_lower_than_neighbours(guide):
     ds = synthetic_cube()
     roll = ds["max_roll_deg"].sel(loading="full load")
@@ -462,6 +491,7 @@ def test_tuning_interpolation_exact_at_nodes_and_no_lower_than_neighbours(guide)
     assert np.all(s.max_roll_deg >= corners - 1e-4)         # the cube is float32
 
 
+@pytest.mark.regression
 def test_tuning_matched_speed_has_the_same_tuning_ratio():
     gd = query_mod.CubeGuide(synthetic_cube())
     tp, tr, tpn, trn = 11.0, 30.0, 13.0, 26.0
@@ -478,6 +508,7 @@ def test_tuning_matched_speed_has_the_same_tuning_ratio():
     np.testing.assert_allclose(te / tr, te2 / trn, rtol=1e-9)
 
 
+@pytest.mark.regression
 def test_probability_cube_uses_the_upper_bounds():
     from polarguide.risk.zones import classify_probability
 
@@ -505,6 +536,7 @@ def test_probability_cube_uses_the_upper_bounds():
     assert a.status == "no_data" and "lowest tabulated roll angle 10 deg" in a.text
 
 
+@pytest.mark.regression
 def test_hs_below_the_cube_is_assessed_at_the_lowest_height(guide):
     low = guide.query("full load", 1.5, 1.5, 11.0)
     at = guide.query("full load", 1.5, 3.0, 11.0)
@@ -515,6 +547,7 @@ def test_hs_below_the_cube_is_assessed_at_the_lowest_height(guide):
     assert not guide.query("full load", 1.5, 0.0, 11.0).in_range      # no sea is no input
 
 
+@pytest.mark.regression
 def test_loading_roll_limit_is_the_default_danger_angle():
     gd = query_mod.CubeGuide(synthetic_cube(max_roll_by_loading={"full load": 22.0}))
     assert gd.thresholds("full load").danger_deg == 22.0
@@ -524,6 +557,7 @@ def test_loading_roll_limit_is_the_default_danger_angle():
     assert t.danger_deg == 12.0 and t.caution_deg < 12.0
 
 
+@pytest.mark.regression
 def test_probability_cube_advice_speaks_in_chances():
     gd = query_mod.CubeGuide(synthetic_cube(layout="probability"))
     thr = gd.thresholds("full load")

@@ -27,6 +27,7 @@ def hp():
     return HP.heave_pitch_model(build_model(ship, "full load", radiation=rc), rc, ship.lpp_m)
 
 
+@pytest.mark.independent
 def test_long_waves_lift_and_tilt_the_ship_with_the_surface(hp):
     """k -> 0: the response is quasi-static, z = a and theta = the wave slope k a (closed form);
     the relative position then vanishes."""
@@ -37,6 +38,7 @@ def test_long_waves_lift_and_tilt_the_ship_with_the_surface(hp):
     assert abs(tf[2]) < 0.005 and abs(tf[3]) < 0.05 * k and np.all(np.abs(tf[4:]) < 0.005)
 
 
+@pytest.mark.independent
 def test_a_rigid_motion_is_fitted_exactly(hp):
     """The fit of -z + (x_G - x) theta returns c0 = -z + (x_G - x_ref) theta, c1 = -theta."""
     z, th = 0.7, 0.013
@@ -45,6 +47,7 @@ def test_a_rigid_motion_is_fitted_exactly(hp):
     np.testing.assert_allclose(c, [-z + (hp.x_g_m - hp.x_ref_m) * th, -th, 0, 0], atol=1e-12)
 
 
+@pytest.mark.independent
 def test_a_wave_of_ship_length_is_in_the_span_of_the_fit(hp):
     xi = hp.x_m - hp.x_ref_m
     k = 2 * math.pi / hp.lpp_m
@@ -52,6 +55,7 @@ def test_a_wave_of_ship_length_is_in_the_span_of_the_fit(hp):
     np.testing.assert_allclose(hp.shapes() @ (hp.projection @ level), level, atol=1e-9)
 
 
+@pytest.mark.equivalence
 def test_tabulated_wave_integrals_match_the_exact_sums(hp):
     rng = np.random.default_rng(1)
     om = rng.uniform(0.25, 2.0, 20000)
@@ -65,6 +69,7 @@ def test_tabulated_wave_integrals_match_the_exact_sums(hp):
     assert np.all(err < 0.012), err
 
 
+@pytest.mark.independent
 def test_speed_terms_follow_their_definition(hp):
     """The heave row, pitch column gains -(B33 + i we A33) U: solve the 2x2 system by hand."""
     k = 2 * math.pi / 262.0
@@ -85,6 +90,7 @@ def test_speed_terms_follow_their_definition(hp):
     np.testing.assert_array_equal(at_rest, at_rest_off)
 
 
+@pytest.mark.independent
 def test_component_sea_series_are_the_sum_of_their_components(hp):
     """The FFT synthesis of a 3-component sea equals the direct sum of cosines (one case)."""
     from polarguide.sea.shortcrested import ComponentSea
@@ -107,6 +113,7 @@ def test_component_sea_series_are_the_sum_of_their_components(hp):
     np.testing.assert_allclose(series, direct, atol=1e-9)
 
 
+@pytest.mark.equivalence
 def test_compiled_wave_integral_lookup_equals_numpy_bilinear_bit_for_bit():
     """heavepitch._interp_integrals reads the wave-integral table with a compiled loop
     (_wave_kernels.bilinear_complex): it must give the bits of the numpy expression it replaced,
@@ -153,6 +160,7 @@ def _transfer_numpy(hp, k, mu, w, u, speed_coupling, sign):
     return out
 
 
+@pytest.mark.equivalence
 @pytest.mark.parametrize("speed_coupling", [True, False])
 def test_compiled_heave_pitch_solve_equals_numpy_bit_for_bit(hp, speed_coupling):
     """transfer's per-component solve and its np.interp of the BEM curves are compiled

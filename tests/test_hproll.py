@@ -51,6 +51,7 @@ def model(ship):
     return hproll.hproll_model(ship, "full load")
 
 
+@pytest.mark.equivalence
 def test_calm_water_table_is_the_calm_gz_curve(ship, model):
     from polarguide.roll.simulate import loading_model
 
@@ -83,6 +84,7 @@ def _direct_gz(ship, model, kg, c, heel_index):
     return ((s_xi * w).sum(1) - kg * math.sin(heel) * (area * w).sum(1)) / st.volume_m3
 
 
+@pytest.mark.independent
 def test_table_matches_the_strip_sums_between_its_nodes(ship, model):
     kg = H.resolve_loading(ship, "full load").kg_m
     gz = model.gz_table(kg)
@@ -125,6 +127,7 @@ def _relative_sums_per_entry(sections, lev_first, inv_lev_step, weights, h_eq, x
                         out[j0, j1, j2, j3, i, 1] = sv / volume
 
 
+@pytest.mark.equivalence
 def test_table_sums_equal_their_per_entry_formulation_bit_for_bit():
     """relative_sums loops over the stations outside a plane of sums (faster); each sum still
     runs over the stations in order, so the table has the bits of a pass per entry (levels
@@ -163,6 +166,7 @@ def _drive(n, n_t, dt, seed=0):
     return rel, moment
 
 
+@pytest.mark.independent
 def test_kernel_matches_the_scipy_reference(ship, model):
     """Independent implementation (scipy DOP853, numpy interpolation from the node values).
     RK4 on the piecewise-smooth GZ converges to it: the bound at dt 0.1 s is its discretisation
@@ -193,6 +197,7 @@ def test_kernel_matches_the_scipy_reference(ship, model):
     assert np.ptp(np.degrees(res.history)) > 4.0  # the roll swings through the table
 
 
+@pytest.mark.equivalence
 def test_parallel_equals_serial_bit_for_bit(ship, model):
     kg = H.resolve_loading(ship, "full load").kg_m
     rel, moment = _drive(6, 2002, 0.5, seed=4)
@@ -203,6 +208,7 @@ def test_parallel_equals_serial_bit_for_bit(ship, model):
     np.testing.assert_array_equal(a.max_roll, b.max_roll)
 
 
+@pytest.mark.equivalence
 def test_members_in_lockstep_equal_cases_run_alone_bit_for_bit(ship, model):
     """The cube runs the GMs of a loading on one sea in lockstep (simulate_hproll_members, one
     simplex per time node for all): each member must give exactly what simulate_hproll gives for
@@ -248,6 +254,7 @@ def test_members_in_lockstep_equal_cases_run_alone_bit_for_bit(ship, model):
     np.testing.assert_array_equal(par, roll)
 
 
+@pytest.mark.regression
 def test_bad_series_shape_is_refused(model):
     from polarguide.errors import InputError
 
@@ -256,6 +263,7 @@ def test_bad_series_shape_is_refused(model):
                                capsize_angle=1.0, dt=0.5, duration=10.0, rel=np.zeros((1, 30, 3)))
 
 
+@pytest.mark.regression
 def test_table_that_does_not_vanish_upright_is_refused(model):
     """The kernel takes GZ = 0 at heel node 0 (odd in heel) without reading the tables there."""
     import dataclasses
@@ -271,6 +279,7 @@ def test_table_that_does_not_vanish_upright_is_refused(model):
                                rel=np.zeros((1, 30, 4)))
 
 
+@pytest.mark.regression
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 def test_ikeda_cases_give_xdyn_the_demo_ships_own_roll_damping():
@@ -292,6 +301,7 @@ def test_ikeda_cases_give_xdyn_the_demo_ships_own_roll_damping():
     assert f"{p.b1:.6e}" in text and f"{p.b2:.6e}" in text
 
 
+@pytest.mark.independent
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "results.csv").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's runs)")
 def test_peer_h44_head_cases_by_the_cli_route_against_the_peers_xdyn():
@@ -320,6 +330,7 @@ def test_peer_h44_head_cases_by_the_cli_route_against_the_peers_xdyn():
     assert X.steady_amplitude(t, np.radians(roll)) == pytest.approx(theirs, rel=0.10)
 
 
+@pytest.mark.regression
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 def test_hp_on_xdyn_motions_reproduces_hp_when_given_its_own_motions(tmp_path):
@@ -351,6 +362,7 @@ def test_hp_on_xdyn_motions_reproduces_hp_when_given_its_own_motions(tmp_path):
     assert roll > X.BAND_DEG  # inside the band: a case where the check means something
 
 
+@pytest.mark.independent
 @pytest.mark.skipif(not (SHARED / "peers" / "xdyn-demo" / "demo_fair.toml").exists(),
                     reason="needs ../shared/peers/xdyn-demo beside the clone (the peer's ship)")
 @pytest.mark.parametrize("set_name, dt_s, inside_s", [

@@ -46,6 +46,7 @@ class FakeSim:
                 "realizations": [{"max_roll_deg": 1.0, "capsized": False}] * realizations}
 
 
+@pytest.mark.regression
 def test_signed_heading_convention():
     assert live.signed_wave_heading_deg(0.0, 0.0) == pytest.approx(180.0)      # head seas
     assert live.signed_wave_heading_deg(0.0, 90.0) == pytest.approx(90.0)      # from stbd
@@ -54,6 +55,7 @@ def test_signed_heading_convention():
     assert live.signed_wave_heading_deg(90.0, 135.0) == pytest.approx(135.0)   # bow, stbd
 
 
+@pytest.mark.regression
 def test_assess_now_classifies_each_point_with_the_cube_rule():
     sim = FakeSim()
     pts = [("own ship", 0.0, 12.0), ("option 1", 40.0, 12.0), ("option 2", 90.0, 12.0)]
@@ -70,6 +72,7 @@ def test_assess_now_classifies_each_point_with_the_cube_rule():
     assert rows[0][3] == "DANGER" and "at most" in rows[0][4]
 
 
+@pytest.mark.regression
 def test_budget_leaves_points_not_assessed_never_safe():
     ticks = iter(np.arange(0.0, 1000.0, 40.0))
     res = live.assess_now("demo", "full load", 1.5, [(4.0, 10.0, 0.0)],
@@ -81,6 +84,7 @@ def test_budget_leaves_points_not_assessed_never_safe():
     assert "budget" in live.result_rows(res)[-1][4]
 
 
+@pytest.mark.regression
 def test_bad_sea_gives_a_message_not_a_traceback():
     res = live.assess_now("demo", "full load", 1.5, [(-1.0, 10.0, 0.0)],
                           [("own ship", 0.0, 12.0)], THR, simulate=FakeSim())
@@ -99,6 +103,7 @@ def dash():
                                             "speed_kn": 12.0, "hs_m": 8.0, "tp_s": 12.0})
 
 
+@pytest.mark.regression
 def test_dashboard_live_assessment_and_staleness(dash):
     sim = FakeSim()
     dash.swell_hs.value, dash.swell_tp.value, dash.swell_dir.value = 2.0, 16.0, 30.0
@@ -123,6 +128,7 @@ def test_dashboard_live_assessment_and_staleness(dash):
         dash.status.object)
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_live_assessment_real_simulation_within_budget():
     """Measured: the real 1.5-DOF simulation of swell + wind sea at own ship and options
@@ -151,6 +157,7 @@ def test_live_assessment_real_simulation_within_budget():
         WaveSystem(1.0, 10.0, 200.0)
 
 
+@pytest.mark.regression
 def test_every_option_is_assessed_within_the_budget_with_progress():
     """The own ship uses most of the budget: the options share the rest with fewer
     realisations (never below the floor), each is assessed, and progress is reported."""
@@ -179,6 +186,7 @@ def test_every_option_is_assessed_within_the_budget_with_progress():
     assert "realisations" in rows[1][4] and "realisations" not in rows[0][4]
 
 
+@pytest.mark.regression
 def test_prepare_and_readiness(monkeypatch):
     calls = []
     import polarguide.roll.simulate as simulate

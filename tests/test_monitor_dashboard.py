@@ -36,6 +36,7 @@ def _hub(path, **kw):
     return hub
 
 
+@pytest.mark.regression
 def test_pane_shows_alarm_and_acknowledges(tmp_path):
     from polarguide.dashboard.monitor_pane import MonitorPane, attach
 
@@ -64,6 +65,7 @@ def test_pane_shows_alarm_and_acknowledges(tmp_path):
     assert attach(plain, None) is plain          # without --monitor the page is unchanged
 
 
+@pytest.mark.regression
 def test_no_alarm_for_synchronous_roll(tmp_path):
     from polarguide.dashboard.monitor_pane import MonitorPane
 
@@ -75,6 +77,7 @@ def test_no_alarm_for_synchronous_roll(tmp_path):
     assert not pane.alarm.visible
 
 
+@pytest.mark.regression
 def test_bad_source_is_input_error():
     from polarguide.dashboard.monitor_pane import MonitorHub
     from polarguide.errors import InputError
@@ -85,6 +88,7 @@ def test_bad_source_is_input_error():
         MonitorHub("no-such-log.csv")
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("source,word", [("tcp://x:1", "SOURCE"), ("missing.csv", "not found")])
 def test_serve_bad_monitor_source_exits_2(tmp_path, monkeypatch, capsys, source, word):
     from polarguide.cli import main
@@ -105,6 +109,7 @@ def browser_type_launch_args(browser_type_launch_args):
             "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
 
 
+@pytest.mark.regression
 @pytest.mark.e2e
 @pytest.mark.skipif(not CHROMIUM.exists(), reason=f"{CHROMIUM} not present")
 def test_strip_and_alarm_in_chromium(tmp_path, page):

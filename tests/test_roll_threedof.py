@@ -90,6 +90,7 @@ def _head_wave(height, speed, heading=math.pi, length=LPP):
 # set-up and equilibrium
 
 
+@pytest.mark.regression
 def test_tables_symmetry_and_extent(ship):
     tab = T.section_tables(ship.hull)
     assert tab.table.shape[0] == ship.hull.n_stations
@@ -103,6 +104,7 @@ def test_tables_symmetry_and_extent(ship):
         tab.table[0, 0, 0, 0] = 1.0
 
 
+@pytest.mark.regression
 def test_model_rest_state_and_masses(ship, gm1):
     st = polarguide.ship.hydrostatics.resolve_loading(ship, "full load", 1.0)
     assert gm1.level0_m == st.upright.draft_m
@@ -133,6 +135,7 @@ def test_model_rest_state_and_masses(ship, gm1):
                                                                           + gm1.a44_kg_m2)))
 
 
+@pytest.mark.equivalence
 def test_default_roll_damping_is_the_damping_module(ship):
     """Without damping arguments the roll damping and added inertia are those of the 1.5-DOF
     path (polarguide.hydro.damping: the demo ship has no [damping], so simplified Ikeda)."""
@@ -155,6 +158,7 @@ def test_default_roll_damping_is_the_damping_module(ship):
     assert model.a44_kg_m2 == pytest.approx(d.a44_kgm2)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("trim_m", [0.0, 2.0])
 def test_calm_water_equilibrium_no_drift(ship, trim_m):
     ld = dataclasses.replace(ship.loading("full load"), trim_m=trim_m, draft_m=11.7)
@@ -171,6 +175,7 @@ def test_calm_water_equilibrium_no_drift(ship, trim_m):
 # natural periods
 
 
+@pytest.mark.independent
 def test_heave_period_matches_c33(undamped):
     res = T.run_3dof(undamped, dt=0.05, duration=200.0, heave_0=0.2, roll_0=0.0,
                      pitch_fixed=True, record=[0])
@@ -179,6 +184,7 @@ def test_heave_period_matches_c33(undamped):
     assert period == pytest.approx(closed, rel=0.01)
 
 
+@pytest.mark.independent
 def test_pitch_period_matches_c55(undamped):
     # heave held (prescribed with zero amplitude): pitch alone about G
     res = T.run_3dof(undamped, dt=0.05, duration=200.0, forced_heave_amplitude=0.0,
@@ -189,6 +195,7 @@ def test_pitch_period_matches_c55(undamped):
     assert period == pytest.approx(closed, rel=0.02)
 
 
+@pytest.mark.independent
 def test_coupled_heave_pitch_periods(undamped):
     res = T.run_3dof(undamped, dt=0.05, duration=400.0, heave_0=0.2, pitch_0=0.001, roll_0=0.0,
                      record=[0])
@@ -197,6 +204,7 @@ def test_coupled_heave_pitch_periods(undamped):
     np.testing.assert_allclose(peaks, expected, rtol=0.01)
 
 
+@pytest.mark.independent
 @pytest.mark.parametrize("gm_m", [1.0, 2.5])
 def test_roll_period_matches_gm(ship, gm_m):
     model = T.build_model(ship, "full load", gm_m, heave_zeta=0.0, pitch_zeta=0.0,
@@ -214,6 +222,7 @@ def test_roll_period_matches_gm(ship, gm_m):
 # parametric roll
 
 
+@pytest.mark.regression
 def test_parametric_roll_in_head_seas_near_half_roll_period(ship, gm2):
     """lambda = Lpp, H = 6 m, GM 2 m: roll builds up only where Te is close to T_phi / 2.
 
@@ -239,6 +248,7 @@ def test_parametric_roll_in_head_seas_near_half_roll_period(ship, gm2):
     assert not res.capsized.any()
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_parametric_roll_in_following_seas(ship):
     model = T.build_model(ship, "full load", 1.5, roll_zeta=ZETA)
@@ -252,6 +262,7 @@ def test_parametric_roll_in_following_seas(ship):
     assert roll[1] < 1.0 and ratio[1] > 0.6
 
 
+@pytest.mark.regression
 @pytest.mark.slow
 def test_quasi_static_limit_agrees_with_15dof(ship):
     """With heave and pitch made quasi-static (inertia cut to 2 %, damped), the 3-DOF model
@@ -290,6 +301,7 @@ def _zeta(model):
     return model.b1 / (2 * math.sqrt(model.c44_nm_rad * (model.i44_kg_m2 + model.a44_kg_m2)))
 
 
+@pytest.mark.regression
 def test_forced_heave_excites_parametric_roll_only_at_twice_roll_frequency(gm05):
     """GM 0.5 m, heave 2 m: the roll stiffness varies by h > 4 zeta over the cycle.
 
@@ -312,6 +324,7 @@ def test_forced_heave_excites_parametric_roll_only_at_twice_roll_frequency(gm05)
     assert np.degrees(calm.max_roll[0]) < 1.0
 
 
+@pytest.mark.regression
 def test_forced_heave_below_mathieu_threshold_stays_upright(gm1):
     """At GM 1 m the volume and KM changes nearly cancel: h < 4 zeta and no parametric roll."""
     mp = T.forced_heave_mathieu(gm1, 2.0)
@@ -321,6 +334,7 @@ def test_forced_heave_below_mathieu_threshold_stays_upright(gm1):
     assert np.degrees(res.max_roll[0]) < 1.0
 
 
+@pytest.mark.regression
 def test_simulate_forced_heave_front_end(ship, gm05):
     om = 2.1 * T.forced_heave_mathieu(gm05, 2.0).omega_mean_rad_s
     out = T.simulate_forced_heave(ship, "full load", 0.5, amplitude_m=2.0, omega_rad_s=om,
@@ -338,6 +352,7 @@ def test_simulate_forced_heave_front_end(ship, gm05):
     assert out["encounter_period_s"] == pytest.approx(2 * math.pi / om)
 
 
+@pytest.mark.regression
 def test_simulate_3dof_front_end_regular_and_calm(ship):
     out = T.simulate_3dof(ship, "full load", 2.0, wave_height_m=6.0, wave_length_m=LPP,
                           speed_m_s=4.5, heading_rad=math.pi, duration_s=300.0, dt_s=0.1)
@@ -351,6 +366,7 @@ def test_simulate_3dof_front_end_regular_and_calm(ship):
     assert calm["max_roll_rad"] == pytest.approx(math.radians(5.0))
 
 
+@pytest.mark.regression
 def test_simulate_3dof_irregular_sea_runs(ship):
     out = T.simulate_3dof(ship, "full load", 2.0, hs_m=5.0, tp_s=12.0, seed=3, speed_m_s=5.0,
                           heading_rad=math.pi, duration_s=200.0, dt_s=0.1)
@@ -362,6 +378,7 @@ def test_simulate_3dof_irregular_sea_runs(ship):
 # numerics
 
 
+@pytest.mark.independent
 def test_numba_matches_scipy_reference(gm05, gm2):
     _, wave = _head_wave(6.0, 4.5)
     kw = dict(dt=0.1, duration=450.0, ramp=30.0, record=[0], roll_0=math.radians(8.0))
@@ -381,6 +398,7 @@ def test_numba_matches_scipy_reference(gm05, gm2):
     assert worst < 0.5
 
 
+@pytest.mark.independent
 @pytest.mark.slow
 def test_numba_matches_scipy_reference_long_and_irregular(ship, gm05, gm2):
     real = realisation.irregular_sea(6.0, 12.0, 5.0, math.pi, 600.0, 0.1, seed=7)
@@ -398,6 +416,7 @@ def test_numba_matches_scipy_reference_long_and_irregular(ship, gm05, gm2):
         assert np.degrees(abs(a.max_roll[0] - b.max_roll[0])) < 0.5
 
 
+@pytest.mark.equivalence
 def test_serial_equals_parallel_and_time_step_convergence(gm2):
     _, wave = _head_wave(6.0, 4.5)
     kw = dict(duration=600.0, ramp=30.0, roll_0=[math.radians(5.0), math.radians(-3.0)], **wave)
@@ -408,6 +427,7 @@ def test_serial_equals_parallel_and_time_step_convergence(gm2):
     np.testing.assert_allclose(np.degrees(c.max_roll), np.degrees(a.max_roll), atol=0.05)
 
 
+@pytest.mark.regression
 def test_port_starboard_symmetry(gm2):
     _, wave = _head_wave(6.0, 4.5)
     res = T.run_3dof(gm2, dt=0.1, duration=600.0, ramp=30.0,
@@ -422,6 +442,7 @@ def test_port_starboard_symmetry(gm2):
 # capsize
 
 
+@pytest.mark.independent
 def test_capsize_with_negative_gm_reports_a_time(ship):
     with pytest.warns(polarguide.errors.StabilityWarning):
         model = T.build_model(ship, "full load", -3.0)
@@ -437,6 +458,7 @@ def test_capsize_with_negative_gm_reports_a_time(ship):
     assert ref.capsized[0] and ref.time_to_capsize[0] == pytest.approx(t_cap, abs=0.5)
 
 
+@pytest.mark.equivalence
 def test_capsize_angle_stops_parametric_roll(gm05):
     om = 2.1 * T.forced_heave_mathieu(gm05, 2.0).omega_mean_rad_s
     kw = dict(dt=0.1, duration=1200.0, forced_heave_amplitude=2.0, forced_heave_omega=om,
@@ -456,6 +478,7 @@ def test_capsize_angle_stops_parametric_roll(gm05):
 # input checks
 
 
+@pytest.mark.regression
 def test_bad_input_is_reported(ship, gm1):
     with pytest.raises(InputError):
         T.run_3dof(gm1, dt=0.0, duration=10.0)
@@ -476,6 +499,7 @@ def test_bad_input_is_reported(ship, gm1):
         T.build_model(ship, "no such loading")
 
 
+@pytest.mark.equivalence
 def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
     """The cube's call pattern (models per loading, per-case RollParameters) gives the same runs as
     models built at each case's GM with the same inertia and damping."""
@@ -503,6 +527,7 @@ def test_run_irregular_cube_call_pattern_equals_run_3dof(ship):
 # Smith correction of the heave force and pitch moment
 
 
+@pytest.mark.independent
 def test_smith_factor_of_a_box_and_its_heave_force(box_ship_dir):
     """Wall-sided box: kappa = exp(-k T) exactly, and the heave force on a regular wave is the
     linear Froude-Krylov force rho g B exp(-k T) a int_0^L cos(k x - w t) dx (closed form)."""
@@ -534,6 +559,7 @@ def test_smith_factor_of_a_box_and_its_heave_force(box_ship_dir):
                        smith=True)
 
 
+@pytest.mark.independent
 def test_smith_numba_equals_scipy_and_reduces_heave_and_pitch(gm2):
     rw, kw = _head_wave(8.0, 3.0)
     run = dict(dt=0.1, duration=300.0, **kw)
@@ -559,6 +585,7 @@ def _speed_cases(speeds, height=8.0):
     return {k: [c[1][k] for c in cases] for k in cases[0][1]}
 
 
+@pytest.mark.independent
 def test_speed_term_numba_equals_scipy_reference(gm2):
     """Kernel and scipy reference with the term (pitch free, Smith on, H 8 m head waves at 4.5
     and 7 m/s): histories agree to 1e-3 m / 1e-5 rad / 0.01 deg, while the term itself moves
@@ -579,6 +606,7 @@ def test_speed_term_numba_equals_scipy_reference(gm2):
     assert np.all(a.max_heave > 1.1 * off.max_heave)  # the term raises heave in head seas
 
 
+@pytest.mark.equivalence
 def test_speed_term_at_zero_speed_changes_nothing_bit_for_bit(ship, gm2):
     """U = 0 (the model's default speed or given) leaves every history bit-for-bit that of the
     run without the term, with pitch free in a wave; the same pair at 4.5 m/s differs, so the
@@ -637,6 +665,7 @@ def _linear_modes(model, speed):
     return lam[np.argsort(lam.imag)]
 
 
+@pytest.mark.independent
 def test_speed_term_free_heave_pitch_decay_matches_linear_eigenvalues(ship):
     """Calm water, 10 m/s, heave released from 5 cm: the decay's two modes (identified from the
     histories) have the periods and decay rates of the linear 2x2 system with the extra

@@ -23,6 +23,7 @@ def full(demo):
     return S.loading_model(demo, "full load")
 
 
+@pytest.mark.equivalence
 def test_effective_wave_table_is_the_calm_curve_at_zero_amplitude(demo, full):
     from polarguide.ship import hydrostatics as H
     st = H.resolve_loading(demo, "full load")
@@ -37,6 +38,7 @@ def test_effective_wave_table_is_the_calm_curve_at_zero_amplitude(demo, full):
     assert full.gm_effective_rise_m[crest] < -0.1
 
 
+@pytest.mark.equivalence
 def test_roll_parameters_period_and_capsize_angle(demo, full):
     p = S.roll_parameters(demo, full, 1.5, 0.0)
     # added inertia from the BEM cache at the natural frequency it gives (else the 20 %)
@@ -54,6 +56,7 @@ def test_roll_parameters_period_and_capsize_angle(demo, full):
     assert S.roll_parameters(demo, full, 1.5, 10 * KNOT).b1 > p.b1
 
 
+@pytest.mark.regression
 def test_imo_roll_period_comparison(demo, full):
     """The natural period against the IMO weather-criterion formula (a coarse fit for large ships)."""
     p = S.roll_parameters(demo, full, 1.5, 0.0)
@@ -66,6 +69,7 @@ def _regular(demo, gm, tw, speed_kn, heading):
                               duration_s=1200.0)
 
 
+@pytest.mark.regression
 def test_parametric_roll_head_seas_near_half_roll_period(demo):
     """Head seas, wave length ~ Lpp: roll grows near Te = T_phi/2 (in waves) and not away."""
     tuned = _regular(demo, 1.5, 12.5, 0.0, 180.0)
@@ -74,6 +78,7 @@ def test_parametric_roll_head_seas_near_half_roll_period(demo):
     assert detuned["max_roll_deg"] < 6.0
 
 
+@pytest.mark.regression
 def test_parametric_roll_following_seas(demo):
     """Following seas: the ship's speed stretches Te up to T_phi/2; beyond it roll dies out."""
     tuned = _regular(demo, 1.5, 11.5, 2.0, 0.0)       # Te = 12.1 s
@@ -83,6 +88,7 @@ def test_parametric_roll_following_seas(demo):
     assert detuned["max_roll_deg"] < 8.0
 
 
+@pytest.mark.regression
 def test_irregular_case_is_deterministic_and_seeded(demo):
     a = S.simulate_case(demo, "full load", 1.5, 6.0, 13.0, 0.0, 180.0, duration_s=600, seed=4)
     b = S.simulate_case(demo, "full load", 1.5, 6.0, 13.0, 0.0, 180.0, duration_s=600, seed=4)
@@ -93,6 +99,7 @@ def test_irregular_case_is_deterministic_and_seeded(demo):
     assert a["max_roll_deg"] == pytest.approx(np.nanmax(np.abs(a["roll_deg"])), rel=1e-12)
 
 
+@pytest.mark.regression
 def test_beam_seas_roll_from_wave_slope(demo):
     """At 90 deg there is no parametric excitation; roll comes from the wave slope moment."""
     beam = S.simulate_case(demo, "full load", 1.5, 6.0, 14.0, 10.0, 90.0, duration_s=600, seed=2)
@@ -101,6 +108,7 @@ def test_beam_seas_roll_from_wave_slope(demo):
     assert ts == pytest.approx(14.0)
 
 
+@pytest.mark.regression
 def test_bad_input_messages(demo):
     with pytest.raises(pg.InputError, match="heading_deg"):
         S.simulate_case(demo, "full load", 1.5, 6.0, 13.0, 0.0, 200.0, duration_s=100)
@@ -110,6 +118,7 @@ def test_bad_input_messages(demo):
         S.simulate_case(demo, "nope", 1.5, 6.0, 13.0, 0.0, 180.0, duration_s=100)
 
 
+@pytest.mark.equivalence
 def test_regular_hp_crest_offset_is_the_start_phase_of_the_wave(demo):
     """``simulate_regular_hp(crest_offset_m=...)``: a crest moved along the hull by the wave's
     length along x, L / |cos(mu)|, is the same wave (the same run to rounding); half of it turns

@@ -135,6 +135,7 @@ def test_clear_options_is_recommend_for_one_system(guide):
     assert compared >= 2
 
 
+@pytest.mark.regression
 def test_two_systems_change_must_clear_both(guide):
     thr = guide.thresholds(LOADING)
     p1 = guide.query(LOADING, GM, 7.0, 11.0, thr)
@@ -148,6 +149,7 @@ def test_two_systems_change_must_clear_both(guide):
             assert ps.zone_at(o.speed_kn, mu) == SAFE
 
 
+@pytest.mark.regression
 def test_no_forecast_outside_area_and_time_is_never_safe(tmp_path, guide):
     # the forecast covers only west of 30 W and the first 60 h
     f = uniform_forecast(tmp_path, {"swell1": (2.5, 270.0, 11.0)}, hours=np.arange(0, 61, 6),
@@ -164,6 +166,7 @@ def test_no_forecast_outside_area_and_time_is_never_safe(tmp_path, guide):
     assert voy.worst() != SAFE
 
 
+@pytest.mark.regression
 def test_sea_outside_the_cube_is_not_assessed(tmp_path, guide):
     f = uniform_forecast(tmp_path, {"swell1": (4.0, 270.0, 19.0)})
     voy = assess.assess_voyage(plan_of(tmp_path), f, guide, LOADING, GM)
@@ -171,6 +174,7 @@ def test_sea_outside_the_cube_is_not_assessed(tmp_path, guide):
     assert "Tp 19" in voy.steps[0].text
 
 
+@pytest.mark.regression
 def test_later_departure_when_the_storm_has_passed(tmp_path, guide):
     hours = np.arange(0, 121, 6)
     la, lo = sy.grid_axes((40.0, 54.0), (-50.0, -10.0), 2.0)
@@ -190,6 +194,7 @@ def test_later_departure_when_the_storm_has_passed(tmp_path, guide):
         assert (s.time_s + 3600 * (d - 3) - RUN) / 3600 < 48.0
 
 
+@pytest.mark.regression
 def test_uncertain_period_read_at_every_meaning(tmp_path, guide):
     # a mean period of unknown moment: Tm01 reading and its other meanings all assessed
     la, lo = sy.grid_axes((40.0, 54.0), (-50.0, -10.0), 2.0)
@@ -215,6 +220,7 @@ def test_uncertain_period_read_at_every_meaning(tmp_path, guide):
         assert s.zone == expect
 
 
+@pytest.mark.regression
 def test_roll_limit_from_the_route(guide):
     t = assess.voyage_thresholds(guide, LOADING, 22.0)
     assert t.danger_deg == 22.0
@@ -224,6 +230,7 @@ def test_roll_limit_from_the_route(guide):
         assess.voyage_thresholds(guide, LOADING, 10.0)
 
 
+@pytest.mark.regression
 def test_live_two_system_assessment_within_its_budget(tmp_path, guide):
     f = uniform_forecast(tmp_path, {"wind_sea": (3.0, 200.0, 9.0), "swell1": (4.0, 270.0, 12.0)})
     plan = plan_of(tmp_path)
@@ -277,6 +284,7 @@ def test_cli_demo_outputs(tmp_path, capsys):
     assert rows[0].startswith("time,") and len(rows) - 1 < len(steps)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("args, words", [
     (["{bad}", "--forecast", "{nc}", "--loading", "light load"], ["bad.rtz", "waypoint", "95"]),
     (["{good}", "--forecast", "{junk}", "--loading", "light load"], ["junk.nc"]),

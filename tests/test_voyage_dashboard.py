@@ -42,6 +42,7 @@ def _csv(d):
     return p
 
 
+@pytest.mark.regression
 def test_sources_follow_the_voyage(setup):
     g, voy, _ = setup
     got = []
@@ -61,6 +62,7 @@ def test_sources_follow_the_voyage(setup):
     Document().add_root(tab.view.get_root(Document()))
 
 
+@pytest.mark.regression
 def test_choosing_a_step_links_to_the_bridge_polar(setup):
     g, voy, _ = setup
     from polarguide.dashboard.app import BridgeDashboard
@@ -83,6 +85,7 @@ def test_choosing_a_step_links_to_the_bridge_polar(setup):
     assert not apply_to_bridge(dash, got[-1])
 
 
+@pytest.mark.regression
 def test_errors_go_to_the_page(setup):
     g, voy, d = setup
     name, view = voyage_tab(g, voy)

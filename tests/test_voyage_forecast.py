@@ -80,6 +80,7 @@ def test_period_conversions_jonswap_by_quadrature():
     assert fc.tp_from_period(tm02, "tm02", "jonswap", gamma)[0] == pytest.approx(tp, rel=2e-3)
 
 
+@pytest.mark.regression
 def test_period_roles_say_what_they_are():
     assert fc.FIELDS["pp1d"].kind == "peak" and not fc.FIELDS["pp1d"].alternatives
     assert fc.FIELDS["mp2"].kind == "tm02" and fc.FIELDS["mp1"].kind == "tm01"
@@ -117,6 +118,7 @@ def test_ecmwf_grib2_fields_and_interpolation(gribs):
                                    r1 * exact(sea, name, "tp", lat, lon, h), atol=2e-3)
 
 
+@pytest.mark.regression
 def test_ecmwf_grib1(gribs):
     sea, _, files = gribs
     f = fc.read_forecast(files["ecmwf1"])
@@ -126,6 +128,7 @@ def test_ecmwf_grib1(gribs):
                                                      abs=5e-3)
 
 
+@pytest.mark.regression
 def test_ww3_grib2_ordered_sequence_and_0_360_longitudes(gribs):
     sea, _, files = gribs
     f = fc.read_forecast(files["ww3"])
@@ -146,6 +149,7 @@ def test_ww3_grib2_ordered_sequence_and_0_360_longitudes(gribs):
     assert got["swell2"]["hs_m"][0] > got["swell1"]["hs_m"][0] + 0.5
 
 
+@pytest.mark.regression
 def test_several_hypercubes_with_different_steps(tmp_path):
     """Fields of one file on different level types and with different numbers of steps: cfgrib
     alone would skip some; every one is opened with filter_by_keys."""
@@ -167,6 +171,7 @@ def test_several_hypercubes_with_different_steps(tmp_path):
     assert np.isnan(got["wind_sea"]["hs_m"][0]) and np.isfinite(got["swell1"]["hs_m"][0])
 
 
+@pytest.mark.regression
 def test_read_only_folder_and_index_cache(tmp_path, monkeypatch):
     sea = linear_sea(("swell1",))
     ro = tmp_path / "ro"
@@ -185,6 +190,7 @@ def test_read_only_folder_and_index_cache(tmp_path, monkeypatch):
         ro.chmod(0o755)
 
 
+@pytest.mark.regression
 def test_files_merged_along_time(tmp_path):
     sea = linear_sea(("wind_sea",))
     parts = []
@@ -203,6 +209,7 @@ def test_files_merged_along_time(tmp_path):
 
 # ----------------------------------------------------------------------------------------------
 # netCDF
+@pytest.mark.regression
 def test_cf_netcdf_by_standard_names(tmp_path):
     sea = linear_sea(("wind_sea", "swell1"))
     p = sy.write_netcdf(sea, tmp_path / "f.nc", institution="Test centre", period="tm02")
@@ -218,6 +225,7 @@ def test_cf_netcdf_by_standard_names(tmp_path):
     assert tp == pytest.approx(exact(sea, "wind_sea", "tp", 44.5, -33.3, 5), rel=1e-4)
 
 
+@pytest.mark.regression
 def test_netcdf_errors_name_the_field(tmp_path):
     import xarray as xr
 
@@ -264,6 +272,7 @@ def test_interpolation_trilinear_and_outside():
     assert fc.interp_field(g2, 0.0, 0.0, 0.0) == 0.0
 
 
+@pytest.mark.regression
 def test_direction_interpolation_across_north():
     g = _grid(np.array([[[350.0, 10.0], [350.0, 10.0]]] * 2))
     d = fc.interp_field(g, 0.5, 0.5, 0.0, angle=True)
@@ -274,6 +283,7 @@ def test_direction_interpolation_across_north():
                               abs=1e-9)
 
 
+@pytest.mark.regression
 def test_global_grid_wraps_in_longitude():
     lon = np.arange(0.0, 360.0, 90.0)
     vals = np.broadcast_to(np.array([0.0, 1.0, 2.0, 3.0]), (2, 2, 4))
@@ -282,6 +292,7 @@ def test_global_grid_wraps_in_longitude():
     assert fc.interp_field(g, 0.5, -45.0, 0.0) == pytest.approx(1.5)
 
 
+@pytest.mark.regression
 def test_grib_missing_values_are_no_forecast(tmp_path):
     sea = linear_sea(("swell1",))
     mask = np.zeros((LAT.size, LON.size), bool)
@@ -298,6 +309,7 @@ def test_grib_missing_values_are_no_forecast(tmp_path):
     assert np.isfinite(near["swell1"]["hs_m"][1])
 
 
+@pytest.mark.regression
 def test_cf_direction_to_is_turned_to_from(tmp_path):
     import xarray as xr
 
@@ -314,6 +326,7 @@ def test_cf_direction_to_is_turned_to_from(tmp_path):
     assert b["swell1"]["from_deg"][0] == pytest.approx(a["swell1"]["from_deg"][0], abs=1e-3)
 
 
+@pytest.mark.regression
 def test_fields_that_are_not_one_hypercube_are_read_one_by_one(tmp_path):
     """Surface fields of two runs in one file ("multiple values for unique key" for cfgrib as
     one hypercube): each field is opened with its own filter_by_keys."""
@@ -330,6 +343,7 @@ def test_fields_that_are_not_one_hypercube_are_read_one_by_one(tmp_path):
     assert any("different runs" in n and "mwp1 run 2027-01-09T12:00Z" in n for n in f.notes)
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("lon_0_360", [False, True])
 def test_global_field_cropped_to_the_route(tmp_path, lon_0_360):
     """A global forecast is held only over the route, also where the route crosses 0 deg on a

@@ -100,6 +100,7 @@ def test_points_along_legs_lie_on_their_lines():
                                crs[:-1], atol=1e-7)
 
 
+@pytest.mark.independent
 def test_rhumb_line_across_the_date_line():
     _, lon, _ = rt.rhumb_point(30.0, 170.0, 30.0, -170.0, np.array([0.5]))
     assert abs(abs(lon[0]) - 180.0) < 1e-9
@@ -109,6 +110,7 @@ def test_rhumb_line_across_the_date_line():
 
 # ----------------------------------------------------------------------------------------------
 # RTZ
+@pytest.mark.regression
 @pytest.mark.parametrize("version", ["1.0", "1.1", "1.2"])
 def test_rtz_versions_without_schedule(tmp_path, version):
     r = rt.read_rtz(write(tmp_path, rtz(version, info="")))
@@ -128,6 +130,7 @@ def test_rtz_versions_without_schedule(tmp_path, version):
     assert plan.arrival_s - t0 == pytest.approx(legs.sum() / (16.0 * rt.KNOT))
 
 
+@pytest.mark.regression
 def test_rtz_manual_schedule_and_route_info(tmp_path):
     r = rt.read_rtz(write(tmp_path, rtz("1.1", schedule=MANUAL)))
     assert r.vessel_gm_m == 1.8 and r.vessel_max_roll_deg == 22.0
@@ -142,6 +145,7 @@ def test_rtz_manual_schedule_and_route_info(tmp_path):
     np.testing.assert_allclose(p2.arrive_s - plan.arrive_s, 7200.0)
 
 
+@pytest.mark.regression
 def test_rtz_calculated_schedule_with_stay(tmp_path):
     r = rt.read_rtz(write(tmp_path, rtz("1.2", schedule=CALCULATED)))
     plan = rt.plan_voyage(r)
@@ -166,6 +170,7 @@ def test_rtz_calculated_schedule_with_stay(tmp_path):
     assert (out["leg"] == -1).all() and np.isnan(out["lat_deg"]).all()
 
 
+@pytest.mark.regression
 def test_default_waypoint_leg_and_sample_structure(tmp_path):
     wps = [("11", "A", 36.48, 140.63, ""), ("2", "B", 36.46, 140.65, ""),
            ("43", "C", 40.68, -137.58, '<leg geometryType="Loxodrome"/>')]
@@ -177,6 +182,7 @@ def test_default_waypoint_leg_and_sample_structure(tmp_path):
     assert r.leg_lengths_m()[1] < 0.5 * math.pi * R
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("mutate, field, value", [
     (lambda t: t.replace('lat="45.0"', 'lat="95.0"'), "waypoint id=3", "95.0"),
     (lambda t: t.replace('lon="-20.0"', 'lon="abc"'), "position/@lon", "abc"),
@@ -202,6 +208,7 @@ def test_rtz_errors_name_file_element_and_value(tmp_path, mutate, field, value):
 
 # ----------------------------------------------------------------------------------------------
 # CSV
+@pytest.mark.regression
 def test_csv_route_with_speeds_and_eta(tmp_path):
     p = tmp_path / "r.csv"
     p.write_text("name,lat,lon,speed_kn,etd,geometry\n"
@@ -221,6 +228,7 @@ def test_csv_route_with_speeds_and_eta(tmp_path):
     assert plan2.arrival_s == pytest.approx(rt.rhumb_distance_m(50, -10, 50, -20) / (10 * rt.KNOT))
 
 
+@pytest.mark.regression
 @pytest.mark.parametrize("text, field", [
     ("lat,lon\n50,-10\n91,-20\n", "row 3, column lat"),
     ("lat,lon,speed_kn\n50,-10,\n50,-20,fast\n", "row 3, column speed"),
@@ -235,6 +243,7 @@ def test_csv_errors(tmp_path, text, field):
     assert "bad.csv" in str(e.value) and field in str(e.value)
 
 
+@pytest.mark.regression
 def test_leg_speed_change_and_delay(tmp_path):
     r = rt.read_rtz(write(tmp_path, rtz("1.1", schedule=MANUAL)))
     plan = rt.plan_voyage(r)
@@ -245,6 +254,7 @@ def test_leg_speed_change_and_delay(tmp_path):
     np.testing.assert_allclose(p3.arrive_s - plan.arrive_s, 3600.0)
 
 
+@pytest.mark.regression
 def test_stay_at_a_waypoint(tmp_path):
     assert rt._duration_s("P1DT6H30M", source="x", field="stay") == 109800.0
     with pytest.raises(rt.RouteFileError, match="xs:duration"):
