@@ -145,7 +145,7 @@ def legend_entries(thresholds: Thresholds = Thresholds(),
     lim = f"{100 * t.p_limit:g} %"
     within = f"within {t.exposure_h:g} h"
     return [
-        (SAFE, f"chance of roll > {t.caution_deg:g} deg {within} below {lim} "
+        (SAFE, f"safe: chance of roll > {t.caution_deg:g} deg {within} below {lim} "
                f"({t.confidence:.0%} confidence)"),
         (CAUTION, f"caution: chance of roll > {t.caution_deg:g} deg {within} may be {lim} or "
                   f"more"),

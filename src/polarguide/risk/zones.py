@@ -268,7 +268,7 @@ def zone_colors(zones: ArrayLike, palette: str = "day") -> np.ndarray:
 def legend_entries(thresholds: Thresholds = Thresholds()) -> list[tuple[int, str]]:
     """(zone, label text) for legends, thresholds written out in words."""
     return [
-        (SAFE, f"max roll below {thresholds.caution_deg:g} deg"),
+        (SAFE, f"safe: max roll below {thresholds.caution_deg:g} deg"),
         (CAUTION, f"caution: max roll {thresholds.caution_deg:g}-{thresholds.danger_deg:g} deg"),
         (DANGER, f"danger: max roll {thresholds.danger_deg:g} deg or more"),
         (CAPSIZE, "capsize risk: capsize in a simulated realisation"),
