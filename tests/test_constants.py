@@ -8,6 +8,7 @@ says so.
 from __future__ import annotations
 
 import ast
+import html
 import json
 from pathlib import Path
 
@@ -90,3 +91,32 @@ def test_screening_and_implied_gm_carry_the_status():
     assert "IMO_ROLL_C0" in spectral.IMO_GM_STATUS
     # once every value is verified the notes say nothing
     assert K.recalled_note(["CIRC1228_TOLERANCE"]) == ""
+
+
+@pytest.mark.regression
+def test_screens_name_the_recalled_constants():
+    """The bridge page's Circ.1228 screening text and the monitor readout's IMO GM say that
+    their constants are recalled."""
+    from polarguide.dashboard import build_dashboard
+    from polarguide.dashboard.monitor_pane import MonitorPane
+    from polarguide.monitor import spectral
+    from polarguide.rules import circ1228
+
+    dash = build_dashboard("demo")
+    dash.update()
+    assert circ1228.STATUS_NOTE in html.unescape(dash.method.object)
+
+    class _Monitor:
+        ship_data = object()                       # a ship is known: GM can be judged
+
+    class _Hub:                                    # the readout reads the hub's status only
+        error, finished, monitor = None, False, _Monitor()
+
+    pane = MonitorPane.__new__(MonitorPane)
+    pane.hub = _Hub()
+    pane._record_s = lambda: 900.0
+    st = {"roll_period_s": 27.5, "roll_period_sd_s": 0.4, "roll_period_quality": [],
+          "gm_from_period_m": 1.5, "gm_from_period_sd_m": 0.1, "gm_imo_m": 1.42,
+          "gm_imo_status": spectral.IMO_GM_STATUS, "gm_entered_m": None}
+    text = pane._readout(st)
+    assert "IMO rolling-period relation 1.42 m" in text and "IMO_ROLL_C0" in text

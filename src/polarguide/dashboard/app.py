@@ -908,7 +908,7 @@ class BridgeDashboard:
                f"successive high waves 1.8 <= TE/TW <= 3.0 (only when wave length > 0.8 L and "
                f"Hs > 0.04 L), surf-riding; TW is the mean period an observer times, Tz "
                f"({self.inputs()['period_text']}); the cube is read at Tp; exact deep-water "
-               f"TE; TR = {tr}."
+               f"TE; TR = {tr}. {circ1228.STATUS_NOTE}."
                if screen_ok else "Circ.1228 screening: not drawn (sea state missing).")
         return ("<div style='font-size:0.85em'>"
                 f"<div class='pg-zone-rule'>{_esc(self._zone_rule(t))}</div>"

@@ -267,6 +267,11 @@ class MonitorPane:
                 parts.append(f"GM implied by the period {gmu:.2f} m, not judged ("
                              f"{html.escape('; '.join(others) or 'quality')}: the roll is not "
                              f"at its calm-water natural period)")
+        if st.get("gm_imo_m") is not None:
+            status = st.get("gm_imo_status") or ""
+            parts.append(f"IMO rolling-period relation {st['gm_imo_m']:.2f} m"
+                         + (f" ({html.escape(status)})" if status and status != "verified"
+                            else ""))
         if st.get("gm_entered_m") is not None:
             parts.append(f"GM typed on this page {st['gm_entered_m']:.2f} m")
         text = " &middot; ".join(parts)
