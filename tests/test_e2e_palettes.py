@@ -18,7 +18,7 @@ from urllib.parse import urlparse
 import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e, pytest.mark.independent,
+pytestmark = [pytest.mark.e2e, pytest.mark.regression,
               pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
 
 if not CHROMIUM.exists():

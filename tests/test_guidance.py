@@ -334,11 +334,15 @@ def test_speed_change_hand_example():
 
 @pytest.mark.regression
 def test_slower_never_below_minimum_speed():
-    roll = np.full((3, 5), 5.0)
-    roll[1:, :] = 30.0                     # fast is dangerous, below 10 kn half-safe
-    s = make_slice(roll)
+    speeds = (0.0, 4.0, 8.0, 12.0, 16.0, 20.0)
+    roll = np.full((6, 5), 5.0)
+    roll[3:, :] = 30.0                     # from 12 kn dangerous, up to 8 kn safe
+    s = make_slice(roll, speeds=speeds)
     a = advice.recommend(s, 0.0, 16.0, 0.0, min_speed_kn=5.0, max_speed_kn=20.0)
-    assert all(o.speed_kn >= 5.0 for o in a.options)
+    slower = [o for o in a.options if o.kind == "slower"]
+    assert slower and all(o.speed_kn >= 5.0 for o in a.options)      # a slower option exists
+    # its speed and the helmsman's margin (2 kn: half the 4 kn step) stay in the safe cells
+    assert slower[0].speed_kn + advice.speed_tolerance_kn(s) <= 8.0 + 1e-9
     a = advice.recommend(s, 0.0, 16.0, 0.0, min_speed_kn=12.0, max_speed_kn=20.0)
     assert not any(o.kind == "slower" for o in a.options)
 

@@ -143,6 +143,7 @@ def test_two_systems_change_must_clear_both(guide):
     lo, hi = guide.speed_limits()
     both = assess.clear_options([(p1, 270.0), (p2, 200.0)], 42.0, 12.0, min_speed_kn=lo,
                                 max_speed_kn=hi)
+    assert both, "two systems: at least one change clears both in this sea"
     for o in both:
         for ps, frm in ((p1, 270.0), (p2, 200.0)):
             mu = units.wave_heading_from_true(o.course_deg, frm)

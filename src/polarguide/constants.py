@@ -181,7 +181,7 @@ REGISTRY: dict[str, Constant] = {c.name: c for c in (
     Constant("EXPOSURE_H", 1.0, "h", "IMO MSC.1/Circ.1627, chapter 4 (operational guidance: "
              "short-term failure rates over an exposure)", RECALLED,
              "default exposure time of the zone rule"),
-    # empirical: the damping regression's published sample
+    # empirical: the sample case of the damping regression (a third-party port's unit-test value)
     Constant("IKEDA_SAMPLE_B44_HAT", 0.010156, "-",
              "Kawahara, Maekawa & Ikeda (STAB 2009); the value is the unit-test value of a "
              "third-party Python port of the authors' Fortran (rolldecay-estimators), "

@@ -65,9 +65,10 @@ searched band, else it is flagged 'weak peak' (a noise peak could be taken for i
 PERIOD_BAND = (4.0, 60.0)
 """Roll periods searched. [s]"""
 UNCERTAINTY_FACTOR = 2.0
-"""Factor on the propagated Welch scatter: calibrated so that about 95 % of the estimates from
-600 s records of a white-noise-driven linear oscillator (T 25 s, damping ratio 0.05) fall
-within two standard uncertainties (without it, 87 %; tests/test_monitor_spectral.py). [-]"""
+"""Factor on the propagated Welch scatter, calibrated so that about 95 % of the estimates from
+600 s records of a white-noise-driven linear oscillator (T 25 s, damping ratio 0.05; seeds
+0-29) fall within two standard uncertainties (without it, 87 %). On other records (seeds
+1000-1059, tests/test_monitor_spectral.py) the stated uncertainty is conservative. [-]"""
 COVERAGE_K = 2.0
 """Coverage factor of the disagreement test (about 95 %). [-]"""
 
