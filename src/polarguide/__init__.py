@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import importlib
 
-__version__ = "0.1.0"
+__version__ = "0.4.0"
 
 _EXPORTS = {
     "InputError": "polarguide.errors",

@@ -12,22 +12,51 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import math
 import os
+import pickle
 import shutil
+import sys
 import time
 import tomllib
+from concurrent.futures import CancelledError
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+import xarray as xr
 
+import polarguide
 from polarguide import __version__
 from polarguide.constants import KNOT
-from polarguide.cube.io import COORD_ATTRS, VARIABLE_ATTRS, portable_provenance, write_atomic_netcdf
+from polarguide.cube.io import (
+    COORD_ATTRS,
+    VARIABLE_ATTRS,
+    describe_cube,
+    open_cube,
+    portable_provenance,
+    write_atomic_netcdf,
+)
 from polarguide.errors import GridFileError, InputError
+from polarguide.risk import exposure
+from polarguide.risk import exposure as X
+from polarguide.risk.zones import DEFAULT_EXPOSURE_H, Thresholds, zone_definition_text
+from polarguide.roll import hproll
+from polarguide.roll.hproll import hproll_model, table_cache_path, table_input_hash
+from polarguide.roll.simulate import (
+    hp_drive,
+    loading_model,
+    peak_encounter_period,
+    roll_parameters,
+    run_irregular,
+    run_irregular_hp_members,
+    sea_drive,
+)
+from polarguide.sea.shortcrested import DEFAULT_SPREADING_S, WaveSystem
+from polarguide.ship.model import data_dir, load_ship
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -156,7 +185,6 @@ def load_grid(path_or_name: str | os.PathLike, ship: Ship | None = None) -> Grid
     ship : polarguide.ship.model.Ship, optional
         When given, loading names are checked against it and ``[]`` expands to all loadings.
     """
-    from polarguide.ship.model import data_dir
 
     p = Path(path_or_name)
     if not p.exists():
@@ -217,9 +245,6 @@ def load_grid(path_or_name: str | os.PathLike, ship: Ship | None = None) -> Grid
                                 source=src, field=f"simulation.{key}", value=v)
         return int(v) if integer else float(v)
 
-    from polarguide.risk import exposure as X
-    from polarguide.sea.shortcrested import DEFAULT_SPREADING_S
-    from polarguide.risk.zones import DEFAULT_EXPOSURE_H
 
     dt = num("dt_s", 0.25, 0.01)
     # exposure and warm-up: exposure_h sets the exposure (duration = warm-up + exposure); an
@@ -356,7 +381,7 @@ def run_sea_state(spec: dict, hp_models: Sequence[HpRollModel] | None = None) ->
     Parameters
     ----------
     spec : dict
-        ``models`` (LoadingModel list), ``params`` (nested list [loading][gm][speed] of
+        ``models`` (LoadingModel list), ``params`` (nested list ``[loading][gm][speed]`` of
         RollParameters), ``hs``, ``tp``, axes, simulation settings, ``parallel``.
 
     hp_models : list of polarguide.roll.hproll.HpRollModel, optional
@@ -368,9 +393,6 @@ def run_sea_state(spec: dict, hp_models: Sequence[HpRollModel] | None = None) ->
         ``max_roll_rad`` (NaN where not simulated) and ``capsized`` of shape
         (n_loading, n_gm, n_speed, n_heading, n_max).
     """
-    from polarguide.risk import exposure
-    from polarguide.sea.shortcrested import WaveSystem
-    from polarguide.roll.simulate import hp_drive, run_irregular, run_irregular_hp_members, sea_drive
 
     cpu0 = time.process_time()
     mine = worker_polarguide_version()
@@ -484,7 +506,6 @@ def _attach_cached_tables(hp_models, refs):
         worker, not with each task) and ``source`` per loading ("cache", "memory" or
         "computed"), for the benchmark's account of what was sent.
     """
-    from polarguide.roll import hproll
 
     source = []
     for k, model in enumerate(hp_models):
@@ -516,7 +537,6 @@ def _attach_cached_tables(hp_models, refs):
 
 
 def _specs(ship, grid: Grid, parallel: bool, with_hp: bool = True):
-    from polarguide.roll.simulate import loading_model, roll_parameters
 
     models = [loading_model(ship, name) for name in grid.loadings]
     params = [[[roll_parameters(ship, m, gm, v * KNOT) for v in grid.speed_kn]
@@ -524,9 +544,7 @@ def _specs(ship, grid: Grid, parallel: bool, with_hp: bool = True):
     danger = [danger_angle(ship, name, grid) for name in grid.loadings]
     hp_models = hp_cache = None
     if grid.model == "hp" and with_hp:
-        from polarguide.roll.hproll import hproll_model
 
-        from polarguide.roll.hproll import table_cache_path, table_input_hash
 
         hp_models = [hproll_model(ship, name) for name in grid.loadings]
         # where the workers may find the same tables on disk (small: sent with each task)
@@ -570,8 +588,10 @@ def _save_part(folder: Path, res: dict):
 def local_cluster(n_workers: int) -> LocalCluster:
     """A local Dask cluster of single-threaded worker processes for cube builds, with
     :data:`WORKER_MALLOC_ENV` in their environment."""
-    import dask
-    from dask.distributed import LocalCluster
+    import dask  # imported on use: only cube builds need it
+    from dask.distributed import (
+        LocalCluster,  # imported on use: only cube builds need it
+    )
 
     env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
     env.update(WORKER_MALLOC_ENV)
@@ -592,14 +612,15 @@ WORKER_WAIT_S = 60.0
 
 def worker_polarguide_version() -> str:
     """The polarguide version of the process that runs this (a Dask worker)."""
-    import polarguide
 
     return polarguide.__version__
 
 
 def _worker_address() -> str:
     try:
-        from dask.distributed import get_worker
+        from dask.distributed import (
+            get_worker,  # imported on use: only cube builds need it
+        )
 
         return get_worker().address
     except (ImportError, ValueError):
@@ -615,7 +636,6 @@ def check_worker_versions(client: Client) -> dict:
     dict
         Worker address -> version.
     """
-    import polarguide
 
     mine = polarguide.__version__
     found = client.run(worker_polarguide_version, on_error="return")
@@ -632,7 +652,7 @@ def check_worker_versions(client: Client) -> dict:
 def connect(scheduler: str) -> Client:
     """A client of the scheduler at ``scheduler`` with at least one worker, every worker
     running this polarguide version (:func:`check_worker_versions`)."""
-    from dask.distributed import Client
+    from dask.distributed import Client  # imported on use: only cube builds need it
 
     try:
         client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
@@ -694,9 +714,7 @@ def build_cube(ship_path_or_name: str | os.PathLike | Ship, grid_path: str | os.
         polarguide version (before any task runs). The finished sea states stay in the parts
         folder: the same command resumes there.
     """
-    import sys
 
-    from polarguide.ship.model import load_ship
 
     ship = load_ship(ship_path_or_name)
     grid = load_grid(grid_path, ship)
@@ -777,10 +795,11 @@ def _run_on_cluster(client, todo, parts, bar, stop_after, where, task_log=None) 
     finishes; False when stopped by ``stop_after``. A worker lost mid-task costs only its
     task, which Dask runs again on another worker; a lost scheduler stops the build with a
     :class:`ClusterError` (the parts written so far stay)."""
-    from concurrent.futures import CancelledError
 
-    from dask.distributed import as_completed
-    from distributed import KilledWorker
+    from dask.distributed import (
+        as_completed,  # imported on use: only cube builds need it
+    )
+    from distributed import KilledWorker  # imported on use: only cube builds need it
 
     hp = todo[0].get("hp_models")
     if hp:
@@ -802,7 +821,6 @@ def _run_on_cluster(client, todo, parts, bar, stop_after, where, task_log=None) 
                                    f"); {_kept(parts)}") from None
             _save_part(parts, res)
             if task_log is not None:
-                import pickle
 
                 spec = next(s for s in todo if (s["i_hs"], s["i_tp"]) == (res["i_hs"],
                                                                           res["i_tp"]))
@@ -839,7 +857,6 @@ class _QuietDistributed:
              "distributed.batched")
 
     def __enter__(self):
-        import logging
 
         try:
             import distributed  # noqa: F401 - its import sets these loggers' levels
@@ -851,7 +868,6 @@ class _QuietDistributed:
         return self
 
     def __exit__(self, *exc):
-        import logging
 
         if self.failed:
             return False
@@ -871,18 +887,14 @@ class _NoBar:
 def _progress(total, done, enabled):
     if not enabled:
         return _NoBar()
-    from tqdm import tqdm
+    from tqdm import tqdm  # imported on use: only progress bars need it
 
     return tqdm(total=total, initial=done, unit="sea state", desc="cube", smoothing=0.1)
 
 
 def assemble(ship: Ship, grid: Grid, models: dict, params: dict, parts: Path) -> xr.Dataset:
     """Statistics over realisations and the cube Dataset with CF attributes and provenance."""
-    import xarray as xr
 
-    from polarguide.risk import exposure
-    from polarguide.roll.simulate import peak_encounter_period
-    from polarguide.risk.zones import Thresholds, zone_definition_text
 
     n_ld, n_gm = len(models), grid.gm_m.size
     n_max = grid.schedule()[-1]
@@ -976,7 +988,6 @@ def assemble(ship: Ship, grid: Grid, models: dict, params: dict, parts: Path) ->
 
 def provenance(ship: Ship, grid: Grid) -> dict:
     """Dataset attributes: CF/ACDD provenance plus what the dashboard and sheets need."""
-    from polarguide.ship.model import data_dir
 
     ship_key = ""
     try:
@@ -1003,7 +1014,6 @@ def provenance(ship: Ship, grid: Grid) -> dict:
 
 def cube_info(path_or_name: str | os.PathLike) -> dict:
     """Summary of a cube: axes, statistics, provenance."""
-    from polarguide.cube.io import describe_cube, open_cube
 
     ds = open_cube(path_or_name)
     axes = {d: (ds[d].values.tolist() if ds[d].dtype.kind in "OUS" else

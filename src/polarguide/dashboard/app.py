@@ -11,10 +11,12 @@ import asyncio
 import dataclasses
 import html
 import importlib
+import io
 import logging
 import math
 import os
 import re
+import time as _time
 from functools import lru_cache, partial
 from typing import TYPE_CHECKING
 
@@ -24,18 +26,33 @@ from bokeh.models import ColumnDataSource, Range1d
 from bokeh.plotting import figure
 
 from polarguide import units
-
+from polarguide.cube import io as cube_io
 from polarguide.cube import query as query_mod
-from polarguide.guidance import advice as advice_mod
-from polarguide.guidance import checks
-from polarguide.guidance import loading as loading_office
-from polarguide.rules import circ1228
-from polarguide.sea import periods
-from polarguide.errors import InputError
-from polarguide.risk.zones import CAPSIZE, CAUTION, DANGER, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+from polarguide.cube.io import cube_ship_reference
 from polarguide.dashboard.fields import NumberField
 from polarguide.dashboard.polar import PolarPlot
 from polarguide.dashboard.theme import COMPONENT_CSS, THEMES, page_css
+from polarguide.dashboard.voyage_tab import VoyageTab, apply_to_bridge
+from polarguide.errors import InputError
+from polarguide.guidance import advice as advice_mod
+from polarguide.guidance import checks, live
+from polarguide.guidance import loading as loading_office
+from polarguide.risk.exposure import WARMUP_S
+from polarguide.risk.zones import (
+    CAPSIZE,
+    CAUTION,
+    DANGER,
+    LABEL,
+    NO_DATA,
+    PALETTES,
+    SAFE,
+    ZONE_NAMES,
+)
+from polarguide.rules import circ1228
+from polarguide.sea import periods
+from polarguide.sea.shortcrested import WaveSystem
+from polarguide.sheets import view as print_view_mod
+from polarguide.sheets.style import zone_rule_text
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Mapping
@@ -373,9 +390,7 @@ class BridgeDashboard:
 
     def _print_view_pdf(self):
         """The current view as a vector PDF (the sheets' renderer): everything on screen."""
-        import io
 
-        from polarguide.sheets import view as print_view_mod
         c = self.print_view_content()
         pdf = print_view_mod.view_pdf(
             self.pslice, ship_name=self.guide.ship_name, lines=c["lines"], monochrome=False,
@@ -399,7 +414,6 @@ class BridgeDashboard:
         g, a = self.guide, self.guide.attrs
         describe = None
         try:
-            from polarguide.cube import io as cube_io
             describe = getattr(cube_io, "describe_cube", None)
         except ImportError:
             describe = None
@@ -430,7 +444,9 @@ class BridgeDashboard:
                    tools="pan,wheel_zoom,reset,save", title="roll time history: one realisation")
         p.toolbar.logo = None
         p.line("t", "roll", source=self.history_src, line_width=1.2, name="history-line")
-        from bokeh.models import BoxAnnotation
+        from bokeh.models import (
+            BoxAnnotation,  # imported on use: keeps start-up short outside the dashboard
+        )
         self.history_warmup = BoxAnnotation(left=0, right=0, fill_alpha=0.15,
                                             fill_color="#888888", name="history-warmup")
         p.add_layout(self.history_warmup)
@@ -447,7 +463,6 @@ class BridgeDashboard:
         choosing a step sets the bridge tab's inputs to that time and place and shows its polar."""
         if self.voyage_tab is not None:
             return
-        from polarguide.dashboard.voyage_tab import VoyageTab, apply_to_bridge
 
         def show_on_bridge(info):
             if apply_to_bridge(self, info):
@@ -886,7 +901,6 @@ class BridgeDashboard:
 
     def _zone_rule(self, t):
         """The zone rule in words, as the sheets print it."""
-        from polarguide.sheets.style import zone_rule_text
 
         lim = self.guide.roll_limits.get(self.loading.value)
         extra = (f" Roll limit of this loading (ship file): {lim:g} deg, the default danger "
@@ -942,7 +956,6 @@ class BridgeDashboard:
 
     def live_readiness_text(self) -> str:
         """The live model's state in words (ready when the server prepared it at start)."""
-        from polarguide.guidance import live
         ship, ld, model = self.live_model()
         if ship is None:
             return "live model: not available (the cube names no ship file)"
@@ -961,7 +974,6 @@ class BridgeDashboard:
                         ) -> LiveResult:
         """"Assess this sea now": a live simulation at the own course and speed and at the
         recommended alternatives (:func:`polarguide.guidance.live.assess_now`); never raises."""
-        from polarguide.guidance import live
         i = self.inputs()
         sig = self.live_signature()
         ship = self.ship_reference()
@@ -996,7 +1008,6 @@ class BridgeDashboard:
 
     def show_live(self, res: LiveResult) -> None:
         """Put a live assessment on screen (a table in words; colour never alone)."""
-        from polarguide.guidance import live
         if res.signature != self.live_signature():
             self.live = None
             self.live_result.object = ("<div data-live='stale'><b>LIVE ASSESSMENT DISCARDED:"
@@ -1027,7 +1038,6 @@ class BridgeDashboard:
                 f"(budget {LIVE_BUDGET_S:g} s)</div>")
 
     async def _on_assess(self, event=None):
-        import time as _time
         self.assess_button.disabled = True
         ship, ld, model = self.live_model()
         self.live_result.object = self._live_progress_html(0, 1 + len(
@@ -1074,7 +1084,6 @@ class BridgeDashboard:
         a = self.guide.attrs
         if self.ship is not None:
             return self.ship
-        from polarguide.cube.io import cube_ship_reference
 
         return cube_ship_reference(a)
 
@@ -1088,7 +1097,6 @@ class BridgeDashboard:
         try:
             warm = float(a.get("warmup_s"))
         except (TypeError, ValueError):
-            from polarguide.risk.exposure import WARMUP_S
             warm = float(WARMUP_S)
         return warm, exposure
 
@@ -1130,8 +1138,6 @@ class BridgeDashboard:
         model = str(self.guide.attrs.get("model", "1.5dof"))
         mu = float(units.wave_heading_from_true(i["course_deg"], i["wave_from_deg"]))
         try:
-            from polarguide.guidance import live
-            from polarguide.sea.shortcrested import WaveSystem
             systems = [WaveSystem(i["hs_m"], i["tp_s"], live.signed_wave_heading_deg(
                 i["course_deg"], i["wave_from_deg"]),
                 spreading_s=live.cube_spreading_s(self.guide.attrs))]

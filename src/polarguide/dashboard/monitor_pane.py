@@ -12,6 +12,7 @@ into the page's GM entry (``pg-gm-input``) when there is one, else the loading's
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import logging
 import threading
@@ -21,6 +22,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from polarguide.dashboard.app import style_all
+from polarguide.errors import InputError
+from polarguide.monitor import MotionMonitor
+from polarguide.monitor import spectral as P
+from polarguide.monitor.engine import run_monitor
+from polarguide.monitor.sources import parse_source
 
 if TYPE_CHECKING:
     from panel.viewable import Viewable
@@ -62,13 +70,9 @@ class MonitorHub:
     """
 
     def __init__(self, source: str, *, ship=None, loading=None, replay: str = "realtime"):
-        from polarguide.monitor import MotionMonitor
-        from polarguide.monitor import spectral as P
-        from polarguide.monitor.sources import parse_source
 
         kind, where, _ = parse_source(source)  # bad SOURCE: InputError before serving
         if kind == "csv" and not Path(where).is_file():
-            from polarguide.errors import InputError
 
             raise InputError("motion log not found", source=str(where), field="--monitor")
         sd = None
@@ -93,8 +97,6 @@ class MonitorHub:
         self._stop.set()
 
     def _run(self):
-        from polarguide.errors import InputError
-        from polarguide.monitor.engine import run_monitor
 
         try:
             run_monitor(self.source, replay=self.replay, out=None, stop=self._stop.is_set,
@@ -112,9 +114,14 @@ class MonitorPane:
     """One session's view of a :class:`MonitorHub`."""
 
     def __init__(self, hub: MonitorHub, *, poll_ms: int = 1000, gm_widget=None):
-        import panel as pn
-        from bokeh.models import ColumnDataSource, Range1d
-        from bokeh.plotting import figure
+        import panel as pn  # imported on use: keeps start-up short outside the dashboard
+        from bokeh.models import (  # imported on use: keeps start-up short outside the dashboard
+            ColumnDataSource,
+            Range1d,
+        )
+        from bokeh.plotting import (
+            figure,  # imported on use: keeps start-up short outside the dashboard
+        )
 
         self.hub = hub
         self.gm_widget = gm_widget      # the page's GM entry (pg-gm-input), if any
@@ -201,7 +208,6 @@ class MonitorPane:
 
     def _with_entered_gm(self, st: dict) -> dict:
         """The status with the GM check redone against the GM typed into the page, if any."""
-        from polarguide.monitor import spectral as P
 
         w, sd = self.gm_widget, self.hub.monitor.ship_data
         pe = self.hub.monitor.period
@@ -214,7 +220,6 @@ class MonitorPane:
         st = dict(st, gm_entered_m=round(gm, 3))
         if pe is None:
             return st
-        import dataclasses
 
         chk = P.gm_check(pe, dataclasses.replace(sd, gm_m=gm))
         st.update(gm_warning=bool(chk.disagree), gm_message=chk.message)
@@ -227,7 +232,6 @@ class MonitorPane:
     def _readout(self, st) -> str:
         """What the record supports, in words: no figure before it does (what is missing and
         how long to wait)."""
-        from polarguide.monitor import spectral as P
 
         def f(v, fmt):
             return "-" if v is None else format(v, fmt)
@@ -294,7 +298,7 @@ def attach(view: Viewable, hub: MonitorHub | None) -> Viewable:
     """The bridge page with the motion strip and alarm above it (unchanged without a hub)."""
     if hub is None:
         return view
-    import panel as pn
+    import panel as pn  # imported on use: keeps start-up short outside the dashboard
 
     dash = getattr(view, "_pg_dashboard", None)
     gm_widget = None
@@ -316,7 +320,6 @@ def attach(view: Viewable, hub: MonitorHub | None) -> Viewable:
     outer = pn.Column(pane.view, view, sizing_mode="stretch_width",
                       stylesheets=list(view.stylesheets or []))
     if dash is not None:
-        from polarguide.dashboard.app import style_all
         pane.dashboard = dash
         dash.monitor_attached = True
         dash.extra_roots.append(outer)

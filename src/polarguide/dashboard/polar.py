@@ -12,17 +12,28 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from bokeh.models import (ColumnDataSource, HoverTool, Legend, LegendItem, Range1d)
+from bokeh.models import ColumnDataSource, HoverTool, Legend, LegendItem, Range1d
 from bokeh.plotting import figure
 
 from polarguide import units
-
-from polarguide.guidance import advice as advice_mod
-from polarguide.rules import circ1228
 from polarguide import units as units_mod
 from polarguide.dashboard.theme import THEMES
-from polarguide.risk.zones import (CAPSIZE, CAUTION, DANGER, HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES,
-                     Thresholds, legend_entries)
+from polarguide.guidance import advice as advice_mod
+from polarguide.risk.zones import (
+    CAPSIZE,
+    CAUTION,
+    DANGER,
+    HATCH,
+    LABEL,
+    NO_DATA,
+    PALETTES,
+    SAFE,
+    ZONE_NAMES,
+    Thresholds,
+    legend_entries,
+    threshold_index,
+)
+from polarguide.rules import circ1228
 
 if TYPE_CHECKING:
     from typing import Any
@@ -367,7 +378,6 @@ class PolarPlot:
         pexc = ["-"] * z.size                  # probability cubes: the caution bound per cell
         if s.p_upper is not None:
             try:
-                from polarguide.risk.zones import threshold_index
 
                 k = threshold_index(s.threshold_deg, s.thresholds.caution_deg)
                 a = s.p_upper[..., k]

@@ -7,6 +7,7 @@ or ``cdn``), no Tabler icons, no Google-font designs, a single app (no index pag
 
 from __future__ import annotations
 
+import logging
 import os
 import socket
 import time
@@ -96,9 +97,9 @@ def serve(cube: str | os.PathLike[str] | None = None, port: int = DEFAULT_PORT,
     panel server or thread
         With ``url`` (the app's address) and ``port`` attributes; ``.stop()`` ends it.
     """
-    import panel as pn
+    import panel as pn  # imported on use: keeps the command line's start-up short
 
-    from polarguide.dashboard.app import create_app
+    from polarguide.dashboard.app import create_app  # imported on use: keeps the command line's start-up short
 
     if os.environ.get("BOKEH_RESOURCES", "server") not in ("server", "server-dev"):
         # inline/cdn modes fetch CSS from CDNs (ecosystem notes §1): the ship has no internet
@@ -140,8 +141,8 @@ def prepare_live_model(cube: str | os.PathLike[str] | None = None,
     """Start preparing the live assessment's model (ship, hp tables from their disk cache,
     compiled kernels) in a background thread, so that it is ready when the page is."""
     try:
-        from polarguide.cube.query import load_guide
-        from polarguide.guidance import live
+        from polarguide.cube.query import load_guide  # imported on use: keeps the command line's start-up short
+        from polarguide.guidance import live  # imported on use: keeps the command line's start-up short
 
         guide = load_guide(cube or "demo")
         a = guide.attrs
@@ -154,7 +155,6 @@ def prepare_live_model(cube: str | os.PathLike[str] | None = None,
         return live.prepare_in_background(ref, list(guide.loadings),
                                           str(a.get("model", "1.5dof")))
     except Exception:  # the page works without it; the first press then prepares it
-        import logging
         logging.getLogger(__name__).exception("live model preparation not started")
         return None
 

@@ -25,7 +25,14 @@ import panel as pn
 from bokeh.models import ColumnDataSource, HoverTool, LinearAxis, Range1d
 from bokeh.plotting import figure
 
+from polarguide.errors import InputError
 from polarguide.risk.zones import HATCH, LABEL, NO_DATA, PALETTES, SAFE, ZONE_NAMES
+from polarguide.voyage import assess
+from polarguide.voyage import route as rt
+from polarguide.voyage.demo import DEMO_FORECAST, DEMO_LOADING, DEMO_ROUTE
+from polarguide.voyage.demo import demo_dir as _demo_dir
+from polarguide.voyage.forecast import SYSTEM_NAMES, read_forecasts
+from polarguide.voyage.route import format_time
 
 if TYPE_CHECKING:
     from typing import Any
@@ -57,7 +64,6 @@ def step_info(voy: Voyage, index: int) -> dict[str, Any]:
         second system that matters (or None); ``forecast`` (False: no forecast here);
         ``advice`` (text).
     """
-    from polarguide.voyage.route import format_time
 
     s = voy.steps[int(index)]
     mat = sorted([x for x in s.seas if x.matters and math.isfinite(x.hs_m)],
@@ -132,7 +138,6 @@ class VoyageTab:
         self.voyage = None
         self.selected = None
         W = 200
-        from polarguide.voyage.demo import DEMO_FORECAST, DEMO_LOADING, DEMO_ROUTE, demo_dir as _demo_dir
 
         d = _demo_dir()
         self.route_input = pn.widgets.TextInput(label="Route (RTZ or CSV)",
@@ -232,10 +237,6 @@ class VoyageTab:
     # ------------------------------------------------------------------------------------
     def run(self) -> Voyage | None:
         """Screen the voyage of the inputs (never raises: errors go to the status line)."""
-        from polarguide.errors import InputError
-        from polarguide.voyage import assess
-        from polarguide.voyage import route as rt
-        from polarguide.voyage.forecast import read_forecasts
 
         try:
             r = rt.read_route(self.route_input.value.strip())
@@ -262,8 +263,6 @@ class VoyageTab:
 
     def show(self, voy: Voyage) -> None:
         """Draw a screened voyage."""
-        from polarguide.voyage.forecast import SYSTEM_NAMES
-        from polarguide.voyage.route import format_time
 
         self.voyage = voy
         pal = PALETTES[self.palette].zone
@@ -344,7 +343,6 @@ class VoyageTab:
 
     def select(self, index: int) -> dict[str, Any] | None:
         """Choose a step: mark it, describe it and call ``on_select``."""
-        from polarguide.voyage.forecast import SYSTEM_NAMES
 
         if self.voyage is None or not self.voyage.steps:
             return None

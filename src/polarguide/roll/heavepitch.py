@@ -65,10 +65,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from polarguide.sea._kernels import (bilinear_complex, heave_pitch_response, interp_columns,
-                            numpy_complex_product_is_fused)
 from polarguide.constants import G
 from polarguide.errors import InputError
+from polarguide.roll.threedof import rest_levels, sections_at
+from polarguide.sea import realisation
+from polarguide.sea._kernels import (
+    bilinear_complex,
+    heave_pitch_response,
+    interp_columns,
+    numpy_complex_product_is_fused,
+)
 
 if TYPE_CHECKING:
     from polarguide.hydro.bem import RadiationCoefficients
@@ -239,7 +245,6 @@ def heave_pitch_model(model3: ThreeDofModel, rc: RadiationCoefficients, lpp_m: f
     -------
     HeavePitch
     """
-    from polarguide.roll.threedof import rest_levels, sections_at
 
     t = model3.tables
     x, w, b = t.x_m, t.weights_m, np.asarray(model3.waterline_breadth_m, float)
@@ -444,7 +449,6 @@ def relative_series(hp: HeavePitch, sea: ComponentSea | SeaRealisation, *,
     numpy.ndarray, (n_case, n_t, 4)
         c0 [m], c1 [-], c2 [m], c3 [m] at the sea's samples, C-contiguous.
     """
-    from polarguide.sea import realisation
     we, _, keep = sea._bins
     _, _, ph, k, s, mu = sea._active
     speed = sea.component_case_values(sea.speed_m_s)

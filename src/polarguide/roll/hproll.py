@@ -56,6 +56,7 @@ import inspect
 import json
 import math
 import os
+import re
 import tempfile
 import warnings
 from dataclasses import dataclass
@@ -65,9 +66,21 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+import polarguide
 from polarguide.errors import InputError
+from polarguide.roll import heavepitch, threedof
 from polarguide.roll import kernels_hproll as K
-from polarguide.roll.common import RollResult, case_count, history_rows, new_history, per_case, step_counts
+from polarguide.roll.common import (
+    RollResult,
+    case_count,
+    history_rows,
+    new_history,
+    per_case,
+    step_counts,
+)
+from polarguide.roll.heavepitch import fit_shapes, heave_pitch_model
+from polarguide.roll.threedof import _radiation, build_model, section_tables
+from polarguide.ship import hydrostatics as H
 
 if TYPE_CHECKING:
     from polarguide.hydro.bem import RadiationCoefficients
@@ -278,7 +291,6 @@ def default_cache_dir() -> Path:
 
 
 def _slug(text: str) -> str:
-    import re
 
     return re.sub(r"[^a-z0-9]+", "-", str(text).lower()).strip("-") or "x"
 
@@ -304,9 +316,6 @@ def _part(stem: Path, kind: str) -> Path:
 @functools.lru_cache(maxsize=1)
 def _code_digest() -> str:
     """sha256 of the source of the functions that make the tables."""
-    from polarguide.roll import heavepitch
-    from polarguide.ship import hydrostatics as H
-    from polarguide.roll import threedof
 
     h = hashlib.sha256()
     for f in (K.relative_sums.py_func, K._axis_weight.py_func, K.curvatures.py_func,
@@ -321,9 +330,6 @@ def table_input_hash(ship: Ship, loading_name: str, heel_step_deg: float | None 
     """sha256 of what a loading's tables are made from: the hull stations, the loading's volume
     and LCG, Lpp, the table axes, the sectional table's steps, the cache format, the polarguide
     version and the source of the table code (:func:`_code_digest`)."""
-    import polarguide
-    from polarguide.ship import hydrostatics as H
-    from polarguide.roll import threedof
 
     step, hmax = _heel_axis(heel_step_deg, heel_max_deg)
     h = hashlib.sha256()
@@ -409,8 +415,6 @@ def _write_tables(stem: Path, mv: np.ndarray, curv: np.ndarray, meta: dict) -> N
 def _table_values(ship, tables, st, heel_deg, lpp_m, out):
     """Fill ``out`` (float32[n0, n1, n2, n3, n_heel, 2]) with the M and V tables at heels
     ``heel_deg`` (nodes of ``tables``' heel axis); returns the c axes."""
-    from polarguide.ship import hydrostatics as H
-    from polarguide.roll.heavepitch import fit_shapes
 
     heel = np.radians(heel_deg)
     eq = H.balance(ship.hull, st.volume_m3, st.lcg_m, heel, x_ref_m=tables.x_ref_m)
@@ -440,9 +444,6 @@ def table_axes(lpp_m: float) -> list:
 
 def _build_model(ship, loading_name, radiation, heel_step_deg=HEEL_STEP_DEG,
                  heel_max_deg=HEEL_MAX_DEG, cache=True, cache_dir=None):
-    from polarguide.ship import hydrostatics as H
-    from polarguide.roll.heavepitch import heave_pitch_model
-    from polarguide.roll.threedof import _radiation, build_model, section_tables
 
     # without a valid BEM cache beside the ship file the 3-DOF's assumed coefficients are used
     # as constant curves, and the model's ``heave_pitch.source`` says so

@@ -29,12 +29,21 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.interpolate import CubicSpline
 
 from polarguide.constants import G
 from polarguide.errors import InputError
 from polarguide.roll import kernels
-from polarguide.roll.common import (RollResult, case_count, check_series_cover, driving_series,
-                     history_rows, new_history, per_case, step_counts)
+from polarguide.roll.common import (
+    RollResult,
+    case_count,
+    check_series_cover,
+    driving_series,
+    history_rows,
+    new_history,
+    per_case,
+    step_counts,
+)
 
 #: Largest |KN| accepted at zero heel (a symmetric hull has exactly 0 there). [m]
 KN_ZERO_HEEL_TOL = 1e-6
@@ -145,7 +154,6 @@ def heel_slopes(table: np.ndarray) -> np.ndarray:
     numpy.ndarray
         Same shape. [m per heel step]
     """
-    from scipy.interpolate import CubicSpline
 
     spline = CubicSpline(np.arange(table.shape[1], dtype=np.float64), table, axis=1,
                          bc_type=((2, np.zeros((table.shape[0], table.shape[2]))),

@@ -25,12 +25,25 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from polarguide.ship import hydrostatics as H
+from polarguide.constants import KNOT, G, const
+from polarguide.errors import InputError
+from polarguide.hydro import damping as D
+from polarguide.risk import exposure
+from polarguide.roll import threedof
+from polarguide.roll.heavepitch import regular_relative_series, relative_series
+from polarguide.roll.hproll import (
+    hproll_model,
+    simulate_hproll,
+    simulate_hproll_members,
+)
+from polarguide.roll.onedof import simulate_1dof
+from polarguide.roll.onehalfdof import simulate_15dof
 from polarguide.sea import encounter as encounter_mod
 from polarguide.sea import realisation as realisation_mod
 from polarguide.sea import regular as regular_mod
-from polarguide.constants import G, KNOT, const
-from polarguide.errors import InputError
+from polarguide.sea import shortcrested as seas
+from polarguide.ship import hydrostatics as H
+from polarguide.ship.model import Ship, load_ship
 
 if TYPE_CHECKING:
     import os
@@ -199,8 +212,9 @@ def roll_parameters(ship: Ship, model: LoadingModel, gm_m: float,
     (:func:`polarguide.hydro.bem.ship_roll_radiation`, at the natural roll frequency) when
     they exist, else the assumed 20 % added inertia and Ikeda's B_W are kept.
     """
-    from polarguide.hydro import damping as D
-    from polarguide.hydro.bem import ship_roll_radiation
+    from polarguide.hydro.bem import (
+        ship_roll_radiation,  # imported on use: capytaine is optional
+    )
 
     if not np.isfinite(gm_m) or gm_m <= 0:
         raise InputError("GM must be positive for a roll simulation", field="gm_m", value=gm_m)
@@ -275,7 +289,6 @@ def sea_drive(lpp_m: float, breadth_m: float,
     zeta_eff, slope : numpy.ndarray, (n_case, n_t)
         As :func:`irregular_drive`. [m], [rad]
     """
-    from polarguide.sea import shortcrested as seas
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum)
     return realisation_mod.effective_wave(real, lpp_m), effective_slope(real, lpp_m, breadth_m)
@@ -312,7 +325,6 @@ def run_irregular(models: Sequence[LoadingModel], params: Sequence[RollParameter
     -------
     polarguide.roll.common.RollResult
     """
-    from polarguide.roll.onehalfdof import simulate_15dof
 
     amp = models[0].amp_axis_m
     for m in models:
@@ -361,8 +373,6 @@ def hp_drive(hp_models: Sequence[HpRollModel], lpp_m: float, breadth_m: float,
     slope : numpy.ndarray, (n_case, n_t)
         Hull-averaged wave slope. [rad]
     """
-    from polarguide.sea import shortcrested as seas
-    from polarguide.roll.heavepitch import relative_series
 
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum, series_dtype=series_dtype)
@@ -397,7 +407,6 @@ def run_irregular_hp(hp_model: HpRollModel, loading: LoadingModel, params: Seque
     -------
     polarguide.roll.common.RollResult
     """
-    from polarguide.roll.hproll import simulate_hproll
 
     tab, ti, vals, scale = _hp_member_arrays(hp_model, loading, [[p] for p in params],
                                              np.ones((len(params), 1), bool))
@@ -470,7 +479,6 @@ def run_irregular_hp_members(hp_model: HpRollModel, loading: LoadingModel,
     time_to_capsize : numpy.ndarray, (n_case, n_member)
         [s], NaN where no capsize.
     """
-    from polarguide.roll.hproll import simulate_hproll_members
 
     active = np.asarray(active, bool)
     tab, ti, vals, scale = _hp_member_arrays(hp_model, loading, params, active)
@@ -521,7 +529,6 @@ def simulate_case(ship_or_path: Ship | str | os.PathLike, loading: str, gm_m: fl
         ``time_s``, ``roll_deg`` arrays, ``max_roll_deg``, ``capsized``, ``time_to_capsize_s``,
         ``natural_roll_period_s``, ``encounter_period_s``, ``model``, ``damping``.
     """
-    from polarguide.ship.model import Ship, load_ship
 
     ship = ship_or_path if isinstance(ship_or_path, Ship) else load_ship(ship_or_path)
     _check_sea(hs_m, tp_s, speed_kn, heading_deg, duration_s)
@@ -593,8 +600,6 @@ def simulate_statistics(ship_or_path: Ship | str | os.PathLike, loading: str, gm
         ``natural_roll_period_s``, ``gm_m``, ``damping``, and ``time_s``/``roll_deg`` of the
         recorded realisations.
     """
-    from polarguide.risk import exposure
-    from polarguide.ship.model import Ship, load_ship
 
     ship = ship_or_path if isinstance(ship_or_path, Ship) else load_ship(ship_or_path)
     systems = list(systems)
@@ -621,7 +626,6 @@ def simulate_statistics(ship_or_path: Ship | str | os.PathLike, loading: str, gm
     seeds = [[int(seed), r] for r in range(n)]
     rec = list(range(min(int(record), n)))
     if roll_model == "hp":
-        from polarguide.roll.hproll import hproll_model
 
         hp = hproll_model(ship, loading)
         rel, slope = hp_drive([hp], ship.lpp_m, ship.breadth_m, systems, u, seeds, duration,
@@ -712,7 +716,6 @@ def simulate_regular(ship: Ship, loading: str, gm_m: float | None, wave_height_m
     dict
         As :func:`simulate_case`, plus ``wave_length_m``, ``wave_period_s``.
     """
-    from polarguide.roll.onehalfdof import simulate_15dof
 
     model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,
                                               heading_deg, wave_length_m, wave_period_s)
@@ -755,8 +758,6 @@ def simulate_regular_hp(ship: Ship, loading: str, gm_m: float | None, wave_heigh
     point (default: on it) [m]: the start's wave phase, on which the build-up of parametric
     roll from a small angle depends (its steady amplitude does not).
     """
-    from polarguide.roll.heavepitch import regular_relative_series
-    from polarguide.roll.hproll import hproll_model, simulate_hproll
 
     model, gm, u, mu, wave, p = _regular_case(ship, loading, gm_m, wave_height_m, speed_kn,
                                               heading_deg, wave_length_m, wave_period_s)
@@ -786,7 +787,6 @@ def simulate_regular_1dof(ship: Ship, loading: str, gm_m: float | None, wave_hei
     = 0`` with the mean GM and the GM amplitude over the crest positions of the wave (balanced in
     sinkage and trim), w_m from the mean GM in waves and phi_v the angle of vanishing stability.
     """
-    from polarguide.roll.onedof import simulate_1dof
 
     model = loading_model(ship, loading)
     gm = H.resolve_loading(ship, loading).gm_m if gm_m is None else float(gm_m)
@@ -843,7 +843,10 @@ def default_model(ship: Ship, loading: str) -> tuple[str, str]:
     reason : str
         One line for the user.
     """
-    from polarguide.hydro.bem import cache_path, cached_coefficients
+    from polarguide.hydro.bem import (  # imported on use: capytaine is optional
+        cache_path,
+        cached_coefficients,
+    )
 
     if cached_coefficients(ship, loading) is not None:
         return "hp", (f"hp, the cube's model (BEM coefficients of loading {loading!r} in "
@@ -909,13 +912,11 @@ def calm_decay_period(ship: Ship, loading: str, gm_m: float | None = None, model
     n_t = int(round(duration / dt_s)) + 2
     phi0 = np.deg2rad(initial_roll_deg)
     if model == "3dof":
-        from polarguide.roll import threedof
 
         out = threedof.simulate_3dof(ship, loading, gm_m, wave_height_m=0.0, speed_m_s=u,
                                      duration_s=duration, dt_s=dt_s, initial_roll_rad=phi0)
         return _period_from_crossings(out["time_s"], out["roll_rad"], cycles)
     if model == "hp":
-        from polarguide.roll.hproll import hproll_model, simulate_hproll
 
         hp = hproll_model(ship, loading)
         fsc = lm.free_surface_correction_m
@@ -924,7 +925,6 @@ def calm_decay_period(ship: Ship, loading: str, gm_m: float | None = None, model
                               duration=duration, rel=np.zeros((1, n_t, 4)), b1=p.b1, b2=p.b2,
                               b3=p.b3, phi_0=phi0, record=[0], parallel=False)
     elif model == "1.5dof":
-        from polarguide.roll.onehalfdof import simulate_15dof
 
         j = int(np.argmin(np.abs(lm.amp_axis_m)))
         table = np.repeat(lm.kn_effective[:, j:j + 1], 2, axis=1)
@@ -934,7 +934,6 @@ def calm_decay_period(ship: Ship, loading: str, gm_m: float | None = None, model
                              b1=p.b1, b2=p.b2, b3=p.b3, phi_0=phi0, s_series=np.zeros(n_t),
                              series_dt=dt_s, record=[0])
     else:
-        from polarguide.roll.onedof import simulate_1dof
 
         w0 = np.sqrt(p.mass_kg * G * gm / p.inertia_kg_m2)
         res = simulate_1dof(w0, p.b1 / (2 * p.inertia_kg_m2 * w0), 0.0, 1.0, dt=dt_s,
@@ -974,7 +973,6 @@ def simulate_regular_3dof(ship: Ship, loading: str, gm_m: float | None, wave_hei
         As :func:`polarguide.roll.threedof.simulate_3dof`, with its ``*_rad`` fields in degrees
         (``*_deg``).
     """
-    from polarguide.roll import threedof
 
     out = threedof.simulate_3dof(ship, loading, gm_m, wave_height_m=wave_height_m,
                                  wave_period_s=wave_period_s, wave_length_m=wave_length_m,

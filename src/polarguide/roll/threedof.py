@@ -118,11 +118,28 @@ from numpy.typing import ArrayLike
 
 from polarguide.constants import G
 from polarguide.errors import InputError, StabilityWarning
-from polarguide.ship.hull import Hull
-from polarguide.ship.hydrostatics import (full_stability_curve, hull_reference_x, resolve_loading,
-                            sectional_table, station_weights)
+from polarguide.hydro import damping as D
+from polarguide.hydro.damping import added_roll_inertia
 from polarguide.roll import kernels3dof as K
-from polarguide.roll.common import RollResult, case_count, history_rows, per_case, step_counts
+from polarguide.roll.common import (
+    RollResult,
+    case_count,
+    history_rows,
+    per_case,
+    step_counts,
+)
+from polarguide.sea import realisation as realisation_mod
+from polarguide.sea import regular as regular_mod
+from polarguide.ship.hull import Hull
+from polarguide.ship.hydrostatics import (
+    full_stability_curve,
+    hull_integrals,
+    hull_reference_x,
+    midship_coefficient,
+    resolve_loading,
+    sectional_table,
+    station_weights,
+)
 
 if TYPE_CHECKING:
     from polarguide.hydro.bem import RadiationCoefficients
@@ -489,7 +506,6 @@ def forced_heave_mathieu(model: ThreeDofModel, amplitude_m: float,
     -------
     ForcedHeaveMathieu
     """
-    from polarguide.ship.hydrostatics import hull_integrals
 
     psi = 2 * np.pi * np.arange(n_phase) / n_phase
     z = float(amplitude_m) * np.cos(psi)
@@ -604,7 +620,9 @@ def build_model(ship: Ship, loading_name: str, gm_m: float | None = None, *,
     rad_b33 = rad_b55 = rad_b44 = None
     added_source = "half-circle strips, 20 % added roll inertia, assumed heave/pitch damping"
     if rc is not None:
-        from polarguide.hydro.bem import roll_radiation
+        from polarguide.hydro.bem import (
+            roll_radiation,  # imported on use: capytaine is optional
+        )
 
         if c55 <= 0:
             raise InputError("longitudinal GM is not positive", field="kg_m", value=st.kg_m)
@@ -625,7 +643,6 @@ def build_model(ship: Ship, loading_name: str, gm_m: float | None = None, *,
         added_source = (f"{rr.source.split(' at omega')[0]}: A44, B44 at {rr.omega_rad_s:.3f}, "
                         f"A33, B33 at {om3:.3f}, A55, B55 at {om5:.3f} rad/s")
     if a44_kg_m2 is None:
-        from polarguide.hydro.damping import added_roll_inertia
 
         a44 = float(added_roll_inertia(mass, ld.kxx_m, fraction=ADDED_ROLL_INERTIA_FRACTION))
     else:
@@ -723,7 +740,9 @@ def _radiation(ship, loading_name, radiation):
         if radiation != "auto":
             raise InputError("must be 'auto', None or RadiationCoefficients", field="radiation",
                              value=radiation)
-        from polarguide.hydro.bem import cached_coefficients
+        from polarguide.hydro.bem import (
+            cached_coefficients,  # imported on use: capytaine is optional
+        )
 
         return cached_coefficients(ship, loading_name)
     return radiation
@@ -748,8 +767,6 @@ def _roll_damping(ship, st, roll_zeta, b1, b2, b3, c44, m44, mass, kxx, speed_m_
             raise InputError("must be finite and >= 0", field="roll_zeta", value=roll_zeta)
         source = "caller zeta"
     elif c44 > 0:
-        from polarguide.hydro import damping as D
-        from polarguide.ship.hydrostatics import midship_coefficient
 
         up = st.upright
         d = D.ship_roll_damping(
@@ -825,7 +842,6 @@ def station_elevation(realisation: SeaRealisation, tables: SectionTables) -> np.
     numpy.ndarray
         (n_case, n_t, n_stations), samples at ``k * realisation.dt_s``.
     """
-    from polarguide.sea import realisation as realisation_mod
     eta = realisation_mod.elevation(realisation, tables.x_m - tables.x_ref_m)  # (..., n_st, n_t)
     eta = eta.reshape((-1,) + eta.shape[-2:])
     return np.ascontiguousarray(np.swapaxes(eta, 1, 2))
@@ -1272,8 +1288,6 @@ def simulate_3dof(ship: Ship, loading_name: str, gm_m: float | None = None, *,
         (None in calm water), ``gm_m``, ``capsize_angle_rad``, ``damping_source``, ``model``,
         ``smith``, ``speed_coupling``.
     """
-    from polarguide.sea import realisation as realisation_mod
-    from polarguide.sea import regular as regular_mod
     mkw = {"speed_m_s": speed_m_s, **(model_kwargs or {})}
     kw = dict(dt=dt_s, duration=duration_s, roll_0=initial_roll_rad, skip=skip_s, ramp=ramp_s)
     te = None

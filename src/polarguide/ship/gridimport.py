@@ -642,7 +642,7 @@ def write_ship_files(out_dir: str | os.PathLike, name: str,
         xt = f"{xs:.4f}"
         csv_lines.extend(f"{xt},{yy:.5f},{zz:.5f}" for yy, zz in zip(y, z))
     t = [f"# Ship file written by `polarguide ship {tool}`; edit the particulars and",
-         "# loadings as needed (see docs/interfaces.md section 2).",
+         "# loadings as needed (see docs/reference/interfaces.md, section 2).",
          f"schema_version = {SCHEMA_VERSION}", "", "[ship]",
          f"name = {_toml_str(name)}", f"description = {_toml_str(description)}",
          f"lpp_m = {_fmt(lpp_m)}", f"breadth_m = {_fmt(breadth_m)}", f"depth_m = {_fmt(deck_m)}"]
