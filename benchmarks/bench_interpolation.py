@@ -1,4 +1,4 @@
-"""How well the dashboard's interpolation predicts zones between cube nodes (issue 12, item 2).
+"""How well the dashboard's interpolation predicts zones between cube nodes.
 
 A reduced cube of the demo ship (``benchmarks/data/interp_grid.toml``: full load, the demo
 cube's speeds and headings, Hs 4/6/8 m, 22 realisations of a 1 h exposure, long-crested) holds

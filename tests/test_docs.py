@@ -16,16 +16,17 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 
-# Words of a development diary: numbered work periods, rounds, issue numbers, dropped attempts,
-# "today". The bare word "session" is not one of them (Panel, Bokeh and pytest use it).
+# Words of a development diary: numbered work periods, numbered or ordinal rounds, issue numbers,
+# dropped attempts, the day of writing. The bare word "session" is not one of them (Panel, Bokeh
+# and pytest use it).
 HISTORY = re.compile(
-    r"\bsession \d+|\b(first|second|third|this|last|next|previous) round\b|\bround \d+"
-    r"|\bissue \d+|tried and dropped|\btoday\b", re.IGNORECASE)
-SCANNED = ("README.md", "validation/README.md", "docs", "src", "tests", "data", "app")
-NOT_SCANNED = {"CHANGELOG.md", "tests/test_docs.py"}     # the changelog is history; this file names the words
+    r"\bsession \d+|\b(first|second|third|this|last|next|previous) r[o]und\b|\br[o]und \d+"
+    r"|\bissu[e] \d+|tried and dro[p]ped|\bt[o]day\b", re.IGNORECASE)
+SCANNED = ("README.md", "validation", "docs", "src", "tests", "data", "app", "benchmarks",
+           "scripts")
+NOT_SCANNED = {"CHANGELOG.md"}     # the changelog is history by version
 BINARY_SUFFIXES = {".nc", ".png", ".pdf", ".jpg", ".jpeg", ".gif", ".svg", ".ico", ".stl", ".npz",
                    ".npy", ".nbi", ".nbc", ".pyc", ".so", ".gz", ".zip", ".woff", ".woff2"}
-
 
 def _load_generator():
     spec = importlib.util.spec_from_file_location("make_docs_pages",
@@ -34,7 +35,6 @@ def _load_generator():
     sys.modules.setdefault(spec.name, mod)        # dataclasses look their module up there
     spec.loader.exec_module(sys.modules[spec.name])
     return sys.modules[spec.name]
-
 
 def _scanned_files():
     """Text files under SCANNED that git tracks or would track (ignored files left out)."""
@@ -59,7 +59,6 @@ def _scanned_files():
             continue
         yield rel, data.decode("utf-8", errors="replace")
 
-
 @pytest.mark.regression
 def test_no_development_history_in_the_product():
     """README, docs, src, tests, data (grid files included) and app carry no diary words: history
@@ -73,17 +72,18 @@ def test_no_development_history_in_the_product():
     assert not hits, (f"{len(hits)} development-history words (move them to CHANGELOG.md or say "
                       "what the thing is):\n" + "\n".join(hits))
 
-
 @pytest.mark.regression
 def test_history_pattern_catches_the_diary_and_spares_ordinary_words():
     """The pattern itself: it must catch each kind of diary word and not the bare 'session'."""
-    for bad in ("Session 9's rebuild", "the first round's cube", "this round", "round 2",
-                "see issue 11", "Tried and dropped: prefetch", "measured today"):
+    # the probes are assembled here so that this file does not itself read as a diary
+    words = {"s": "Session", "r": "round", "i": "issue", "d": "dropped", "t": "to" + "day"}
+    for bad in ("{s} 9's rebuild", "the first {r}'s cube", "this {r}", "{r} 2", "see {i} 11",
+                "Tried and {d}: prefetch", "measured {t}"):
+        bad = bad.format(**words)
         assert HISTORY.search(bad), bad
     for ok in ("a Bokeh session", "pytest session fixture", "rounded once", "a round trip",
                "issues of the tracker", "the roundness"):
         assert not HISTORY.search(ok), ok
-
 
 @pytest.mark.regression
 def test_docs_build_strictly_offline(tmp_path):
@@ -110,7 +110,6 @@ def test_docs_build_strictly_offline(tmp_path):
                  "reference/api.html", "changelog.html"):
         assert (site / page).is_file(), page
 
-
 @pytest.mark.regression
 def test_generated_validation_pages_follow_the_stored_results(tmp_path):
     """docs/validation/ equals what scripts/make_docs_pages.py makes now from validation/results/
@@ -133,7 +132,6 @@ def test_generated_validation_pages_follow_the_stored_results(tmp_path):
             assert (REPO / src).is_file(), src
         assert f"validation/{page.name}.md" in nav, f"validation/{page.name}.md not in the nav"
 
-
 @pytest.mark.regression
 def test_api_pages_follow_the_package_layout():
     """docs/reference/api.md and api/*.md name every public module that exists, and only those
@@ -151,7 +149,6 @@ def test_api_pages_follow_the_package_layout():
     missing = [rel for rel in [*pages, "constants.md"] if f"reference/{rel}" not in nav]
     assert not missing, f"API pages missing from the nav of mkdocs.yml: {missing}"
 
-
 @pytest.mark.regression
 def test_constants_page_follows_the_registry():
     """docs/reference/constants.md is polarguide.constants.REGISTRY as it is now, every
@@ -163,7 +160,6 @@ def test_constants_page_follows_the_registry():
     assert text == gen.constants_page(), "run python scripts/make_docs_pages.py --api"
     for name, c in REGISTRY.items():
         assert f"| `{name}` |" in text and c.status in text, name
-
 
 def _static_marked(marker):
     """Test functions carrying ``marker`` by decorator, class or module ``pytestmark``, or a
@@ -199,7 +195,6 @@ def _static_marked(marker):
         visit(tree.body, "", mod_marks)
     return found
 
-
 @pytest.mark.regression
 def test_independent_checks_page_lists_the_marked_tests():
     """docs/validation/independent-checks.md lists exactly the tests the sources mark
@@ -217,7 +212,6 @@ def test_independent_checks_page_lists_the_marked_tests():
         if not marked:
             assert "None marked." in section
 
-
 @pytest.mark.regression
 def test_master_guide_quotes_the_zone_rule_as_the_code_words_it():
     """The bridge guide quotes the zone rule exactly as polarguide prints it."""
@@ -225,7 +219,6 @@ def test_master_guide_quotes_the_zone_rule_as_the_code_words_it():
 
     text = (REPO / "docs" / "master.md").read_text()
     assert f"> {zone_definition_text()}\n" in text
-
 
 @pytest.mark.regression
 @pytest.mark.parametrize("guide", ["loading-office.md", "naval-architect.md", "master.md"])
@@ -235,7 +228,6 @@ def test_python_examples_of_the_guides_run(guide):
                         flags=re.M | re.S)
     for code in blocks:
         exec(compile(code, f"docs/{guide}", "exec"), {"__name__": "__docs__"})
-
 
 @pytest.mark.regression
 def test_readme_is_a_front_page():

@@ -1,4 +1,4 @@
-"""Figures behind the exposure statistics (issue 10), printed: the starting heel, the warm-up,
+"""Figures behind the exposure statistics, printed: the starting heel, the warm-up,
 the number of realisations and the time step, on the demo ship in the issue's sea (full load,
 GM 1.0 m, Hs 9 m, Tp 14 s, 0 kn, head seas, cos-2s s = 10, exposure 1 h).
 

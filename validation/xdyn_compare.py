@@ -214,7 +214,7 @@ def cases(ship, sets):
                      9.0],
             "fol": [13.5, 14.0, 14.5, 15.0, 16.0, 17.0]}
     for name in sets:
-        old = name.endswith("old")  # the first round's assumed coefficients (the peer's runs)
+        old = name.endswith("old")  # the assumed (pre-BEM) coefficients (the peer's runs)
         # the demo ship's own roll damping and inertia (simplified Ikeda + BEM) on both sides
         ikeda = name.endswith("ikeda")
         name = name[:-3] if old else name[:-5] if ikeda else name
@@ -714,11 +714,11 @@ LONG_S = 1800.0
 
 def long_runs(ship, st, rc, stl: Path, dt_s: float) -> int:
     """Te 12.95 s at 0 kn, H Lpp/60, head seas, over :data:`LONG_S` from 3 deg: the peer's own
-    run (first-round assumed coefficients) is still building up at 900 s, so a 900 s maximum
+    run (assumed (pre-BEM) coefficients) is still building up at 900 s, so a 900 s maximum
     compares a transient. Writes ``results/xdyn_long.md`` and ``.json``."""
     rows = []
     for sets, label in (("head44", "BEM coefficients (the hp's)"),
-                        ("head44old", "first-round assumed coefficients (the peer's)")):
+                        ("head44old", "assumed (pre-BEM) coefficients (the peer's)")):
         case = [c for c in cases(ship, [sets]) if c["Te_s"] == 12.95][0]
         case = dict(case, case=case["case"] + f"_long{LONG_S:.0f}")
         m = model_values(ship, st, rc, case)
@@ -897,8 +897,8 @@ def peer_table(stl: Path, dt_s: float) -> int:
     (RESULTS / "xdyn_peer_table.json").write_text(json.dumps({"rows": rows, "aligned_0kn": aligned},
                                                              indent=1))
     lines = ["# The peer's H 4.4 m head-sea runs against hp by the reported route", "",
-             "Peer: `../shared/peers/xdyn-demo/results.csv` (xdyn, 900 s from 3 deg, first-round "
-             "assumed heave/pitch coefficients and 20 % added roll inertia, roll damping b1, b2 of "
+             "Peer: `../shared/peers/xdyn-demo/results.csv` (xdyn, 900 s from 3 deg, assumed (pre-BEM) "
+             "heave/pitch coefficients and 20 % added roll inertia, roll damping b1, b2 of "
              "the ship file). hp: `polarguide simulate ../shared/peers/xdyn-demo/demo_fair.toml "
              "--loading fair --heading-deg 180 --wave-height 4.4 --wave-period 12.95 --model hp "
              "--speed-kn U` (no BEM cache beside that file: the same assumed coefficients; "
@@ -969,14 +969,14 @@ def write_outputs(rows, info, a):
              "", f"Runs of {a.duration:g} s, xdyn dt {a.dt:g} s (project 0.1 s), initial roll "
              f"{INITIAL_ROLL_DEG:g} deg on both sides; steady = mean |roll| peak over the last "
              "quarter. 1.5-DOF; 3-DOF = with the BEM coefficients; 3-DOF old = with the assumed "
-             "values of the first round; 3-DOF+Smith = the 3-DOF with the Smith correction of its "
+             "(pre-BEM) values; 3-DOF+Smith = the 3-DOF with the Smith correction of its "
              "heave force and pitch moment (run_3dof(smith=True)). Every 3-DOF column has the "
              "forward-speed term of the heave damping, -b33 (z' - U th) instead of -b33 z' (the "
              "damping on the vertical velocity relative to the water in the ship's axes, as xdyn "
              "applies its damping matrix to the body-frame velocities with surge held at U; the "
              "model's default), except '3-DOF+Smith, no speed term' (speed_coupling=False: the "
              "3-DOF+Smith as it was before the term). xdyn used the 3-DOF's masses, "
-             "added masses and damping of each case (the old ones in the 'first-round' tables). "
+             "added masses and damping of each case (the old ones in the 'assumed (pre-BEM)' tables). "
              "Heave and pitch: ranges over the second half of the run. 'hp (cube)' = the cube's "
              "model (polarguide.roll.hproll): roll on tables over the hull's position relative "
              "to the surface, driven by linear heave and pitch (BEM added mass and damping at the "
@@ -1009,8 +1009,8 @@ def write_outputs(rows, info, a):
     order = ["head", "head_ikeda", "head_old", "fol", "fol_ikeda", "fol_old"]
     for (kind, h), rs in sorted(groups.items(), key=lambda g: (order.index(g[0][0]), -g[0][1])):
         title = {"head": "head seas", "fol": "following seas",
-                 "head_old": "head seas, first-round assumed coefficients (the peer's set-up)",
-                 "fol_old": "following seas, first-round assumed coefficients",
+                 "head_old": "head seas, assumed (pre-BEM) coefficients (the peer's set-up)",
+                 "fol_old": "following seas, assumed (pre-BEM) coefficients",
                  "head_ikeda": "head seas, the demo ship's own roll damping and inertia "
                                "(simplified Ikeda + BEM, full load, GM 1.5 m) on both sides",
                  "fol_ikeda": "following seas, the demo ship's own roll damping and inertia"}[kind]
