@@ -215,6 +215,65 @@ def test_many_sea_states_continue_on_further_pages(cube_path, monkeypatch):
     assert plan[0][3] == (9.0, 11.0) and plan[1][3] == (13.0, 15.0)
 
 
+@pytest.mark.regression
+def test_safe_everywhere_only_when_every_cell_is_computed_and_safe():
+    sp, hd = [0.0, 12.0, 24.0], [0.0, 90.0, 180.0]
+    safe = np.zeros((2, 2), int)
+    assert manual_mod._safe_everywhere(sp, hd, safe)
+    caution = safe.copy()
+    caution[1, 0] = zones.CAUTION
+    assert not manual_mod._safe_everywhere(sp, hd, caution)
+    # cells the cube does not cover (headings short of 0 deg, speeds above zero) are not safe
+    assert not manual_mod._safe_everywhere(sp, [30.0, 90.0, 180.0], safe)
+    assert not manual_mod._safe_everywhere([6.0, 12.0, 24.0], hd, safe)
+
+
+@pytest.mark.regression
+def test_a_sea_state_safe_everywhere_is_a_disc_that_says_so(cube_path, tmp_path):
+    ds = selection._open(cube_path)[0]
+    thr = selection._loading_thresholds(ds, "full load", zones.Thresholds())
+    gm, kinds = None, {}
+    for gm in ds["gm_m"].values[::-1]:
+        kinds = {}
+        for hs in ds["hs_m"].values:
+            for tp in ds["tp_s"].values:
+                sp, hd, z, _ = selection._sheet_data(ds, "full load", gm, hs, tp, thr)
+                kinds.setdefault(manual_mod._safe_everywhere(sp, hd, z), (float(hs), float(tp)))
+        if len(kinds) == 2:
+            break
+    assert set(kinds) == {True, False}, kinds       # the synthetic cube holds both kinds
+    res = manual_mod.make_manual(cube_path, tmp_path / "m.pdf", loadings="full load",
+                                 gms=[float(gm)], sea_states=[kinds[True], kinds[False]])
+    sheet = _words(_pdftotext(res.path, "-f", "3", "-l", "3"))
+    assert sheet.count("SAFE at every computed speed (0 to 24 kn) and wave heading") == 1
+    assert sheet.count("head seas 180°") == 1        # one labelled polar: the other sea state
+    assert "plain disc" in sheet                     # and the key says what the disc means
+
+
+@pytest.mark.equivalence
+def test_a_long_manual_is_the_same_from_one_or_two_processes(cube_path, tmp_path, monkeypatch):
+    """A manual longer than one run of pages renders its runs in worker processes and joins
+    them: the same bytes for one or two processes, the same pages and words as one piece."""
+    kw = dict(loadings=["full load"], gms=[1.0, 1.5, 2.0], sea_states=PAIRS)
+    monkeypatch.setattr(manual_mod, "CHUNK_PAGES", 2)            # 3 sheet pages: two runs
+    monkeypatch.setattr(manual_mod, "_usable_cores", lambda: 2)
+    two = manual_mod.make_manual(cube_path, tmp_path / "two.pdf", **kw)
+    monkeypatch.setattr(manual_mod, "_usable_cores", lambda: 1)
+    one = manual_mod.make_manual(cube_path, tmp_path / "one.pdf", **kw)
+    monkeypatch.setattr(manual_mod, "CHUNK_PAGES", 100)
+    whole = manual_mod.make_manual(cube_path, tmp_path / "whole.pdf", **kw)
+    joined = two.path.read_bytes()
+    assert joined == one.path.read_bytes()
+    assert b"Producer" not in joined and b"CreationDate" not in joined
+    assert two.pages == whole.pages == _page_count(two.path) == 5
+    text = _pdftotext(two.path)
+    assert _words(text) == _words(_pdftotext(whole.path))
+    assert [f"page {k} of 5" in _words(_pdftotext(two.path, "-f", str(k), "-l", str(k)))
+            for k in range(1, 6)] == [True] * 5
+    for row in _run(_need("pdffonts"), str(two.path)).strip().splitlines()[2:]:
+        assert "TrueType" in row and "yes" in row.split()[-5:-3], row
+
+
 # ---- geometry: head seas up, port half mirrored --------------------------------------------
 @pytest.mark.regression
 def test_screen_intervals_head_up_and_mirrored():

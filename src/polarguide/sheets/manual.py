@@ -5,8 +5,11 @@ A4 vector PDF (or single sheets as PNG).
 from __future__ import annotations
 
 import datetime
+import io
 import math
+import multiprocessing
 import os
+from concurrent.futures import ProcessPoolExecutor
 import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -17,7 +20,7 @@ from polarguide import __version__
 from polarguide.constants import REGISTRY, STATUS_WORDS
 from polarguide.cube.io import describe_cube
 from polarguide.risk import zones
-from polarguide.sheets.polar import draw_polar
+from polarguide.sheets.polar import draw_polar, polar_cells
 from polarguide.sheets.selection import (
     Selection,
     SheetsInputError,
@@ -63,6 +66,9 @@ MAX_COLS = 2
 MAX_ROWS = 3
 """Tp rows per page; more Tp values continue on another page."""
 INDEX_ROWS_PER_PAGE = 40
+CHUNK_PAGES = 24
+"""Sheet pages per separately rendered part of a manual. Fixed, so that a manual's bytes do not
+depend on how many processes rendered it."""
 
 
 # ----------------------------------------------------------------------------------------------
@@ -104,6 +110,28 @@ def _polar_axes(fig, rect, axes_cache):
     return ax
 
 
+def _safe_everywhere(speed_kn, heading_deg, zone) -> bool:
+    """True when every cell of the polar, over the whole 0-180 deg of headings and from zero
+    speed, is computed and safe (no caution, danger, capsize or missing cell)."""
+    cells, _ = polar_cells(speed_kn, heading_deg, zone)
+    return set(cells) == {zones.SAFE}
+
+
+def _draw_safe_disc(fig, cx, cy, dw, dh, speed_kn, pal):
+    """A polar that is safe everywhere: a plain disc in the safe colour that says so (a
+    labelled diagram of one colour only slows the reader)."""
+    from matplotlib.patches import (
+        Ellipse,  # imported on use: keeps start-up short where no figure is drawn
+    )
+
+    fig.add_artist(Ellipse((cx, cy), dw, dh, transform=fig.transFigure,
+                           facecolor=pal.zone[zones.SAFE], edgecolor=pal.foreground,
+                           linewidth=0.6))
+    _text(fig, cx, cy, f"{zones.ZONE_NAMES[zones.SAFE].upper()}\nat every computed\n"
+          f"speed ({min(speed_kn):g} to {max(speed_kn):g} kn)\nand wave heading", ha="center",
+          va="center", ma="center", fontsize=8.5, weight="bold", color=pal.foreground)
+
+
 def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome, info,
                      part, n_parts, sheet_no, axes_cache=None):
     pal = _palette(monochrome)
@@ -128,7 +156,14 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
            "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell lies "
            "between neighbouring computed speeds and headings and shows the worst zone of its "
            "four corners, as the bridge dashboard does (no interpolation in GM, Hs or Tp). "
-           + zone_rule_text(thresholds, "p_exceed_upper" in ds) + " " + describe_cube(ds))
+           "A sea state that is safe at every computed speed and heading is a plain disc "
+           "that says so. ")
+    if part == 1:
+        key += zone_rule_text(thresholds, "p_exceed_upper" in ds) + " " + describe_cube(ds)
+    else:
+        # the zone rule is the legend below; the method is on the first page of the sheet
+        key += (f"Zones: the legend below. The method is on the cover and on the first page of "
+                f"this sheet (part 1 of {n_parts}).")
     key_lines = textwrap.wrap(key, 150)
     for k, line in enumerate(key_lines):
         _text(fig, 0.06, 0.913 - 0.0115 * k, line, fontsize=6.5, color=pal.foreground)
@@ -149,8 +184,11 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
                       va="center", fontsize=6.5, color=pal.grid)
                 continue
             sp, hd, z, _ = _sheet_data(ds, loading, gm, hs, tp, thresholds)
-            ax = _polar_axes(fig, (cx - dw / 2, cy - dh / 2, dw, dh), axes_cache)
-            draw_polar(ax, sp, hd, z, monochrome=monochrome)
+            if _safe_everywhere(sp, hd, z):
+                _draw_safe_disc(fig, cx, cy, dw, dh, sp, pal)
+            else:
+                ax = _polar_axes(fig, (cx - dw / 2, cy - dh / 2, dw, dh), axes_cache)
+                draw_polar(ax, sp, hd, z, monochrome=monochrome)
             _text(fig, cx, cy + dh / 2 + 0.024, f"Hs {hs:g} m, Tp {tp:g} s", ha="center",
                   va="bottom", fontsize=7.5, weight="bold", color=pal.foreground)
     _legend(fig, thresholds, monochrome, bottom - 0.002, probability="p_exceed_upper" in ds)
@@ -454,29 +492,118 @@ def make_manual(cube: str | os.PathLike | xr.Dataset, out_path: str | os.PathLik
             "Keywords": "parametric roll; polar diagram; operating manual",
             "Creator": f"polarguide {__version__}", **_PDF_METADATA}
 
-    def write(tmp):
-        with matplotlib.rc_context(RC_PARAMS), PdfPages(tmp, metadata=meta) as pdf:
+    def draw_head(pdf):
+        fig = _figure()
+        _draw_cover(fig, ds, sel, thresholds, info, n_pages)
+        pdf.savefig(fig)
+        for i in range(n_index):
             fig = _figure()
-            _draw_cover(fig, ds, sel, thresholds, info, n_pages)
+            chunk = rows[i * INDEX_ROWS_PER_PAGE:(i + 1) * INDEX_ROWS_PER_PAGE]
+            _draw_index(fig, ds, sel, thresholds, info, chunk, 2 + i, n_pages,
+                        1 + i * INDEX_ROWS_PER_PAGE, n_index)
             pdf.savefig(fig)
-            for i in range(n_index):
-                fig = _figure()
-                chunk = rows[i * INDEX_ROWS_PER_PAGE:(i + 1) * INDEX_ROWS_PER_PAGE]
-                _draw_index(fig, ds, sel, thresholds, info, chunk, 2 + i, n_pages,
-                            1 + i * INDEX_ROWS_PER_PAGE, n_index)
-                pdf.savefig(fig)
-            fig, axes_cache = _figure(), {}
-            for k, (ld, gm, hss, tps, part, nparts, sheet_no) in enumerate(plan):
-                _reset_page(fig, axes_cache)
-                _draw_sheet_page(fig, ds, sel, ld, gm, hss, tps, thresholds, monochrome, info,
-                                 part, nparts, sheet_no, axes_cache)
-                _footer(fig, ds, info, 2 + n_index + k, n_pages, _palette(monochrome))
-                pdf.savefig(fig)
+
+    jobs = [(sel, plan[k:k + CHUNK_PAGES], 2 + n_index + k, n_pages, thresholds, monochrome,
+             info, meta)
+            for k in range(0, len(plan), CHUNK_PAGES)]
+
+    def _render_head():
+        buf = io.BytesIO()
+        with matplotlib.rc_context(RC_PARAMS), PdfPages(buf, metadata=meta) as pdf:
+            draw_head(pdf)
+        return buf.getvalue()
+
+    def write(tmp):
+        if len(jobs) <= 1:
+            with matplotlib.rc_context(RC_PARAMS), PdfPages(tmp, metadata=meta) as pdf:
+                draw_head(pdf)
+                for job in jobs:
+                    _draw_sheet_pages(pdf, ds, *job[:-1])
+            return
+        # a long manual: its sheet pages render in forked processes where that is safe (a
+        # process whose only thread is this one) and here otherwise; the parts are joined in
+        # order, so the bytes are the same whatever the number of processes
+        n_proc = min(len(jobs), _usable_cores()) if _fork_is_safe() else 1
+        if n_proc == 1:
+            parts = [_render_head()] + [_render_sheet_pages(job, ds) for job in jobs]
+        else:
+            # the cube reaches the forked workers through their initializer, not pickled
+            with ProcessPoolExecutor(n_proc, mp_context=multiprocessing.get_context("fork"),
+                                     initializer=_set_worker_cube, initargs=(ds,)) as pool:
+                futures = [pool.submit(_render_sheet_pages, job) for job in jobs]
+                head = _render_head()
+                parts = [head] + [f.result() for f in futures]
+        _join_pdfs(parts, tmp, meta)
 
     out = _atomic(out_path, write, ".pdf.part")
     return ManualResult(out, n_pages, out.stat().st_size,
                         tuple((ld, gm, first_page[(ld, gm)]) for ld, gm in _sheet_list(sel)),
                         sel)
+
+
+def _fork_is_safe() -> bool:
+    """Forking copies only the calling thread: safe where it is the process's only Python
+    thread (the command line), not inside a server with threads of its own."""
+    import threading
+
+    return "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+
+
+def _usable_cores() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _draw_sheet_pages(pdf, ds, sel, plan, first_page, n_pages, thresholds, monochrome, info):
+    """Add a run of sheet pages (one entry of the plan each) to an open PdfPages."""
+    fig, axes_cache = _figure(), {}
+    for k, (ld, gm, hss, tps, part, nparts, sheet_no) in enumerate(plan):
+        _reset_page(fig, axes_cache)
+        _draw_sheet_page(fig, ds, sel, ld, gm, hss, tps, thresholds, monochrome, info,
+                         part, nparts, sheet_no, axes_cache)
+        _footer(fig, ds, info, first_page + k, n_pages, _palette(monochrome))
+        pdf.savefig(fig)
+
+
+_WORKER_CUBE = None
+"""The cube of a forked worker process (set by its initializer)."""
+
+
+def _set_worker_cube(ds) -> None:
+    global _WORKER_CUBE
+    _WORKER_CUBE = ds
+
+
+def _render_sheet_pages(job, ds=None) -> bytes:
+    """PDF bytes of a run of sheet pages; in a worker process the cube is its own."""
+    import matplotlib  # imported on use: keeps start-up short where no figure is drawn
+    from matplotlib.backends.backend_pdf import (
+        PdfPages,  # imported on use: keeps start-up short where no figure is drawn
+    )
+
+    *args, meta = job
+    buf = io.BytesIO()
+    with matplotlib.rc_context(RC_PARAMS), PdfPages(buf, metadata=meta) as pdf:
+        _draw_sheet_pages(pdf, _WORKER_CUBE if ds is None else ds, *args)
+    return buf.getvalue()
+
+
+def _join_pdfs(parts: Sequence[bytes], out: str | os.PathLike, meta: dict) -> None:
+    """Write the pages of several PDFs, in order, as one file (pypdf)."""
+    if len(parts) == 1:
+        Path(out).write_bytes(parts[0])
+        return
+    from pypdf import PdfReader, PdfWriter  # imported on use: only long manuals are joined
+
+    writer = PdfWriter()
+    for part in parts:
+        writer.append(PdfReader(io.BytesIO(part)))
+    # the manual's own metadata only (no producer, date or id: the same cube, the same bytes)
+    writer.metadata = {f"/{k}": v for k, v in meta.items() if v is not None}
+    with open(out, "wb") as f:
+        writer.write(f)
 
 
 def sheet_figures(cube: str | os.PathLike | xr.Dataset, loading: str, gm: float, *,

@@ -199,7 +199,8 @@ def draw_polar(ax: Axes, speed_kn: ArrayLike, heading_deg: ArrayLike, zone: Arra
     Notes
     -----
     0 deg up = head seas, clockwise; the right half comes from the cube headings
-    (screen angle ``180 - mu``), the left half is its mirror image. Rings, spokes and labels
+    (screen angle ``180 - mu``), the left half is its mirror image (its directions labelled
+    with the number only, the words stand on the right half). Rings, spokes and labels
     are drawn as plain artists rather than through the axes' tick machinery, which costs
     several times more on a page of twelve diagrams.
     """
@@ -245,8 +246,10 @@ def draw_polar(ax: Axes, speed_kn: ArrayLike, heading_deg: ArrayLike, zone: Arra
                 mu = 180.0 - off_bow              # the cube's wave heading: 180 = head seas
                 if off_bow in (0.0, 180.0):
                     text = f"{words} {mu:g}°"
+                elif screen > 180.0:              # the mirror half: the number only
+                    text = f"{mu:g}°"
                 else:
-                    text = words.replace(" ", "\n") + f"\n{mu:g}°"
+                    text = f"{words}\n{mu:g}°"
                 ha, va = _label_alignment(screen)
                 _text(ax, math.radians(screen), r_max * 1.05, text, fontsize=fontsize, ha=ha,
                       va=va, ma="center", color=pal.foreground, clip_on=False,
