@@ -344,9 +344,17 @@ def api_modules() -> dict[str, list[str]]:
 
 
 def _defines_members(module: str) -> bool:
-    """True when a package's ``__init__`` defines functions or classes of its own (a package
-    that only re-exports its modules' names is shown by its docstring, not twice)."""
-    tree = ast.parse((PACKAGE.parent / module.replace(".", "/") / "__init__.py").read_text())
+    """True when a module (a package's ``__init__``) defines functions or classes of its own (one
+    that only re-exports names of other modules is shown by its docstring, not twice)."""
+    path = PACKAGE.parent / module.replace(".", "/")
+    path = path / "__init__.py" if path.is_dir() else path.with_suffix(".py")
+    tree = ast.parse(path.read_text())
+    if path.name != "__init__.py":  # a module's constants are members too
+        names = [t.id for n in tree.body if isinstance(n, (ast.Assign, ast.AnnAssign))
+                 for t in (n.targets if isinstance(n, ast.Assign) else [n.target])
+                 if isinstance(t, ast.Name)]
+        if any(not name.startswith("_") for name in names):
+            return True
     return any(isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))
                and not n.name.startswith("_") for n in tree.body)
 
@@ -373,9 +381,8 @@ def api_pages() -> dict[str, str]:
                      + " |\n")
         body = [header, f"# {title}\n\n"]
         for mod in mods:
-            is_pkg = (PACKAGE.parent / mod.replace(".", "/")).is_dir()
             opts = "    options:\n      heading_level: 2\n"
-            if is_pkg and not _defines_members(mod):
+            if not _defines_members(mod):
                 opts += "      members: false\n"
             if mod in API_HIDE:
                 opts += ("      filters: [\"!^_\", " + ", ".join(f'\"!^{n}$\"' for n in API_HIDE[mod])

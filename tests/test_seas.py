@@ -1,4 +1,4 @@
-"""Short-crested, multi-system seas (polarguide.sea.shortcrested).
+"""Short-crested, multi-system seas: the equal-energy components of polarguide.sea.synthesis.
 
 Independent checks: the cos-2s normalisation and directional moments against their closed forms
 (Gamma-function ratios), the synthesised sea's omnidirectional moments against quadrature of the
@@ -14,9 +14,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from polarguide.sea import shortcrested as seas
-
-from polarguide.sea import realisation as realisation_mod
+from polarguide.sea import synthesis as seas
 from polarguide.sea import spectra
 from polarguide.constants import G
 from polarguide.errors import InputError
@@ -82,7 +80,7 @@ def test_synthesised_series_variances_match_the_spectrum():
     w = seas.WaveSystem(6.0, 11.0, 180.0, spreading_s=s_par)
     sea = seas.short_crested_sea_batch([w], 0.0, [[9, r] for r in range(24)], 3600.0, 0.25)
     dx = 0.5
-    eta = realisation_mod.elevation(sea, [-dx, 0.0, dx])
+    eta = seas.elevation(sea, [-dx, 0.0, dx])
     var = eta[:, 1].var(axis=-1).mean()
     tgt = _target_moments(6.0, 11.0)
     assert var == pytest.approx(tgt[0], rel=0.02)
@@ -98,8 +96,8 @@ def test_head_sea_slope_moment_exists_only_when_short_crested():
     kw = dict(speed_m_s=5.0, seeds=[[1, 0]], duration_s=1200.0, dt_s=0.25)
     long_ = seas.short_crested_sea_batch([seas.WaveSystem(8, 13, 180.0, math.inf)], **kw)
     short = seas.short_crested_sea_batch([seas.WaveSystem(8, 13, 180.0, 10.0)], **kw)
-    s_long = realisation_mod.wave_slope_hull_averaged(long_, 262.0, 40.0)
-    s_short = realisation_mod.wave_slope_hull_averaged(short, 262.0, 40.0)
+    s_long = seas.wave_slope_hull_averaged(long_, 262.0, 40.0)
+    s_short = seas.wave_slope_hull_averaged(short, 262.0, 40.0)
     assert np.abs(s_long).max() < 1e-12
     assert s_short.std() > 1e-4
 
@@ -115,9 +113,9 @@ def test_two_systems_add_their_variances():
 @pytest.mark.regression
 def test_same_seed_same_sea_and_different_seed_different_sea():
     w = seas.WaveSystem(6.0, 12.0, 150.0)
-    a = realisation_mod.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 2]], 600, 0.5), 262.0)
-    b = realisation_mod.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 2]], 600, 0.5), 262.0)
-    c = realisation_mod.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 3]], 600, 0.5), 262.0)
+    a = seas.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 2]], 600, 0.5), 262.0)
+    b = seas.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 2]], 600, 0.5), 262.0)
+    c = seas.effective_wave(seas.short_crested_sea_batch([w], 3.0, [[1, 3]], 600, 0.5), 262.0)
     assert np.array_equal(a, b)
     assert not np.allclose(a, c)
 
@@ -134,8 +132,8 @@ def test_single_precision_series_round_the_double_ones():
               dt_s=0.5)
     d64 = seas.short_crested_sea_batch([w], **kw)
     d32 = seas.short_crested_sea_batch([w], **kw, series_dtype="float32")
-    for f in (lambda s: realisation_mod.elevation(s, [-100.0, 0.0, 120.0]),
-              lambda s: realisation_mod.wave_slope_hull_averaged(s, 262.0, 40.0)):
+    for f in (lambda s: seas.elevation(s, [-100.0, 0.0, 120.0]),
+              lambda s: seas.wave_slope_hull_averaged(s, 262.0, 40.0)):
         a, b = f(d64), f(d32)
         assert a.dtype == np.float64 and b.dtype == np.float32 and a.shape == b.shape
         err = np.abs(b.astype(float) - a).max() / np.abs(a).max()

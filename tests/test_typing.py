@@ -30,6 +30,7 @@ TYPED_MODULES = (
     "polarguide.sea.realisation",
     "polarguide.sea.regular",
     "polarguide.sea.shortcrested",
+    "polarguide.sea.synthesis",
     "polarguide.sea.spectra",
     "polarguide.ship.gridimport",
     "polarguide.ship.hull",

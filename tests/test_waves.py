@@ -8,7 +8,7 @@ from scipy.special import gamma as gamma_fn
 
 from polarguide.sea import effective as effective_mod
 from polarguide.sea import encounter as encounter_mod
-from polarguide.sea import realisation
+from polarguide.sea import synthesis
 from polarguide.sea import regular as regular_mod
 from polarguide.sea import spectra as spectra_mod
 from polarguide.constants import G, KNOT
@@ -190,16 +190,14 @@ def test_encounter_period_matches_circ1228():
 # irregular seas
 def direct_sum(real, x, t):
     """Slow earth-frame sum eta = sum a cos(k (X - x_s) cos mu ... ) written from the physics, not the FFT."""
-    om = real.omega[np.isfinite(real.omega)]
-    a = real.amplitude[np.isfinite(real.omega)]
-    eps = real.phase[np.isfinite(real.omega)]
+    om, a, eps, mu = real.omega, real.amplitude, real.phase, real.mu
     k = om**2 / G
-    u, mu = float(real.speed_m_s), float(real.heading_rad)
+    u = real.speed_m_s[real.case]
     out = np.zeros((len(x), len(t)))
     for i, xi in enumerate(x):
-        big_x = u * t + xi  # earth-frame position of the hull point
-        out[i] = np.sum(a[:, None] * np.cos(k[:, None] * big_x * np.cos(mu) - om[:, None] * t + eps[:, None]),
-                        axis=0)
+        big_x = u[:, None] * t + xi  # earth-frame position of the hull point
+        out[i] = np.sum(a[:, None] * np.cos(k[:, None] * big_x * np.cos(mu)[:, None]
+                                            - om[:, None] * t + eps[:, None]), axis=0)
     return out
 
 
@@ -208,9 +206,9 @@ def direct_sum(real, x, t):
                                             (5.0, 0.0), (9.0, 0.4), (3.0, 0.0)])
 def test_fft_elevation_equals_direct_sum(speed, heading):
     """FFT elevation against a direct sum of the same components written here from the physics."""
-    real = realisation.irregular_sea(4.0, 10.0, speed, heading, duration_s=120.0, dt_s=0.5, seed=7)
+    real = synthesis.irregular_sea(4.0, 10.0, speed, heading, duration_s=120.0, dt_s=0.5, seed=7)
     x = np.array([-60.0, 0.0, 35.0, 110.0])
-    eta = realisation.elevation(real, x)
+    eta = synthesis.elevation(real, x)
     ref = direct_sum(real, x, real.time_s)
     assert eta.shape == (4, real.n_t)
     np.testing.assert_allclose(eta, ref, atol=1e-9 * np.abs(ref).max())
@@ -219,23 +217,24 @@ def test_fft_elevation_equals_direct_sum(speed, heading):
 
 @pytest.mark.independent
 def test_roots_of_following_sea_bins():
-    """Following-sea bins against the closed-form roots of omega_e = |omega - U cos(mu) omega^2
-    / g|."""
-    real = realisation.irregular_sea(5.0, 12.0, 10.0, 0.2, 600.0, 0.25, seed=1)
+    """Following-sea components against the closed-form roots of omega_e = |omega - U cos(mu)
+    omega^2 / g|: each sits on a bin of the encounter grid, up to three share one (only below the
+    fold), and the ship overtakes those above g / (U cos mu)."""
+    real = synthesis.irregular_sea(5.0, 12.0, 10.0, 0.2, 600.0, 0.25, seed=1)
     c = 10.0 * np.cos(0.2) / G
-    ok = np.isfinite(real.omega)
-    we_root = np.abs(real.omega - c * real.omega**2)
-    np.testing.assert_allclose(we_root[ok], np.broadcast_to(real.omega_e[:, None], ok.shape)[ok],
-                               rtol=1e-9, atol=1e-12)
-    signed = real.omega - c * real.omega**2
-    counts = ok.sum(axis=1)
-    ok[0] = False  # bin 0: omega_e = 0, waves travelling with the ship, sign immaterial
-    np.testing.assert_array_equal(np.sign(signed[ok]), real.sign[ok])
+    j = np.abs(real.omega - c * real.omega**2) / real.d_omega_e
+    np.testing.assert_allclose(j, np.rint(j), rtol=0, atol=1e-6)
+    j = np.rint(j).astype(int)
+    counts = np.bincount(j, minlength=real.n_bins)
     assert counts.max() == 3 and counts.min() >= 1
     # 3 roots only below the fold value g/(4 U cos mu)
     assert real.omega_e[counts == 3].max() <= 1 / (4 * c) + 1e-12
-    head = realisation.irregular_sea(5.0, 12.0, 10.0, np.pi, 600.0, 0.25, seed=1)
-    assert np.isfinite(head.omega).sum(axis=1).max() == 1
+    _, _, _, _, sign, _ = real._active
+    above = (real.omega > 1 / c) & (j > 0)  # bin 0: omega_e = 0, sign immaterial
+    assert np.all(sign[above] == -1.0) and np.all(sign[real.omega < 1 / c] == 1.0)
+    head = synthesis.irregular_sea(5.0, 12.0, 10.0, np.pi, 600.0, 0.25, seed=1)
+    j_head = np.rint(np.abs(head.omega_e_signed) / head.d_omega_e).astype(int)
+    assert np.bincount(j_head).max() == 1
 
 
 @pytest.mark.independent
@@ -244,35 +243,78 @@ def test_roots_of_following_sea_bins():
 def test_variance_conserved_including_the_fold(speed, heading):
     """The realised variance against Hs^2 / 16, including the fold of following seas."""
     # U = 10 following: fold omega* = g/(2U) = 0.49 rad/s sits on the peak (0.52 rad/s)
-    real = realisation.irregular_sea(5.0, 12.0, speed, heading, 1800.0, 0.2, seed=3)
+    real = synthesis.irregular_sea(5.0, 12.0, speed, heading, 1800.0, 0.2, seed=3)
     assert real.variance_m2 == pytest.approx((5.0 / 4) ** 2, rel=1e-3)  # 8 omega_p cut: 0.03 %
     assert np.all(np.isfinite(real.amplitude))
     # records: roots sharing a bin interfere within one record (strongly at the fold), so check the
     # ensemble mean of the sample variance over 40 seeds, within 4 standard errors
-    batch = realisation.irregular_sea_batch(5.0, 12.0, speed, heading, range(40), 1800.0, 0.2)
-    v = realisation.elevation(batch, [0.0])[:, 0].var(axis=1) / (5.0 / 4) ** 2
+    batch = synthesis.irregular_sea_batch(5.0, 12.0, speed, heading, range(40), 1800.0, 0.2)
+    v = synthesis.elevation(batch, [0.0])[:, 0].var(axis=1) / (5.0 / 4) ** 2
     assert abs(v.mean() - 1.0) < 4 * v.std() / np.sqrt(40) + 0.01
+
+
+@pytest.mark.independent
+@pytest.mark.parametrize("method", ["encounter grid", "equal energy"])
+@pytest.mark.parametrize("speed, heading", [(8.0, 0.0), (4.0, 0.0), (5.0, np.pi), (6.0, 2.0)])
+def test_record_autocovariance_follows_the_encounter_spectrum(method, speed, heading):
+    """Both ways of drawing a long-crested sea against quadrature on the wave frequency:
+    the ensemble autocovariance of the elevation at midship, R(tau) = int S(omega)
+    cos(|omega - omega^2 U cos(mu)/g| tau) d omega at lags 0 (m0) to 50 s, and Gaussian
+    statistics. Following seas at 8 m/s put the fold (3 wave frequencies per encounter
+    frequency) on the spectral peak. 160 one-hour records; measured: every lag within 2.4
+    standard errors of the ensemble, skewness below 0.005, kurtosis 2.91 (the encounter grid at
+    the fold: few bins with fixed amplitudes) to 3.06. Bounds: 4 standard errors + 0.002 m0,
+    skewness 0.03, kurtosis 3 +- 0.15."""
+    hs, tp, duration, dt, n = 5.0, 12.0, 3600.0, 0.5, 160
+    seeds = [[3, r] for r in range(n)]
+    wp = 2 * np.pi / tp
+    if method == "encounter grid":
+        sea = synthesis.irregular_sea_batch(hs, tp, speed, heading, seeds, duration, dt)
+        band, m0 = (1e-9, 8.0), None                  # the spectrum itself, cut at 8 omega_p
+    else:
+        system = synthesis.WaveSystem(hs, tp, np.degrees(heading), spreading_s=np.inf)
+        sea = synthesis.short_crested_sea_batch([system], speed, seeds, duration, dt)
+        band, m0 = (synthesis.OMEGA_MIN_FACTOR, synthesis.OMEGA_MAX_FACTOR), (hs / 4) ** 2
+    om = np.linspace(band[0] * wp, band[1] * wp, 200001)
+    s = spectra_mod.jonswap(om, hs, tp)
+    if m0 is not None:                                # equal energy: the band carries all of m0
+        s = s * m0 / np.trapezoid(s, om)
+    we = np.abs(om - om**2 * speed * np.cos(heading) / G)
+    s = np.where(we < np.pi / dt, s, 0.0)             # above Nyquist nothing is synthesised
+    lags = np.array([0, 6, 16, 40, 100])               # samples: 0, 3, 8, 20, 50 s
+    ref = np.array([np.trapezoid(s * np.cos(we * lag * dt), om) for lag in lags])
+    eta = synthesis.elevation(sea, [0.0])[:, 0]
+    n_t = eta.shape[1]
+    per_record = np.array([np.mean(eta[:, :n_t - lag] * eta[:, lag:], axis=1) for lag in lags])
+    got = per_record.mean(axis=1)
+    se = per_record.std(axis=1) / np.sqrt(n)
+    assert np.all(np.abs(got - ref) < 4 * se + 0.002 * ref[0]), (got - ref) / ref[0]
+    x = eta.ravel()
+    assert abs(np.mean(x**3) / np.mean(x**2) ** 1.5) < 0.03
+    assert np.mean(x**4) / np.mean(x**2) ** 2 == pytest.approx(3.0, abs=0.15)
 
 
 @pytest.mark.regression
 def test_fold_amplitudes_stay_finite():
     u, mu = 10.0, 0.0
-    real = realisation.irregular_sea(5.0, 12.0, u, mu, 1800.0, 0.2, seed=3)
+    real = synthesis.irregular_sea(5.0, 12.0, u, mu, 1800.0, 0.2, seed=3)
     fold = G / (4 * u)
     i = np.argmin(np.abs(real.omega_e - fold))
     # the biggest component is no larger than the whole spectrum within +-0.1 rad/s of omega*
     wide = np.linspace(G / (2 * u) - 0.1, G / (2 * u) + 0.1, 2001)
     bound = np.sqrt(2 * np.trapezoid(spectra_mod.jonswap(wide, 5.0, 12.0), wide))
     assert real.amplitude.max() < bound
-    assert real.amplitude[i - 3:i + 1, :2].sum() > 0
+    j = np.rint(np.abs(real.omega_e_signed) / real.d_omega_e)
+    below_fold = (j >= i - 3) & (j <= i) & (real.omega < G / u)  # the two branches that meet there
+    assert real.amplitude[below_fold].sum() > 0
 
 
 @pytest.mark.regression
 def test_seed_reproducible_and_independent():
-    a = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
-    b = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
-    c = realisation.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=12)
-    ea, eb, ec = (realisation.elevation(r, [0.0])[0] for r in (a, b, c))
+    a = synthesis.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
+    b = synthesis.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=11)
+    c = synthesis.irregular_sea(3.0, 9.0, 6.0, 2.5, 1800.0, 0.25, seed=12)
+    ea, eb, ec = (synthesis.elevation(r, [0.0])[0] for r in (a, b, c))
     np.testing.assert_array_equal(ea, eb)
     assert abs(np.corrcoef(ea, ec)[0, 1]) < 0.1
     assert not np.allclose(ea, ec)
@@ -280,7 +322,7 @@ def test_seed_reproducible_and_independent():
 
 @pytest.mark.regression
 def test_no_repeat_within_run():
-    real = realisation.irregular_sea(3.0, 9.0, 0.0, np.pi, 1000.0, 0.5, seed=1)
+    real = synthesis.irregular_sea(3.0, 9.0, 0.0, np.pi, 1000.0, 0.5, seed=1)
     assert real.n_fft * real.dt_s >= 1000.0
     assert real.n_t == 2001 and real.time_s[-1] == pytest.approx(1000.0)
     assert real.d_omega_e == pytest.approx(2 * np.pi / (real.n_fft * real.dt_s))
@@ -290,8 +332,8 @@ def test_no_repeat_within_run():
 def test_head_seas_crests_run_bow_to_stern():
     lag = {}
     for name, u, mu in [("head", 8.0, np.pi), ("overtaken", 2.0, 0.0), ("overtaking", 14.0, 0.0)]:
-        real = realisation.irregular_sea(4.0, 10.0 if name != "overtaking" else 6.0, u, mu, 1200.0, 0.25, seed=2)
-        bow, stern = realisation.elevation(real, [50.0, -50.0])
+        real = synthesis.irregular_sea(4.0, 10.0 if name != "overtaking" else 6.0, u, mu, 1200.0, 0.25, seed=2)
+        bow, stern = synthesis.elevation(real, [50.0, -50.0])
         xc = np.correlate(stern - stern.mean(), bow - bow.mean(), mode="full")
         lag[name] = (np.argmax(xc) - (len(bow) - 1)) * real.dt_s  # stern(t) ~ bow(t - lag)
     assert lag["head"] > 0          # bow sees the crest first
@@ -308,16 +350,16 @@ def test_batch_equals_single_and_shapes():
     u = np.array([0.0, 10.0, 6.0])
     mu = np.array([np.pi, 0.0, 1.2])
     seeds = [4, 5, (6, 1)]
-    batch = realisation.irregular_sea_batch(hs, tp, u, mu, seeds, 600.0, 0.25)
-    zb = realisation.effective_wave(batch, 262.0)
-    eb = realisation.elevation(batch, [0.0, 40.0])
-    sb = realisation.wave_slope_midship(batch)
+    batch = synthesis.irregular_sea_batch(hs, tp, u, mu, seeds, 600.0, 0.25)
+    zb = synthesis.effective_wave(batch, 262.0)
+    eb = synthesis.elevation(batch, [0.0, 40.0])
+    sb = synthesis.wave_slope_midship(batch)
     assert zb.shape == (3, batch.n_t) and eb.shape == (3, 2, batch.n_t) and sb.shape == zb.shape
     for i in range(3):
-        single = realisation.irregular_sea(hs[i], tp[i], u[i], mu[i], 600.0, 0.25, seed=seeds[i])
-        np.testing.assert_allclose(realisation.effective_wave(single, 262.0), zb[i], atol=1e-12)
-        np.testing.assert_allclose(realisation.elevation(single, [0.0, 40.0]), eb[i], atol=1e-12)
-        np.testing.assert_allclose(realisation.wave_slope_midship(single), sb[i], atol=1e-12)
+        single = synthesis.irregular_sea(hs[i], tp[i], u[i], mu[i], 600.0, 0.25, seed=seeds[i])
+        np.testing.assert_allclose(synthesis.effective_wave(single, 262.0), zb[i], atol=1e-12)
+        np.testing.assert_allclose(synthesis.elevation(single, [0.0, 40.0]), eb[i], atol=1e-12)
+        np.testing.assert_allclose(synthesis.wave_slope_midship(single), sb[i], atol=1e-12)
 
 
 @pytest.mark.regression
@@ -326,11 +368,11 @@ def test_batch_speed():
     rng = np.random.default_rng(0)
     args = (rng.uniform(2, 8, n), rng.uniform(7, 16, n), rng.uniform(0, 12, n),
             rng.uniform(0, np.pi, n), range(n), 1800.0, 0.25)
-    realisation.irregular_sea_batch(3.0, 9.0, 5.0, 1.0, range(2), 100.0, 0.25)  # warm-up
+    synthesis.irregular_sea_batch(3.0, 9.0, 5.0, 1.0, range(2), 100.0, 0.25)  # warm-up
     t0 = time.perf_counter()
-    batch = realisation.irregular_sea_batch(*args)
-    z = realisation.effective_wave(batch, 262.0)
-    s = realisation.wave_slope_midship(batch)
+    batch = synthesis.irregular_sea_batch(*args)
+    z = synthesis.effective_wave(batch, 262.0)
+    s = synthesis.wave_slope_midship(batch)
     elapsed = time.perf_counter() - t0
     print(f"200 cases x 1800 s at dt = 0.25 s: {elapsed:.2f} s (build + effective wave + slope)")
     assert z.shape == s.shape == (n, 7201)
@@ -340,15 +382,15 @@ def test_batch_speed():
 @pytest.mark.regression
 def test_input_errors():
     with pytest.raises(InputError, match="hs_m"):
-        realisation.irregular_sea(-1.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
+        synthesis.irregular_sea(-1.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
     with pytest.raises(InputError, match="dt_s"):
-        realisation.irregular_sea(1.0, 9.0, 5.0, 0.0, 100.0, 0.0, seed=1)
+        synthesis.irregular_sea(1.0, 9.0, 5.0, 0.0, 100.0, 0.0, seed=1)
     with pytest.raises(InputError, match="speed_m_s"):
-        realisation.irregular_sea(1.0, 9.0, -5.0, 0.0, 100.0, 0.5, seed=1)
+        synthesis.irregular_sea(1.0, 9.0, -5.0, 0.0, 100.0, 0.5, seed=1)
     with pytest.raises(InputError, match="seeds"):
-        realisation.irregular_sea_batch([1.0, 2.0, 3.0], 9.0, 5.0, 0.0, [1, 2], 100.0, 0.5)
-    calm = realisation.irregular_sea(0.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
-    assert np.all(realisation.elevation(calm, [0.0]) == 0.0)
+        synthesis.irregular_sea_batch([1.0, 2.0, 3.0], 9.0, 5.0, 0.0, [1, 2], 100.0, 0.5)
+    calm = synthesis.irregular_sea(0.0, 9.0, 5.0, 0.0, 100.0, 0.5, seed=1)
+    assert np.all(synthesis.elevation(calm, [0.0]) == 0.0)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -412,10 +454,10 @@ def test_effective_wave_std_worked_numbers():
 def test_effective_wave_series_is_hull_fit():
     """The effective-wave series against the least-squares fit of the elevation along the hull."""
     lpp = 200.0
-    real = realisation.irregular_sea(5.0, 11.0, 7.0, 2.6, 300.0, 0.5, seed=5)
-    zeta = realisation.effective_wave(real, lpp)
+    real = synthesis.irregular_sea(5.0, 11.0, 7.0, 2.6, 300.0, 0.5, seed=5)
+    zeta = synthesis.effective_wave(real, lpp)
     xi = np.linspace(-lpp / 2, lpp / 2, 201)
-    eta = realisation.elevation(real, xi)
+    eta = synthesis.elevation(real, xi)
     basis = np.cos(2 * np.pi * xi / lpp)
     fit = np.trapezoid(eta * basis[:, None], xi, axis=0) / np.trapezoid(basis**2, xi)
     np.testing.assert_allclose(zeta, fit, atol=2e-3 * np.abs(fit).max())
@@ -423,24 +465,24 @@ def test_effective_wave_series_is_hull_fit():
 
 @pytest.mark.equivalence
 def test_effective_wave_series_std():
-    real = realisation.irregular_sea(5.5, None, 0.0, np.pi, 3600.0, 0.5, seed=9, spectrum="bretschneider",
+    real = synthesis.irregular_sea(5.5, None, 0.0, np.pi, 3600.0, 0.5, seed=9, spectrum="bretschneider",
                            tz_s=10.5)
-    zeta = realisation.effective_wave(real, 262.0)
+    zeta = synthesis.effective_wave(real, 262.0)
     sigma = effective_mod.effective_wave_std(262.0, 5.5, tz_s=10.5, spectrum="bretschneider")
     weights = effective_mod.rho(np.nan_to_num(real.omega), 262.0, np.pi) * real.amplitude
     # the realised spectrum: amplitudes from the spectrum, so only its discretisation (measured
     # 2e-6); one record: random phases over a record shorter than the FFT period (measured 0.23 %)
     assert np.sqrt(0.5 * np.sum(weights**2)) == pytest.approx(sigma, rel=1e-5)
     assert zeta.std() == pytest.approx(sigma, rel=0.01)
-    assert np.allclose(realisation.effective_wave(realisation.irregular_sea(5.0, 10.0, 3.0, np.pi / 2, 100.0, 0.5, seed=1),
+    assert np.allclose(synthesis.effective_wave(synthesis.irregular_sea(5.0, 10.0, 3.0, np.pi / 2, 100.0, 0.5, seed=1),
                                         262.0), 0.0, atol=1e-12)
 
 
 @pytest.mark.independent
 def test_wave_slope_midship_is_transverse_derivative():
     """Midship slope against a finite difference of a direct sum written here."""
-    real = realisation.irregular_sea(4.0, 9.0, 5.0, 2.0, 120.0, 0.5, seed=8)
-    slope = realisation.wave_slope_midship(real)
+    real = synthesis.irregular_sea(4.0, 9.0, 5.0, 2.0, 120.0, 0.5, seed=8)
+    slope = synthesis.wave_slope_midship(real)
     t = real.time_s
     ok = np.isfinite(real.omega)
     om, a, eps = real.omega[ok], real.amplitude[ok], real.phase[ok]
@@ -455,8 +497,8 @@ def test_wave_slope_midship_is_transverse_derivative():
     dy = 1e-3
     fd = (eta(dy) - eta(-dy)) / (2 * dy)
     np.testing.assert_allclose(slope, fd, atol=1e-5 * np.abs(fd).max())
-    head = realisation.irregular_sea(4.0, 9.0, 5.0, np.pi, 120.0, 0.5, seed=8)
-    assert np.abs(realisation.wave_slope_midship(head)).max() < 1e-12
+    head = synthesis.irregular_sea(4.0, 9.0, 5.0, np.pi, 120.0, 0.5, seed=8)
+    assert np.abs(synthesis.wave_slope_midship(head)).max() < 1e-12
 
 
 # ------------------------------------------------------------------------------------------------
@@ -506,10 +548,9 @@ def test_regular_wave_following_overtaken_and_overtaking():
 @pytest.mark.independent
 def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     """Independent check: average the point slope d eta/dy over a grid on the waterplane."""
-    from polarguide.sea import realisation
     L, B = 120.0, 30.0
-    real = realisation.irregular_sea(4.0, 9.0, 3.0, np.deg2rad(60.0), 200.0, 0.5, seed=5)
-    avg = realisation.wave_slope_hull_averaged(real, L, B)
+    real = synthesis.irregular_sea(4.0, 9.0, 3.0, np.deg2rad(60.0), 200.0, 0.5, seed=5)
+    avg = synthesis.wave_slope_hull_averaged(real, L, B)
     # slope at a point (x, y) of one component: k sin(mu) a sin(... - k x cos mu - k y sin mu ...)
     # mean over the rectangle of cos(k x cos mu) cos(k y sin mu) (the sine parts cancel by
     # symmetry), by fine trapezoid integration in x and in y separately
@@ -519,14 +560,14 @@ def test_hull_averaged_slope_is_the_mean_slope_over_the_waterplane():
     mx = np.trapezoid(np.cos(np.outer(k * np.cos(mu), xs)), xs, axis=1) / L
     my = np.trapezoid(np.cos(np.outer(k * np.sin(mu), ys)), ys, axis=1) / B
     mean_fac = mx * my
-    ref = realisation._synthesise(real, -1j * s * k * np.sin(mu) * mean_fac * ph)
+    ref = synthesis._synthesise(real, -1j * s * k * np.sin(mu) * mean_fac * ph)
     assert np.max(np.abs(avg - ref)) < 1e-3 * np.max(np.abs(ref))
-    assert np.std(avg) < np.std(realisation.wave_slope_midship(real))
+    assert np.std(avg) < np.std(synthesis.wave_slope_midship(real))
 
 
 @pytest.mark.equivalence
 def test_compiled_bin_sums_equal_numpy_bincount_bit_for_bit():
-    """realisation._synthesise sums the components into FFT bins with a compiled pass
+    """synthesis._synthesise sums the components into FFT bins with a compiled pass
     (sea._kernels.bin_spectrum); it must give the bits of the numpy formulation written here:
     a bincount per series and part, times n / 2, the DC term real times n."""
     from polarguide.sea._kernels import bin_spectrum
