@@ -85,6 +85,7 @@ nav:
       - validation/xdyn-irregular.md
       - validation/hp-table-bias.md
       - validation/heel-convergence.md
+      - validation/beam-sea-gm.md
       - validation/demo-report.md
       - validation/flare100-compare.md
       - validation/flare100-on-xdyn-motions.md
