@@ -840,7 +840,7 @@ def findings(res: dict) -> list:
          "arguments per station. That captures the mean rise (the band position).",
          "2. For hp's precomputed tables the slope along the hull needs shapes like the level's: "
          "in beam seas one uniform slope is exact (one more axis, or a shift of the heel "
-         "lookup by the slope angle); in oblique seas one weighted-mean slope keeps about half "
+         "lookup by the slope angle); in oblique seas one weighted-mean slope keeps about 60 % "
          "of the mean rise (above), so a slope fitted by two shapes (mean and trim-like) is the "
          "smallest candidate; to be measured against xdyn's held-roll runs before adoption.",
          "3. The curvature across the section (second Taylor term, -a (k sin mu)^2 cos(.) / 2) "
@@ -853,6 +853,11 @@ def findings(res: dict) -> list:
          "5. The free-surface treatment needs no change for this: its effect on the mean is "
          f"at most {max(abs(r['gm_fsc_moment_mean_m'] - r['gm_mean_m']) for r in res['rows']):.3f}"
          " m.", "",
+         "Agreement scale: in the head-sea control, where the surface is uniform across the "
+         f"section, `fk` gives {_fmt(g('180/Lpp/Te12', 'fk'))} against xdyn's 2.172 / 0.766 "
+         f"and the centreline {_fmt(g('180/Lpp/Te12', 'centreline'))}: differences of this "
+         "script's strips from xdyn's mesh and motions reach about 0.05 m in the first "
+         "harmonic; the mean rises above are 2-5 times that.", "",
          "Not measured here: xdyn's own held-roll runs (the quoted figures are taken as given; "
          "the head-sea control's case, wave length Lpp met at Te 12 s, is the one whose "
          "centreline figures match the quoted hp ones), the sway a free ship would have, "
