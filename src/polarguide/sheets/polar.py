@@ -199,8 +199,8 @@ def draw_polar(ax: Axes, speed_kn: ArrayLike, heading_deg: ArrayLike, zone: Arra
     Notes
     -----
     0 deg up = head seas, clockwise; the right half comes from the cube headings
-    (screen angle ``180 - mu``), the left half is its mirror image (its directions labelled
-    with the number only, the words stand on the right half). Rings, spokes and labels
+    (screen angle ``180 - mu``), the left half is its mirror image (the directions are
+    labelled on the right half). Rings, spokes and labels
     are drawn as plain artists rather than through the axes' tick machinery, which costs
     several times more on a page of twelve diagrams.
     """
@@ -241,13 +241,13 @@ def draw_polar(ax: Axes, speed_kn: ArrayLike, heading_deg: ArrayLike, zone: Arra
                   zorder=3, bbox=dict(boxstyle="square,pad=0.06", facecolor=pal.background,
                                       edgecolor="none", alpha=0.75))
     if angle_labels:
+        # the right half only: the left one mirrors it (the key says so), and one label per
+        # direction keeps the diagram quiet
         for off_bow, words in ANGLE_LABELS:
-            for screen in sorted({off_bow, (360.0 - off_bow) % 360.0}):
+            for screen in (off_bow,):
                 mu = 180.0 - off_bow              # the cube's wave heading: 180 = head seas
                 if off_bow in (0.0, 180.0):
                     text = f"{words} {mu:g}°"
-                elif screen > 180.0:              # the mirror half: the number only
-                    text = f"{mu:g}°"
                 else:
                     text = f"{words}\n{mu:g}°"
                 ha, va = _label_alignment(screen)
