@@ -35,7 +35,7 @@ from polarguide.ship import hydrostatics as H
 from polarguide.roll import hproll
 from polarguide.roll.kernels_hproll import _axis_weight
 from support.roll_reference_hproll import reference_hproll, simplex_gz
-from polarguide.roll.threedof import section_tables
+from polarguide.ship.sections import section_tables
 from polarguide.roll.heavepitch import fit_shapes
 
 from conftest import REPO, SHARED

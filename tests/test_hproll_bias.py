@@ -34,7 +34,7 @@ from polarguide.ship import hydrostatics as H
 from polarguide.roll.heavepitch import fit_shapes, regular_relative_series
 from polarguide.roll import hproll
 from support.roll_reference_hproll import simplex_gz
-from polarguide.roll.threedof import section_tables
+from polarguide.ship.sections import section_tables
 
 #: Heel at which GM is read (a node of the table's heel axis). [deg]
 HEEL_DEG = 2.0

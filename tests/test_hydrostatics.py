@@ -8,6 +8,7 @@ from numpy.testing import assert_allclose
 
 import polarguide as pg
 from polarguide.ship import hydrostatics as H
+from polarguide.ship import sections
 from polarguide.ship.hull import Hull, box_hull
 
 L, B, D, T = 100.0, 20.0, 10.0, 6.0
@@ -275,7 +276,7 @@ def test_kernel_matches_independent_shoelace_on_demo_hull(demo):
 
 @pytest.mark.equivalence
 def test_sectional_table_integrates_to_volume(demo):
-    tab = H.sectional_table(demo.hull, [0.0, 10.0], [12.0])
+    tab = sections.sectional_table(demo.hull, [0.0, 10.0], [12.0])
     w = H.station_weights(demo.hull.x)
     up = H.upright_particulars(demo.hull, 12.0, 0.0, demo.lpp_m)
     assert tab.shape == (demo.hull.n_stations, 2, 1, 4)

@@ -1,4 +1,6 @@
-"""3-DOF heave-pitch-roll model and the forced-heave experiment (polarguide.roll.threedof).
+"""3-DOF heave-pitch-roll model and the forced-heave experiment (polarguide.roll.threedof, its
+model set-up polarguide.roll.threedof_model and runs polarguide.roll.threedof_run; the sectional
+tables of polarguide.ship.sections).
 
 Figures measured when these tests were written (demo ship of commit cf6ae01, full load,
 roll zeta 0.03 unless stated):
@@ -33,7 +35,9 @@ import polarguide.hydro.bem
 from polarguide.sea import realisation
 from polarguide.sea import regular as regular_mod
 from polarguide.errors import InputError
+from polarguide.roll import kernels3dof
 from polarguide.roll import threedof as T
+from polarguide.ship import sections
 from support.roll_reference3dof import run_3dof_reference
 
 LPP = 262.0
@@ -92,14 +96,14 @@ def _head_wave(height, speed, heading=math.pi, length=LPP):
 
 @pytest.mark.regression
 def test_tables_symmetry_and_extent(ship):
-    tab = T.section_tables(ship.hull)
+    tab = sections.section_tables(ship.hull)
     assert tab.table.shape[0] == ship.hull.n_stations
     assert tab.heel_axis_rad[-1] == pytest.approx(math.pi)
     assert np.all(tab.table[:, 0, :, 1] == 0.0)
     # the level axis reaches past every section at every heel: constant at both ends
     assert np.all(tab.table[:, :, 0, 0] == 0.0)
     np.testing.assert_allclose(tab.table[:, :, -1, 0], tab.table[:, :, -2, 0], rtol=0, atol=1e-9)
-    assert T.section_tables(ship.hull) is tab  # cached per hull
+    assert sections.section_tables(ship.hull) is tab  # cached per hull
     with pytest.raises(ValueError):
         tab.table[0, 0, 0, 0] = 1.0
 
@@ -146,8 +150,7 @@ def test_default_roll_damping_is_the_damping_module(ship):
     d = D.ship_roll_damping(
         ship, mass_kg=model.mass_kg, kxx_m=ship.loading("full load").kxx_m, draft_m=up.draft_m,
         cb=st.volume_m3 / (ship.lpp_m * ship.breadth_m * up.draft_m),
-        cm=polarguide.ship.hydrostatics.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m,
-                                                       up.draft_m),
+        cm=sections.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, up.draft_m),
         gm_m=st.gm_m, kg_m=st.kg_m, speed_m_s=5.0, a44_kgm2=model.a44_kg_m2,
         wave_b44_nms=polarguide.hydro.bem.ship_roll_radiation(
             ship, "full load", model.mass_kg, ship.loading("full load").kxx_m, st.gm_m,
@@ -163,7 +166,7 @@ def test_default_roll_damping_is_the_damping_module(ship):
 def test_calm_water_equilibrium_no_drift(ship, trim_m):
     ld = dataclasses.replace(ship.loading("full load"), trim_m=trim_m, draft_m=11.7)
     trimmed = dataclasses.replace(ship, loadings=(ld,))
-    model = T.build_model(trimmed, "full load", 1.2, tables=T.section_tables(ship.hull))
+    model = T.build_model(trimmed, "full load", 1.2, tables=sections.section_tables(ship.hull))
     res = T.run_3dof(model, dt=0.1, duration=200.0, roll_0=0.0, record=[0])
     assert np.nanmax(np.abs(res.heave_history)) < 1e-9
     assert np.nanmax(np.abs(res.pitch_history)) < 1e-11
@@ -628,10 +631,10 @@ def test_speed_term_at_zero_speed_changes_nothing_bit_for_bit(ship, gm2):
     fast = T.build_model(ship, "full load", 2.0, roll_zeta=ZETA, speed_m_s=4.5)
     assert fast.speed_m_s == 4.5
     p = T.prepare_3dof([gm2, fast], dt=0.1, duration=1.0)["params"]
-    np.testing.assert_array_equal(p[:, T.K.P_SPEED], [0.0, 4.5])
+    np.testing.assert_array_equal(p[:, kernels3dof.P_SPEED], [0.0, 4.5])
     p = T.prepare_3dof(fast, dt=0.1, duration=1.0, speed=[1.0, 2.0],
                        speed_coupling=[True, False])["params"]
-    np.testing.assert_array_equal(p[:, T.K.P_SPEED], [1.0, 0.0])
+    np.testing.assert_array_equal(p[:, kernels3dof.P_SPEED], [1.0, 0.0])
     # the front end at 0 m/s: on and off identical
     kw = dict(wave_height_m=6.0, wave_length_m=LPP, speed_m_s=0.0, duration_s=200.0)
     on = T.simulate_3dof(ship, "full load", 2.0, **kw)
@@ -677,7 +680,7 @@ def test_speed_term_free_heave_pitch_decay_matches_linear_eigenvalues(ship):
     ld = dataclasses.replace(ship.loading("full load"), draft_m=11.75)
     model = T.build_model(dataclasses.replace(ship, loadings=(ld,)), "full load", 1.0,
                           roll_zeta=ZETA, radiation=None, speed_m_s=speed,
-                          tables=T.section_tables(ship.hull))
+                          tables=sections.section_tables(ship.hull))
     dt = 0.05
     for coupling, u_lin in ((True, speed), (False, 0.0)):
         res = T.run_3dof(model, dt=dt, duration=60.0, heave_0=0.05, roll_0=0.0, record=[0],

@@ -160,7 +160,7 @@ def direct_sums(ship, st) -> DirectSums:
     from polarguide.ship import hydrostatics as H
     from polarguide.roll.heavepitch import fit_shapes
     from polarguide.roll import hproll
-    from polarguide.roll.threedof import section_tables
+    from polarguide.ship.sections import section_tables
 
     tabs = section_tables(ship.hull)
     heel = np.radians(hproll.HEEL_STEP_DEG) * np.arange(

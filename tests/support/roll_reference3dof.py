@@ -1,8 +1,8 @@
 """Reference 3-DOF heave-pitch-roll solver: scipy ``solve_ivp``, case by case, plain numpy.
 
-The same equations as :mod:`polarguide.roll.kernels3dof` (see :mod:`polarguide.roll.threedof`),
+The same equations as :mod:`polarguide.roll.kernels3dof` (see :mod:`polarguide.roll.threedof_run`),
 written again without numba: the station sums use
-:func:`polarguide.roll.threedof.sections_at` (an independent numpy bilinear interpolation of
+:func:`polarguide.ship.sections.sections_at` (an independent numpy bilinear interpolation of
 the same table), the surface is evaluated with ``numpy.cos`` / ``numpy.interp``, and the time
 integration is adaptive (RK45 by default; the bilinear tables make the forces only C0,
 which higher-order methods handle worse) with a terminal capsize event. The heave damping is
@@ -19,7 +19,8 @@ from scipy.integrate import solve_ivp
 
 from polarguide.constants import G
 from polarguide.roll import kernels3dof as K
-from polarguide.roll.threedof import ThreeDofResult, prepare_3dof, sections_at
+from polarguide.roll.threedof_run import ThreeDofResult, prepare_3dof
+from polarguide.ship.sections import sections_at
 
 #: Default relative and absolute tolerances of the reference integration.
 RTOL = 1e-7

@@ -23,11 +23,11 @@ component's encounter frequency:
 * ``F``: the Froude-Krylov force and moment of the incident wave with its pressure decaying with
   depth (the Smith effect): per station ``rho g w_s b_s kappa_s(k) sinc(k sin(mu) b_s / 2)``,
   ``kappa_s`` the mean of ``exp(-k d(y))`` over the waterline breadth (``d``: depth of the hull
-  bottom under y; :meth:`polarguide.roll.threedof.ThreeDofModel.smith_factors`), the sinc the
+  bottom under y; :meth:`polarguide.roll.threedof_model.ThreeDofModel.smith_factors`), the sinc the
   mean of the transverse phase over the breadth. Diffraction is neglected, as in xdyn's runs of
   ``../shared/peers/xdyn-demo``.
 
-Signs and axes as :mod:`polarguide.roll.threedof`: x forward from the AP, ``z`` heave of G up,
+Signs and axes as :mod:`polarguide.roll.threedof_run`: x forward from the AP, ``z`` heave of G up,
 ``theta`` pitch bow up. The local water level above station s's keel point moves by
 
     r_s = zeta_s - z + (x_G - x_s) theta,
@@ -67,7 +67,7 @@ from numpy.typing import ArrayLike
 
 from polarguide.constants import G
 from polarguide.errors import InputError
-from polarguide.roll.threedof import rest_levels, sections_at
+from polarguide.roll.threedof_model import rest_levels
 from polarguide.sea import realisation
 from polarguide.sea._kernels import (
     bilinear_complex,
@@ -75,10 +75,11 @@ from polarguide.sea._kernels import (
     interp_columns,
     numpy_complex_product_is_fused,
 )
+from polarguide.ship.sections import sections_at
 
 if TYPE_CHECKING:
     from polarguide.hydro.bem import RadiationCoefficients
-    from polarguide.roll.threedof import ThreeDofModel
+    from polarguide.roll.threedof_model import ThreeDofModel
     from polarguide.sea.realisation import SeaRealisation
     from polarguide.sea.shortcrested import ComponentSea
 
@@ -226,7 +227,7 @@ def heave_pitch_model(model3: ThreeDofModel, rc: RadiationCoefficients, lpp_m: f
 
     Parameters
     ----------
-    model3 : polarguide.roll.threedof.ThreeDofModel
+    model3 : polarguide.roll.threedof_model.ThreeDofModel
         The loading's 3-DOF model (rest state, sectional table, masses).
     rc : polarguide.hydro.bem.RadiationCoefficients
         The loading's BEM coefficients.

@@ -8,7 +8,7 @@ Model (per case; SI)::
 
 The restoring arm is that of the hull held at its position relative to the surface, not at a
 quasi-static balance: the section areas ``A_s`` and moments ``S_xi,s`` (about the keel point, in
-the heeled waterline frame, as the 3-DOF model's :func:`~polarguide.ship.hydrostatics.sectional_table`)
+the heeled waterline frame, as the 3-DOF model's :func:`~polarguide.ship.sections.sectional_table`)
 are taken at the local levels
 
     lev_s = h_eq,s(phi) + c0 + c1 (x_s - x_ref) + c2 cos(2 pi (x_s - x_ref) / Lpp)
@@ -68,7 +68,7 @@ from numpy.typing import ArrayLike
 
 import polarguide
 from polarguide.errors import InputError
-from polarguide.roll import heavepitch, threedof
+from polarguide.roll import heavepitch
 from polarguide.roll import kernels_hproll as K
 from polarguide.roll.common import (
     RollResult,
@@ -79,8 +79,10 @@ from polarguide.roll.common import (
     step_counts,
 )
 from polarguide.roll.heavepitch import fit_shapes, heave_pitch_model
-from polarguide.roll.threedof import _radiation, build_model, section_tables
+from polarguide.roll.threedof_model import build_model, resolve_radiation
 from polarguide.ship import hydrostatics as H
+from polarguide.ship import sections
+from polarguide.ship.sections import section_tables
 
 if TYPE_CHECKING:
     from polarguide.hydro.bem import RadiationCoefficients
@@ -319,8 +321,9 @@ def _code_digest() -> str:
 
     h = hashlib.sha256()
     for f in (K.relative_sums.py_func, K._axis_weight.py_func, K.curvatures.py_func,
-              _table_values, table_axes, H.balance, H.sectional_table, threedof.section_tables,
-              threedof.station_weights, threedof.hull_reference_x, heavepitch.fit_shapes):
+              _table_values, table_axes, H.balance, sections.sectional_table,
+              sections.section_tables, H.station_weights, H.hull_reference_x,
+              heavepitch.fit_shapes):
         h.update(inspect.getsource(f).encode())
     return h.hexdigest()
 
@@ -342,7 +345,7 @@ def table_input_hash(ship: Ship, loading_name: str, heel_step_deg: float | None 
     vals = {"volume_m3": float(st.volume_m3), "lcg_m": float(st.lcg_m),
             "lpp_m": float(ship.lpp_m), "heel": [step, hmax],
             "c0": [C0_MAX_M, C0_STEP_M], "c1": [C1_MAX, C1_STEP], "c2": [C2_MAX_LPP, N_C2],
-            "sections": [threedof.HEEL_STEP_DEG, threedof.LEVEL_STEP_M],
+            "sections": [sections.HEEL_STEP_DEG, sections.LEVEL_STEP_M],
             "format": TABLE_CACHE_VERSION, "polarguide": polarguide.__version__,
             "code": _code_digest()}
     h.update(json.dumps(vals, sort_keys=True).encode())
@@ -447,7 +450,7 @@ def _build_model(ship, loading_name, radiation, heel_step_deg=HEEL_STEP_DEG,
 
     # without a valid BEM cache beside the ship file the 3-DOF's assumed coefficients are used
     # as constant curves, and the model's ``heave_pitch.source`` says so
-    rc = _radiation(ship, loading_name, radiation)
+    rc = resolve_radiation(ship, loading_name, radiation)
     tables = section_tables(ship.hull)
     m3 = build_model(ship, loading_name, radiation=rc, tables=tables)
     hp = heave_pitch_model(m3, rc, lpp_m=ship.lpp_m, cache_dir=(

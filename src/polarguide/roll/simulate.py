@@ -43,6 +43,7 @@ from polarguide.sea import realisation as realisation_mod
 from polarguide.sea import regular as regular_mod
 from polarguide.sea import shortcrested as seas
 from polarguide.ship import hydrostatics as H
+from polarguide.ship.sections import midship_coefficient
 from polarguide.ship.model import Ship, load_ship
 
 if TYPE_CHECKING:
@@ -175,7 +176,7 @@ def loading_model(ship: Ship, loading_name: str) -> LoadingModel:
                                             zeta).integrals, 0.0)
     up = st.upright
     mid = ship.hull.half_breadth_at(up.draft_m)
-    cm = H.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, up.draft_m)
+    cm = midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, up.draft_m)
     return LoadingModel(
         name=st.name, volume_m3=st.volume_m3, mass_kg=st.volume_m3 * ship.density_t_m3 * 1e3,
         lcg_m=st.lcg_m, draft_m=up.draft_m, km_m=up.km_m,

@@ -18,6 +18,7 @@ from polarguide.constants import const
 from polarguide.errors import InputError
 from polarguide.hydro import damping as DMP  # noqa: N812
 from polarguide.ship import hydrostatics as H
+from polarguide.ship import sections
 
 if TYPE_CHECKING:
     from polarguide.ship.model import Ship
@@ -129,7 +130,7 @@ def full_load_draft(ship: Ship) -> float:
 
 def midship_coefficient(ship: Ship, draft_m: float) -> float:
     """Midship-section coefficient C_m = A_M / (B d) at a midship draft. [-]"""
-    return H.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, draft_m)
+    return sections.midship_coefficient(ship.hull, ship.lpp_m, ship.breadth_m, draft_m)
 
 
 def bilge_keel_area(ship: Ship) -> float:

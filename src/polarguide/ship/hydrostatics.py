@@ -5,6 +5,8 @@ Everything is computed from the section polygons by the compiled kernel in
 ...): immersed volume, centre of buoyancy, waterplane, KB, BM, KM, GM; the free-trim equilibrium
 (sinkage and trim that carry a displacement with its LCG at a fixed heel); KN and GZ curves; the
 same on a wave profile with Froude-Krylov hydrostatic pressure (no Smith effect).
+The immersed-section integrals of single stations over heel x water level (the 3-DOF model's
+input) and the midship-section coefficient are in :mod:`polarguide.ship.sections`.
 
 Axes (interfaces section 1): x forward from the AP, y to port, z up from the keel; heel positive
 starboard down; trim positive by the stern. KN is measured from the keel point K on the centre
@@ -616,50 +618,3 @@ def regz(table: xr.DataArray, gm_m: float) -> xr.DataArray:
     out.attrs.update(kg_eff_m=kg_eff, gm_m=gm_m)
     out["gm_wave_m"] = table["gm_wave_m"] + (gm_m - table.attrs["gm_m"])
     return out
-
-
-def sectional_table(hull: Hull, heel_deg: ArrayLike, level_m: ArrayLike) -> np.ndarray:
-    """Immersed-section integrals of every station over heel x local water level.
-
-    The input of the 3-DOF model, which integrates buoyancy and Froude-Krylov forces station by
-    station on the instantaneous wave profile (as the classic US Coast Guard following-sea
-    capsize simulation did) by interpolating in this table.
-
-    Parameters
-    ----------
-    hull : Hull
-    heel_deg : array_like
-        Heels. [deg]
-    level_m : array_like
-        Height of the local water surface above the keel on the earth vertical through the
-        section's keel point. [m]
-
-    Returns
-    -------
-    numpy.ndarray
-        Shape (n_stations, n_heel, n_level, 4): immersed area [m²], its horizontal moment about
-        the keel point in the heeled frame S_xi [m³], its earth-vertical moment S_w [m³], and the
-        waterline length [m].
-    """
-    heel = np.deg2rad(np.asarray(heel_deg, float))
-    lev = np.asarray(level_m, float)
-    hh, ll = np.meshgrid(heel, lev, indexing="ij")
-    n = hh.size
-    out = np.empty((n, hull.n_stations, 4))
-    K.station_integrals(hull.poly_y, hull.poly_z, hull.x, np.ascontiguousarray(hh.ravel()),
-                        np.ascontiguousarray(ll.ravel()), np.zeros(n),
-                        np.zeros((n, hull.n_stations)), hull_reference_x(hull), out)
-    return out.reshape(heel.size, lev.size, hull.n_stations, 4).transpose(2, 0, 1, 3).copy()
-
-
-def midship_coefficient(hull: Hull, lpp_m: float, breadth_m: float, draft_m: float) -> float:
-    """Midship-section coefficient C_m = A_M / (B d) at a midship draft (upright). [-]
-
-    The immersed section area is interpolated linearly in x between the stations either side of
-    Lpp/2.
-    """
-    xm = lpp_m / 2.0
-    j = int(np.clip(np.searchsorted(hull.x, xm) - 1, 0, hull.n_stations - 2))
-    areas = sectional_table(hull, [0.0], [draft_m])[j:j + 2, 0, 0, 0]
-    t = float(np.clip((xm - hull.x[j]) / (hull.x[j + 1] - hull.x[j]), 0.0, 1.0))
-    return float(((1 - t) * areas[0] + t * areas[1]) / (breadth_m * draft_m))
