@@ -81,7 +81,7 @@ from polarguide.roll.common import (
 from polarguide.roll.heavepitch import fit_shapes, heave_pitch_model
 from polarguide.roll.threedof_model import build_model, resolve_radiation
 from polarguide.ship import hydrostatics as H
-from polarguide.ship import sections
+from polarguide.ship import sections as ship_sections  # the name `sections` is a local below
 from polarguide.ship.sections import section_tables
 
 if TYPE_CHECKING:
@@ -321,8 +321,8 @@ def _code_digest() -> str:
 
     h = hashlib.sha256()
     for f in (K.relative_sums.py_func, K._axis_weight.py_func, K.curvatures.py_func,
-              _table_values, table_axes, H.balance, sections.sectional_table,
-              sections.section_tables, H.station_weights, H.hull_reference_x,
+              _table_values, table_axes, H.balance, ship_sections.sectional_table,
+              ship_sections.section_tables, H.station_weights, H.hull_reference_x,
               heavepitch.fit_shapes):
         h.update(inspect.getsource(f).encode())
     return h.hexdigest()
@@ -345,7 +345,7 @@ def table_input_hash(ship: Ship, loading_name: str, heel_step_deg: float | None 
     vals = {"volume_m3": float(st.volume_m3), "lcg_m": float(st.lcg_m),
             "lpp_m": float(ship.lpp_m), "heel": [step, hmax],
             "c0": [C0_MAX_M, C0_STEP_M], "c1": [C1_MAX, C1_STEP], "c2": [C2_MAX_LPP, N_C2],
-            "sections": [sections.HEEL_STEP_DEG, sections.LEVEL_STEP_M],
+            "sections": [ship_sections.HEEL_STEP_DEG, ship_sections.LEVEL_STEP_M],
             "format": TABLE_CACHE_VERSION, "polarguide": polarguide.__version__,
             "code": _code_digest()}
     h.update(json.dumps(vals, sort_keys=True).encode())
