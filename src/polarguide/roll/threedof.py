@@ -20,6 +20,7 @@ import numpy as np
 
 from polarguide.constants import G
 from polarguide.errors import InputError
+# the public names of the set-up and the runs, importable from here (the module docstring)
 from polarguide.roll.threedof_model import (
     ADDED_MASS_COEFFICIENT,
     ADDED_ROLL_INERTIA_FRACTION,
