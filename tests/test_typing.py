@@ -36,6 +36,7 @@ TYPED_MODULES = (
     "polarguide.ship.hydrostatics",
     "polarguide.ship.meshimport",
     "polarguide.ship.model",
+    "polarguide.ship.writer",
     "polarguide.hydro.bem",
     "polarguide.hydro.damping",
     "polarguide.roll",

@@ -6,7 +6,7 @@ SYNTHETIC LINES, not those of any real ship: Lpp 100 m, waterline breadth 16 m, 
 depth 9 m; flat bottom with a round bilge below the waterline; above it the sides flare out at
 FLARE_DEG from the waterline itself on every station (GZ / sin(phi) grows from upright: the
 immersed side widens at once). The files are written by the hull importers' writer
-(:func:`polarguide.ship.gridimport.write_ship_files`) and the loading's KG is set for GM
+(:func:`polarguide.ship.writer.write_ship_files`) and the loading's KG is set for GM
 GM_M [m] from the project's own hydrostatics; kxx is set for a linear roll period of about 16 s
 with the simplified Ikeda damping and the assumed added inertia.
 """
@@ -68,7 +68,7 @@ def stations():
 
 
 def main() -> int:
-    from polarguide.ship.gridimport import write_ship_files
+    from polarguide.ship.writer import write_ship_files
     from polarguide.ship.model import load_ship
     from polarguide.ship import hydrostatics as H
 

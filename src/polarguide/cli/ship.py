@@ -40,10 +40,21 @@ def _grid_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     parser.add_argument("--deck-z", metavar="M", type=float, default=None,
                         help="deck height above the keel; topsides continued vertically from the "
                              "top of the grid (default: the top of the grid)")
+    _name_arguments(parser)
+    return _ship_file_arguments(parser, gridimport.DEFAULT_STATIONS)
+
+
+def _name_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the importers' ``--name`` and ``--out``."""
     parser.add_argument("--name", required=True, help="ship name and file stem")
     parser.add_argument("--out", metavar="DIR", required=True, help="output folder")
-    parser.add_argument("--stations", metavar="N", type=int, default=gridimport.DEFAULT_STATIONS,
-                        help=f"number of stations (default {gridimport.DEFAULT_STATIONS})")
+
+
+def _ship_file_arguments(parser: argparse.ArgumentParser,
+                         default_stations: int) -> argparse.ArgumentParser:
+    """Add the options both importers share: stations, what goes into the ship file, output."""
+    parser.add_argument("--stations", metavar="N", type=int, default=default_stations,
+                        help=f"number of stations (default {default_stations})")
     parser.add_argument("--service-speed-kn", metavar="V", type=float, default=None,
                         help="service speed written to the ship file (else a placeholder)")
     parser.add_argument("--draft", metavar="M", type=float, default=None,
@@ -108,8 +119,7 @@ def report_written(path: str | os.PathLike, as_json: bool) -> int:
 def _mesh_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
     """Add the ``import-mesh`` options to a parser."""
     parser.add_argument("mesh", metavar="HULL.stl", help="hull mesh (STL, OBJ, PLY, OFF, ...)")
-    parser.add_argument("--name", required=True, help="ship name and file stem")
-    parser.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    _name_arguments(parser)
     parser.add_argument("--units", choices=tuple(meshimport.UNITS), default="m",
                         help="unit of the mesh coordinates (default m)")
     parser.add_argument("--scale", type=float, default=1.0,
@@ -123,18 +133,7 @@ def _mesh_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
                         help="AP position on the converted mesh x (default: its aft end)")
     parser.add_argument("--deck-z", type=float, default=None, metavar="M",
                         help="deck height above the keel (default: the top of the mesh)")
-    parser.add_argument("--stations", type=int, default=meshimport.DEFAULT_STATIONS, metavar="N",
-                        help=f"number of stations (default {meshimport.DEFAULT_STATIONS})")
-    parser.add_argument("--service-speed-kn", type=float, default=None, metavar="V")
-    parser.add_argument("--draft", type=float, default=None, metavar="M",
-                        help="add a [[loading]]: draft at midship (with --kg and --kxx)")
-    parser.add_argument("--trim", type=float, default=0.0, metavar="M")
-    parser.add_argument("--kg", type=float, default=None, metavar="M")
-    parser.add_argument("--kxx", type=float, default=None, metavar="M")
-    parser.add_argument("--loading-name", default="design")
-    parser.add_argument("--force", action="store_true", help="replace an existing NAME.toml")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    return parser
+    return _ship_file_arguments(parser, meshimport.DEFAULT_STATIONS)
 
 
 def _add_import_mesh(subparsers) -> argparse.ArgumentParser:

@@ -20,7 +20,8 @@ KCS files in ``../shared/ships/kcs``). The import
    a height (above a bulb, in a propeller aperture) the contour runs on the centre plane;
 4. continues the topsides vertically from the top of the grid to the deck (``--deck-z``) at every
    station whose contour ends off the centre plane;
-5. writes ``NAME_offsets.csv`` and ``NAME.toml`` atomically (temporary files, validated with
+5. writes ``NAME_offsets.csv`` and ``NAME.toml`` atomically
+   (:func:`polarguide.ship.writer.write_ship_files`: temporary files, validated with
    :func:`polarguide.load_ship` / :func:`polarguide.ship.model.read_offsets`, then ``os.replace``).
 
 Bad input raises :class:`polarguide.errors.InputError` naming the file, the line or field and the
@@ -29,23 +30,21 @@ value.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
-import shutil
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from polarguide.errors import InputError, ShipFileError
-from polarguide.ship.model import STATION_OVERHANG_FRACTION, SCHEMA_VERSION, load_ship, read_offsets
+from polarguide.errors import InputError
+from polarguide.ship import writer
+from polarguide.ship.writer import finite
 
-__all__ = ["read_tecplot_points", "import_grid", "cut_sections", "station_positions",
-           "add_arguments", "add_subparser", "run_cli", "main", "KNOWN_BLOCK_SIZES"]
+__all__ = ["read_tecplot_points", "import_grid", "cut_sections", "cut_triangle_sections",
+           "station_positions", "KNOWN_BLOCK_SIZES"]
 
 KNOWN_BLOCK_SIZES: dict[int, tuple[tuple[int, int], ...]] = {
     61 * 80: ((61, 80),),
@@ -66,7 +65,6 @@ _MAX_EDGE_FRACTION = 0.25
 be a wrong guess of the layout (rows wrapped at the wrong length)."""
 _END_REACH = 0.05
 """The grid must reach within this fraction of Lpp of the AP and of the FP."""
-_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -418,14 +416,29 @@ def cut_sections(blocks: Sequence[np.ndarray], stations_x: ArrayLike, deck_z_m: 
         no block are left out.
     """
     tris = np.concatenate([_triangles(b) for b in blocks])
-    zmin = float(min(b[..., 2].min() for b in blocks))
-    zmax = float(max(b[..., 2].max() for b in blocks))
+    return cut_triangle_sections(tris, stations_x, deck_z_m, tol_m, simplify_m, top_tol_m)
+
+
+def cut_triangle_sections(tris: np.ndarray, stations_x: ArrayLike, deck_z_m: float,
+                          tol_m: float = 1e-4, simplify_m: float = 1e-3, top_tol_m: float = 1e-3,
+                          *, fold_sides: bool = False
+                          ) -> list[tuple[float, np.ndarray, np.ndarray]]:
+    """Half-section contours of a triangulated hull surface (in ship axes) at the stations.
+
+    As :func:`cut_sections` (the parameters and the result), for triangles of shape
+    (n, 3 vertices, 3 coordinates); ``fold_sides`` folds the cut onto y >= 0 first (a surface
+    of both sides, or of the port side with negative y).
+    """
+    zmin, zmax = float(tris[..., 2].min()), float(tris[..., 2].max())
     gap_tol = 2.0 * max(tol_m, 1e-3 * (zmax - zmin))
     out = []
     for xs in np.asarray(stations_x, dtype=float):
         segs = _cut_triangles(tris, float(xs))
         if len(segs) == 0:
             continue
+        if fold_sides:
+            segs = segs.copy()
+            segs[..., 0] = np.abs(segs[..., 0])
         env = _envelope(segs, tol_m, gap_tol)
         if env is None:
             continue
@@ -445,25 +458,6 @@ def cut_sections(blocks: Sequence[np.ndarray], stations_x: ArrayLike, deck_z_m: 
 
 # ----------------------------------------------------------------------------------------------
 # the import
-
-
-def _finite(v, field, positive=True, allow_none=False):
-    if v is None and allow_none:
-        return None
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
-            or (positive and v <= 0):
-        raise InputError(f"must be a finite{' positive' if positive else ''} number",
-                         field=field, value=v)
-    return float(v)
-
-
-def _toml_str(s: str) -> str:
-    return json.dumps(s, ensure_ascii=False)
-
-
-def _fmt(v: float, nd: int = 4) -> str:
-    s = f"{v:.{nd}f}".rstrip("0")
-    return s + "0" if s.endswith(".") else s
 
 
 def import_grid(files: Sequence[str | os.PathLike], lpp_m: float, *, name: str,
@@ -522,27 +516,15 @@ def import_grid(files: Sequence[str | os.PathLike], lpp_m: float, *, name: str,
     files = [Path(f) for f in (files if isinstance(files, (list, tuple)) else [files])]
     if not files:
         raise InputError("no grid files given", field="FILE")
-    lpp = _finite(lpp_m, "--scale/lpp_m")
-    sc = lpp if scale is None else _finite(scale, "scale")
-    if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise InputError("name must be letters, digits, '.', '_' or '-' (it becomes the file "
-                         "name)", field="--name", value=name)
+    lpp = finite(lpp_m, "--scale/lpp_m")
+    sc = lpp if scale is None else finite(scale, "scale")
+    writer.check_name(name)
     if x_origin not in ("midship", "ap"):
         raise InputError("must be 'midship' or 'ap'", field="--x-origin", value=x_origin)
-    if isinstance(n_stations, bool) or not isinstance(n_stations, int) or n_stations < 5 \
-            or n_stations > 1000:
-        raise InputError("must be an integer in 5..1000", field="--stations", value=n_stations)
-    deck = _finite(deck_z_m, "--deck-z", allow_none=True)
-    speed = _finite(service_speed_kn, "--service-speed-kn", allow_none=True)
-    given = {"--draft": draft_m, "--kg": kg_m, "--kxx": kxx_m}
-    if any(v is not None for v in given.values()):
-        missing = [k for k, v in given.items() if v is None]
-        if missing:
-            raise InputError(f"a loading needs --draft, --kg and --kxx together; missing "
-                             f"{', '.join(missing)}", field=missing[0], value=None)
-        draft_m, kg_m, kxx_m = (_finite(v, k) for k, v in given.items())
-        trim_m = _finite(trim_m, "--trim", positive=False)
-    with_loading = draft_m is not None
+    writer.check_n_stations(n_stations)
+    deck = finite(deck_z_m, "--deck-z", allow_none=True)
+    speed = finite(service_speed_kn, "--service-speed-kn", allow_none=True)
+    loading = writer.loading_options(loading_name, draft_m, kg_m, kxx_m, trim_m)
 
     # read and convert to ship axes
     blocks = []
@@ -560,13 +542,8 @@ def import_grid(files: Sequence[str | os.PathLike], lpp_m: float, *, name: str,
     x_lo = min(float(b[..., 0].min()) for b in blocks)
     x_hi = max(float(b[..., 0].max()) for b in blocks)
     src = ", ".join(str(f) for f in files)
-    lim_lo, lim_hi = -STATION_OVERHANG_FRACTION * lpp, (1 + STATION_OVERHANG_FRACTION) * lpp
-    if x_lo < lim_lo - 1e-6 or x_hi > lim_hi + 1e-6:
-        raise InputError(f"the grid spans x = {x_lo:.2f}..{x_hi:.2f} m in ship axes, beyond "
-                         f"{lim_lo:.2f}..{lim_hi:.2f} m (Lpp {lpp:g} m plus "
-                         f"{STATION_OVERHANG_FRACTION:.0%} overhang): check --scale, --x-aft and "
-                         "the x origin", source=src, field="x", value=(round(x_lo, 3),
-                                                                    round(x_hi, 3)))
+    writer.check_x_span(x_lo, x_hi, lpp, what="grid", frame="in ship axes",
+                        hint="--scale, --x-aft and the x origin", source=src)
     if x_lo > _END_REACH * lpp or x_hi < (1 - _END_REACH) * lpp:
         raise InputError(f"the grid covers only x = {x_lo:.2f}..{x_hi:.2f} m in ship axes; the "
                          f"hull must reach the AP (x = 0) and the FP (x = {lpp:g} m): give all "
@@ -581,16 +558,11 @@ def import_grid(files: Sequence[str | os.PathLike], lpp_m: float, *, name: str,
         raise InputError(f"deck below the top of the grid ({ztop:.3f} m above the keel)",
                          field="--deck-z", value=deck)
 
-    simp = 1e-5 * lpp if simplify_m is None else _finite(simplify_m, "simplify_m", positive=False)
+    simp = 1e-5 * lpp if simplify_m is None else finite(simplify_m, "simplify_m", positive=False)
     stations = cut_sections(blocks, station_positions(x_lo, x_hi, lpp, n_stations), deck,
                             tol_m=min(1e-4, 1e-6 * lpp), simplify_m=simp,
                             top_tol_m=1e-5 * lpp)
-    if len(stations) < 3:
-        raise InputError("the grid yields fewer than three stations", source=src)
-    breadth = 2.0 * max(float(s[1].max()) for s in stations)
-    if breadth <= 0:
-        raise InputError("the grid has no breadth (all y = 0)", source=src, field="y", value=0)
-    breadth = math.ceil(breadth * 1e4) / 1e4
+    breadth = writer.section_breadth(stations, what="grid", source=src)
 
     direction = "positive aft" if x_aft else "positive forward"
     origin = "midship" if x_origin == "midship" else "the AP"
@@ -600,77 +572,7 @@ def import_grid(files: Sequence[str | os.PathLike], lpp_m: float, *, name: str,
             f"lowest grid point ({-zmin:.3f} m below the grid's z = 0); {len(stations)} stations "
             f"cut from the surface, topsides continued vertically from the top of the grid "
             f"({ztop:.3f} m above the keel) to the deck at {deck:g} m.")
-    return write_ship_files(out_dir, name, stations, tool="import-grid", description=desc,
-                            lpp_m=lpp, breadth_m=breadth, deck_m=deck, service_speed_kn=speed,
-                            loading=(dict(name=loading_name, draft_m=draft_m, trim_m=trim_m,
-                                          kg_m=kg_m, kxx_m=kxx_m) if with_loading else None),
-                            overwrite=overwrite, source=src)
-
-
-
-def write_ship_files(out_dir: str | os.PathLike, name: str,
-                     stations: Sequence[tuple[float, ArrayLike, ArrayLike]], *, tool: str,
-                     description: str, lpp_m: float,
-                     breadth_m: float, deck_m: float, service_speed_kn: float | None,
-                     loading: dict | None, overwrite: bool, source: str) -> Path:
-    """Write a ship TOML and its offsets CSV atomically (shared by the hull importers).
-
-    Parameters
-    ----------
-    out_dir : path-like
-        Folder for ``NAME.toml`` and ``NAME_offsets.csv``.
-    stations : sequence of (x, y, z)
-        Station position [m] and its half-breadth and height points [m].
-    tool : str
-        The command that wrote the files (named in the file's header).
-    loading : dict or None
-        ``name``, ``draft_m``, ``trim_m``, ``kg_m``, ``kxx_m`` of one loading, or None for a
-        commented template.
-    """
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the output folder ({exc.strerror})", field="--out",
-                         value=str(out)) from None
-    toml_path = out / f"{name}.toml"
-    csv_name = f"{name}_offsets.csv"
-    if toml_path.exists() and not overwrite:
-        raise InputError("exists already (use --force to replace it)", source=str(toml_path))
-    csv_lines = ["x,y,z"]
-    for xs, y, z in stations:
-        xt = f"{xs:.4f}"
-        csv_lines.extend(f"{xt},{yy:.5f},{zz:.5f}" for yy, zz in zip(y, z))
-    t = [f"# Ship file written by `polarguide ship {tool}`; edit the particulars and",
-         "# loadings as needed (see docs/reference/interfaces.md, section 2).",
-         f"schema_version = {SCHEMA_VERSION}", "", "[ship]",
-         f"name = {_toml_str(name)}", f"description = {_toml_str(description)}",
-         f"lpp_m = {_fmt(lpp_m)}", f"breadth_m = {_fmt(breadth_m)}", f"depth_m = {_fmt(deck_m)}"]
-    t.append(f"service_speed_kn = {_fmt(service_speed_kn)}" if service_speed_kn is not None
-             else "# service_speed_kn = ...   # required: fill in before use")
-    t += ["", "[hull]", f"offsets = {_toml_str(csv_name)}", ""]
-    if loading is not None:
-        ld = loading
-        t += ["[[loading]]", f"name = {_toml_str(ld['name'])}", f"draft_m = {_fmt(ld['draft_m'])}",
-              f"trim_m = {_fmt(ld['trim_m'])}", f"kg_m = {_fmt(ld['kg_m'])}",
-              f"kxx_m = {_fmt(ld['kxx_m'])}", ""]
-    else:
-        t += ["# [[loading]]   # at least one is required; for example", '# name = "design"',
-              "# draft_m = ...", "# kg_m = ...", "# kxx_m = ...", ""]
-    tmp = Path(tempfile.mkdtemp(prefix=f".{name}-import-", dir=out))
-    try:
-        (tmp / csv_name).write_text("\n".join(csv_lines) + "\n", encoding="utf-8")
-        (tmp / toml_path.name).write_text("\n".join(t), encoding="utf-8")
-        try:
-            if loading is not None and service_speed_kn is not None:
-                load_ship(tmp / toml_path.name)
-            else:
-                read_offsets(tmp / csv_name, lpp_m, deck_m, breadth_m)
-        except ShipFileError as exc:
-            raise InputError(f"the imported ship does not validate: {exc}",
-                             source=source) from None
-        os.replace(tmp / csv_name, out / csv_name)
-        os.replace(tmp / toml_path.name, toml_path)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    return toml_path
+    return writer.write_ship_files(out_dir, name, stations, tool="import-grid",
+                                   description=desc, lpp_m=lpp, breadth_m=breadth, deck_m=deck,
+                                   service_speed_kn=speed, loading=loading,
+                                   overwrite=overwrite, source=src)

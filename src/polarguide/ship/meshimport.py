@@ -17,14 +17,15 @@
    horizontal faces (deck, flat bottom) drop out, both sides merge into one half-section from
    the keel to the top;
 4. continues the topsides vertically to ``--deck-z`` where the mesh stops below it;
-5. writes ``NAME_offsets.csv`` and ``NAME.toml`` atomically, validated as import-grid does.
+5. writes ``NAME_offsets.csv`` and ``NAME.toml`` atomically, validated as import-grid does
+   (:func:`polarguide.ship.writer.write_ship_files`).
 """
 
 from __future__ import annotations
 
 import math
-import re
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -32,10 +33,11 @@ from numpy.typing import ArrayLike
 
 from polarguide.errors import InputError
 from polarguide.ship import gridimport as GI
-from polarguide.ship.model import STATION_OVERHANG_FRACTION
+from polarguide.ship import writer
+from polarguide.ship.writer import finite
 
 __all__ = ["UNITS", "parse_axes", "read_mesh", "mesh_triangles", "cut_mesh_sections",
-           "import_mesh", "add_subparser", "run_cli", "main"]
+           "import_mesh"]
 
 UNITS = {"m": 1.0, "mm": 1e-3, "ft": 0.3048}
 """Length unit factors to metres (international foot)."""
@@ -115,32 +117,11 @@ def cut_mesh_sections(tris: np.ndarray, stations_x: ArrayLike, deck_z_m: float,
                       ) -> list[tuple[float, np.ndarray, np.ndarray]]:
     """Half-section contours of a triangle mesh in ship axes at the given stations.
 
-    As :func:`polarguide.ship.gridimport.cut_sections`, for triangles instead of grid blocks.
+    As :func:`polarguide.ship.gridimport.cut_sections`, for triangles instead of grid blocks;
+    both sides fold onto the half-breadth.
     """
-    zmin, zmax = float(tris[..., 2].min()), float(tris[..., 2].max())
-    gap_tol = 2.0 * max(tol_m, 1e-3 * (zmax - zmin))
-    out = []
-    for xs in np.asarray(stations_x, float):
-        segs = GI._cut_triangles(tris, float(xs))
-        if len(segs) == 0:
-            continue
-        segs = segs.copy()
-        segs[..., 0] = np.abs(segs[..., 0])       # both sides fold onto the half-breadth
-        env = GI._envelope(segs, tol_m, gap_tol)
-        if env is None:
-            continue
-        y, z = env
-        if simplify_m > 0 and len(y) > 2:
-            idx = GI._simplify(y, z, simplify_m)
-            y, z = y[idx], z[idx]
-        if y[-1] > top_tol_m and z[-1] < deck_z_m - tol_m:
-            y = np.append(y, y[-1])
-            z = np.append(z, deck_z_m)
-        z = np.maximum.accumulate(np.minimum(z, deck_z_m))
-        if len(y) < 2:
-            continue
-        out.append((float(xs), y, z))
-    return out
+    return GI.cut_triangle_sections(tris, stations_x, deck_z_m, tol_m, simplify_m, top_tol_m,
+                                    fold_sides=True)
 
 
 def import_mesh(path: str | os.PathLike, *, name: str, out_dir: str | os.PathLike,
@@ -190,12 +171,8 @@ def import_mesh(path: str | os.PathLike, *, name: str, out_dir: str | os.PathLik
         Bad file or option (naming it and its value), or a result that does not validate.
     """
     src = str(path)
-    if not isinstance(name, str) or not GI._NAME_RE.match(name):
-        raise InputError("name must be letters, digits, '.', '_' or '-' (it becomes the file "
-                         "name)", field="--name", value=name)
-    if isinstance(n_stations, bool) or not isinstance(n_stations, int) or \
-            not 5 <= n_stations <= 1000:
-        raise InputError("must be an integer in 5..1000", field="--stations", value=n_stations)
+    writer.check_name(name)
+    writer.check_n_stations(n_stations)
     v, f = read_mesh(path)
     tris = mesh_triangles(v, f, axes=axes, units=units, scale=scale)
     tris[..., 2] -= tris[..., 2].min()
@@ -203,10 +180,10 @@ def import_mesh(path: str | os.PathLike, *, name: str, out_dir: str | os.PathLik
     if ymin < -1e-6 * (ymax - ymin) and ymax > 1e-6 * (ymax - ymin):
         tris[..., 1] -= 0.5 * (ymin + ymax)    # both sides: centre on the centre plane
     x_lo, x_hi = float(tris[..., 0].min()), float(tris[..., 0].max())
-    x_ap = x_lo if x_ap_m is None else GI._finite(x_ap_m, "--x-ap", positive=False)
+    x_ap = x_lo if x_ap_m is None else finite(x_ap_m, "--x-ap", positive=False)
     tris[..., 0] -= x_ap
     x_lo, x_hi = x_lo - x_ap, x_hi - x_ap
-    lpp = (x_hi - x_lo) if lpp_m is None else GI._finite(lpp_m, "--lpp")
+    lpp = (x_hi - x_lo) if lpp_m is None else finite(lpp_m, "--lpp")
     ztop = float(tris[..., 2].max())
     if ztop <= 0:
         raise InputError("the mesh has no height (all z equal): check --axes", source=src,
@@ -214,49 +191,27 @@ def import_mesh(path: str | os.PathLike, *, name: str, out_dir: str | os.PathLik
     if lpp <= 0:
         raise InputError("the mesh has no length (all x equal): check --axes", source=src,
                          field="x", value=lpp)
-    lim_lo, lim_hi = -STATION_OVERHANG_FRACTION * lpp, (1 + STATION_OVERHANG_FRACTION) * lpp
-    if x_lo < lim_lo - 1e-6 or x_hi > lim_hi + 1e-6:
-        raise InputError(f"the mesh spans x = {x_lo:.2f}..{x_hi:.2f} m from the AP, beyond "
-                         f"{lim_lo:.2f}..{lim_hi:.2f} m (Lpp {lpp:g} m plus "
-                         f"{STATION_OVERHANG_FRACTION:.0%} overhang): check --lpp, --x-ap, "
-                         "--axes and --units", source=src, field="x",
-                         value=(round(x_lo, 3), round(x_hi, 3)))
-    deck = ztop if deck_z_m is None else GI._finite(deck_z_m, "--deck-z")
+    writer.check_x_span(x_lo, x_hi, lpp, what="mesh", frame="from the AP",
+                        hint="--lpp, --x-ap, --axes and --units", source=src)
+    deck = ztop if deck_z_m is None else finite(deck_z_m, "--deck-z")
     if deck < ztop - 1e-6 * lpp:
         raise InputError(f"deck below the top of the mesh ({ztop:.3f} m above the keel)",
                          field="--deck-z", value=deck)
-    speed = GI._finite(service_speed_kn, "--service-speed-kn", allow_none=True)
-    given = {"--draft": draft_m, "--kg": kg_m, "--kxx": kxx_m}
-    if any(x is not None for x in given.values()):
-        missing = [k for k, x in given.items() if x is None]
-        if missing:
-            raise InputError(f"a loading needs --draft, --kg and --kxx together; missing "
-                             f"{', '.join(missing)}", field=missing[0], value=None)
-        draft_m, kg_m, kxx_m = (GI._finite(x, k) for k, x in given.items())
-        trim_m = GI._finite(trim_m, "--trim", positive=False)
-    with_loading = draft_m is not None
+    speed = finite(service_speed_kn, "--service-speed-kn", allow_none=True)
+    loading = writer.loading_options(loading_name, draft_m, kg_m, kxx_m, trim_m)
 
-    simp = 1e-5 * lpp if simplify_m is None else GI._finite(simplify_m, "simplify_m",
-                                                             positive=False)
+    simp = 1e-5 * lpp if simplify_m is None else finite(simplify_m, "simplify_m", positive=False)
     stations = cut_mesh_sections(tris, GI.station_positions(x_lo, x_hi, lpp, n_stations), deck,
                                  tol_m=min(1e-4, 1e-6 * lpp), simplify_m=simp,
                                  top_tol_m=1e-5 * lpp)
-    if len(stations) < 3:
-        raise InputError("the mesh yields fewer than three stations", source=src)
-    breadth = 2.0 * max(float(s[1].max()) for s in stations)
-    if breadth <= 0:
-        raise InputError("the mesh has no breadth (all y = 0): check --axes", source=src,
-                         field="y", value=0)
-    breadth = math.ceil(breadth * 1e4) / 1e4
+    breadth = writer.section_breadth(stations, what="mesh", hint=": check --axes", source=src)
 
     desc = (f"Imported by polarguide ship import-mesh from {Path(src).name}: units {units}, "
             f"scale {scale:g}, axes {axes}, AP at the mesh's converted x = {x_ap:.3f} m, "
             f"baseline at its lowest point; {len(stations)} stations cut from the mesh, "
             f"topsides continued vertically from its top ({ztop:.3f} m) to the deck at "
             f"{deck:g} m.")
-    return GI.write_ship_files(out_dir, name, stations, tool="import-mesh", description=desc,
-                               lpp_m=lpp, breadth_m=breadth, deck_m=deck,
-                               service_speed_kn=speed,
-                               loading=(dict(name=loading_name, draft_m=draft_m, trim_m=trim_m,
-                                             kg_m=kg_m, kxx_m=kxx_m) if with_loading else None),
-                               overwrite=overwrite, source=src)
+    return writer.write_ship_files(out_dir, name, stations, tool="import-mesh",
+                                   description=desc, lpp_m=lpp, breadth_m=breadth, deck_m=deck,
+                                   service_speed_kn=speed, loading=loading,
+                                   overwrite=overwrite, source=src)
