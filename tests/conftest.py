@@ -11,6 +11,8 @@ REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
 TESTS_DATA = Path(__file__).resolve().parent / "data"
 
+pytest_plugins = ["e2e_fixtures"]      # the browser tests' fixtures
+
 
 def shared_path(*parts) -> Path:
     """A path under ../shared; skips the test with a stated reason when it is absent."""

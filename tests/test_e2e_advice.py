@@ -13,32 +13,18 @@ from __future__ import annotations
 import math
 import re
 import time
-from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e, pytest.mark.regression,
-              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+from support.browser import DOC, E2E_MARKS, INPUT_FIELDS, JS_META, enter, require_browser
 
-if not CHROMIUM.exists():
-    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium",
-                allow_module_level=True)
-pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
-pn = pytest.importorskip("panel")
+pytestmark = [*E2E_MARKS, pytest.mark.regression]
+require_browser()
 
 from playwright.sync_api import expect  # noqa: E402
 
-from polarguide.dashboard import serve  # noqa: E402
-
 from cube_points import point_with_options  # noqa: E402
 
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-DOC = "Bokeh.documents[0]"
-JS_META = f"{DOC}.get_model_by_name('polar-meta')"
-JS_READY = (f"() => window.Bokeh && Bokeh.documents.length > 0 && {JS_META} && "
-            f"{JS_META}.data.rev[0] > 0")
 JS_POLAR = f"""() => {{
   const c = {DOC}.get_model_by_name('polar-cells').data;
   const o = {DOC}.get_model_by_name('polar-options').data;
@@ -52,55 +38,15 @@ JS_POLAR = f"""() => {{
 RANK = {"safe": 0, "caution": 1, "no data": 2, "danger": 3, "capsize risk": 4}
 
 
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _stop_servers():
-    yield
-    pn.state.kill_all_servers()
-
-
-@pytest.fixture(scope="module")
-def demo():
-    from polarguide.cube.io import resolve_cube_path
-    from polarguide.cube.query import load_guide
-
-    try:
-        path = resolve_cube_path("demo")
-    except Exception as exc:  # pragma: no cover - installation without the demo cube
-        pytest.skip(f"the shipped demo cube is not available: {exc}")
-    return serve(path, port=0, address="127.0.0.1", threaded=True).url, load_guide(path)
-
-
-@pytest.fixture(scope="module")
-def page_(browser, demo):
-    page = browser.new_page(viewport={"width": 1280, "height": 800})
-    errors, external = [], []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.on("request", lambda r: external.append(r.url) if (
-        not r.url.startswith(("data:", "blob:"))
-        and urlparse(r.url).hostname not in LOCAL_HOSTS) else None)
-    page.goto(demo[0])
-    page.wait_for_function(JS_READY)
-    yield page, errors, external
-    page.close()
-
-
 def _rev(page):
     return int(page.locator(".pg-recommendation [data-rev]").first.get_attribute("data-rev"))
 
 
 def _enter(page, css, value):
     before = _rev(page)
-    box = page.locator(f".{css} input")
-    if box.input_value() == str(value):
+    if page.locator(f".{css} input").input_value() == str(value):
         return
-    box.fill(str(value))
-    box.press("Enter")
+    enter(page, css, value)
     t0 = time.monotonic()
     while _rev(page) <= before:
         assert time.monotonic() - t0 < 15, f"no update after {css} = {value}"
@@ -123,13 +69,12 @@ def _zone_at(p, x, y):
     return zone
 
 
-def test_recommended_points_and_their_neighbourhood_are_safe(page_, demo):
-    page, errors, external = page_
-    url, guide = demo
+def test_recommended_points_and_their_neighbourhood_are_safe(demo_page, demo_guide):
+    page, errors, external = demo_page
+    guide = demo_guide
     ini = point_with_options(guide)
     assert ini is not None, "the demo cube has no point in caution or danger with two options"
-    for css, key in (("pg-gm-input", "gm_m"), ("pg-hs-input", "hs_m"), ("pg-tp-input", "tp_s"),
-                     ("pg-course-input", "course_deg"), ("pg-speed-input", "speed_kn")):
+    for css, key in INPUT_FIELDS:
         _enter(page, css, ini[key])
     rec = page.locator(".pg-recommendation [data-rev]").first
     text = rec.inner_text()
@@ -162,8 +107,8 @@ def test_recommended_points_and_their_neighbourhood_are_safe(page_, demo):
     assert errors == [] and external == [], (errors, external)
 
 
-def test_gm_what_if_offers_loadable_intervals_only(page_, demo):
-    page, errors, external = page_
+def test_gm_what_if_offers_loadable_intervals_only(demo_page):
+    page, errors, external = demo_page
     page.get_by_text("Loading office what-if").click()
     page.wait_for_function(f"() => {DOC}.get_model_by_name('whatif-a-cells') && "
                            f"{DOC}.get_model_by_name('whatif-a-cells').data.zone.length > 0")
@@ -188,8 +133,8 @@ def test_gm_what_if_offers_loadable_intervals_only(page_, demo):
 @pytest.mark.parametrize("css, value", [("pg-gm-input", 0.9), ("pg-gm-input", 0.5),
                                         ("pg-gm-input", 3.5), ("pg-hs-input", 14),
                                         ("pg-tp-input", 6), ("pg-tp-input", 20)])
-def test_outside_the_cube_screening_stays_on(page_, demo, css, value):
-    page, errors, external = page_
+def test_outside_the_cube_screening_stays_on(demo_page, css, value):
+    page, errors, external = demo_page
     for c, v in (("pg-gm-input", 1.5), ("pg-hs-input", 6), ("pg-tp-input", 12),
                  ("pg-course-input", 0), ("pg-speed-input", 12)):
         if c != css:

@@ -13,81 +13,42 @@ import os
 import shutil
 import time
 import warnings
-from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e,
-              # pytest-playwright 0.10 on pytest 9 (ecosystem notes §4)
-              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+from support.browser import DOC, E2E_MARKS, INPUT_FIELDS, JS_META, enter, require_browser, \
+    running_dashboard, watch
 
-if not CHROMIUM.exists():
-    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium "
-                "(apt-get install chromium)", allow_module_level=True)
-pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
-pn = pytest.importorskip("panel")
+pytestmark = [*E2E_MARKS]
+require_browser()
 
 from playwright.sync_api import expect  # noqa: E402
 
-from polarguide.dashboard import serve  # noqa: E402
-
 from synthetic_cube import write_synthetic_cube  # noqa: E402
 
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-JS_CELLS = "Bokeh.documents[0].get_model_by_name('polar-cells')"
+JS_CELLS = f"{DOC}.get_model_by_name('polar-cells')"
 JS_READY = (f"() => window.Bokeh && Bokeh.documents.length > 0 && {JS_CELLS} && "
             f"{JS_CELLS}.data.zone.length > 0")
 JS_SIGNATURE = f"() => Array.from({JS_CELLS}.data.roll).join('|')"
 
 
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
-
-
-def _serve(cube):
-    # serve() returns once the server accepts connections
-    return serve(cube, port=0, address="127.0.0.1", threaded=True)
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _stop_servers():
-    """Stop every server this module started (pytest hangs at exit otherwise)."""
-    yield
-    pn.state.kill_all_servers()
+@pytest.fixture(scope="module")
+def synthetic(tmp_path_factory):
+    """The synthetic cube (default layout) and the address of its dashboard."""
+    cube = write_synthetic_cube(tmp_path_factory.mktemp("e2e") / "syn.nc")
+    with running_dashboard(cube) as server:
+        yield cube, server.url
 
 
 @pytest.fixture(scope="module")
-def served(tmp_path_factory):
-    cube = write_synthetic_cube(tmp_path_factory.mktemp("e2e") / "syn.nc")
-    return _serve(cube).url
-
-
-def _watch_requests(page):
-    seen, external = [], []
-
-    def on_request(req):
-        seen.append(req.url)
-        if req.url.startswith(("data:", "blob:")):
-            return
-        if urlparse(req.url).hostname not in LOCAL_HOSTS:
-            external.append(req.url)
-    page.on("request", on_request)
-    return seen, external
-
-
-def _enter(page, css, value):
-    box = page.locator(f".{css} input")
-    box.fill(str(value))
-    box.press("Enter")
+def served(synthetic):
+    return synthetic[1]
 
 
 @pytest.mark.regression
 def test_page_loads_offline(page, served):
-    seen, external = _watch_requests(page)
+    w = watch(page)
+    seen, external = w.seen, w.external
     page.goto(served)
     page.wait_for_function(JS_READY)
     expect(page.locator(".pg-polar")).to_be_visible()
@@ -100,17 +61,17 @@ def test_page_loads_offline(page, served):
 
 @pytest.mark.regression
 def test_new_gm_redraws_polar_and_recommends(page, served, tmp_path):
-    seen, external = _watch_requests(page)
+    external = watch(page).external
     page.goto(served)
     page.wait_for_function(JS_READY)
     # following seas at low speed in a steep sea: the synthetic cube's parametric-roll zone
-    _enter(page, "pg-course-input", 180)
-    _enter(page, "pg-speed-input", 6)
-    _enter(page, "pg-hs-input", 7)
+    enter(page, "pg-course-input", 180)
+    enter(page, "pg-speed-input", 6)
+    enter(page, "pg-hs-input", 7)
     expect(page.locator(".pg-polar")).to_be_visible()
     page.wait_for_function(f"() => {JS_CELLS}.data.roll.length > 0")
     before = page.evaluate(JS_SIGNATURE)
-    _enter(page, "pg-gm-input", 1.2)
+    enter(page, "pg-gm-input", 1.2)
     # redrawn in the browser: the Bokeh document's data changed
     page.wait_for_function(f"(b) => ({JS_SIGNATURE})() !== b", arg=before)
     expect(page.locator(".pg-recommendation")).to_contain_text("DANGER")
@@ -119,10 +80,10 @@ def test_new_gm_redraws_polar_and_recommends(page, served, tmp_path):
                            ".data.x.length")
     assert n_opts >= 2                                   # the options are drawn on the polar
     # outside the cube: a warning, and no cell left coloured as safe
-    _enter(page, "pg-gm-input", 3.2)
+    enter(page, "pg-gm-input", 3.2)
     expect(page.locator(".pg-status")).to_contain_text("outside the cube")
     page.wait_for_function(f"() => Array.from({JS_CELLS}.data.zone).every(z => z === 'no data')")
-    _enter(page, "pg-gm-input", 1.2)
+    enter(page, "pg-gm-input", 1.2)
     expect(page.locator(".pg-recommendation")).to_contain_text("alter course")
     shot = tmp_path / "dashboard.png"
     page.screenshot(path=str(shot), full_page=True)
@@ -142,7 +103,7 @@ def test_two_sessions_are_independent(browser, served):
         b.wait_for_function(JS_READY)
         sig_b = b.evaluate(JS_SIGNATURE)
         before = a.evaluate(JS_SIGNATURE)
-        _enter(a, "pg-gm-input", 2.2)
+        enter(a, "pg-gm-input", 2.2)
         a.wait_for_function(f"(s) => ({JS_SIGNATURE})() !== s", arg=before)
         assert b.evaluate(JS_SIGNATURE) == sig_b
     finally:
@@ -154,19 +115,18 @@ def test_two_sessions_are_independent(browser, served):
 def test_corrupt_cube_gives_a_clear_page(page, tmp_path):
     bad = tmp_path / "corrupt.nc"
     bad.write_bytes(b"\x89HDF\r\n not really a cube")
-    page.goto(_serve(bad).url)
-    status = page.locator(".pg-status")
-    expect(status).to_contain_text("ERROR")
-    expect(status).to_contain_text("not a readable netCDF")
-    expect(page.get_by_text("Traceback")).to_have_count(0)
+    with running_dashboard(bad) as server:
+        page.goto(server.url)
+        status = page.locator(".pg-status")
+        expect(status).to_contain_text("ERROR")
+        expect(status).to_contain_text("not a readable netCDF")
+        expect(page.get_by_text("Traceback")).to_have_count(0)
 
 
 # ----------------------------------------------------------------------------------------------
 # the words never contradict the polar, on the shipped demo cube and a synthetic one
-JS_DOC = "Bokeh.documents[0]"
-JS_META = f"{JS_DOC}.get_model_by_name('polar-meta')"
 JS_STATE = f"""() => {{
-  const doc = {JS_DOC};
+  const doc = {DOC};
   const cells = doc.get_model_by_name('polar-cells').data;
   const own = doc.get_model_by_name('polar-own').data;
   const meta = doc.get_model_by_name('polar-meta').data;
@@ -249,13 +209,12 @@ def _step(page, errors, css, value):
         same = float(page.locator(f".{css} input").input_value()) == float(value)
     except ValueError:
         same = False
-    _enter(page, css, value)
+    enter(page, css, value)
     return _agree(page, errors, before - 1 if same else before)   # no change, no new revision
 
 
 def _open(page, url):
-    errors = []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    errors = watch(page).errors
     page.goto(url)
     page.wait_for_function(JS_READY)
     page.wait_for_function(f"() => {JS_META} && {JS_META}.data.rev[0] > 0")
@@ -374,31 +333,18 @@ def _no_safe_option_point(guide):
     return None
 
 
-@pytest.fixture(scope="module")
-def served_demo():
-    from polarguide.cube.io import resolve_cube_path
-
-    try:
-        path = resolve_cube_path("demo")
-    except Exception as exc:  # pragma: no cover - installation without the demo cube
-        pytest.skip(f"the shipped demo cube is not available: {exc}")
-    return _serve(path).url, path
-
-
 @pytest.mark.equivalence
-def test_demo_cube_text_agrees_with_polar(page, served_demo):
-    from polarguide.cube import query as query_mod
-    url, path = served_demo
-    missing = _scenario(page, url, query_mod.load_guide(path))
+def test_demo_cube_text_agrees_with_polar(page, demo_url, demo_guide):
+    missing = _scenario(page, demo_url, demo_guide)
     if missing:   # the synthetic-cube test below exercises every case; say what this cube lacks
         warnings.warn("demo cube: " + "; ".join(missing))
 
 
 @pytest.mark.equivalence
-def test_synthetic_cube_text_agrees_with_polar(page, tmp_path):
+def test_synthetic_cube_text_agrees_with_polar(page, synthetic):
     from polarguide.cube import query as query_mod
-    cube = write_synthetic_cube(tmp_path / "syn_agree.nc")
-    assert _scenario(page, _serve(cube).url, query_mod.load_guide(cube)) == []
+    cube, url = synthetic
+    assert _scenario(page, url, query_mod.load_guide(cube)) == []
 
 
 @pytest.mark.equivalence
@@ -406,28 +352,26 @@ def test_probability_cube_text_agrees_with_polar(page, tmp_path):
     from polarguide.cube import query as query_mod
     cube = write_synthetic_cube(tmp_path / "syn_prob.nc", layout="probability",
                                 hs=[1.0, 3.0, 5.0, 7.0], max_roll_by_loading={"light load": 20.0})
-    missing = _scenario(page, _serve(cube).url, query_mod.load_guide(cube))
+    with running_dashboard(cube) as server:
+        missing = _scenario(page, server.url, query_mod.load_guide(cube))
     # beam seas stay below every tabulated angle in this cube: no polar without a safe cell
     assert missing in ([], ["no point with danger and no safe option in this cube"])
 
 
 @pytest.mark.regression
 @pytest.mark.slow
-def test_demo_swell_and_live_assessment(page, served_demo):
+def test_demo_swell_and_live_assessment(page, demo_url, demo_guide):
     """Second wave system and 'assess this sea now' in the browser, the real simulation."""
-    from polarguide.cube import query as query_mod
     from cube_points import point_with_options
 
-    url, path = served_demo
-    ini = point_with_options(query_mod.load_guide(path))
+    ini = point_with_options(demo_guide)
     if ini is None:
         pytest.skip("the demo cube has no point in caution or danger with two safe changes")
-    errors = _open(page, url)
-    for css, key in (("pg-gm-input", "gm_m"), ("pg-hs-input", "hs_m"), ("pg-tp-input", "tp_s"),
-                     ("pg-course-input", "course_deg"), ("pg-speed-input", "speed_kn")):
+    errors = _open(page, demo_url)
+    for css, key in INPUT_FIELDS:
         _step(page, errors, css, ini[key])
     for css, v in (("pg-swell-hs-input", 2.5), ("pg-swell-tp-input", 16.0)):
-        _enter(page, css, v)
+        enter(page, css, v)
     st, rec, status = _step(page, errors, "pg-swell-dir-input", 20.0)
     assert "second wave system" in status["text"] and "first system alone" in status["text"]
     t0 = time.monotonic()
@@ -439,7 +383,7 @@ def test_demo_swell_and_live_assessment(page, served_demo):
     assert "own ship" in live and "option 1" in live
     assert took < 120.0, took
     before = _rev(page)
-    _enter(page, "pg-speed-input", 4.0)
+    enter(page, "pg-speed-input", 4.0)
     _agree(page, errors, before)
     expect(page.locator(".pg-live-result")).to_contain_text("OUT OF DATE")
     assert errors == []
@@ -465,7 +409,7 @@ def test_office_tab_updates_without_page_errors(page, served):
                            "Bokeh.documents[0].get_model_by_name('whatif-a-cells').data.zone"
                            ".length > 0")
     for v in (0.5, 1.2, 9.0, 2.0):
-        _enter(page, "pg-gm-a-input", v)
+        enter(page, "pg-gm-a-input", v)
         want = "no data" if v in (0.5, 9.0) else None
         page.wait_for_function(
             "(w) => { const z = Array.from(Bokeh.documents[0].get_model_by_name("

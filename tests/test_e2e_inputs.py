@@ -9,29 +9,16 @@ after a short pause; a fuzz list of bad strings goes into every number field.
 from __future__ import annotations
 
 import time
-from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e, pytest.mark.regression,
-              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+from support.browser import E2E_MARKS, require_browser
 
-if not CHROMIUM.exists():
-    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium",
-                allow_module_level=True)
-pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
-pn = pytest.importorskip("panel")
+pytestmark = [*E2E_MARKS, pytest.mark.regression]
+require_browser()
 
 from playwright.sync_api import expect  # noqa: E402
 
-from polarguide.dashboard import serve  # noqa: E402
-
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-JS_META = "Bokeh.documents[0].get_model_by_name('polar-meta')"
-JS_READY = (f"() => window.Bokeh && Bokeh.documents.length > 0 && {JS_META} && "
-            f"{JS_META}.data.rev[0] > 0")
 JS_TITLE = "() => Bokeh.documents[0].get_model_by_name('polar-figure').title.text"
 JS_OWN = "() => Array.from(Bokeh.documents[0].get_model_by_name('polar-own').data.text).join()"
 
@@ -46,39 +33,6 @@ OUT_OF_RANGE = {"pg-course-input": "400", "pg-wave-dir-input": "-10",
                 "pg-speed-input": "99", "pg-danger-input": "500", "pg-tp-input": "0.5",
                 "pg-caution-input": "0", "pg-swell-hs-input": "-2", "pg-swell-tp-input": "99",
                 "pg-swell-dir-input": "361"}
-
-
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _stop_servers():
-    yield
-    pn.state.kill_all_servers()
-
-
-@pytest.fixture(scope="module")
-def demo_page(browser):
-    from polarguide.cube.io import resolve_cube_path
-
-    try:
-        path = resolve_cube_path("demo")
-    except Exception as exc:  # pragma: no cover - installation without the demo cube
-        pytest.skip(f"the shipped demo cube is not available: {exc}")
-    url = serve(path, port=0, address="127.0.0.1", threaded=True).url
-    page = browser.new_page(viewport={"width": 1280, "height": 800})
-    errors, external = [], []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.on("request", lambda r: external.append(r.url) if (
-        not r.url.startswith(("data:", "blob:"))
-        and urlparse(r.url).hostname not in LOCAL_HOSTS) else None)
-    page.goto(url)
-    page.wait_for_function(JS_READY)
-    yield page, errors, external
-    page.close()
 
 
 def _rev(page):

@@ -11,74 +11,25 @@ from __future__ import annotations
 
 import re
 import time
-from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e, pytest.mark.regression, pytest.mark.slow,
-              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+from support.browser import E2E_MARKS, INPUT_FIELDS, enter, require_browser
 
-if not CHROMIUM.exists():
-    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium",
-                allow_module_level=True)
-pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
-pn = pytest.importorskip("panel")
+pytestmark = [*E2E_MARKS, pytest.mark.regression, pytest.mark.slow]
+require_browser()
 
 from playwright.sync_api import expect  # noqa: E402
 
-from polarguide.dashboard import serve  # noqa: E402
-
 from cube_points import point_with_options  # noqa: E402
-
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-JS_META = "Bokeh.documents[0].get_model_by_name('polar-meta')"
-JS_READY = (f"() => window.Bokeh && Bokeh.documents.length > 0 && {JS_META} && "
-            f"{JS_META}.data.rev[0] > 0")
-
-
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _stop_servers():
-    yield
-    pn.state.kill_all_servers()
 
 
 @pytest.fixture(scope="module")
-def live_page(browser):
-    from polarguide.cube.io import resolve_cube_path
-    from polarguide.cube.query import load_guide
-
-    try:
-        path = resolve_cube_path("demo")
-    except Exception as exc:  # pragma: no cover - installation without the demo cube
-        pytest.skip(f"the shipped demo cube is not available: {exc}")
-    guide = load_guide(path)
+def live_page(demo_guide, demo_page):
+    guide = demo_guide
     if not guide.attrs.get("ship_path") and not guide.attrs.get("ship_key"):
         pytest.skip("the demo cube names no ship: no live assessment")
-    url = serve(path, port=0, address="127.0.0.1", threaded=True).url
-    page = browser.new_page(viewport={"width": 1280, "height": 800})
-    errors, external = [], []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.on("request", lambda r: external.append(r.url) if (
-        not r.url.startswith(("data:", "blob:"))
-        and urlparse(r.url).hostname not in LOCAL_HOSTS) else None)
-    page.goto(url)
-    page.wait_for_function(JS_READY)
-    yield page, errors, external, guide
-    page.close()
-
-
-def _enter(page, css, value):
-    box = page.locator(f".{css} input")
-    box.fill(str(value))
-    box.press("Enter")
+    return (*demo_page, guide)
 
 
 def test_assess_now_progress_options_and_explanation(live_page):
@@ -87,9 +38,8 @@ def test_assess_now_progress_options_and_explanation(live_page):
     assert ini is not None, "the demo cube has no point with two options"
     # the model is prepared in the background from server start; the page says when it's ready
     expect(page.locator(".pg-live-ready")).to_contain_text("ready", timeout=120_000)
-    for css, key in (("pg-gm-input", "gm_m"), ("pg-hs-input", "hs_m"), ("pg-tp-input", "tp_s"),
-                     ("pg-course-input", "course_deg"), ("pg-speed-input", "speed_kn")):
-        _enter(page, css, ini[key])
+    for css, key in INPUT_FIELDS:
+        enter(page, css, ini[key])
     expect(page.locator(".pg-recommendation")).to_contain_text("Smallest changes")
     n_opts = page.evaluate("() => Bokeh.documents[0].get_model_by_name('polar-options')"
                            ".data.x.length")

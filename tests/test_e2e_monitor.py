@@ -11,25 +11,18 @@ from __future__ import annotations
 
 import re
 import time
+from contextlib import ExitStack
 from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
+from support.browser import CHROMIUM, new_page, running_dashboard, set_palette
+
 REPO = Path(__file__).resolve().parents[1]
 DEMO_LOG = REPO / "data" / "monitor" / "demo_parametric_roll.csv"
-CHROMIUM = Path("/usr/bin/chromium")
 pytestmark = [pytest.mark.regression,
               pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
 pn = pytest.importorskip("panel")
-
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-
-
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
 
 
 def _hub(path):
@@ -70,23 +63,18 @@ def test_no_period_before_the_record_supports_it(tmp_path):
 
 @pytest.mark.e2e
 @pytest.mark.skipif(not CHROMIUM.exists(), reason=f"{CHROMIUM} not present")
-def test_alarm_first_with_clock_times_on_the_demo_log(browser):
-    from polarguide.dashboard import audit, serve
-    from polarguide.cube.io import resolve_cube_path
+def test_alarm_first_with_clock_times_on_the_demo_log(browser, demo_cube):
+    from polarguide.dashboard import audit
 
     if not DEMO_LOG.exists():
         pytest.skip(f"{DEMO_LOG} not present")
     hub = _hub(DEMO_LOG)
     assert hub.monitor.snapshot()["status"].get("alarm"), "the demo log ends without alarm"
-    server = serve(resolve_cube_path("demo"), port=0, address="127.0.0.1", threaded=True,
-                   monitor=hub)
-    page = browser.new_page(viewport={"width": 1280, "height": 800})
-    errors, external = [], []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.on("request", lambda r: external.append(r.url) if (
-        not r.url.startswith(("data:", "blob:"))
-        and urlparse(r.url).hostname not in LOCAL_HOSTS) else None)
-    try:
+    with ExitStack() as stack:                  # closed in reverse: page, server, hub
+        stack.callback(hub.stop)
+        server = stack.enter_context(running_dashboard(demo_cube, monitor=hub))
+        page, errors, external = new_page(browser)
+        stack.callback(page.close)
         page.goto(server.url)
         banner = page.locator(".pg-alarm [data-alarm='active']").first
         banner.wait_for(timeout=60_000)
@@ -105,15 +93,9 @@ def test_alarm_first_with_clock_times_on_the_demo_log(browser):
         readout = page.locator(".pg-monitor [data-monitor]").first.inner_text()
         assert re.search(r"GM implied by the period \d\.\d\d", readout), readout
         for pal in ("day", "night"):
-            page.locator(f".pg-palette button:has-text('{pal}')").click()
-            time.sleep(1.0)
+            set_palette(page, pal)
             items = page.evaluate(audit.JS_CONTRAST)
             bad = [d for d in items if d["ratio"] < audit.MIN_CONTRAST]
             assert not bad, (pal, audit.worst(bad))
             assert any("PARAMETRIC ROLL ALARM" in d["text"] for d in items)
         assert errors == [] and external == [], (errors, external)
-    finally:
-        page.close()
-        pn.state.kill_all_servers()
-        server.join(timeout=30)
-        hub.stop()

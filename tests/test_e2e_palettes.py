@@ -12,82 +12,16 @@ from __future__ import annotations
 
 import functools
 import time
-from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e, pytest.mark.regression,
-              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+from support.browser import E2E_MARKS, INPUT_FIELDS, enter, require_browser, set_palette
 
-if not CHROMIUM.exists():
-    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium",
-                allow_module_level=True)
-pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
-pn = pytest.importorskip("panel")
+pytestmark = [*E2E_MARKS, pytest.mark.regression]
+require_browser()
 
-from polarguide.dashboard import audit, serve  # noqa: E402
+from polarguide.dashboard import audit  # noqa: E402
 from polarguide.dashboard.theme import THEMES  # noqa: E402
-
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-JS_READY = ("() => window.Bokeh && Bokeh.documents.length > 0 && "
-            "Bokeh.documents[0].get_model_by_name('polar-cells') && "
-            "Bokeh.documents[0].get_model_by_name('polar-meta').data.rev[0] > 0")
-
-
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _stop_servers():
-    yield
-    pn.state.kill_all_servers()
-
-
-@pytest.fixture(scope="module")
-def demo_url():
-    from polarguide.cube.io import resolve_cube_path
-
-    try:
-        path = resolve_cube_path("demo")
-    except Exception as exc:  # pragma: no cover - installation without the demo cube
-        pytest.skip(f"the shipped demo cube is not available: {exc}")
-    return serve(path, port=0, address="127.0.0.1", threaded=True).url
-
-
-def open_page(browser, url, width, height):
-    """A page at ``width`` x ``height`` that records page errors and non-local requests."""
-    page = browser.new_page(viewport={"width": width, "height": height})
-    errors, external = [], []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-
-    def on_request(req):
-        if not req.url.startswith(("data:", "blob:")) and \
-                urlparse(req.url).hostname not in LOCAL_HOSTS:
-            external.append(req.url)
-    page.on("request", on_request)
-    page.goto(url)
-    page.wait_for_function(JS_READY)
-    return page, errors, external
-
-
-def set_palette(page, name):
-    page.locator(f".pg-palette button:has-text('{name}')").click()
-    want = THEMES[name].background
-    page.wait_for_function(
-        "(bg) => { const f = Bokeh.documents[0].get_model_by_name('polar-figure'); "
-        "return f && f.background_fill_color === bg; }", arg=want)
-    time.sleep(0.5)                           # the page stylesheet follows in the same patch
-
-
-def enter(page, css, value):
-    box = page.locator(f".{css} input")
-    box.fill(str(value))
-    box.press("Enter")
 
 
 @functools.lru_cache(maxsize=1)
@@ -112,19 +46,17 @@ def _danger_point():
 
 
 @pytest.fixture(scope="module")
-def danger_page(browser, demo_url):
+def danger_page(demo_page):
     """One page at 1280 x 800 with the own ship in danger (the most colours on screen)."""
-    page, errors, external = open_page(browser, demo_url, 1280, 800)
+    page = demo_page[0]
     pt = _danger_point()
     assert pt is not None, "the demo cube has no danger point"
-    for css, v in zip(("pg-gm-input", "pg-hs-input", "pg-tp-input", "pg-course-input",
-                       "pg-speed-input"), pt):
+    for (css, _), v in zip(INPUT_FIELDS, pt):
         enter(page, css, v)
     page.wait_for_function("() => Bokeh.documents[0].get_model_by_name('polar-meta').data"
                            ".own_zone[0] === 'danger'")
     time.sleep(0.5)
-    yield page, errors, external
-    page.close()
+    return demo_page
 
 
 @pytest.mark.parametrize("palette", ["day", "dusk", "night"])

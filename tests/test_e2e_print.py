@@ -10,35 +10,19 @@ convention (180 = head seas).
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 import time
-from pathlib import Path
-from urllib.parse import urlparse
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-pytestmark = [pytest.mark.e2e, pytest.mark.equivalence,
-              pytest.mark.filterwarnings("ignore::pytest.PytestRemovedIn10Warning")]
+from support.browser import DOC, E2E_MARKS, INPUT_FIELDS, JS_READY, enter, new_page, \
+    require_browser
 
-if not CHROMIUM.exists():
-    pytest.skip(f"{CHROMIUM} not present: the browser tests need Debian's chromium",
-                allow_module_level=True)
-if shutil.which("pdftotext") is None:
-    pytest.skip("pdftotext (poppler-utils) not present", allow_module_level=True)
-pytest.importorskip("pytest_playwright", reason="pytest-playwright is not installed")
-pn = pytest.importorskip("panel")
-
-from polarguide.dashboard import serve  # noqa: E402
+pytestmark = [*E2E_MARKS, pytest.mark.equivalence]
+require_browser({"pdftotext": "poppler-utils"})
 
 from cube_points import point_with_options  # noqa: E402
 
-LOCAL_HOSTS = {"127.0.0.1", "localhost", "::1"}
-DOC = "Bokeh.documents[0]"
-JS_META = f"{DOC}.get_model_by_name('polar-meta')"
-JS_READY = (f"() => window.Bokeh && Bokeh.documents.length > 0 && {JS_META} && "
-            f"{JS_META}.data.rev[0] > 0")
 JS_DRAWN = f"""() => {{
   const g = n => {DOC}.get_model_by_name(n).data;
   const s = g('polar-screening');
@@ -46,18 +30,6 @@ JS_DRAWN = f"""() => {{
           bands: Array.from(s.text).filter((t, i) => s.alpha[i] > 0 && t),
           compass: Array.from(g('polar-compass').text).filter(t => t)}};
 }}"""
-
-
-@pytest.fixture(scope="session")
-def browser_type_launch_args(browser_type_launch_args):
-    return {**browser_type_launch_args, "executable_path": str(CHROMIUM),
-            "args": ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage"]}
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _stop_servers():
-    yield
-    pn.state.kill_all_servers()
 
 
 def _norm(t):
@@ -68,34 +40,17 @@ def _rev(page):
     return int(page.locator(".pg-recommendation [data-rev]").first.get_attribute("data-rev"))
 
 
-def test_printed_view_carries_everything_on_screen(browser, tmp_path):
-    from polarguide.cube.io import resolve_cube_path
-    from polarguide.cube.query import load_guide
-
-    try:
-        path = resolve_cube_path("demo")
-    except Exception as exc:  # pragma: no cover - installation without the demo cube
-        pytest.skip(f"the shipped demo cube is not available: {exc}")
-    guide = load_guide(path)
-    ini = point_with_options(guide)
+def test_printed_view_carries_everything_on_screen(browser, demo_guide, demo_url, tmp_path):
+    ini = point_with_options(demo_guide)
     assert ini is not None
-    url = serve(path, port=0, address="127.0.0.1", threaded=True).url
-    page = browser.new_page(viewport={"width": 1280, "height": 800}, accept_downloads=True)
-    errors, external = [], []
-    page.on("pageerror", lambda exc: errors.append(str(exc)))
-    page.on("request", lambda r: external.append(r.url) if (
-        not r.url.startswith(("data:", "blob:"))
-        and urlparse(r.url).hostname not in LOCAL_HOSTS) else None)
+    page, errors, external = new_page(browser, accept_downloads=True)
     try:
-        page.goto(url)
+        page.goto(demo_url)
         page.wait_for_function(JS_READY)
-        for css, key in (("pg-gm-input", "gm_m"), ("pg-hs-input", "hs_m"),
-                         ("pg-tp-input", "tp_s"), ("pg-course-input", "course_deg"),
-                         ("pg-speed-input", "speed_kn")):
+        for css, key in INPUT_FIELDS:
             before = _rev(page)
+            enter(page, css, ini[key])
             box = page.locator(f".{css} input")
-            box.fill(str(ini[key]))
-            box.press("Enter")
             t0 = time.monotonic()
             while _rev(page) <= before and box.input_value() != str(ini[key]):
                 assert time.monotonic() - t0 < 15
