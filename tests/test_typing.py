@@ -38,6 +38,7 @@ TYPED_MODULES = (
     "polarguide.ship.meshimport",
     "polarguide.ship.model",
     "polarguide.ship.sections",
+    "polarguide.ship.writer",
     "polarguide.hydro.bem",
     "polarguide.hydro.damping",
     "polarguide.roll",
