@@ -248,6 +248,7 @@ def test_a_sea_state_safe_everywhere_is_a_disc_that_says_so(cube_path, tmp_path)
     assert sheet.count("SAFE at every computed speed (0 to 24 kn) and wave heading") == 1
     assert sheet.count("head seas 180°") == 1        # one labelled polar: the other sea state
     assert "plain disc" in sheet                     # and the key says what the disc means
+    assert "safe: max roll below 15 deg" in sheet and "safe: safe" not in sheet   # the legend
 
 
 @pytest.mark.equivalence

@@ -148,28 +148,36 @@ def _draw_sheet_page(fig, ds, sel, loading, gm, hss, tps, thresholds, monochrome
         "natural roll period not in the cube"
     _text(fig, 0.06, 0.928, f"Loading: {loading}.  GM {gm:.2f} m (free-surface corrected, "
           f"as computed).  Calm-water {tr_txt}.", fontsize=7.5, color=pal.foreground)
-    key = ("Angle: wave heading as on the bridge screen and in the cube: 180° up = head seas "
-           "(waves from ahead), 90° = beam seas, 0° down = following seas; the left half "
-           "mirrors the "
-           "right (symmetric hull). Radius: ship speed through the water [kn], rings at the computed "
-           "speeds, labelled on the left half. "
-           "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell lies "
-           "between neighbouring computed speeds and headings and shows the worst zone of its "
-           "four corners, as the bridge dashboard does (no interpolation in GM, Hs or Tp). "
-           "A sea state that is safe at every computed speed and heading is a plain disc "
-           "that says so. ")
+    full_key = ("Angle: wave heading as on the bridge screen and in the cube: 180° up = head "
+                "seas (waves from ahead), 90° = beam seas, 0° down = following seas; the left "
+                "half mirrors the right (symmetric hull). Radius: ship speed through the water "
+                "[kn], rings at the computed speeds, labelled on the left half. "
+                "Columns: significant wave height Hs [m]; rows: peak period Tp [s]. Each cell "
+                "lies between neighbouring computed speeds and headings and shows the worst zone "
+                "of its four corners, as the bridge dashboard does (no interpolation in GM, Hs "
+                "or Tp). A sea state that is safe at every computed speed and heading is a plain "
+                "disc that says so. " + zone_rule_text(thresholds, "p_exceed_upper" in ds) + " "
+                + describe_cube(ds))
+    full_lines = textwrap.wrap(full_key, 150)
     if part == 1:
-        key += zone_rule_text(thresholds, "p_exceed_upper" in ds) + " " + describe_cube(ds)
+        key_lines = full_lines
     else:
-        # the zone rule is the legend below; the method is on the first page of the sheet
-        key += (f"Zones: the legend below. The method is on the cover and on the first page of "
-                f"this sheet (part 1 of {n_parts}).")
-    key_lines = textwrap.wrap(key, 150)
+        # a short key: the zones are the legend below, the full key and the method stand on
+        # the first page of the sheet
+        key_lines = textwrap.wrap(
+            "Reading: 180° up = head seas, 90° = beam seas, 0° down = following seas (the left "
+            "half mirrors the right); radius: speed through the water [kn], rings labelled on "
+            "the left half; columns Hs [m], rows Tp [s]; each cell shows the worst zone of its "
+            "four computed corners; a plain disc: safe at every computed speed and heading. "
+            f"Zones: the legend below. Full key and method: the first page of this sheet (part "
+            f"1 of {n_parts}) and the cover.", 150)
+    # a short key ends where the full one would: just above the polars
+    y_key = 0.913 - 0.0115 * (len(full_lines) - len(key_lines))
     for k, line in enumerate(key_lines):
-        _text(fig, 0.06, 0.913 - 0.0115 * k, line, fontsize=6.5, color=pal.foreground)
-    # the grid of polars, fixed cell size on every page (below the key)
+        _text(fig, 0.06, y_key - 0.0115 * k, line, fontsize=6.5, color=pal.foreground)
+    # the grid of polars, the same cell size on every page of the sheet (below the full key)
     left, right, bottom = 0.06, 0.94, 0.115
-    top = min(0.885, 0.913 - 0.0115 * len(key_lines) - 0.005)
+    top = min(0.885, 0.913 - 0.0115 * len(full_lines) - 0.005)
     cw, ch = (right - left) / MAX_COLS, (top - bottom) / MAX_ROWS
     fw, fh = A4_PORTRAIT_IN
     diam_in = min(cw * fw - 0.95, ch * fh - 0.72)

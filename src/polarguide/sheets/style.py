@@ -117,7 +117,7 @@ def _legend(fig, thresholds, monochrome, y_top, probability=False):
                   hatch=_hatch(z))
         _set_hatchcolor(p, _hatch_color(monochrome))
         handles.append(p)
-        labels.append(f"{zones.ZONE_NAMES[z]}: {text}" if z == zones.SAFE else text)
+        labels.append(text)                 # each entry names its zone first
     leg = fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, y_top), ncol=2,
                      fontsize=7, frameon=False, handlelength=2.6, handleheight=1.6,
                      columnspacing=1.5)
