@@ -14,16 +14,16 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
-# Modules held to the rule. Still to be added to this list: polarguide.roll.kernels,
-# polarguide.roll.kernels3dof, polarguide.roll.kernels_hproll and the
-# package's own __init__ and __main__. The compiled kernels of the private modules
-# polarguide.sea._kernels and polarguide.ship._section_kernel are not public.
+# Modules held to the rule, the numba kernel modules included (numba ignores the hints). Still to
+# be added to this list: the package's own __init__ and __main__. The compiled kernels of the
+# private module polarguide.ship._section_kernel are not public.
 TYPED_MODULES = (
     "polarguide.constants",
     "polarguide.errors",
     "polarguide.units",
     "polarguide.risk.exposure",
     "polarguide.risk.zones",
+    "polarguide.sea._kernels",
     "polarguide.sea.effective",
     "polarguide.sea.encounter",
     "polarguide.sea.periods",
@@ -43,9 +43,13 @@ TYPED_MODULES = (
     "polarguide.roll",
     "polarguide.roll.common",
     "polarguide.roll.hproll",
+    "polarguide.roll.kernels",
+    "polarguide.roll.kernels3dof",
+    "polarguide.roll.kernels_hproll",
     "polarguide.roll.mathieu",
     "polarguide.roll.onedof",
     "polarguide.roll.onehalfdof",
+    "polarguide.roll.rk4",
     "polarguide.roll.simulate",
     "polarguide.roll.threedof",
     "polarguide.roll.threedof_model",

@@ -20,7 +20,8 @@ deterministic, but the last bits may differ on a CPU without FMA.
 
 Time integration
 ----------------
-Classical fixed-step RK4 on (phi, phi_dot). Time is computed as ``n * dt`` (never accumulated).
+Classical fixed-step RK4 on (phi, phi_dot) (:func:`polarguide.roll.rk4.step_second_order`).
+Time is computed as ``n * dt`` (never accumulated).
 Driving series (moment, table parameter s) are sampled at ``k * series_dt`` and interpolated
 linearly in time; the RK4 mid-step stages see the linear interpolant. When ``series_dt == dt``
 (the cube's case) the samples are read directly, the mid-step value being the mean of two; a
@@ -31,9 +32,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from polarguide.constants import G
+from polarguide.roll.rk4 import step_fractions, step_second_order
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 
@@ -45,30 +48,16 @@ TWO_PI = 2.0 * math.pi
 # ---------------------------------------------------------------------------------------------
 
 
-@njit(**_JIT)
-def _mathieu_acc(x, v, stiffness, zeta):
+@njit(inline="always", **_JIT)
+def _mathieu_acc(x, v, zeta, stiffness):
+    """Acceleration of the damped Mathieu equation (``zeta``: the RK4 stages' common argument,
+    ``stiffness``: 1 + h cos(r t) at the stage's time)."""
     return -2.0 * zeta * v - stiffness * x
 
 
-@njit(inline="always", **_JIT)
-def _mathieu_rk4_step(x, v, c_start, c_mid, c_end, zeta, dt):
-    """One RK4 step of the damped Mathieu equation (stiffness factors at start, mid, end)."""
-    a1 = _mathieu_acc(x, v, c_start, zeta)
-    xb = x + 0.5 * dt * v
-    vb = v + 0.5 * dt * a1
-    a2 = _mathieu_acc(xb, vb, c_mid, zeta)
-    xc = x + 0.5 * dt * vb
-    vc = v + 0.5 * dt * a2
-    a3 = _mathieu_acc(xc, vc, c_mid, zeta)
-    xd = x + dt * vc
-    vd = v + dt * a3
-    a4 = _mathieu_acc(xd, vd, c_end, zeta)
-    return (x + dt / 6.0 * (v + 2.0 * vb + 2.0 * vc + vd),
-            v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4))
-
-
 @njit(**_JIT)
-def mathieu_floquet_radius_one(frequency_ratio, h, zeta, steps_per_cycle):
+def mathieu_floquet_radius_one(frequency_ratio: float, h: float, zeta: float,
+                               steps_per_cycle: int) -> float:
     """Largest |Floquet multiplier| of x'' + 2 zeta x' + (1 + h cos(r t)) x = 0 (w0 = 1).
 
     The monodromy matrix is the fundamental solution after one excitation period
@@ -82,6 +71,7 @@ def mathieu_floquet_radius_one(frequency_ratio, h, zeta, steps_per_cycle):
     fastest = max(math.sqrt(1.0 + abs(h)), 2.0 * zeta, 1.0)
     n = int(math.ceil(steps_per_cycle * max(1.0, fastest * period / TWO_PI)))
     dt = period / n
+    half, sixth = step_fractions(dt)
     # Two fundamental solutions, started from the identity.
     x1, v1, x2, v2 = 1.0, 0.0, 0.0, 1.0
     c_start = 1.0 + h  # cos(0) = 1
@@ -89,8 +79,10 @@ def mathieu_floquet_radius_one(frequency_ratio, h, zeta, steps_per_cycle):
         t = k * dt
         c_mid = 1.0 + h * math.cos(r * (t + 0.5 * dt))
         c_end = 1.0 + h * math.cos(r * (t + dt))
-        x1, v1 = _mathieu_rk4_step(x1, v1, c_start, c_mid, c_end, zeta, dt)
-        x2, v2 = _mathieu_rk4_step(x2, v2, c_start, c_mid, c_end, zeta, dt)
+        x1, v1 = step_second_order(_mathieu_acc, x1, v1, zeta, c_start, c_mid, c_end, half, dt,
+                                   sixth)
+        x2, v2 = step_second_order(_mathieu_acc, x2, v2, zeta, c_start, c_mid, c_end, half, dt,
+                                   sixth)
         c_start = c_end
     trace = x1 + v2
     if not math.isfinite(trace):
@@ -103,7 +95,8 @@ def mathieu_floquet_radius_one(frequency_ratio, h, zeta, steps_per_cycle):
 
 
 @njit(parallel=True, **_JIT)
-def mathieu_floquet_radius(frequency_ratio, h, zeta, steps_per_cycle, out):
+def mathieu_floquet_radius(frequency_ratio: np.ndarray, h: np.ndarray, zeta: np.ndarray,
+                           steps_per_cycle: int, out: np.ndarray) -> None:
     """Fill ``out[k]`` with the largest |Floquet multiplier| of case k (flat float64 arrays)."""
     for k in prange(frequency_ratio.shape[0]):
         out[k] = mathieu_floquet_radius_one(frequency_ratio[k], h[k], zeta[k], steps_per_cycle)
@@ -157,7 +150,11 @@ def _after_step(phi, phi_new, t, step, t_end, skip, cap, peak, t_cap):
 
 
 @njit(inline="always", **_JIT)
-def _acc_1dof(phi, p, w0_sq_mod, two_zeta_w0, c2, c3, inv_phi_v_sq, m):
+def _acc_1dof(phi, p, common, node):
+    """Roll acceleration; ``common = (2 zeta w0, c2, c3, 1 / phi_v^2)``, ``node = (w0^2 (1 +
+    h cos(we t + psi)), m)`` at the stage's time."""
+    two_zeta_w0, c2, c3, inv_phi_v_sq = common
+    w0_sq_mod, m = node
     restoring = w0_sq_mod * phi * (1.0 - phi * phi * inv_phi_v_sq)
     return m - _damping_moment(p, two_zeta_w0, c2, c3) - restoring
 
@@ -175,8 +172,7 @@ def _one_case_1dof(c, omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, phi
     psi = phase[c]
     ivv = inv_phi_v_sq[c]
     step = dt[c]
-    half = 0.5 * step
-    sixth = step / 6.0
+    half, sixth = step_fractions(step)
     cap = capsize_angle[c]
     skip = t_skip[c]
     has_moment = moment.shape[0] > 0
@@ -211,18 +207,9 @@ def _one_case_1dof(c, omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, phi
         else:
             m_mid = _series_at(moment, c, t_mid, inv_mdt)
             m_end = _series_at(moment, c, t_end, inv_mdt)
-        a1 = _acc_1dof(phi, p, stiff_start, two_zeta_w0, cc2, cc3, ivv, m_start)
-        phi_b = phi + half * p
-        p_b = p + half * a1
-        a2 = _acc_1dof(phi_b, p_b, stiff_mid, two_zeta_w0, cc2, cc3, ivv, m_mid)
-        phi_c = phi + half * p_b
-        p_c = p + half * a2
-        a3 = _acc_1dof(phi_c, p_c, stiff_mid, two_zeta_w0, cc2, cc3, ivv, m_mid)
-        phi_d = phi + step * p_c
-        p_d = p + step * a3
-        a4 = _acc_1dof(phi_d, p_d, stiff_end, two_zeta_w0, cc2, cc3, ivv, m_end)
-        phi_new = phi + sixth * (p + 2.0 * p_b + 2.0 * p_c + p_d)
-        p = p + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        phi_new, p = step_second_order(_acc_1dof, phi, p, (two_zeta_w0, cc2, cc3, ivv),
+                                       (stiff_start, m_start), (stiff_mid, m_mid),
+                                       (stiff_end, m_end), half, step, sixth)
         n += 1
         if row >= 0:
             history[row, n] = phi_new
@@ -237,9 +224,13 @@ def _one_case_1dof(c, omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, phi
 
 
 @njit(parallel=True, **_JIT)
-def roll_1dof_parallel(omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, phi0, dphi0,
-                       capsize_angle, dt, n_steps, t_skip, moment, moment_dt, history,
-                       history_row, max_abs, capsized, time_capsize):
+def roll_1dof_parallel(omega0: np.ndarray, zeta: np.ndarray, c2: np.ndarray,
+                       c3: np.ndarray, h: np.ndarray, omega_e: np.ndarray, phase: np.ndarray,
+                       inv_phi_v_sq: np.ndarray, phi0: np.ndarray, dphi0: np.ndarray,
+                       capsize_angle: np.ndarray, dt: np.ndarray, n_steps: np.ndarray,
+                       t_skip: np.ndarray, moment: np.ndarray, moment_dt: np.ndarray,
+                       history: np.ndarray, history_row: np.ndarray, max_abs: np.ndarray,
+                       capsized: np.ndarray, time_capsize: np.ndarray) -> None:
     """Batched 1-DOF roll, ``prange`` over cases.
 
     All per-case inputs are float64[n_case] except ``n_steps`` (int64[n_case]) and
@@ -255,9 +246,13 @@ def roll_1dof_parallel(omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, ph
 
 
 @njit(**_JIT)
-def roll_1dof_serial(omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, phi0, dphi0,
-                     capsize_angle, dt, n_steps, t_skip, moment, moment_dt, history,
-                     history_row, max_abs, capsized, time_capsize):
+def roll_1dof_serial(omega0: np.ndarray, zeta: np.ndarray, c2: np.ndarray,
+                     c3: np.ndarray, h: np.ndarray, omega_e: np.ndarray, phase: np.ndarray,
+                     inv_phi_v_sq: np.ndarray, phi0: np.ndarray, dphi0: np.ndarray,
+                     capsize_angle: np.ndarray, dt: np.ndarray, n_steps: np.ndarray,
+                     t_skip: np.ndarray, moment: np.ndarray, moment_dt: np.ndarray,
+                     history: np.ndarray, history_row: np.ndarray, max_abs: np.ndarray,
+                     capsized: np.ndarray, time_capsize: np.ndarray) -> None:
     """Same as :func:`roll_1dof_parallel`, one thread."""
     for c in range(omega0.shape[0]):
         _one_case_1dof(c, omega0, zeta, c2, c3, h, omega_e, phase, inv_phi_v_sq, phi0, dphi0,
@@ -319,7 +314,9 @@ def _kn_at(poly, ti, phi, inv_heel_step, s0, s1, ws):
 
 
 @njit(parallel=True, **_JIT)
-def evaluate_kn_table(poly, table_index, heel_step, s_first, s_step, s_periodic, phi, s, out):
+def evaluate_kn_table(poly: np.ndarray, table_index: np.ndarray, heel_step: float,
+                      s_first: float, s_step: float, s_periodic: bool, phi: np.ndarray,
+                      s: np.ndarray, out: np.ndarray) -> None:
     """KN at points (phi[k], s[k]) of table ``table_index[k]``, with the solvers' interpolation."""
     n_s = poly.shape[2]
     inv_heel_step = 1.0 / heel_step
@@ -338,8 +335,11 @@ def evaluate_kn_table(poly, table_index, heel_step, s_first, s_step, s_periodic,
 
 
 @njit(inline="always", **_JIT)
-def _acc_15dof(poly, ti, phi, p, inv_heel_step, s0, s1, ws, weight, kg, b1, b2, b3,
-               inv_inertia, moment):
+def _acc_15dof(phi, p, common, node):
+    """Roll acceleration; ``common = (poly, table, 1 / heel_step, m g, KG, b1, b2, b3,
+    1 / inertia)``, ``node = (s node pair and weight, moment)`` at the stage's time."""
+    poly, ti, inv_heel_step, weight, kg, b1, b2, b3, inv_inertia = common
+    s0, s1, ws, moment = node
     gz = _kn_at(poly, ti, phi, inv_heel_step, s0, s1, ws) - kg * math.sin(phi)
     return (moment - _damping_moment(p, b1, b2, b3) - weight * gz) * inv_inertia
 
@@ -367,8 +367,7 @@ def _one_case_15dof(c, poly, heel_step, s_first, s_step, s_periodic, table_index
     cb2 = b2[c]
     cb3 = b3[c]
     step = dt[c]
-    half = 0.5 * step
-    sixth = step / 6.0
+    half, sixth = step_fractions(step)
     cap = capsize_angle[c]
     skip = t_skip[c]
     has_series = s_series.shape[0] > 0
@@ -418,22 +417,11 @@ def _one_case_15dof(c, poly, heel_step, s_first, s_step, s_periodic, table_index
         else:
             m_mid = _series_at(moment, c, t_mid, inv_sdt)
             m_end = _series_at(moment, c, t_end, inv_sdt)
-        a1 = _acc_15dof(poly, ti, phi, p, inv_heel_step, j0s, j1s, ws_s, weight, kg,
-                        cb1, cb2, cb3, inv_i, m_start)
-        phi_b = phi + half * p
-        p_b = p + half * a1
-        a2 = _acc_15dof(poly, ti, phi_b, p_b, inv_heel_step, j0m, j1m, ws_m, weight, kg,
-                        cb1, cb2, cb3, inv_i, m_mid)
-        phi_c = phi + half * p_b
-        p_c = p + half * a2
-        a3 = _acc_15dof(poly, ti, phi_c, p_c, inv_heel_step, j0m, j1m, ws_m, weight, kg,
-                        cb1, cb2, cb3, inv_i, m_mid)
-        phi_d = phi + step * p_c
-        p_d = p + step * a3
-        a4 = _acc_15dof(poly, ti, phi_d, p_d, inv_heel_step, j0e, j1e, ws_e, weight, kg,
-                        cb1, cb2, cb3, inv_i, m_end)
-        phi_new = phi + sixth * (p + 2.0 * p_b + 2.0 * p_c + p_d)
-        p = p + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        phi_new, p = step_second_order(_acc_15dof, phi, p,
+                                       (poly, ti, inv_heel_step, weight, kg, cb1, cb2, cb3,
+                                        inv_i),
+                                       (j0s, j1s, ws_s, m_start), (j0m, j1m, ws_m, m_mid),
+                                       (j0e, j1e, ws_e, m_end), half, step, sixth)
         n += 1
         if row >= 0:
             history[row, n] = phi_new
@@ -449,10 +437,15 @@ def _one_case_15dof(c, poly, heel_step, s_first, s_step, s_periodic, table_index
 
 
 @njit(parallel=True, **_JIT)
-def roll_15dof_parallel(poly, heel_step, s_first, s_step, s_periodic, table_index,
-                        inertia, mass, kg_eff, b1, b2, b3, phi0, dphi0, capsize_angle, dt,
-                        n_steps, t_skip, s_start, s_rate, s_series, moment, series_dt,
-                        history, history_row, max_abs, capsized, time_capsize):
+def roll_15dof_parallel(poly: np.ndarray, heel_step: float, s_first: float, s_step: float,
+                        s_periodic: bool, table_index: np.ndarray, inertia: np.ndarray,
+                        mass: np.ndarray, kg_eff: np.ndarray, b1: np.ndarray, b2: np.ndarray,
+                        b3: np.ndarray, phi0: np.ndarray, dphi0: np.ndarray,
+                        capsize_angle: np.ndarray, dt: np.ndarray, n_steps: np.ndarray,
+                        t_skip: np.ndarray, s_start: np.ndarray, s_rate: np.ndarray,
+                        s_series: np.ndarray, moment: np.ndarray, series_dt: np.ndarray,
+                        history: np.ndarray, history_row: np.ndarray, max_abs: np.ndarray,
+                        capsized: np.ndarray, time_capsize: np.ndarray) -> None:
     """Batched 1.5-DOF roll with a KN table, ``prange`` over cases.
 
     ``poly`` float64[n_tables, n_heel, n_s, 4]: per heel cell (step ``heel_step``) and s node
@@ -472,10 +465,15 @@ def roll_15dof_parallel(poly, heel_step, s_first, s_step, s_periodic, table_inde
 
 
 @njit(**_JIT)
-def roll_15dof_serial(poly, heel_step, s_first, s_step, s_periodic, table_index,
-                      inertia, mass, kg_eff, b1, b2, b3, phi0, dphi0, capsize_angle, dt,
-                      n_steps, t_skip, s_start, s_rate, s_series, moment, series_dt,
-                      history, history_row, max_abs, capsized, time_capsize):
+def roll_15dof_serial(poly: np.ndarray, heel_step: float, s_first: float, s_step: float,
+                      s_periodic: bool, table_index: np.ndarray, inertia: np.ndarray,
+                      mass: np.ndarray, kg_eff: np.ndarray, b1: np.ndarray, b2: np.ndarray,
+                      b3: np.ndarray, phi0: np.ndarray, dphi0: np.ndarray,
+                      capsize_angle: np.ndarray, dt: np.ndarray, n_steps: np.ndarray,
+                      t_skip: np.ndarray, s_start: np.ndarray, s_rate: np.ndarray,
+                      s_series: np.ndarray, moment: np.ndarray, series_dt: np.ndarray,
+                      history: np.ndarray, history_row: np.ndarray, max_abs: np.ndarray,
+                      capsized: np.ndarray, time_capsize: np.ndarray) -> None:
     """Same as :func:`roll_15dof_parallel`, one thread."""
     for c in range(inertia.shape[0]):
         _one_case_15dof(c, poly, heel_step, s_first, s_step, s_periodic, table_index,

@@ -30,7 +30,8 @@ element is written by one iteration, so results are identical between the two an
 
 Time integration
 ----------------
-Classical fixed-step RK4 on (z, z', th, th', phi, phi'); time is ``n * dt`` (never accumulated).
+Classical fixed-step RK4 on the pairs (z, z'), (th, th'), (phi, phi') with the stage and
+combination of :mod:`polarguide.roll.rk4`; time is ``n * dt`` (never accumulated).
 A prescribed heave (forced-heave experiment) replaces ``z, z'`` by ``A cos(W t), -A W sin(W t)``
 at every stage; a fixed pitch keeps ``th = th0, th' = 0``. An elevation series is sampled at
 ``k * series_dt`` and interpolated linearly in time; a regular wave is evaluated exactly at every
@@ -45,6 +46,7 @@ import numpy as np
 from numba import njit, prange
 
 from polarguide.constants import G
+from polarguide.roll.rk4 import combine_pair, stage_pair, step_fractions
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 
@@ -257,8 +259,7 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
     f_om = p[P_FORCE_OMEGA]
     pitch_fixed = p[P_PITCH_FIXED] != 0.0
     step = p[P_DT]
-    half = 0.5 * step
-    sixth = step / 6.0
+    half, sixth = step_fractions(step)
     skip = p[P_SKIP]
     cap = p[P_CAPSIZE]
     inv_sdt = 1.0 / p[P_SERIES_DT]
@@ -325,12 +326,9 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
             z2 = f_amp * math.cos(f_om * t_mid)
             zd2 = -f_amp * f_om * math.sin(f_om * t_mid)
         else:
-            z2 = z + half * zd
-            zd2 = zd + half * a1z
-        th2 = th + half * thd
-        thd2 = thd + half * a1t
-        phi2 = phi + half * phid
-        phid2 = phid + half * a1p
+            z2, zd2 = stage_pair(z, zd, zd, a1z, half)
+        th2, thd2 = stage_pair(th, thd, thd, a1t, half)
+        phi2, phid2 = stage_pair(phi, phid, phid, a1p, half)
         a2z, a2t, a2p = _accel(table, x_st, w_st, h0, zeta, z2, zd2, th2, thd2, phi2, phid2,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
                                b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
@@ -341,12 +339,9 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
             z3 = z2
             zd3 = zd2
         else:
-            z3 = z + half * zd2
-            zd3 = zd + half * a2z
-        th3 = th + half * thd2
-        thd3 = thd + half * a2t
-        phi3 = phi + half * phid2
-        phid3 = phid + half * a2p
+            z3, zd3 = stage_pair(z, zd, zd2, a2z, half)
+        th3, thd3 = stage_pair(th, thd, thd2, a2t, half)
+        phi3, phid3 = stage_pair(phi, phid, phid2, a2p, half)
         a3z, a3t, a3p = _accel(table, x_st, w_st, h0, zeta, z3, zd3, th3, thd3, phi3, phid3,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
                                b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
@@ -359,12 +354,9 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
             z4 = f_amp * math.cos(f_om * t_end)
             zd4 = -f_amp * f_om * math.sin(f_om * t_end)
         else:
-            z4 = z + step * zd3
-            zd4 = zd + step * a3z
-        th4 = th + step * thd3
-        thd4 = thd + step * a3t
-        phi4 = phi + step * phid3
-        phid4 = phid + step * a3p
+            z4, zd4 = stage_pair(z, zd, zd3, a3z, step)
+        th4, thd4 = stage_pair(th, thd, thd3, a3t, step)
+        phi4, phid4 = stage_pair(phi, phid, phid3, a3p, step)
         a4z, a4t, a4p = _accel(table, x_st, w_st, h0, zeta, z4, zd4, th4, thd4, phi4, phid4,
                                x_g, kg, fsc, rho_g, weight, inv_m33, inv_m55, inv_m44, b33, b55,
                                b1, b2, b3, inv_heel_step, lev_first, inv_lev_step, d3, d5, b33u)
@@ -375,17 +367,14 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
             z = z4
             zd = zd4
         else:
-            z = z + sixth * (zd1 + 2.0 * zd2 + 2.0 * zd3 + zd4)
-            zd = zd + sixth * (a1z + 2.0 * a2z + 2.0 * a3z + a4z)
+            z, zd = combine_pair(z, zd, (zd1, zd2, zd3, zd4), (a1z, a2z, a3z, a4z), sixth)
         if pitch_fixed:
             th = th_hold
             thd = 0.0
         else:
-            th_new = th + sixth * (thd + 2.0 * thd2 + 2.0 * thd3 + thd4)
-            thd = thd + sixth * (a1t + 2.0 * a2t + 2.0 * a3t + a4t)
-            th = th_new
-        phi_new = phi + sixth * (phid + 2.0 * phid2 + 2.0 * phid3 + phid4)
-        phid = phid + sixth * (a1p + 2.0 * a2p + 2.0 * a3p + a4p)
+            th, thd = combine_pair(th, thd, (thd, thd2, thd3, thd4), (a1t, a2t, a3t, a4t), sixth)
+        phi_new, phid = combine_pair(phi, phid, (phid, phid2, phid3, phid4),
+                                     (a1p, a2p, a3p, a4p), sixth)
         n += 1
         a_new = abs(phi_new)
         if not (math.isfinite(phi_new) and math.isfinite(z) and math.isfinite(th)):
@@ -419,9 +408,11 @@ def _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, param
 
 
 @njit(parallel=True, **_JIT)
-def run_3dof_parallel(table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params,
-                      n_steps, elevation, history, history_row, maxima, capsized, time_capsize,
-                      smith):
+def run_3dof_parallel(table: np.ndarray, x_st: np.ndarray, w_st: np.ndarray, x_ref: float,
+                      heel_step: float, lev_first: float, lev_step: float, params: np.ndarray,
+                      n_steps: np.ndarray, elevation: np.ndarray, history: np.ndarray,
+                      history_row: np.ndarray, maxima: np.ndarray, capsized: np.ndarray,
+                      time_capsize: np.ndarray, smith: np.ndarray) -> None:
     """Batched 3-DOF heave-pitch-roll, ``prange`` over cases.
 
     Parameters
@@ -461,8 +452,11 @@ def run_3dof_parallel(table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, 
 
 
 @njit(**_JIT)
-def run_3dof_serial(table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params, n_steps,
-                    elevation, history, history_row, maxima, capsized, time_capsize, smith):
+def run_3dof_serial(table: np.ndarray, x_st: np.ndarray, w_st: np.ndarray, x_ref: float,
+                    heel_step: float, lev_first: float, lev_step: float, params: np.ndarray,
+                    n_steps: np.ndarray, elevation: np.ndarray, history: np.ndarray,
+                    history_row: np.ndarray, maxima: np.ndarray, capsized: np.ndarray,
+                    time_capsize: np.ndarray, smith: np.ndarray) -> None:
     """Same as :func:`run_3dof_parallel`, one thread."""
     for c in range(params.shape[0]):
         _one_case(c, table, x_st, w_st, x_ref, heel_step, lev_first, lev_step, params, n_steps,

@@ -34,9 +34,9 @@ exactly that of a case run alone: same bits, tested). The stepping loop is compi
 numba's reference counting (``_nrt=False``, scratch arrays made by its caller): with it, that
 shared lookup ran 2-4 times slower than recomputing the sums, and 1.7-2 times faster without it.
 
-Classical fixed-step RK4 on (phi, phi'), time ``n * dt``. Seas are independent and every
-output element is written by one iteration, so ``*_parallel`` (prange) and ``*_serial`` give the
-same bits.
+Classical fixed-step RK4 on (phi, phi') (:func:`polarguide.roll.rk4.step_second_order`), time
+``n * dt``. Seas are independent and every output element is written by one iteration, so
+``*_parallel`` (prange) and ``*_serial`` give the same bits.
 """
 
 from __future__ import annotations
@@ -48,6 +48,7 @@ from numba import njit, prange
 
 from polarguide.constants import G
 from polarguide.roll.kernels import _after_step, _damping_moment
+from polarguide.roll.rk4 import step_fractions, step_second_order
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", fastmath={"contract"})
 
@@ -171,6 +172,19 @@ def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc,
     return acc if phi >= 0.0 else -acc
 
 
+@njit(inline="always", **_JIT)
+def _acc(phi, p, common, node):
+    """Roll acceleration of a member; ``common``: the tables, the sea's time-node simplices and
+    heel-node values (see :func:`_gz`) and the member's m g, damping and 1 / inertia; ``node =
+    (time node, moment)`` of the stage."""
+    (mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, kg, fsc, node_m, node_v, stamp,
+     serial, weight, b1, b2, b3, inv_i) = common
+    b, m = node
+    return (m - _damping_moment(p, b1, b2, b3) - weight * _gz(
+        mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc, node_m, node_v,
+        stamp, serial)) * inv_i
+
+
 @njit(**_JIT)
 def _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia, mass,
              b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps, t_skip, rel,
@@ -224,8 +238,7 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
     for i in range(n_heel):
         sin_heel[i] = math.sin(i * heel_step)
     step = dt[c]
-    half = 0.5 * step
-    sixth = step / 6.0
+    half, sixth = step_fractions(step)
     skip = t_skip[c]
     has_moment = moment.shape[0] > 0
     n_running = 0
@@ -275,27 +288,11 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
             m_end = moment_scale[c, g] * s_end
             m_mid = 0.5 * (m_start + m_end)
             ph = phi[g]
-            pg = p[g]
-            a1 = (m_start - _damping_moment(pg, cb1, cb2, cb3) - weight * _gz(
-                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bs,
-                ph, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
-            phi_b = ph + half * pg
-            p_b = pg + half * a1
-            a2 = (m_mid - _damping_moment(p_b, cb1, cb2, cb3) - weight * _gz(
-                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bm,
-                phi_b, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
-            phi_c = ph + half * p_b
-            p_c = pg + half * a2
-            a3 = (m_mid - _damping_moment(p_c, cb1, cb2, cb3) - weight * _gz(
-                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, bm,
-                phi_c, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
-            phi_d = ph + step * p_c
-            p_d = pg + step * a3
-            a4 = (m_end - _damping_moment(p_d, cb1, cb2, cb3) - weight * _gz(
-                mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, be,
-                phi_d, ckg, cfsc, node_m, node_v, stamp, serial)) * inv_i
-            phi_new = ph + sixth * (pg + 2.0 * p_b + 2.0 * p_c + p_d)
-            p[g] = pg + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+            phi_new, p[g] = step_second_order(
+                _acc, ph, p[g], (mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, ckg,
+                                 cfsc, node_m, node_v, stamp, serial, weight, cb1, cb2, cb3,
+                                 inv_i),
+                (bs, m_start), (bm, m_mid), (be, m_end), half, step, sixth)
             if history_row[c, g] >= 0:
                 history[history_row[c, g], n + 1] = phi_new
             pk, is_capsized, tc = _after_step(ph, phi_new, t, step, t_end, skip,
@@ -317,9 +314,14 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
 
 
 @njit(parallel=True, **_JIT)
-def roll_hp_parallel(mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
-                     mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps,
-                     t_skip, rel, moment, history, history_row, max_abs, capsized, time_capsize):
+def roll_hp_parallel(mv_table: np.ndarray, curv_table: np.ndarray, heel_step: float,
+                     first: np.ndarray, step_c: np.ndarray, kg: np.ndarray, fsc: np.ndarray,
+                     active: np.ndarray, inertia: np.ndarray, mass: np.ndarray, b1: np.ndarray,
+                     b2: np.ndarray, b3: np.ndarray, moment_scale: np.ndarray, phi0: np.ndarray,
+                     dphi0: np.ndarray, capsize_angle: np.ndarray, dt: np.ndarray,
+                     n_steps: np.ndarray, t_skip: np.ndarray, rel: np.ndarray, moment: np.ndarray,
+                     history: np.ndarray, history_row: np.ndarray, max_abs: np.ndarray,
+                     capsized: np.ndarray, time_capsize: np.ndarray) -> None:
     """Batched heave-pitch-driven roll, ``prange`` over seas, each with its members in lockstep.
 
     ``mv_table`` float32[n0, n1, n2, n3, n_heel, 2]: M [m] and V [-] on the heel axis
@@ -343,9 +345,14 @@ def roll_hp_parallel(mv_table, curv_table, heel_step, first, step_c, kg, fsc, ac
 
 
 @njit(**_JIT)
-def roll_hp_serial(mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
-                   mass, b1, b2, b3, moment_scale, phi0, dphi0, capsize_angle, dt, n_steps,
-                   t_skip, rel, moment, history, history_row, max_abs, capsized, time_capsize):
+def roll_hp_serial(mv_table: np.ndarray, curv_table: np.ndarray, heel_step: float,
+                   first: np.ndarray, step_c: np.ndarray, kg: np.ndarray, fsc: np.ndarray,
+                   active: np.ndarray, inertia: np.ndarray, mass: np.ndarray, b1: np.ndarray,
+                   b2: np.ndarray, b3: np.ndarray, moment_scale: np.ndarray, phi0: np.ndarray,
+                   dphi0: np.ndarray, capsize_angle: np.ndarray, dt: np.ndarray,
+                   n_steps: np.ndarray, t_skip: np.ndarray, rel: np.ndarray, moment: np.ndarray,
+                   history: np.ndarray, history_row: np.ndarray, max_abs: np.ndarray,
+                   capsized: np.ndarray, time_capsize: np.ndarray) -> None:
     """Same as :func:`roll_hp_parallel`, one thread."""
     for c in range(inertia.shape[0]):
         _one_sea(c, mv_table, curv_table, heel_step, first, step_c, kg, fsc, active, inertia,
@@ -359,8 +366,10 @@ def roll_hp_serial(mv_table, curv_table, heel_step, first, step_c, kg, fsc, acti
 
 
 @njit(parallel=True, **_JIT)
-def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, c0, c1, c2, c3,
-                  volume, out):
+def relative_sums(sections: np.ndarray, lev_first: float, inv_lev_step: float,
+                  weights: np.ndarray, h_eq: np.ndarray, xi: np.ndarray, shapes: np.ndarray,
+                  c0: np.ndarray, c1: np.ndarray, c2: np.ndarray, c3: np.ndarray, volume: float,
+                  out: np.ndarray) -> None:
     """``out[j0, j1, j2, j3, i, 0] = sum_s w_s S_xi,s / volume`` and ``out[..., i, 1] =
     sum_s w_s A_s / volume`` (float32; float64 sums) at heel node i and levels ``h_eq[i, s] + c0[j0]
     + c1[j1] xi_s + c2[j2] shapes[0, s] + c3[j3] shapes[1, s]`` (linear in level, clipped: beyond
@@ -401,7 +410,7 @@ def relative_sums(sections, lev_first, inv_lev_step, weights, h_eq, xi, shapes, 
 
 
 @njit(parallel=True, **_JIT)
-def curvatures(mv, out):
+def curvatures(mv: np.ndarray, out: np.ndarray) -> None:
     """Second differences of the M and V tables ``mv[j0, j1, j2, j3, i, 2]`` (any float) into
     ``out[j0, j1, j2, j3, i, 2 * N_CURV]`` (M's N_CURV, then V's), at each node j:
 

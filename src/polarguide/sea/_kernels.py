@@ -84,7 +84,8 @@ def numpy_complex_product_is_fused() -> bool:
 
 
 @njit(**_JIT)
-def bin_spectrum(cell, values, n_bins, scale, dc_scale, spec, out):
+def bin_spectrum(cell: np.ndarray, values: np.ndarray, n_bins: int, scale: float,
+                 dc_scale: float, spec: np.ndarray, out: np.ndarray) -> None:
     """One-sided FFT spectrum of summed components.
 
     ``out[l, j, b] = scale * sum_r values[r, j]`` over the components r with
@@ -108,7 +109,8 @@ def bin_spectrum(cell, values, n_bins, scale, dc_scale, spec, out):
 
 
 @njit(**_JIT)
-def bilinear_complex(table, x, y, x_first, x_step, y_step, out):
+def bilinear_complex(table: np.ndarray, x: np.ndarray, y: np.ndarray, x_first: float,
+                     x_step: float, y_step: float, out: np.ndarray) -> None:
     """Bilinear interpolation of ``table[i, j, :]`` (complex) at ``u = (x - x_first) / x_step``,
     ``v = |y| / y_step`` (node units, clipped to the table), into ``out[n, :]``."""
     u_max = table.shape[0] - 1.000001
@@ -132,7 +134,7 @@ def bilinear_complex(table, x, y, x_first, x_step, y_step, out):
 
 
 @njit(**_JIT)
-def interp_columns(x, xp, fp, out):
+def interp_columns(x: np.ndarray, xp: np.ndarray, fp: np.ndarray, out: np.ndarray) -> None:
     """``out[:, m] = np.interp(x, xp, fp[m])`` for x within ``[xp[0], xp[-1]]`` (the caller
     clips), with numpy's arithmetic: ``slope (x - xp[j]) + fp[j]`` on the interval
     ``xp[j] <= x < xp[j + 1]``, ``fp[j]`` at a node."""
@@ -161,8 +163,10 @@ def interp_columns(x, xp, fp, out):
 
 
 @njit(**_JIT)
-def heave_pitch_response(ints, w, u, coef, mass, i55, c33, c35, c55, x_arm, speed_coupling,
-                         fused, out):
+def heave_pitch_response(ints: np.ndarray, w: np.ndarray, u: np.ndarray, coef: np.ndarray,
+                         mass: float, i55: float, c33: float, c35: float, c55: float,
+                         x_arm: float, speed_coupling: bool, fused: bool,
+                         out: np.ndarray) -> None:
     """Heave z, pitch theta and (c0, c1, c2, c3) per unit wave of each component, the float64
     operations of :func:`polarguide.roll.heavepitch.transfer`'s numpy expressions in their order.
 
