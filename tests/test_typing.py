@@ -20,6 +20,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 TYPED_MODULES = (
     "polarguide.constants",
     "polarguide.errors",
+    "polarguide.files",
     "polarguide.units",
     "polarguide.risk.exposure",
     "polarguide.risk.zones",

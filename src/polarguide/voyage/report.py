@@ -10,7 +10,6 @@ import csv
 import json
 import math
 import os
-import tempfile
 import textwrap
 from pathlib import Path
 
@@ -18,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from polarguide.errors import InputError
+from polarguide.files import atomic_write
 from polarguide.risk.zones import LABEL, MPL_HATCH, NO_DATA, PALETTES, SAFE, ZONE_NAMES
 from polarguide.voyage.assess import Voyage
 from polarguide.voyage.forecast import PERIOD_KINDS, SYSTEM_NAMES
@@ -38,24 +38,6 @@ __all__ = [
 def _f(x, nd=2):
     x = float(x)
     return None if not math.isfinite(x) else round(x, nd)
-
-
-def _atomic(path, write):
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".part")
-    os.close(fd)
-    try:
-        write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return p
 
 
 def step_rows(voy: Voyage) -> list[dict]:
@@ -191,7 +173,7 @@ def write_csv(voy: Voyage, path: str | os.PathLike) -> Path:
                     vals += [x.get(k) for k in sysk]
                 vals += [r["advice"], r["assessment"]]
                 w.writerow(["" if v is None else v for v in vals])
-    return _atomic(path, write)
+    return atomic_write(path, write)
 
 
 def write_netcdf(voy: Voyage, path: str | os.PathLike) -> Path:
@@ -254,7 +236,7 @@ def write_netcdf(voy: Voyage, path: str | os.PathLike) -> Path:
     attrs["notes"] = "\n".join(voy.notes)
     attrs["advice"] = json.dumps([s.advice_text for s in voy.steps])
     ds.attrs.update(attrs)
-    return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"))
+    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"))
 
 
 def write_output(voy: Voyage, path: str | os.PathLike) -> Path:
@@ -394,6 +376,6 @@ def write_pdf(voy: Voyage, path: str | os.PathLike) -> Path:
         with PdfPages(tmp) as pdf:
             pdf.savefig(fig)
     try:
-        return _atomic(path, write)
+        return atomic_write(path, write)
     finally:
         plt.close(fig)

@@ -8,7 +8,6 @@ under a moving low and a long swell from a distant storm, over a regular latitud
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,6 +16,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
+from polarguide.files import atomic_write
 from polarguide.sea.spectra import spectral_period_ratios
 
 __all__ = [
@@ -172,24 +172,6 @@ def _period_as(tp, quantity, spectrum="jonswap", gamma=3.3):
     return {"peak": tp, "mean": r1 * tp, "tm01": r1 * tp, "tm02": rz * tp}[quantity]
 
 
-def _atomic(path, write):
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".part")
-    os.close(fd)
-    try:
-        write(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return p
-
-
 def _field_arrays(sea: SyntheticSea, product):
     """(name, level, array (nt, ny, nx)) of each field of a product set."""
     tot = _total(sea)
@@ -305,7 +287,7 @@ def write_grib(sea: SyntheticSea, path: str | os.PathLike, product: str = "ecmwf
                         ec.codes_write(g, f)
                     finally:
                         ec.codes_release(g)
-    return _atomic(path, write)
+    return atomic_write(path, write)
 
 
 _CF = {
@@ -370,4 +352,4 @@ def write_netcdf(sea: SyntheticSea, path: str | os.PathLike, *,
                      "forecast_reference_time": np.datetime_as_string(
                          np.datetime64(int(sea.run_time_s), "s"), unit="s") + "Z"})
     enc = {k: {"zlib": True, "complevel": 4} for k in data}
-    return _atomic(path, lambda tmp: ds.to_netcdf(tmp, encoding=enc, engine="netcdf4"))
+    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, encoding=enc, engine="netcdf4"))
