@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from polarguide.files import atomic_write
@@ -10,8 +12,8 @@ from polarguide.files import atomic_write
 @pytest.mark.regression
 def test_atomic_write_replaces_the_file_whole(tmp_path):
     target = tmp_path / "sub" / "out.txt"
-    assert atomic_write(target, lambda tmp: open(tmp, "w").write("first")) == target
-    atomic_write(target, lambda tmp: open(tmp, "w").write("second"))
+    assert atomic_write(target, lambda tmp: Path(tmp).write_text("first")) == target
+    atomic_write(target, lambda tmp: Path(tmp).write_text("second"))
     assert target.read_text() == "second"
     assert sorted(p.name for p in target.parent.iterdir()) == ["out.txt"]
 
@@ -22,7 +24,7 @@ def test_atomic_write_leaves_the_old_file_and_no_part_on_failure(tmp_path):
     target.write_text("old")
 
     def fails(tmp):
-        open(tmp, "w").write("half")
+        Path(tmp).write_text("half")
         raise OSError("disk full")
 
     with pytest.raises(OSError, match="disk full"):

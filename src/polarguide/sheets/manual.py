@@ -9,9 +9,10 @@ import io
 import math
 import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor
 import textwrap
+import threading
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -552,8 +553,6 @@ def make_manual(cube: str | os.PathLike | xr.Dataset, out_path: str | os.PathLik
 def _fork_is_safe() -> bool:
     """Forking copies only the calling thread: safe where it is the process's only Python
     thread (the command line), not inside a server with threads of its own."""
-    import threading
-
     return "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
 
 
