@@ -56,7 +56,6 @@ import hashlib
 import inspect
 import math
 import os
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -67,6 +66,7 @@ from numpy.typing import ArrayLike
 
 from polarguide.constants import G
 from polarguide.errors import InputError
+from polarguide.files import CACHE_FILE_MODE, atomic_write
 from polarguide.roll.threedof_model import rest_levels
 from polarguide.sea import realisation
 from polarguide.sea._kernels import (
@@ -343,15 +343,11 @@ def _save_atomic(path: Path, arr: np.ndarray) -> None:
     """np.save to a temporary file beside ``path``, then rename (a failure only warns)."""
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as fh:
+        def write(tmp):
+            with open(tmp, "wb") as fh:
                 np.save(fh, arr, allow_pickle=False)
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+
+        atomic_write(path, write, ".tmp", CACHE_FILE_MODE)
     except OSError as exc:
         warnings.warn(f"{path}: wave integrals not cached ({exc})", stacklevel=3)
 

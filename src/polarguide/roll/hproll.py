@@ -57,7 +57,6 @@ import json
 import math
 import os
 import re
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -68,6 +67,7 @@ from numpy.typing import ArrayLike
 
 import polarguide
 from polarguide.errors import InputError
+from polarguide.files import CACHE_FILE_MODE, atomic_write
 from polarguide.roll import heavepitch
 from polarguide.roll import kernels_hproll as K
 from polarguide.roll.common import (
@@ -382,15 +382,11 @@ def _read_tables(stem: Path, digest: str, shape: tuple):
 
 def _write_array(path: Path, arr: np.ndarray) -> None:
     """np.save to a temporary file in the same directory, then rename over ``path``."""
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
+    def write(tmp):
+        with open(tmp, "wb") as fh:
             np.save(fh, arr, allow_pickle=False)
-        os.chmod(tmp, 0o644)  # mkstemp makes 0600; readers of other accounts share the file
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+
+    atomic_write(path, write, ".tmp", CACHE_FILE_MODE)
 
 
 def _write_tables(stem: Path, mv: np.ndarray, curv: np.ndarray, meta: dict) -> None:
@@ -402,15 +398,8 @@ def _write_tables(stem: Path, mv: np.ndarray, curv: np.ndarray, meta: dict) -> N
         _write_array(_part(stem, ".mv.npy"), mv)
         _write_array(_part(stem, ".curv.npy"), curv)
         meta_path = _part(stem, ".json")
-        fd, tmp = tempfile.mkstemp(prefix=meta_path.name + ".", suffix=".tmp", dir=stem.parent)
-        try:
-            with os.fdopen(fd, "w") as fh:
-                json.dump(meta, fh, indent=1)
-            os.chmod(tmp, 0o644)
-            os.replace(tmp, meta_path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        atomic_write(meta_path, lambda tmp: Path(tmp).write_text(json.dumps(meta, indent=1)),
+                     ".tmp", CACHE_FILE_MODE)
     except OSError as exc:
         warnings.warn(f"{stem}: GZ tables not cached ({exc})", StaleTablesWarning, stacklevel=4)
 
