@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import polarguide
+from polarguide.constants import G
 from polarguide.roll import heavepitch as HP
 from polarguide.hydro.bem import cached_coefficients
 from polarguide.roll.threedof import build_model
@@ -111,6 +112,65 @@ def test_component_sea_series_are_the_sum_of_their_components(hp):
     direct = sum(np.real(tf[j, 2:][None, :] * sea.amplitude[j] * np.exp(-1j * sg[j] * sea.phase[j])
                          * np.exp(1j * w_bin[j] * t)[:, None]) for j in range(3))
     np.testing.assert_allclose(series, direct, atol=1e-9)
+
+
+@pytest.mark.independent
+def test_beam_sea_slope_is_the_breadth_mean_of_the_wave_slope(hp):
+    """In beam seas the transverse slope is the same at every station: a k sinc(k B / 2)
+    |sin(we t)| exactly (the shapes hold a constant exactly)."""
+    length = 156.1
+    k = 2 * math.pi / length
+    we = math.sqrt(G * k)
+    t = np.linspace(0.0, 2 * math.pi / we, 97)
+    got = HP.regular_transverse_slope(hp, 8.0, length, 0.0, math.pi / 2, t)
+    b = float(np.max(hp.breadth_m))
+    want = 4.0 * k * math.sin(k * b / 2) / (k * b / 2) * np.abs(np.sin(we * t))
+    np.testing.assert_allclose(got, want, atol=1e-12)
+
+
+@pytest.mark.independent
+def test_oblique_slope_is_the_inertia_weighted_rms_of_the_stations_slopes(hp):
+    """At 60 deg the slope varies along the hull; the fitted shapes' rms is within 3 % of the
+    rms of the stations' own slopes (weights w b^3, the waterplane's transverse inertia)."""
+    length, mu = 224.8, math.radians(60.0)
+    k = 2 * math.pi / length
+    we = math.sqrt(G * k)
+    t = np.linspace(0.0, 2 * math.pi / we, 49)
+    got = HP.regular_transverse_slope(hp, 8.0, length, 0.0, mu, t)
+    b = float(np.max(hp.breadth_m))
+    xi = hp.x_m - hp.x_ref_m
+    station = (-4.0 * k * math.sin(mu) * np.sinc(k * math.sin(mu) * b / (2 * np.pi))
+               * np.sin(k * math.cos(mu) * xi[None, :] - we * t[:, None]))
+    w = hp.weights_m * hp.breadth_m ** 3
+    want = np.sqrt((station ** 2 * w).sum(axis=1) / w.sum())
+    assert np.max(np.abs(got - want)) < 0.03 * want.max()
+    assert np.ptp(want) > 0.2 * want.max()  # a case where the slope does vary in time
+
+
+@pytest.mark.independent
+def test_synthesised_slope_equals_the_regular_wave_slope(hp):
+    """One component through the FFT synthesis (interpolated wave integrals) gives the regular
+    wave's slope (exact station sums)."""
+    from polarguide.sea.shortcrested import ComponentSea
+
+    length, mu = 200.0, math.radians(70.0)
+    k = np.array([2 * math.pi / length])
+    om = np.sqrt(9.81 * k)
+    n_fft = 4096
+    dt = 0.5
+    # a frequency on the FFT grid, so that binning does not move it
+    d_om = 2 * math.pi / (n_fft * dt)
+    om = np.rint(om / d_om) * d_om
+    k = om ** 2 / 9.81
+    sea = ComponentSea(case=np.zeros(1, np.int64), omega=om, k=k, amplitude=np.array([4.0]),
+                       phase=np.array([0.0]), mu=np.array([mu]), system=np.zeros(1, np.int64),
+                       n_case=1, dt_s=dt, n_t=400, n_fft=n_fft, speed_m_s=np.array([0.0]))
+    got = HP.relative_series(hp, sea, transverse_slope=True)[0]
+    plain = HP.relative_series(hp, sea)[0]
+    np.testing.assert_array_equal(got[:, :4], plain)
+    want = HP.regular_transverse_slope(hp, 8.0, 2 * math.pi / k[0], 0.0, mu, sea.time_s)
+    np.testing.assert_allclose(got[:, 4], want, atol=0.01 * want.max())
+    assert want.max() > 0.05
 
 
 @pytest.mark.equivalence

@@ -197,6 +197,48 @@ def test_kernel_matches_the_scipy_reference(ship, model):
     assert np.ptp(np.degrees(res.history)) > 4.0  # the roll swings through the table
 
 
+@pytest.mark.independent
+def test_kernel_with_a_transverse_slope_matches_the_scipy_reference(ship, model):
+    """With the fifth channel (the hull's transverse wave slope) the kernel reads the tables at
+    the heels relative to the surface; the scipy reference computes that arm from its own
+    definition (free-surface correction at the true heel)."""
+    st = H.resolve_loading(ship, "full load")
+    fsc = 0.3
+    gz = model.gz_table(st.kg_m, fsc)
+    dt, dur = 0.1, 60.0
+    rel, moment = _drive(1, int(dur / dt) + 2, dt, seed=2)
+    t = dt * np.arange(rel.shape[1])
+    slope = np.abs(0.14 * np.sin(0.45 * t + 0.3))  # up to 8 deg, through zero
+    rel = np.concatenate([rel, slope[None, :, None]], axis=2)
+    kw = dict(inertia=2.2e10, mass=7.7e7, b1=2e9, b2=1e9, b3=0.0)
+    res = hproll.simulate_hproll(gz, model, capsize_angle=1.2, dt=dt, duration=dur, rel=rel,
+                                 moment=moment, phi_0=0.05, record=[0], **kw)
+    flat = hproll.simulate_hproll(gz, model, capsize_angle=1.2, dt=dt, duration=dur,
+                                  rel=rel[:, :, :4], moment=moment, phi_0=0.05, record=[0], **kw)
+    solid = model.gz_table(st.kg_m, 0.0).values()
+    peak, capsized, hist = reference_hproll(solid, model.first, model.step,
+                                            model.heel_step_rad, phi_0=0.05, phi_dot_0=0.0,
+                                            dt=dt, duration=dur, rel=rel[0], moment=moment[0],
+                                            capsize_angle=1.2, fsc=fsc, **kw)
+    assert not capsized and not res.capsized[0]
+    assert abs(res.max_roll[0] - peak) < 3e-5
+    np.testing.assert_allclose(res.history[0], hist, atol=math.radians(4e-3))
+    # the slope changes the answer well beyond that tolerance
+    assert np.max(np.abs(res.history[0] - flat.history[0])) > math.radians(0.05)
+
+
+@pytest.mark.equivalence
+def test_a_zero_slope_channel_gives_the_flat_answer_bit_for_bit(ship, model):
+    kg = H.resolve_loading(ship, "full load").kg_m
+    rel, moment = _drive(3, 2002, 0.5, seed=5)
+    kw = dict(inertia=2.2e10, mass=7.7e7, capsize_angle=1.2, dt=0.5, duration=1000.0,
+              moment=moment, b1=1e9, phi_0=0.02)
+    a = hproll.simulate_hproll(model.gz_table(kg, 0.2), model, rel=rel, **kw)
+    zero = np.concatenate([rel, np.zeros(rel.shape[:2] + (1,))], axis=2)
+    b = hproll.simulate_hproll(model.gz_table(kg, 0.2), model, rel=zero, **kw)
+    np.testing.assert_array_equal(a.max_roll, b.max_roll)
+
+
 @pytest.mark.equivalence
 def test_parallel_equals_serial_bit_for_bit(ship, model):
     kg = H.resolve_loading(ship, "full load").kg_m
@@ -217,6 +259,10 @@ def test_members_in_lockstep_equal_cases_run_alone_bit_for_bit(ship, model):
     kgs = [kg - 1.0, kg, kg + 1.5]
     tables = model.gz_tables(kgs)
     rel, moment = _drive(4, 2002, 0.5, seed=7)
+    # with the transverse slope channel (the cube's series), zero in one sea
+    slope = np.abs(0.1 * np.sin(0.4 * 0.5 * np.arange(2002)))[None, :, None] * [[[1]], [[0]],
+                                                                                 [[0.5]], [[2]]]
+    rel = np.concatenate([rel, slope], axis=2)
     rng = np.random.default_rng(3)
     shape = (4, 3)
     inertia = rng.uniform(1.8e10, 2.6e10, shape)

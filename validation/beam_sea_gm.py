@@ -442,7 +442,8 @@ class ShipSetup:
 def ship_setup(loading: str = "full load") -> ShipSetup:
     from polarguide.hydro import bem
     from polarguide.roll.heavepitch import heave_pitch_model
-    from polarguide.roll.threedof import build_model, section_tables
+    from polarguide.roll.threedof import build_model
+    from polarguide.ship.sections import section_tables
     from polarguide.ship import hydrostatics as H
     from polarguide.ship.model import load_ship
 

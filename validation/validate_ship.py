@@ -222,29 +222,41 @@ def xdyn_case(su: Setup, stl, case):
     return out
 
 
+#: The ``--levels`` name of the tables read with the level flat across each section.
+FLAT_LEVEL = "flat"
+
+
 def hp_case(su: Setup, case, fsc_as_moment: bool, dt_s=0.1, level="centreline"):
     """hp in the case's regular wave (linear heave and pitch, the slope moment of the beam
     component), with the inputs given to xdyn. ``fsc_as_moment``: the loading's free-surface
     correction as hp's constant weight moment (the cube's treatment) instead of a KG rise."""
-    from polarguide.roll.heavepitch import regular_relative_series
+    from polarguide.roll.heavepitch import regular_relative_series, regular_transverse_slope
     from polarguide.roll import simulate as S
     from polarguide.roll.hproll import simulate_hproll
     from polarguide.sea import regular as regular_mod
 
-    hp = su.hp_model(level)
+    # "flat": the tables read with the water level flat across every section (no transverse
+    # slope), the model before the slope was taken into account
+    flat = level == FLAT_LEVEL
+    hp = su.hp_model("centreline" if flat else level)
     m = su.model_values(su.ship, su.st, su.rc, case)
     mu = math.radians(case["heading_deg"])
     wave = regular_mod.regular_wave(case["H_m"], case["U_m_s"], mu, length_m=case["length_m"])
     t = np.arange(int(round(DURATION_S / dt_s)) + 2) * dt_s
     series = regular_relative_series(hp.heave_pitch, case["H_m"], case["length_m"],
                                      case["U_m_s"], mu, t)
+    rel = series[:, 2:]
+    if not flat:
+        slope = regular_transverse_slope(hp.heave_pitch, case["H_m"], case["length_m"],
+                                         case["U_m_s"], mu, t)
+        rel = np.concatenate([rel, slope[:, None]], axis=1)
     p = su.params(round(case["U_m_s"], 6))
     moment = S._regular_slope_moment(su.ship, su.lm, p, su.gm, wave, mu, t)
     kg_eff = su.st.kg_m
     fsc = su.fsc if fsc_as_moment else 0.0
     res = simulate_hproll(hp.gz_table(kg_eff - fsc, fsc), hp, inertia=m.i44_kg_m2 + m.a44_kg_m2,
                           mass=m.mass_kg, capsize_angle=m.capsize_angle_rad, dt=dt_s,
-                          duration=DURATION_S, rel=series[None, :, 2:], moment=moment[None],
+                          duration=DURATION_S, rel=rel[None], moment=moment[None],
                           b1=m.b1, b2=m.b2, b3=m.b3, phi_0=math.radians(X.INITIAL_ROLL_DEG),
                           record=[0], parallel=False)
     return X.steady_amplitude(res.history_time[0], res.history[0])
@@ -380,7 +392,8 @@ def main(argv=None) -> int:
     ap.add_argument("--periods", help="comma-separated encounter periods [s] instead of the scan")
     ap.add_argument("--levels", default="centreline",
                     help="hp's transverse levels to report, comma-separated (centreline, "
-                         "sides, mean; the first is the verdicts')")
+                         "sides, mean, or flat: the level flat across each section, without "
+                         "the transverse slope; the first is the verdicts')")
     ap.add_argument("--no-irregular", action="store_true")
     ap.add_argument("--cases", help="explicit cases HEADING:TE,... [deg]:[s] instead of "
                                     "--headings x --periods")

@@ -84,21 +84,41 @@ def simplex_gz(table: np.ndarray, first, step, heel_step: float, c, phi,
 
 
 def reference_hproll(table, first, step, heel_step, *, inertia, mass, b1, b2, b3, phi_0,
-                     phi_dot_0, dt, duration, rel, moment=None, capsize_angle=math.pi / 2):
+                     phi_dot_0, dt, duration, rel, moment=None, capsize_angle=math.pi / 2,
+                     fsc=0.0):
     """One case: max |roll| [rad], capsized flag and the roll at t = k dt [rad].
 
     Parameters as :func:`polarguide.roll.hproll.simulate_hproll` for a single case: ``table``
     (n_0, .., n_heel) GZ [m] at the nodes (``GzTables.values``); ``rel`` (n_t, N) at ``dt``;
-    ``moment`` (n_t,) [N m] or None.
+    ``moment`` (n_t,) [N m] or None. With a column more than ``table`` has coefficient axes,
+    the last is the transverse slope s: the arm is then ``sqrt(1 + s^2) (T(phi - atan s) +
+    T(phi + atan s)) / 2 - fsc sin(phi)``, T the table (which must then exclude the
+    free-surface correction ``fsc`` [m]), sin linear between the heel nodes as the table is.
     """
     rel = np.asarray(rel, float)
     n_steps = int(round(duration / dt))
     t_nodes = dt * np.arange(rel.shape[0])
     mom = np.zeros(rel.shape[0]) if moment is None else np.asarray(moment, float)
+    n_dim = np.ndim(table) - 1
+    sloped = rel.shape[1] > n_dim
+
+    def sin_linear(phi):
+        h = abs(phi) / heel_step
+        i = min(int(h), np.shape(table)[-1] - 2)
+        lo, hi = math.sin(i * heel_step), math.sin((i + 1) * heel_step)
+        return math.copysign(lo + min(h - i, 1.0) * (hi - lo), phi)
+
+    def arm(c, phi):
+        if not sloped:
+            return simplex_gz(table, first, step, heel_step, c[None, :], np.array([phi]))[0]
+        a = math.atan(c[n_dim])
+        two = simplex_gz(table, first, step, heel_step, np.stack([c[:n_dim]] * 2),
+                         np.array([phi - a, phi + a]))
+        return math.sqrt(1.0 + c[n_dim] ** 2) * 0.5 * two.sum() - fsc * sin_linear(phi)
 
     def rhs(t, y):
         c = np.array([np.interp(t, t_nodes, rel[:, d]) for d in range(rel.shape[1])])
-        gz = simplex_gz(table, first, step, heel_step, c[None, :], np.array([y[0]]))[0]
+        gz = arm(c, y[0])
         p = y[1]
         damping = (b1 + b2 * abs(p) + b3 * p * p) * p
         return [p, (np.interp(t, t_nodes, mom) - damping - mass * G * gz) / inertia]

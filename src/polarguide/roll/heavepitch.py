@@ -433,25 +433,125 @@ def transfer(hp: HeavePitch, k: ArrayLike, mu: ArrayLike, omega_e_abs: ArrayLike
 
 
 def relative_series(hp: HeavePitch, sea: ComponentSea | SeaRealisation, *,
-                    speed_coupling: bool = True) -> np.ndarray:
-    """Series of (c0, c1, c2, c3) for every case of a component sea.
+                    speed_coupling: bool = True, transverse_slope: bool = False) -> np.ndarray:
+    """Series of (c0, c1, c2, c3) for every case of a component sea, and optionally the
+    hull's transverse wave slope.
 
     Parameters
     ----------
     hp : HeavePitch
     sea : polarguide.sea.shortcrested.ComponentSea or polarguide.sea.realisation.SeaRealisation
+    speed_coupling : bool
+        As :func:`transfer`.
+    transverse_slope : bool
+        Append the series of :func:`transverse_slope_of_shapes` (the slope the roll model's
+        tables are read at; the cube's model takes it).
 
     Returns
     -------
-    numpy.ndarray, (n_case, n_t, 4)
-        c0 [m], c1 [-], c2 [m], c3 [m] at the sea's samples, C-contiguous.
+    numpy.ndarray, (n_case, n_t, 4) or (n_case, n_t, 5)
+        c0 [m], c1 [-], c2 [m], c3 [m] (and the slope magnitude [-]) at the sea's samples,
+        C-contiguous.
     """
     we, _, keep = sea._bins
     _, _, ph, k, s, mu = sea._active
     speed = sea.component_case_values(sea.speed_m_s)
     tf = transfer(hp, k, mu, np.abs(we[keep]), speed, speed_coupling=speed_coupling, sign=s)
     series = realisation._synthesise(sea, tf[:, 2:] * ph[:, None])  # (n_case, 4, n_t)
+    if transverse_slope:
+        shapes = realisation._synthesise(sea, slope_transfer(hp, k, mu, s) * ph[:, None])
+        slope = transverse_slope_of_shapes(hp, np.moveaxis(shapes, -2, -1))
+        series = np.concatenate([series, slope[:, None, :].astype(series.dtype)], axis=1)
     return np.ascontiguousarray(np.moveaxis(series, -2, -1))
+
+
+def slope_transfer(hp: HeavePitch, k: ArrayLike, mu: ArrayLike, sign: ArrayLike = 1.0,
+                   exact: bool = False) -> np.ndarray:
+    """The incident wave's transverse slope along the hull fitted by the four shapes of the
+    relative level, per unit complex wave amplitude, for each component.
+
+    The slope across station s of ``a cos(q xi + k sin(mu) y - we t)`` is its y derivative on
+    the centreline times ``sinc(k sin(mu) B / 2)``, the mean over the waterline breadth B (the
+    plane that fits the surface across the hull): per unit amplitude ``-i sign k sin(mu)
+    sinc(...) exp(-i sign q xi_s)``, projected on the shapes as the relative level is.
+
+    Parameters
+    ----------
+    hp : HeavePitch
+    k, mu : array_like, (n,)
+        Wave number [rad m-1] and direction relative to the ship (pi = head) [rad].
+    sign : array_like
+        Sign of each component's signed encounter frequency (as :func:`transfer`).
+    exact : bool
+        Sum over the stations instead of interpolating the tabulated wave integrals.
+
+    Returns
+    -------
+    numpy.ndarray, complex, (n, 4)
+        Shape coefficients of the slope [rad-equivalent, -], time factor ``exp(i |we| t)``.
+    """
+    k = np.atleast_1d(np.asarray(k, float))
+    n = k.size
+    mu = np.broadcast_to(np.asarray(mu, float), (n,))
+    sg = np.broadcast_to(np.asarray(sign, float), (n,))
+    q = sg * k * np.cos(mu)
+    ky = k * np.sin(mu)
+    if exact or hp.wave_integrals is None or hp.transverse_level != "centreline":
+        xi = hp.x_m - hp.x_ref_m
+        proj = np.empty((n, 4), complex)
+        for lo in range(0, n, BLOCK):
+            sl = slice(lo, min(n, lo + BLOCK))
+            proj[sl] = np.exp(-1j * q[sl, None] * xi[None, :]) @ hp.projection.T
+    else:
+        proj = _interp_integrals(hp, q, ky)[:, 2:]
+    breadth = float(np.max(hp.breadth_m))
+    across = -1j * sg * ky * np.sinc(ky * breadth / (2 * np.pi))
+    return across[:, None] * proj
+
+
+def slope_gram(hp: HeavePitch) -> np.ndarray:
+    """(4, 4) Gram matrix of the level's shapes over the stations, each station weighted by its
+    share of the waterplane's transverse inertia (``w b^3``). [-, m, ...]"""
+    shapes = hp.shapes()
+    wb3 = hp.weights_m * np.asarray(hp.breadth_m, float) ** 3
+    return (shapes * (wb3 / wb3.sum())[:, None]).T @ shapes
+
+
+def transverse_slope_of_shapes(hp: HeavePitch, coefficients: np.ndarray) -> np.ndarray:
+    """Magnitude of the hull's transverse slope from its shape coefficients: the root mean
+    square of the stations' slopes, weighted by :func:`slope_gram`. [-]
+
+    Parameters
+    ----------
+    hp : HeavePitch
+    coefficients : numpy.ndarray, (..., 4)
+        Real shape coefficients of the slope (from :func:`slope_transfer`).
+
+    Returns
+    -------
+    numpy.ndarray, (...)
+    """
+    e = np.asarray(coefficients, float)
+    gram = slope_gram(hp)
+    return np.sqrt(np.maximum(np.einsum("...j,jk,...k->...", e, gram, e), 0.0))
+
+
+def regular_transverse_slope(hp: HeavePitch, height_m: float, length_m: float,
+                             speed_m_s: float, heading_rad: float, time_s: ArrayLike, *,
+                             crest_x0_m: float | None = None) -> np.ndarray:
+    """Series of the hull's transverse slope magnitude in a regular wave, as
+    :func:`relative_series` appends it (the wave of :func:`regular_relative_series`). [-]"""
+    k = 2 * np.pi / float(length_m)
+    omega = math.sqrt(G * k)
+    we = omega - k * float(speed_m_s) * math.cos(heading_rad)
+    s = 1.0 if we >= 0 else -1.0
+    x0 = hp.x_ref_m if crest_x0_m is None else float(crest_x0_m)
+    tf = slope_transfer(hp, [k], [heading_rad], s, exact=True)[0]
+    q = k * math.cos(heading_rad)
+    ph = 0.5 * float(height_m) * np.exp(1j * s * q * (x0 - hp.x_ref_m))
+    t = np.asarray(time_s, float)
+    e = np.real(tf[None, :] * ph * np.exp(1j * abs(we) * t)[:, None])
+    return transverse_slope_of_shapes(hp, e)
 
 
 def regular_relative_series(hp: HeavePitch, height_m: float, length_m: float, speed_m_s: float,

@@ -494,8 +494,10 @@ def simulate_hproll(gz_tables: GzTables, model: HpRollModel, *, inertia: ArrayLi
         Roll inertia with added inertia [kg m2], displacement mass [kg], capsize angle [rad].
     dt, duration : array_like
         Step and simulated time per case. [s]
-    rel : array_like, (n_case, n_t, 4)
-        c0 [m], c1 [-], c2 [m], c3 [m] sampled at ``dt`` from t = 0, covering ``duration``.
+    rel : array_like, (n_case, n_t, 4) or (n_case, n_t, 5)
+        c0 [m], c1 [-], c2 [m], c3 [m] sampled at ``dt`` from t = 0, covering ``duration``,
+        and optionally the hull's transverse wave slope [-]
+        (:func:`polarguide.roll.heavepitch.relative_series` with ``transverse_slope=True``).
     moment : array_like, (n_case, n_t), optional
         Wave roll moment at the same samples. [N m]
     table_index : array_like of int
@@ -574,9 +576,12 @@ def _series_array(x) -> np.ndarray:
 
 def _checked_rel(rel) -> np.ndarray:
     rel = _series_array(rel)
-    if rel.ndim != 3 or rel.shape[2] != K.N_COEF:
-        raise InputError(f"must have shape (n_case, n_t, {K.N_COEF})", field="rel",
+    if rel.ndim != 3 or rel.shape[2] not in (K.N_COEF, K.N_COEF + 1):
+        raise InputError(f"must have shape (n_case, n_t, {K.N_COEF}) or (n_case, n_t, "
+                         f"{K.N_COEF + 1}) with the transverse slope", field="rel",
                          value=rel.shape)
+    if rel.shape[2] > K.N_COEF and not np.all(np.isfinite(rel[:, :, K.N_COEF])):
+        raise InputError("the transverse slope must be finite", field="rel")
     return rel
 
 

@@ -60,6 +60,9 @@ N_VERT = N_COEF + 1
 N_CURV = N_COEF + N_COEF * (N_COEF - 1) // 2
 #: Time nodes whose simplex a sea keeps: step start, mid-step, step end.
 N_NODE = 3
+#: Smallest transverse slope read as one (below it the arm is read at phi itself: the shift
+#: would change GZ by a fraction of about SLOPE_MIN^2). [-]
+SLOPE_MIN = 1e-6
 
 
 @njit(inline="always", **_JIT)
@@ -141,19 +144,42 @@ def _fill_node(mv, curv, n_heel, idx, wgt, q, b, i, node_m, node_v):
 
 
 @njit(inline="always", **_JIT)
+def _heel_cell(phi, inv_heel_step, n_heel):
+    """Lower heel node and weight of |phi| (the last cell beyond the last node, or for NaN:
+    never an index out of the tables)."""
+    x = abs(phi) * inv_heel_step
+    if not x < n_heel - 1:
+        return n_heel - 2, 1.0
+    i = int(x)
+    return i, x - i
+
+
+@njit(inline="always", **_JIT)
+def _sin_heel(phi, inv_heel_step, n_heel, sin_heel):
+    """sin(phi) linear between the heel nodes, as :func:`_gz` takes it."""
+    i, v = _heel_cell(phi, inv_heel_step, n_heel)
+    acc = sin_heel[i] + v * (sin_heel[i + 1] - sin_heel[i])
+    return acc if phi >= 0.0 else -acc
+
+
+@njit(inline="always", **_JIT)
+def _shift(slope):
+    """Relative heel ``atan(s)`` and pressure factor ``sqrt(1 + s^2)`` of a transverse slope
+    s; (0, 1) below :data:`SLOPE_MIN`, where the shifted path would change GZ by less than
+    1e-12 of itself."""
+    if not abs(slope) >= SLOPE_MIN:
+        return 0.0, 1.0
+    return math.atan(slope), math.sqrt(1.0 + slope * slope)
+
+
+@njit(inline="always", **_JIT)
 def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc, node_m, node_v,
         stamp, serial):
     """GZ [m] at heel phi (odd in phi) on time node ``b``: the M and V of the two heel nodes
     around |phi| (computed by the first member that needs them on this time node, whose
     ``serial[b]`` they are stamped with, then read by the others) combined with the member's KG
     and FSC, linear in heel."""
-    x = abs(phi) * inv_heel_step
-    if not x < n_heel - 1:  # beyond the last node (or NaN: never an index out of the tables)
-        i = n_heel - 2
-        v = 1.0
-    else:
-        i = int(x)
-        v = x - i
+    i, v = _heel_cell(phi, inv_heel_step, n_heel)
     s = serial[b]
     if i == 0:
         # upright: M = 0 in the table (checked by the callers) and sin 0 = 0, so the sum below
@@ -179,10 +205,21 @@ def _acc(phi, p, common, node):
     (time node, moment)`` of the stage."""
     (mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, kg, fsc, node_m, node_v, stamp,
      serial, weight, b1, b2, b3, inv_i) = common
-    b, m = node
-    return (m - _damping_moment(p, b1, b2, b3) - weight * _gz(
-        mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc, node_m, node_v,
-        stamp, serial)) * inv_i
+    b, m, a, f = node
+    if a == 0.0:
+        gz = _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc,
+                 node_m, node_v, stamp, serial)
+    else:
+        # the odd part in heel of the hull's arm under a surface sloped by atan(s) = a: the
+        # tables at the heels relative to the surface, phi -+ a, times sqrt(1 + s^2); the tanks'
+        # free surface follows gravity, at phi
+        gz = f * 0.5 * (
+            _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi - a, kg, 0.0,
+                node_m, node_v, stamp, serial)
+            + _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi + a, kg, 0.0,
+                  node_m, node_v, stamp, serial)) - fsc * _sin_heel(phi, inv_heel_step, n_heel,
+                                                                    sin_heel)
+    return (m - _damping_moment(p, b1, b2, b3) - weight * gz) * inv_i
 
 
 @njit(**_JIT)
@@ -241,6 +278,7 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
     half, sixth = step_fractions(step)
     skip = t_skip[c]
     has_moment = moment.shape[0] > 0
+    has_slope = rel.shape[2] > N_COEF
     n_running = 0
     for g in range(n_member):
         if not active[c, g]:
@@ -263,6 +301,7 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
     count = 1
     serial[bs] = count
     s_start = moment[c, 0] if has_moment else 0.0
+    sl_start = rel[c, 0, N_COEF] if has_slope else 0.0
     n = 0
     while n < n_steps[c] and n_running > 0:
         t = n * step
@@ -274,6 +313,10 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
         serial[be] = count + 2
         count += 2
         s_end = moment[c, n + 1] if has_moment else 0.0
+        sl_end = rel[c, n + 1, N_COEF] if has_slope else 0.0
+        a_start, f_start = _shift(sl_start)
+        a_mid, f_mid = _shift(0.5 * (sl_start + sl_end))
+        a_end, f_end = _shift(sl_end)
         for g in range(n_member):
             if not running[g]:
                 continue
@@ -292,7 +335,8 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
                 _acc, ph, p[g], (mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, ckg,
                                  cfsc, node_m, node_v, stamp, serial, weight, cb1, cb2, cb3,
                                  inv_i),
-                (bs, m_start), (bm, m_mid), (be, m_end), half, step, sixth)
+                (bs, m_start, a_start, f_start), (bm, m_mid, a_mid, f_mid),
+                (be, m_end, a_end, f_end), half, step, sixth)
             if history_row[c, g] >= 0:
                 history[history_row[c, g], n + 1] = phi_new
             pk, is_capsized, tc = _after_step(ph, phi_new, t, step, t_end, skip,
@@ -306,6 +350,7 @@ def _lockstep(c, n0, n1, n2, n3, n_heel, mv, curv, heel_step, first, step_c, kg,
         n += 1
         bs, be = be, bs
         s_start = s_end
+        sl_start = sl_end
     for g in range(n_member):
         if active[c, g]:
             max_abs[c, g] = peak[g]
@@ -328,7 +373,10 @@ def roll_hp_parallel(mv_table: np.ndarray, curv_table: np.ndarray, heel_step: fl
     ``i * heel_step`` and the coefficient axes ``first[d] + j * step_c[d]``; ``curv_table``
     float32[n0, n1, n2, n3, n_heel, 2 * N_CURV]: their second differences (:func:`curvatures`).
     Per sea c (float64[n_case] unless said): dt [s], n_steps int64, t_skip [s]; ``rel``
-    float64 or float32 [n_case, n_t, 4] (c0 [m], c1 [-], c2 [m], c3 [m]) and the moment series
+    float64 or float32 [n_case, n_t, 4 or 5] (c0 [m], c1 [-], c2 [m], c3 [m] and, with a fifth
+    channel, the hull's transverse wave slope s [-]: the arm is then the odd part in heel under
+    that slope, ``sqrt(1 + s^2) (GZ0(phi - atan s) + GZ0(phi + atan s)) / 2 - FSC sin(phi)``,
+    GZ0 the tables' arm without the FSC) and the moment series
     ``moment`` float64 or float32 [n_case, n_t] (or [0, 2] for none), sampled at dt, with
     n_t > n_steps (float32 values are widened exactly; the arithmetic is float64).
     Per member (c, g) (float64[n_case, n_member] unless said): kg (solid KG) [m], fsc

@@ -30,7 +30,11 @@ from polarguide.errors import InputError
 from polarguide.hydro import damping as D
 from polarguide.risk import exposure
 from polarguide.roll import threedof
-from polarguide.roll.heavepitch import regular_relative_series, relative_series
+from polarguide.roll.heavepitch import (
+    regular_relative_series,
+    regular_transverse_slope,
+    relative_series,
+)
 from polarguide.roll.hproll import (
     hproll_model,
     simulate_hproll,
@@ -370,14 +374,15 @@ def hp_drive(hp_models: Sequence[HpRollModel], lpp_m: float, breadth_m: float,
     Returns
     -------
     rel : list of numpy.ndarray
-        Per loading, (n_case, n_t, 4): c0 [m], c1 [-], c2 [m], c3 [m].
+        Per loading, (n_case, n_t, 5): c0 [m], c1 [-], c2 [m], c3 [m] and the hull's
+        transverse wave slope [-], at which the roll model reads its tables.
     slope : numpy.ndarray, (n_case, n_t)
         Hull-averaged wave slope. [rad]
     """
 
     real = seas.short_crested_sea_batch(systems, speed_m_s, seeds, duration_s, dt_s,
                                         spectrum=spectrum, series_dtype=series_dtype)
-    return ([relative_series(m.heave_pitch, real) for m in hp_models],
+    return ([relative_series(m.heave_pitch, real, transverse_slope=True) for m in hp_models],
             effective_slope(real, lpp_m, breadth_m))
 
 
@@ -395,7 +400,7 @@ def run_irregular_hp(hp_model: HpRollModel, loading: LoadingModel, params: Seque
         The same loading (its free-surface correction and draft for the slope coefficient).
     params : sequence of RollParameters
         One per case (GM, inertia, damping, capsize angle: as the 1.5-DOF).
-    rel : numpy.ndarray, (n_case, n_t, 4)
+    rel : numpy.ndarray, (n_case, n_t, 5)
         Relative-position series at ``dt_s``, from :func:`hp_drive`.
     slope : numpy.ndarray, (n_case, n_t)
         Hull-averaged slope at ``dt_s``. [rad]
@@ -766,11 +771,15 @@ def simulate_regular_hp(ship: Ship, loading: str, gm_m: float | None, wave_heigh
     t = np.arange(int(round(duration_s / dt_s)) + 2) * dt_s
     series = regular_relative_series(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t,
                                      crest_x0_m=hp.heave_pitch.x_ref_m + crest_offset_m)
+    slope = regular_transverse_slope(hp.heave_pitch, wave.height_m, wave.length_m, u, mu, t,
+                                     crest_x0_m=hp.heave_pitch.x_ref_m + crest_offset_m)
     moment = _regular_slope_moment(ship, model, p, gm, wave, mu, t, crest_offset_m)
     fsc = model.free_surface_correction_m
     res = simulate_hproll(hp.gz_table(p.kg_eff_m - fsc, fsc), hp, inertia=p.inertia_kg_m2,
                           mass=p.mass_kg, capsize_angle=p.capsize_angle_rad, dt=dt_s,
-                          duration=duration_s, rel=series[None, :, 2:], moment=moment[None],
+                          duration=duration_s,
+                          rel=np.concatenate([series[:, 2:], slope[:, None]], axis=1)[None],
+                          moment=moment[None],
                           b1=p.b1, b2=p.b2, b3=p.b3, phi_0=np.deg2rad(initial_roll_deg),
                           record=[0], parallel=False)
     n = res.history.shape[1]
