@@ -1,4 +1,6 @@
-"""GM in waves of the demo ship in beam and oblique regular seas, from its own sections.
+"""GM in waves of a ship in beam and oblique regular seas, from its own sections.
+
+The ship is the demo ship unless ``--ship`` names another.
 
 The cube's model "hp" takes its restoring arm from sectional sums at one water LEVEL per station,
 the elevation on the centreline: the surface is flat across each section. In beam and oblique
@@ -31,7 +33,17 @@ calm surface, zeta(x, Y, t) the incident wave elevation, a its amplitude, k its 
   each instant, the mean of the stations' slopes weighted by their waterline breadth cubed
   (their share of the waterplane's transverse inertia): what one more table axis would hold;
 * ``fk_wheeler``: as ``fk`` with Wheeler's stretching (the decay ``exp(k (Z' - zeta))`` counted
-  from the local surface, so that p = 0 on it): the sensitivity to the stretching.
+  from the local surface, so that p = 0 on it): the sensitivity to the stretching;
+* ``hp_slope`` (reported as "hp (slope, this model)"): the centreline level plus one plane of
+  slope s(t) across every section, ``zeta(x, 0, t) + s(t) Y``, hydrostatic to it, with s(t) the
+  package's own series :func:`polarguide.roll.heavepitch.regular_transverse_slope` (the root mean
+  square over the stations of the slope averaged over the waterline breadth, weights w b^3, by
+  the four level shapes): the surface at which the hp model reads its GZ tables. Under such a
+  plane the odd part in heel is sqrt(1 + s^2) (GZ0(phi - atan s) + GZ0(phi + atan s)) / 2, hp's
+  arm; the sign of s does not matter (the hull is symmetric), and s >= 0 is used. The series is
+  evaluated at t = phase / omega_e with the crest at x_ref at t = 0, the wave of
+  ``regular_surface``; in beam seas it is checked against ``a k sinc(k B / 2) |sin(phase)|``
+  (B the largest rest waterline breadth, the one ``heavepitch.slope_transfer`` averages over).
 
 Strips: every station of the ship's hull (the stations the tables use), trapezoid weights in x.
 The pressure's y and z components on a hull given by sections are exactly the section contour's
@@ -49,14 +61,34 @@ moment ``m g FSC sin(phi)`` (the cube) against a rise of the solid KG (xdyn), on
 integrals: the two differ by ``FSC (V(t) / V0 - 1)``, V(t) the immersed volume.
 
 A Mathieu check (``mathieu_unstable``) with each mode's mean and first-harmonic GM, hp's roll
-inertia and the ship's linear roll damping at the mean GM tells whether the 2:1 band moves.
+inertia and the ship's linear roll damping at the mean GM tells whether the 2:1 band moves. For
+a run other than the demo ship's default one the report gives, per case, the verdict of the
+centreline, hp_slope (also on the levels of hp's tables, fitted by c0..c3) and fk modes, the
+first harmonic that would make the case unstable, the same with hp's heave and pitch times
+:data:`MOTION_SCALES`, the steady roll of xdyn and hp from ``results/<ship>/report.json``
+(``validate_ship.py``) where it has the case, and a diagnosis: whether the true-surface
+Froude-Krylov GM in waves is unstable where hp's is not (a restoring difference) or gives the
+same verdict (the difference then lies in the dynamics).
 
 Usage::
 
     NUMBA_NUM_THREADS=1 python validation/beam_sea_gm.py          # about 1 min on one core
     NUMBA_NUM_THREADS=1 python validation/beam_sea_gm.py --check  # the closed-form checks only
+    NUMBA_NUM_THREADS=1 python validation/beam_sea_gm.py --report-only   # rewrite the .md
+    # flare100 at the cases of results/flare100/report.md (one command line, about 15 s):
+    NUMBA_NUM_THREADS=1 python validation/beam_sea_gm.py --ship validation/ships/flare100/flare100.toml
+        --loading design --wave-height 3.33
+        --cases 90:6.56,90:7.45,60:6.56,60:7.45,60:8.35,120:6.56,120:7.45
 
-Outputs: ``results/beam_sea_gm.md`` and ``results/beam_sea_gm.json``.
+``--ship`` takes a ship file or a shipped ship's name (default ``demo``), ``--loading`` its
+loading (default "full load"), ``--wave-height`` the wave height [m] (default 8), ``--cases``
+heading:period pairs [deg:s] (wave period at 0 kn; default the demo set and the head-sea
+control). The figures quoted from the comparison with xdyn (:data:`QUOTED`) belong to the demo
+ship, loading "full load", H 8 m, and are shown only for it.
+
+Outputs: ``results/beam_sea_gm.md`` and ``results/beam_sea_gm.json`` for the demo ship,
+``results/beam_sea_gm_<ship>.md`` and ``.json`` for another ship (``<ship>``: the ship file's
+stem).
 """
 
 from __future__ import annotations
@@ -89,12 +121,31 @@ HEAD_CONTROL = ("180/Lpp/Te12", 180.0, 12.0)
 #: Cases of the sensitivity runs (rotation axis, heave scale, the tables' fitted levels).
 SENSITIVITY = ("90/10", "60/12", "120/12", "180/Lpp/Te12")
 MODES = ("centreline", "surface", "fk", "fk_centreline", "fk_wheeler", "surface_plane",
-         "surface_quadratic", "surface_plane_mean")
+         "surface_quadratic", "surface_plane_mean", "hp_slope")
+#: Names of the modes in the report's tables where they differ from the mode's key.
+DISPLAY = {"hp_slope": "hp (slope, this model)"}
+#: Modes of the Mathieu check (besides the quoted figures) and of the per-case verdicts.
+MATHIEU_MODES = ("centreline", "fk", "fk_wheeler", "hp_slope")
+VERDICT_MODES = ("centreline", "hp_slope", "fk")
+#: Mathieu rows of ``hp_slope`` on the tables' fitted levels (runs other than the demo set).
+FITTED = "hp_slope (fitted levels)"
+#: Scales of hp's heave and pitch of the verdict's sensitivity (runs other than the demo set).
+MOTION_SCALES = (0.5, 0.0)
+
+
+def scaled(mode: str, scale: float) -> str:
+    """Name of a Mathieu row of ``mode`` with hp's heave and pitch times ``scale``."""
+    return f"{mode}, heave and pitch x {scale:g}"
 #: The figures quoted by the comparison with xdyn (roll held at +-2 deg, heave and pitch free):
-#: mean and first-harmonic GM [m] of xdyn and of hp's tables, by case label.
+#: mean and first-harmonic GM [m] of xdyn and of hp's tables with the level flat across each
+#: section, by case label; demo ship, loading "full load", H 8 m only (:data:`QUOTED_FOR`).
 QUOTED = {"60/12": {"xdyn": (2.27, 0.68), "hp": (2.16, 0.64)},
           "90/10": {"xdyn": (2.87, 0.32), "hp": (2.63, 0.25)},
           "180/Lpp/Te12": {"xdyn": (2.172, 0.766), "hp": (2.173, 0.776)}}
+QUOTED_FOR = ("demo", "full load", 8.0)
+#: Largest error of the beam-sea slope series against a k sinc(k B / 2) |sin(phase)|, relative
+#: to a k. [-]
+SLOPE_TOL = 1e-9
 #: Largest error a closed-form check may show (the fk modes carry exp(k z) - 1 of a wave
 #: 1e8 m long). [m or -]
 CHECK_TOL = 1e-6
@@ -172,10 +223,12 @@ class Surface:
 
 
 def regular_surface(amplitude_m: float, k_rad_m: float, heading_rad: float, phase_rad: float,
-                    x_ref_m: float, mode: str, slope_weights: tuple | None = None) -> Surface:
+                    x_ref_m: float, mode: str, slope_weights: tuple | None = None,
+                    plane_slope: float | None = None) -> Surface:
     """The incident wave ``a cos(k cos(mu) (x - x_ref) + k sin(mu) Y - phase)`` in one of
     :data:`MODES` (``phase`` = omega_e t); ``slope_weights`` = (station x [m], weights [-]
-    summing to 1) of the ``surface_plane_mean`` mode."""
+    summing to 1) of the ``surface_plane_mean`` mode; ``plane_slope`` [-] the slope of the
+    ``hp_slope`` mode's plane at this phase."""
     qx = k_rad_m * math.cos(heading_rad)
     qy = 0.0 if mode in ("centreline", "fk_centreline") else k_rad_m * math.sin(heading_rad)
     a = float(amplitude_m)
@@ -193,6 +246,14 @@ def regular_surface(amplitude_m: float, k_rad_m: float, heading_rad: float, phas
         def elevation(x, y):  # noqa: F811
             return a * np.cos(arg(x, 0.0)) + s_mean * y
 
+    if mode == "hp_slope":
+        if plane_slope is None:
+            raise ValueError("mode 'hp_slope' needs plane_slope")
+        s_hull = float(plane_slope)
+
+        def elevation(x, y):  # noqa: F811
+            return a * np.cos(arg(x, 0.0)) + s_hull * y
+
     if mode in ("surface_plane", "surface_quadratic"):
         # the surface across each section by its Taylor series about the centreline
         order = 1 if mode == "surface_plane" else 2
@@ -203,7 +264,7 @@ def regular_surface(amplitude_m: float, k_rad_m: float, heading_rad: float, phas
             return z - 0.5 * a * np.cos(th) * (qy * y) ** 2 if order == 2 else z
 
     if mode in ("centreline", "surface", "surface_plane", "surface_quadratic",
-                "surface_plane_mean"):
+                "surface_plane_mean", "hp_slope"):
         def head(x, y, zc, zeta):
             return zeta - zc
     elif mode in ("fk", "fk_centreline"):
@@ -215,6 +276,13 @@ def regular_surface(amplitude_m: float, k_rad_m: float, heading_rad: float, phas
     else:
         raise ValueError(f"mode {mode!r}: one of {MODES}")
     return Surface(elevation=elevation, head=head)
+
+
+def beam_slope(amplitude_m: float, k_rad_m: float, breadth_m: float, phase_rad):
+    """Magnitude of the transverse slope of a beam-sea wave averaged over the breadth B,
+    ``a k sinc(k B / 2) |sin(phase)|``, for ``a cos(k Y - phase)``. [-]"""
+    return (amplitude_m * k_rad_m * np.sinc(k_rad_m * breadth_m / (2 * np.pi))
+            * np.abs(np.sin(phase_rad)))
 
 
 def roll_moment(pc: Pieces, heel_rad: float, calm_level_m: np.ndarray, surface: Surface,
@@ -381,11 +449,13 @@ def run_checks(verbose: bool = True) -> dict:
     amp = 1.5
     phases = 2 * np.pi * np.arange(12) / 12
     levels = np.full((12, hull.n_stations), draft)
+    k_long = 2 * np.pi / 1e8
     for mode in MODES:
-        # a wave 1e8 m long: uniform over the box; its level draft + a cos(phase)
+        # a wave 1e8 m long: uniform over the box; its level draft + a cos(phase); the hp_slope
+        # plane by its beam-sea closed form a k sinc(k B / 2) |sin(phase)|
         uniform = (hull.x, np.full(hull.n_stations, 1.0 / hull.n_stations))
-        sfs = [regular_surface(amp, 2 * np.pi / 1e8, math.radians(90.0), ph, 50.0, mode, uniform)
-               for ph in phases]
+        sfs = [regular_surface(amp, k_long, math.radians(90.0), ph, 50.0, mode, uniform,
+                               beam_slope(amp, k_long, breadth, ph)) for ph in phases]
         for about in (0.0, kg):
             gm, _ = gm_series(pc, levels, levels, sfs, kg, about, v0, phi)
             ref = box_closed_form_gm(breadth, draft, draft + amp * np.cos(-phases), kg, phi)
@@ -416,12 +486,13 @@ def run_checks(verbose: bool = True) -> dict:
 
 
 # ---------------------------------------------------------------------------------------------
-# the demo ship
+# the ship
 
 
 @dataclass
 class ShipSetup:
-    """The demo ship, loading "full load" at its GM (free-surface correction as solid KG)."""
+    """A ship (default the demo ship), one loading at its GM (free-surface correction as solid
+    KG); ``slug``: the ship file's stem, ``draft``: the loading's upright draft [m]."""
 
     pc: Pieces
     x: np.ndarray
@@ -437,17 +508,19 @@ class ShipSetup:
     rc: object
     ship: object
     loading: str
+    slug: str = "demo"
+    draft: float = 12.0
 
 
-def ship_setup(loading: str = "full load") -> ShipSetup:
+def ship_setup(ship_ref: str = "demo", loading: str = "full load") -> ShipSetup:
     from polarguide.hydro import bem
     from polarguide.roll.heavepitch import heave_pitch_model
     from polarguide.roll.threedof import build_model
     from polarguide.ship.sections import section_tables
     from polarguide.ship import hydrostatics as H
-    from polarguide.ship.model import load_ship
+    from polarguide.ship.model import load_ship, resolve_ship_path
 
-    ship = load_ship("demo")
+    ship = load_ship(ship_ref)
     st = H.resolve_loading(ship, loading)
     rc = bem.ensure_coefficients(ship, loading)
     tables = section_tables(ship.hull)
@@ -467,13 +540,15 @@ def ship_setup(loading: str = "full load") -> ShipSetup:
                      kg_eff=float(st.kg_m + st.free_surface_correction_m),
                      fsc=float(st.free_surface_correction_m), h_eq=h_eq,
                      ship_lcg=float(st.lcg_m), slope_weights=wb3 / wb3.sum(), hp=hp, rc=rc,
-                     ship=ship, loading=loading)
+                     ship=ship, loading=loading, slug=resolve_ship_path(ship_ref).stem,
+                     draft=float(st.upright.draft_m))
 
 
 def make_case(label: str, heading_deg: float, period_s: float | None = None,
-              length_m: float | None = None, encounter_s: float | None = None) -> dict:
+              length_m: float | None = None, encounter_s: float | None = None,
+              height_m: float = HEIGHT_M) -> dict:
     """A regular-wave case: by its wave period at 0 kn, or by its wave length and encounter
-    period (the speed that gives it). [deg, s, m, s]"""
+    period (the speed that gives it); wave height ``height_m``. [deg, s, m, s, m]"""
     from polarguide.constants import G
 
     if length_m is None:
@@ -487,7 +562,42 @@ def make_case(label: str, heading_deg: float, period_s: float | None = None,
     return {"label": label, "heading_deg": float(heading_deg),
             "period_s": round(2 * np.pi / omega, 3),
             "length_m": float(length_m), "speed_m_s": float(speed),
-            "encounter_s": round(2 * np.pi / we, 3), "k": k, "omega_e": we}
+            "encounter_s": round(2 * np.pi / we, 3), "k": k, "omega_e": we,
+            "height_m": float(height_m)}
+
+
+def case_times(case: dict) -> np.ndarray:
+    """The :data:`N_PHASE` instants [s] of one encounter period, t = phase / omega_e (omega_e
+    signed), at which ``regular_surface`` is evaluated with ``phase`` = omega_e t."""
+    return np.arange(N_PHASE) * 2 * np.pi / case["omega_e"] / N_PHASE
+
+
+def hull_slope_series(su: ShipSetup, case: dict) -> np.ndarray:
+    """The hull's transverse slope s(t) >= 0 at :func:`case_times` from the package's
+    :func:`polarguide.roll.heavepitch.regular_transverse_slope` (the series the hp model
+    reads its tables with), its wave's crest at x_ref at t = 0 as in ``regular_surface``. [-]"""
+    from polarguide.roll.heavepitch import regular_transverse_slope
+
+    return regular_transverse_slope(su.hp, case["height_m"], case["length_m"],
+                                    case["speed_m_s"], math.radians(case["heading_deg"]),
+                                    case_times(case), crest_x0_m=su.x_ref)
+
+
+def slope_check(su: ShipSetup, cases: list) -> float | None:
+    """Largest difference, relative to a k, of :func:`hull_slope_series` from the beam-sea
+    closed form ``a k sinc(k B / 2) |sin(phase)|`` (B the largest rest waterline breadth of
+    the heave-pitch model, the breadth ``heavepitch.slope_transfer`` averages over) over the
+    beam cases; None without a beam case."""
+    worst = None
+    breadth = float(np.max(su.hp.breadth_m))
+    for case in cases:
+        if abs(case["heading_deg"] - 90.0) > 1e-9:
+            continue
+        a, k = 0.5 * case["height_m"], case["k"]
+        ref = beam_slope(a, k, breadth, case["omega_e"] * case_times(case))
+        err = float(np.max(np.abs(hull_slope_series(su, case) - ref)) / (a * k))
+        worst = err if worst is None else max(worst, err)
+    return worst
 
 
 def motion_levels(su: ShipSetup, case: dict, heave_scale: float = 1.0, fitted: bool = False):
@@ -499,17 +609,19 @@ def motion_levels(su: ShipSetup, case: dict, heave_scale: float = 1.0, fitted: b
 
     mu = math.radians(case["heading_deg"])
     we = case["omega_e"]
-    t = np.arange(N_PHASE) * 2 * np.pi / we / N_PHASE
-    ser = regular_relative_series(su.hp, HEIGHT_M, case["length_m"], case["speed_m_s"], mu, t)
+    height = case["height_m"]
+    t = case_times(case)
+    ser = regular_relative_series(su.hp, height, case["length_m"], case["speed_m_s"], mu, t,
+                                  crest_x0_m=su.x_ref)
     z, th = heave_scale * ser[:, 0], heave_scale * ser[:, 1]
     motion = -z[:, None] + (su.x_g - su.x[None, :]) * th[:, None]
     if fitted:
         shapes = fit_shapes(su.x - su.x_ref, su.ship.lpp_m)
-        wave = 0.5 * HEIGHT_M * np.cos(case["k"] * math.cos(mu) * (su.x[None, :] - su.x_ref)
-                                       - we * t[:, None])
+        wave = 0.5 * height * np.cos(case["k"] * math.cos(mu) * (su.x[None, :] - su.x_ref)
+                                     - we * t[:, None])
         motion = ser[:, 2:] @ shapes.T - wave
     # heave of G (up) and the wave at x_ref on the centreline: z / a = |z| e^{i arg}
-    zc = np.fft.rfft(z)[1] / np.fft.rfft(0.5 * HEIGHT_M * np.cos(-we * t))[1]
+    zc = np.fft.rfft(z)[1] / np.fft.rfft(0.5 * height * np.cos(-we * t))[1]
     return we * t, su.h_eq[PHI_DEG][None, :] + motion, {
         "heave_amp_m": float(np.ptp(z) / 2), "heave_phase_deg": float(np.degrees(np.angle(zc))),
         "pitch_amp_deg": float(np.degrees(np.ptp(th) / 2))}
@@ -519,8 +631,10 @@ def case_gm(su: ShipSetup, case: dict, mode: str, about: str = "G", heave_scale:
             fitted: bool = False) -> dict:
     """GM in waves of one case and pressure mode (see the module docstring)."""
     phases, lev, mot = motion_levels(su, case, heave_scale, fitted)
-    sfs = [regular_surface(0.5 * HEIGHT_M, case["k"], math.radians(case["heading_deg"]), ph,
-                           su.x_ref, mode, (su.x, su.slope_weights)) for ph in phases]
+    slopes = hull_slope_series(su, case) if mode == "hp_slope" else np.full(phases.size, None)
+    sfs = [regular_surface(0.5 * case["height_m"], case["k"], math.radians(case["heading_deg"]),
+                           ph, su.x_ref, mode, (su.x, su.slope_weights), sl)
+           for ph, sl in zip(phases, slopes)]
     about_m = su.kg_eff if about == "G" else 0.0
     gm, vol = gm_series(su.pc, lev, lev, sfs, su.kg_eff, about_m, su.volume,
                         math.radians(PHI_DEG))
@@ -537,11 +651,14 @@ def case_gm(su: ShipSetup, case: dict, mode: str, about: str = "G", heave_scale:
             "gm_mean_m": m0, "gm_first_m": m1, "gm_first_phase_deg": ph1, "gm_second_m": m2,
             "volume_mean": v0, "volume_first": v1, "gm_fsc_moment_mean_m": w0,
             "gm_fsc_moment_first_m": w1, **mot,
+            **({"slope_max": float(np.max(slopes))} if mode == "hp_slope" else {}),
             "gm_series_m": [round(float(g), 5) for g in gm]}
 
 
 #: Roll amplitude of the equivalent linear damping of the Mathieu check. [deg]
 MATHIEU_ROLL_DEG = 10.0
+#: Largest first harmonic over mean GM searched for the one that makes a case unstable. [-]
+H_NEEDED_MAX = 2.0
 
 
 def mathieu_check(su: ShipSetup, rows: list) -> tuple[list, dict]:
@@ -551,7 +668,18 @@ def mathieu_check(su: ShipSetup, rows: list) -> tuple[list, dict]:
     equivalent linear damping ``b1 + 8 / (3 pi) w0 phi_a b2`` at phi_a = MATHIEU_ROLL_DEG."""
     from polarguide.constants import G
     from polarguide.roll import simulate as S
-    from polarguide.roll.mathieu import floquet_multiplier
+    from polarguide.roll.mathieu import floquet_multiplier, mathieu_unstable
+
+    def h_needed(ratio: float, zeta: float) -> float | None:
+        """Smallest h (bisection, 1e-4) that makes the upright position unstable at this
+        tuning and damping; None above H_NEEDED_MAX."""
+        if not bool(mathieu_unstable(ratio, H_NEEDED_MAX, zeta)):
+            return None
+        lo, hi = 0.0, H_NEEDED_MAX
+        while hi - lo > 1e-4:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if bool(mathieu_unstable(ratio, mid, zeta)) else (mid, hi)
+        return hi
 
     lm = S.loading_model(su.ship, su.loading)
     gm_calm = float(lm.km_m - su.kg_eff)
@@ -568,9 +696,12 @@ def mathieu_check(su: ShipSetup, rows: list) -> tuple[list, dict]:
         out.append({"label": r["label"], "mode": r["mode"], "T_roll_s": 2 * math.pi / w0,
                     "ratio_we_w0": ratio, "h": h, "zeta_b1": z1, "zeta_eq": z2,
                     "floquet_b1": float(floquet_multiplier(ratio, h, z1)),
-                    "floquet_eq": float(floquet_multiplier(ratio, h, z2))})
+                    "floquet_eq": float(floquet_multiplier(ratio, h, z2)),
+                    "unstable_b1": bool(mathieu_unstable(ratio, h, z1)),
+                    "unstable_eq": bool(mathieu_unstable(ratio, h, z2)),
+                    "h_needed_b1": h_needed(ratio, z1), "h_needed_eq": h_needed(ratio, z2)})
     return out, {"inertia_kg_m2": p.inertia_kg_m2, "b1_nms": p.b1, "b2_nms2": p.b2,
-                 "damping_source": p.damping_source, "gm_m": gm_calm}
+                 "damping_source": p.damping_source, "gm_m": gm_calm, "mass_kg": p.mass_kg}
 
 
 def kernel_check(su: "ShipSetup", case: dict) -> float:
@@ -583,8 +714,9 @@ def kernel_check(su: "ShipSetup", case: dict) -> float:
     mu = math.radians(case["heading_deg"])
     worst = 0.0
     for n in range(0, N_PHASE, 6):
-        zeta = 0.5 * HEIGHT_M * np.cos(case["k"] * math.cos(mu) * (su.x - su.x_ref) - phases[n])
-        sf = regular_surface(0.5 * HEIGHT_M, case["k"], mu, phases[n], su.x_ref, "centreline")
+        a = 0.5 * case["height_m"]
+        zeta = a * np.cos(case["k"] * math.cos(mu) * (su.x - su.x_ref) - phases[n])
+        sf = regular_surface(a, case["k"], mu, phases[n], su.x_ref, "centreline")
         for phi in (math.radians(PHI_DEG), -math.radians(PHI_DEG)):
             m, fz, _ = roll_moment(su.pc, phi, lev[n], sf, su.kg_eff, 0.0)
             it = H.hull_integrals(su.ship.hull, phi, 0.0, 0.0, lev[n] + zeta, x_ref_m=su.x_ref)
@@ -598,7 +730,8 @@ def relative_heel_check(su: "ShipSetup") -> float:
     """Largest relative difference between a section under a plane of slope s across it
     (hydrostatic, heeled about the keel point) and the package's sectional kernel at the
     relative heel ``phi - atan(s)`` and level ``zeta0 cos(atan(s))``, times sqrt(1 + s^2): the
-    identity behind the recommendation (a transverse slope is a heel relative to the surface)."""
+    identity behind the hp model's slope (a transverse slope is a heel relative to the
+    surface). Levels 10, 12 and 14 m scaled by the loading's draft over 12 m."""
     from polarguide.ship import _section_kernel as K
 
     hull = su.ship.hull
@@ -610,7 +743,7 @@ def relative_heel_check(su: "ShipSetup") -> float:
                      x=cut.x, weights=np.array([1.0]))
         for heel_deg in (-2.0, 2.0, 10.0):
             for slope in (-0.16, 0.1):
-                for level in (10.0, 12.0, 14.0):
+                for level in (lv * su.draft / 12.0 for lv in (10.0, 12.0, 14.0)):
                     phi, al = math.radians(heel_deg), math.atan(slope)
                     m, fz, _ = roll_moment(one, phi, np.array([level]),
                                            planar_surface(slope), su.kg_eff, 0.0)
@@ -642,18 +775,38 @@ def _fmt(r: dict | None) -> str:
     return "" if r is None else f"{r['gm_mean_m']:.3f} / {r['gm_first_m']:.3f}"
 
 
+def _label(mode: str) -> str:
+    """A mode's name in the report's tables."""
+    return DISPLAY.get(mode, mode)
+
+
+def _is_demo_set(res: dict) -> bool:
+    """The run is the demo ship's default one: the findings that name its cases apply."""
+    labels = {c["label"] for c in res["cases"]}
+    return (res.get("ship_slug", "demo") == "demo" and bool(res.get("quoted"))
+            and labels >= {c[0] for c in CASES} | {HEAD_CONTROL[0]})
+
+
 def write_report(res: dict, path_md: Path) -> None:
     """The markdown report of a run's results (``res``: the json's content)."""
     rows = res["rows"]
     get = {(r["label"], r["mode"], r["about"], r["heave_scale"], r["fitted_levels"]): r
            for r in rows}
     base = lambda lab, m: get.get((lab, m, "G", 1.0, False))  # noqa: E731
-    labels = [c[0] for c in CASES] + [HEAD_CONTROL[0]]
-    L = ["# GM in waves of the demo ship in beam and oblique seas: the level across the section",
+    labels = [c["label"] for c in res["cases"]]
+    quoted = res.get("quoted") or {}
+    demo = res.get("ship_slug", "demo") == "demo"
+    height = res["height_m"]
+    who = ("Demo ship" if demo else f"Ship {res['ship']} (`{res['ship_file']}`)")
+    title = ("the demo ship" if demo else res["ship"])
+    head = ("; 180/Lpp/Te12 = head seas, wave length Lpp, encounter period 12 s"
+            if HEAD_CONTROL[0] in labels else "")
+    L = [f"# GM in waves of {title} in beam and oblique seas: the level across the section",
          "",
-         f"Made by `{res['command']}` ({res['elapsed_s']:.0f} s). Demo ship, loading \"full load\" "
+         f"Made by `{res['command']}` ({res['elapsed_s']:.0f} s). {who}, loading "
+         f"\"{res.get('loading', 'full load')}\" "
          f"(KG {res['kg_eff_m']:.3f} m with the free-surface correction as solid KG, GM "
-         f"{res['gm_calm_m']:.3f} m), regular waves H {HEIGHT_M:g} m; the hull held at "
+         f"{res['gm_calm_m']:.3f} m), regular waves H {height:g} m; the hull held at "
          f"+-{PHI_DEG:g} deg heel, heave and pitch hp's linear response "
          "(`heavepitch.regular_relative_series`, BEM), heel sinkage and trim the calm balance; "
          f"{N_PHASE} phases per encounter period. GM(t) = odd part in heel of the pressure's roll "
@@ -665,9 +818,14 @@ def write_report(res: dict, path_md: Path) -> None:
          "surface across the section; `fk` = calm hydrostatics + the linear Froude-Krylov "
          "pressure decaying as exp(kz), wet below the true surface (xdyn's two models, "
          "stretching delta 1); `fk_centreline` = `fk` with the transverse phase dropped (the "
-         "depth decay alone). The hull is heeled about G held on the centreline (xdyn blocks "
-         "sway at G). Cases: heading / wave period at 0 kn; 180/Lpp/Te12 = head seas, wave "
-         "length Lpp, encounter period 12 s.", "",
+         "depth decay alone); `hp_slope`, shown as \"hp (slope, this model)\" = the centreline "
+         "level plus one plane of slope s(t) across every section, hydrostatic to it, s(t) "
+         "the package's `heavepitch.regular_transverse_slope` (root mean square over the "
+         "stations of the slope averaged over the waterline breadth, weights w b^3): the "
+         "surface at which the hp model reads its GZ tables, whose arm under such a plane is "
+         "sqrt(1 + s^2) (GZ0(phi - atan s) + GZ0(phi + atan s)) / 2. The hull is heeled about "
+         "G held on the centreline (xdyn blocks sway at G). Cases: heading / wave period at "
+         f"0 kn{head}.", "",
          "## Closed-form checks", "", "| check | largest error |", "|---|---|"]
     for k, v in res["checks"].items():
         L.append(f"| {k} | {v:.1e} |")
@@ -676,27 +834,46 @@ def write_report(res: dict, path_md: Path) -> None:
           "(d/T)[d/2 + B^2 (1 + tan^2 phi / 2)/(12 d) - KG] [m] (d = level / cos phi); "
           "sloped plane: one box section at heels -5, 2, 10 deg under planes of slope -0.12, "
           "0.05, 0.2 against the clipped polygon's area and centroid (body force "
-          "rho g (slope, 1) per unit area), relative to B^2 T.",
-          "", "## GM in waves [m]: mean / first harmonic", "",
-          "| case | heave amp. [m] / phase [deg] | pitch amp. [deg] | " + " | ".join(MODES)
-          + " | xdyn (quoted) | hp (quoted) |", "|---|---|---|" + "---|" * (len(MODES) + 2)]
+          "rho g (slope, 1) per unit area), relative to B^2 T; beam-sea slope: "
+          "`heavepitch.regular_transverse_slope` at this script's phases against "
+          "a k sinc(k B / 2) |sin(phase)| (B the largest rest waterline breadth), relative to "
+          "a k."]
+    qcol = bool(quoted)
+    L += ["", "## GM in waves [m]: hp's sloped surface against the true surface", "",
+          "Mean / first harmonic; s_max = the largest hull slope over the period (atan, deg)."
+          + (" xdyn (quoted): the comparison's held-roll runs." if qcol else ""), "",
+          "| case | s_max [deg] | " + " | ".join(_label(m) for m in VERDICT_MODES)
+          + (" | xdyn (quoted) |" if qcol else " |"),
+          "|---|---|" + "---|" * (len(VERDICT_MODES) + qcol)]
     qf = lambda v: f"{v[0]:g} / {v[1]:g}" if v else ""  # noqa: E731
     for lab in labels:
+        r_s = base(lab, "hp_slope")
+        L.append(f"| {lab} | {math.degrees(math.atan(r_s['slope_max'])):.2f} | "
+                 + " | ".join(_fmt(base(lab, m)) for m in VERDICT_MODES)
+                 + (f" | {qf(quoted.get(lab, {}).get('xdyn'))} |" if qcol else " |"))
+    L += ["", "## GM in waves [m]: mean / first harmonic", "",
+          "| case | heave amp. [m] / phase [deg] | pitch amp. [deg] | "
+          + " | ".join(_label(m) for m in MODES)
+          + (" | xdyn (quoted) | hp (quoted) |" if qcol else " |"),
+          "|---|---|---|" + "---|" * (len(MODES) + 2 * qcol)]
+    for lab in labels:
         r0 = base(lab, "fk")
-        q = QUOTED.get(lab, {})
+        q = quoted.get(lab, {})
         L.append(f"| {lab} | {r0['heave_amp_m']:.2f} / {r0['heave_phase_deg']:.0f} | "
                  f"{r0['pitch_amp_deg']:.2f} | "
                  + " | ".join(_fmt(base(lab, m)) for m in MODES)
-                 + f" | {qf(q.get('xdyn'))} | {qf(q.get('hp'))} |")
+                 + (f" | {qf(q.get('xdyn'))} | {qf(q.get('hp'))} |" if qcol else " |"))
     L += ["", "Phase of GM's first harmonic [deg] (0: largest GM when the crest is at "
-          "midship on the centreline):", "", "| case | " + " | ".join(MODES) + " |",
-          "|---|" + "---|" * len(MODES)]
+          "midship on the centreline):", "", "| case | " + " | ".join(_label(m) for m in MODES)
+          + " |", "|---|" + "---|" * len(MODES)]
     for lab in labels:
         L.append(f"| {lab} | " + " | ".join(f"{base(lab, m)['gm_first_phase_deg']:.0f}"
                                             for m in MODES) + " |")
-    L += ["", "## Sensitivities [m]: mean / first harmonic", "",
-          "| case | variant | centreline | surface | fk |", "|---|---|---|---|---|"]
-    for lab in SENSITIVITY:
+    sens = [lab for lab in SENSITIVITY if lab in labels]
+    if sens:
+        L += ["", "## Sensitivities [m]: mean / first harmonic", "",
+              "| case | variant | centreline | surface | fk |", "|---|---|---|---|---|"]
+    for lab in sens:
         for text, key in (("as above (about G)", ("G", 1.0, False)),
                           ("heeled about K", ("K", 1.0, False)),
                           ("heave and pitch x 1.05 (H-b)", ("G", 1.05, False)),
@@ -726,10 +903,12 @@ def write_report(res: dict, path_md: Path) -> None:
           "| case | GM from | T_roll [s] | we/w0 | h | zeta b1 / eq. | multiplier b1 | "
           "multiplier eq. |", "|---|---|---|---|---|---|---|---|"]
     for r in sorted(res["mathieu"], key=lambda r: labels.index(r["label"])):
-        L.append(f"| {r['label']} | {r['mode']} | {r['T_roll_s']:.2f} | {r['ratio_we_w0']:.3f} | "
+        L.append(f"| {r['label']} | {_label(r['mode'])} | {r['T_roll_s']:.2f} | "
+                 f"{r['ratio_we_w0']:.3f} | "
                  f"{r['h']:.3f} | {r['zeta_b1']:.4f} / {r['zeta_eq']:.4f} | "
                  f"{r['floquet_b1']:.4f} | {r['floquet_eq']:.4f} |")
-    path_md.write_text("\n".join(L + [""] + findings(res)) + "\n")
+    tail = findings(res) if _is_demo_set(res) else verdicts(res)
+    path_md.write_text("\n".join(L + [""] + tail) + "\n")
 
 
 def findings(res: dict) -> list:
@@ -744,6 +923,7 @@ def findings(res: dict) -> list:
     fl = lambda lab, m: mth[(lab, m)]["floquet_eq"]  # noqa: E731
     q = res["quoted"]
     d_x = {lab: q[lab]["xdyn"][0] - q[lab]["hp"][0] for lab in q}
+    kb2 = math.pi * res["breadth_m"] / g("90/10", "fk")["length_m"]  # k B / 2 at 90/10
     L = ["## Findings", "",
          "**H-a (the level on the centreline only): confirmed for the mean GM in waves, the "
          "quantity that places the 2:1 band.** Letting the surface vary across the section "
@@ -778,8 +958,8 @@ def findings(res: dict) -> list:
          "times sqrt(1 + s^2) (checked above against the package's sectional kernel), so the "
          "odd part in heel reads the slope of the GZ curve around the heel relative to the "
          "surface, which swings by the wave slope k a = "
-         f"{math.degrees(0.5 * HEIGHT_M * (2 * math.pi / 10.0) ** 2 / 9.80665):.1f} deg at T "
-         f"10 s ({math.degrees(0.5 * HEIGHT_M * (2 * math.pi / 12.0) ** 2 / 9.80665):.1f} deg "
+         f"{math.degrees(0.5 * res['height_m'] * (2 * math.pi / 10.0) ** 2 / 9.80665):.1f} deg "
+         f"at T 10 s ({math.degrees(0.5 * res['height_m'] * (2 * math.pi / 12.0) ** 2 / 9.80665):.1f} deg "
          "at T 12 s) times sin(mu); the demo ship's calm GZ curve steepens with heel (dGZ/dphi "
          + ", ".join(f"{v:.2f} m at {k} deg" for k, v in res["calm_gz_slope_m_per_rad"].items())
          + "), so the mean rises. A plane per section (`surface_plane`) carries the mean "
@@ -809,6 +989,30 @@ def findings(res: dict) -> list:
          "shift is in the right direction and somewhat too large); the head-sea control stays "
          f"({fl('180/Lpp/Te12', 'centreline'):.3f} / {fl('180/Lpp/Te12', 'fk'):.3f}). The "
          "mean sets w0 (the tuning we/w0), which is what moves.", "",
+         "**The hp model's surface (`hp_slope`, one slope s(t) for the whole hull from "
+         "`heavepitch.regular_transverse_slope`)** raises the mean GM over the centreline "
+         "level by "
+         + ", ".join(f"{mean(lab, 'hp_slope') - mean(lab, 'centreline'):+.3f} m ({lab})"
+                     for lab in ("90/10", "90/12", "60/12", "120/12"))
+         + ", against "
+         + ", ".join(f"{mean(lab, 'fk') - mean(lab, 'centreline'):+.3f} m"
+                     for lab in ("90/10", "90/12", "60/12", "120/12"))
+         + " with `fk`; its first harmonic is "
+         + ", ".join(f"{first(lab, 'hp_slope'):.3f} m ({lab}; fk {first(lab, 'fk'):.3f})"
+                     for lab in ("90/10", "60/12", "120/12"))
+         + ". In beam seas its slope is the same at every station, the surface's slope "
+         "averaged over the breadth: sinc(k B / 2) = "
+         + f"{math.sin(kb2) / kb2:.2f}"
+         + " times the centreline slope of `surface_plane_mean` at 90/10, hence the smaller "
+         "rise there; in oblique seas the root mean square over the stations exceeds their "
+         "mean. Mathieu "
+         "(equivalent damping): "
+         + ", ".join(f"{lab} {fl(lab, 'hp_slope'):.3f} (centreline {fl(lab, 'centreline'):.3f}, "
+                     f"fk {fl(lab, 'fk'):.3f}"
+                     + (f", xdyn quoted {fl(lab, 'xdyn (quoted)'):.3f})" if (lab, 'xdyn (quoted)')
+                        in mth else ")")
+                     for lab in ("90/10", "60/12", "120/12", "180/Lpp/Te12"))
+         + ".", "",
          "**H-b (xdyn's larger heave): a second effect of the same sign, not the cause alone.** "
          "Heave and pitch x 1.05 raise the mean by "
          + ", ".join(f"{mean(lab, 'centreline', hs=1.05) - mean(lab, 'centreline'):+.3f} m "
@@ -866,37 +1070,311 @@ def findings(res: dict) -> list:
     return L
 
 
+def steady_roll(slug: str, cases: list) -> dict:
+    """Steady roll of xdyn and hp [deg] by case label from ``results/<slug>/report.json``
+    (``validate_ship.py``), for the cases it holds at 0 kn and the same wave height."""
+    path = RESULTS / slug / "report.json"
+    if not path.is_file():
+        return {}
+    rep = json.loads(path.read_text())
+    out = {}
+    for c in cases:
+        for r in rep.get("cases", []):
+            if (abs(r.get("heading_deg", -1e9) - c["heading_deg"]) < 1e-6
+                    and abs(r.get("U_m_s", 1.0)) < 1e-9 and abs(c["speed_m_s"]) < 1e-9
+                    and abs(r.get("Te_s", -1e9) - c["period_s"]) < 6e-3
+                    and abs(r.get("H_m", -1e9) - c["height_m"]) < 1e-6):
+                out[c["label"]] = {k: r.get(k) for k in ("xdyn_steady_deg", "hp_steady_deg",
+                                                         "hp_flat_steady_deg")}
+                out[c["label"]]["source"] = path.relative_to(HERE.parent).as_posix()
+                out[c["label"]]["argv"] = rep.get("info", {}).get("argv", "")
+    return out
+
+
+#: Paragraph break of the findings' text.
+PARA = "\x00"
+#: Steady roll above which a case is counted as rolling (the band of ``validate_ship.py``). [deg]
+ROLLING_DEG = 10.0
+
+
+def mth_gm(res: dict, label: str, mode: str, heave_scale: float) -> float:
+    """Mean GM in waves [m] of a case and mode at a scale of hp's heave and pitch (about G,
+    the stations' own levels)."""
+    return next(r["gm_mean_m"] for r in res["rows"] if r["label"] == label and r["mode"] == mode
+                and r["about"] == "G" and not r["fitted_levels"] and r["heave_scale"] == heave_scale)
+
+
+def verdicts(res: dict) -> list:
+    """The per-case Mathieu verdicts of the centreline, hp_slope and fk modes and the finding:
+    whether the true-surface Froude-Krylov GM in waves is unstable where hp's is not."""
+    get = {(r["label"], r["mode"]): r for r in res["rows"]
+           if (r["about"], r["heave_scale"], r["fitted_levels"]) == ("G", 1.0, False)}
+    mth = {(r["label"], r["mode"]): r for r in res["mathieu"]}
+    labels = [c["label"] for c in res["cases"]]
+    heading = {c["label"]: c["heading_deg"] for c in res["cases"]}
+    period = {c["label"]: c["period_s"] for c in res["cases"]}
+    roll = res.get("steady_roll") or {}
+    modes = list(VERDICT_MODES)
+    if all((lab, FITTED) in mth for lab in labels):
+        modes.insert(modes.index("hp_slope") + 1, FITTED)
+    name = lambda m: (f"{_label('hp_slope')}, fitted levels" if m == FITTED  # noqa: E731
+                      else _label(m))
+    word = lambda u: "unstable" if u else "stable"  # noqa: E731
+    hn = lambda v: f"{v:.3f}" if v is not None else f"> {H_NEEDED_MAX:g}"  # noqa: E731
+    src = next(iter(roll.values()), None)
+    L = ["## Mathieu verdict per case", "",
+         "Upright position unstable (Floquet multiplier above 1) with b1 alone (the onset from "
+         f"a small roll) / with the equivalent damping at {MATHIEU_ROLL_DEG:g} deg; h = GM "
+         "first harmonic / mean; 'needs' = the smallest h that would make the case unstable "
+         "at that mode's tuning we/w0 with b1 alone. 'fitted levels': `hp_slope` on the "
+         "levels of hp's tables (the centreline wave minus the motion fitted by the four "
+         "shapes c0..c3) instead of each station's own."
+         + (f" Steady roll of xdyn and hp from `{src['source']}` (`validate_ship.py "
+            f"{src['argv']}`)." if src else ""), "",
+         "| case | xdyn steady [deg] | hp steady [deg] | "
+         + " | ".join(name(m) for m in modes) + " |",
+         "|---|---|---|" + "---|" * len(modes)]
+    sr = lambda lab, k: (f"{roll[lab][k]:.2f}" if lab in roll  # noqa: E731
+                         and roll[lab].get(k) is not None else "")
+    for lab in labels:
+        cells = []
+        for m in modes:
+            r = mth[(lab, m)]
+            cells.append(f"{word(r['unstable_b1'])} / {word(r['unstable_eq'])}; we/w0 "
+                         f"{r['ratio_we_w0']:.3f}, h {r['h']:.3f} (needs {hn(r['h_needed_b1'])})")
+        L.append(f"| {lab} | {sr(lab, 'xdyn_steady_deg')} | {sr(lab, 'hp_steady_deg')} | "
+                 + " | ".join(cells) + " |")
+    scales = [sc for sc in MOTION_SCALES
+              if all((lab, scaled(m, sc)) in mth for lab in labels for m in ("hp_slope", "fk"))]
+    if scales:
+        L += ["", "Sensitivity to hp's heave and pitch (the wave unchanged): GM mean / first "
+              "[m], verdict with b1 alone, h / the h that would make the case unstable.", "",
+              "| case | heave and pitch x | " + _label("hp_slope") + " | fk |",
+              "|---|---|---|---|"]
+        for lab in labels:
+            for sc in (1.0, *scales):
+                cells = []
+                for m in ("hp_slope", "fk"):
+                    r = mth[(lab, m if sc == 1.0 else scaled(m, sc))]
+                    g = next(x for x in res["rows"] if x["label"] == lab and x["mode"] == m
+                             and x["about"] == "G" and not x["fitted_levels"]
+                             and x["heave_scale"] == sc)
+                    cells.append(f"{_fmt(g)}; {word(r['unstable_b1'])}, h {r['h']:.3f} / "
+                                 f"{hn(r['h_needed_b1'])}")
+                L.append(f"| {lab} | {sc:g} | " + " | ".join(cells) + " |")
+    # the cases to explain: where xdyn rolls (from its report), else the oblique ones
+    rolling = [lab for lab in labels if lab in roll and roll[lab].get("xdyn_steady_deg")
+               is not None and roll[lab]["xdyn_steady_deg"] > ROLLING_DEG]
+    oblique = [lab for lab in labels if abs(math.sin(math.radians(heading[lab]))) > 1e-6
+               and abs(heading[lab] - 90.0) > 1e-6]
+    target = rolling if roll else oblique
+    u = lambda lab, m: mth[(lab, m)]["unstable_b1"]  # noqa: E731
+    ueq = lambda lab, m: mth[(lab, m)]["unstable_eq"]  # noqa: E731
+    listing = lambda labs: ", ".join(labs) if labs else "no case"  # noqa: E731
+    margin = lambda lab, m: (mth[(lab, m)]["h"] / mth[(lab, m)]["h_needed_b1"]  # noqa: E731
+                             if mth[(lab, m)]["h_needed_b1"] else 0.0)
+    d_mean = {lab: get[(lab, "fk")]["gm_mean_m"] - get[(lab, "hp_slope")]["gm_mean_m"]
+              for lab in labels}
+    d_first = {lab: get[(lab, "fk")]["gm_first_m"] - get[(lab, "hp_slope")]["gm_first_m"]
+               for lab in labels}
+    d_slope = {lab: get[(lab, "hp_slope")]["gm_mean_m"] - get[(lab, "centreline")]["gm_mean_m"]
+               for lab in labels}
+    restoring = [lab for lab in target if u(lab, "fk") and not u(lab, "hp_slope")]
+    both = [lab for lab in target if u(lab, "fk") and u(lab, "hp_slope")]
+    neither = [lab for lab in target if not u(lab, "fk") and not u(lab, "hp_slope")]
+    hp_only = [lab for lab in target if u(lab, "hp_slope") and not u(lab, "fk")]
+    nearer = [lab for lab in neither if margin(lab, "fk") > margin(lab, "hp_slope") + 0.02]
+    text = ["**Restoring or dynamics.** Against hp's sloped surface (`hp_slope`) the "
+            "true-surface Froude-Krylov pressure (`fk`) changes the mean GM in waves by "
+            + ", ".join(f"{d_mean[lab]:+.3f} m ({lab})" for lab in labels)
+            + " and its first harmonic by "
+            + ", ".join(f"{d_first[lab]:+.3f} m" for lab in labels)
+            + "; hp's slope itself moves the mean from the centreline level by "
+            + ", ".join(f"{d_slope[lab]:+.3f} m" for lab in labels) + ". "
+            "Unstable from a small roll (b1 alone): "
+            + "; ".join(f"{m if m != FITTED else 'hp_slope on fitted levels'} "
+                        + listing([lab for lab in labels if u(lab, m)]) for m in modes)
+            + f"; with the equivalent damping at {MATHIEU_ROLL_DEG:g} deg: "
+            + "; ".join(f"{m if m != FITTED else 'hp_slope on fitted levels'} "
+                        + listing([lab for lab in labels if ueq(lab, m)]) for m in modes)
+            + ". "]
+    # the tuning: every mode's mean GM in waves against the calm GM
+    mp = res["mathieu_parameters"]
+    means = [get[(lab, m)]["gm_mean_m"] for lab in labels for m in VERDICT_MODES]
+    troll = [mth[(lab, m)]["T_roll_s"] for lab in labels for m in VERDICT_MODES]
+    if "mass_kg" in mp:
+        t_calm = 2 * math.pi * math.sqrt(mp["inertia_kg_m2"] / (mp["mass_kg"] * 9.80665
+                                                                 * res["gm_calm_m"]))
+        still = [mth_gm(res, lab, m, 0.0) for lab in labels for m in ("hp_slope", "fk")] \
+            if 0.0 in scales else []
+        slopes = res.get("calm_gz_slope_m_per_rad", {})
+        text.append(PARA)
+        text.append(
+            f"Every mode's mean GM in waves, {min(means):.3f} to {max(means):.3f} m, lies above "
+            f"the calm GM {res['gm_calm_m']:.3f} m"
+            + (f" (hp's heave {min(get[(lab, 'fk')]['heave_amp_m'] for lab in labels):.2f} to "
+               f"{max(get[(lab, 'fk')]['heave_amp_m'] for lab in labels):.2f} m and pitch up to "
+               f"{max(get[(lab, 'fk')]['pitch_amp_deg'] for lab in labels):.1f} deg in a "
+               f"{0.5 * res['height_m']:g} m amplitude wave; with them removed it is still "
+               f"{min(still):.3f} to {max(still):.3f} m: the wave alone raises it, on a hull "
+               "whose calm GZ curve steepens with heel, dGZ/dphi "
+               + ", ".join(f"{v:.2f} m at {k} deg" for k, v in slopes.items()) + ")"
+               if still else "")
+            + f", so the roll period in waves is {min(troll):.2f} to {max(troll):.2f} s against "
+            f"{t_calm:.2f} s at the calm GM with the same inertia: the 2:1 tuning we/w0 = 2 "
+            f"falls at a wave period of about {min(troll) / 2:.2f} to {max(troll) / 2:.2f} s "
+            f"instead of {t_calm / 2:.2f} s. ")
+    text.append(PARA)
+    if roll:
+        text.append("xdyn rolls above "
+                    f"{ROLLING_DEG:g} deg at "
+                    + (", ".join(f"{lab} ({roll[lab]['xdyn_steady_deg']:.1f} deg"
+                                 + (", a capsize" if roll[lab]["xdyn_steady_deg"] > 90 else "")
+                                 + f"; hp {roll[lab]['hp_steady_deg']:.1f})" for lab in target)
+                       if target else "no case of this run") + ". ")
+    else:
+        text.append("No steady roll of xdyn for these cases: the oblique cases are examined. ")
+    if not target:
+        text.append("There is no case to explain.")
+    elif restoring and len(restoring) == len(target):
+        text.append("Diagnosis: a GM-in-waves (restoring) difference. At every one of those "
+                    "cases the true-surface Froude-Krylov GM in waves makes the upright "
+                    "position unstable and hp's sloped surface does not: the roll hp misses "
+                    "is in the restoring its tables hold.")
+    elif not restoring:
+        text.append(
+            "Diagnosis: not a GM-in-waves (restoring) difference. At " + listing(target)
+            + " the true-surface Froude-Krylov GM in waves gives the same verdict as hp's "
+            "sloped surface ("
+            + "; ".join(filter(None, (
+                f"both stable at {listing(neither)}" if neither else "",
+                f"both unstable at {listing(both)}" if both else "",
+                f"hp_slope alone unstable at {listing(hp_only)}" if hp_only else "")))
+            + "); h over the h that would make the case unstable: "
+            + ", ".join(f"{lab} hp_slope {margin(lab, 'hp_slope'):.2f}, fk "
+                        f"{margin(lab, 'fk'):.2f} (we/w0 {mth[(lab, 'fk')]['ratio_we_w0']:.3f})"
+                        for lab in target)
+            + ", with the heave and pitch of hp's linear model"
+            + (f"; the true-surface pressure brings {listing(nearer)} nearer the boundary "
+               "without crossing it" if nearer else "")
+            + ". The difference from xdyn is then in the dynamics: the heave and pitch "
+            "themselves (they move the first harmonic and the tuning; sensitivity above), the "
+            "roll damping, or the coupling of roll with the other motions (the direct wave "
+            "roll moment, sway and yaw), none of which this held-roll integration changes.")
+    else:
+        text.append("Diagnosis: in part a GM-in-waves difference. The true-surface "
+                    "Froude-Krylov GM in waves is unstable where hp's sloped surface is not at "
+                    + listing(restoring) + "; at "
+                    + listing([lab for lab in target if lab not in restoring])
+                    + " the two agree, so there the difference from xdyn is in the dynamics "
+                    "(heave and pitch, damping, the coupling).")
+    text.append(PARA)
+    for sc in scales:
+        text.append(
+            f" With hp's heave and pitch times {sc:g} the upright position is unstable with "
+            "hp_slope at " + listing([lab for lab in labels if u(lab, scaled("hp_slope", sc))])
+            + ", with fk at " + listing([lab for lab in labels if u(lab, scaled("fk", sc))])
+            + "; the mean GM in waves of fk is then "
+            + ", ".join(f"{mth_gm(res, lab, 'fk', sc):.3f} m ({lab})" for lab in target)
+            + ".")
+    lost = [lab for lab in labels if u(lab, "hp_slope") and lab in roll
+            and roll[lab].get("hp_steady_deg") is not None
+            and roll[lab]["hp_steady_deg"] < ROLLING_DEG]
+    if lost:
+        text.append(
+            " With hp's own sloped surface the upright position is unstable at "
+            + ", ".join(f"{lab} (multiplier {mth[(lab, 'hp_slope')]['floquet_b1']:.4f} per "
+                        f"encounter period, wave period {period[lab]:g} s)" for lab in lost)
+            + ", where hp's simulation stays at "
+            + ", ".join(f"{roll[lab]['hp_steady_deg']:.1f} deg" for lab in lost)
+            + ": there the growth this linear check finds in hp's restoring does not appear "
+            "in hp's run either, another sign that the gap lies outside the GM in waves.")
+    paras = [q.strip() for q in "".join(text).split(PARA) if q.strip()]
+    return L + ["", "## Findings", ""] + "\n\n".join(paras).split("\n")
+
+
 def first_fsc(r: dict) -> float:
     """Change of the first harmonic when the FSC is a weight moment instead of solid KG. [m]"""
     return r["gm_fsc_moment_first_m"] - r["gm_first_m"]
 
 
+def parse_cases(items: list, height_m: float) -> list:
+    """``heading:period`` pairs [deg:s] (wave period at 0 kn), given as separate arguments or
+    separated by commas, as cases labelled ``heading/period``."""
+    out = []
+    for item in items:
+        for pair in filter(None, (p.strip() for p in item.split(","))):
+            try:
+                h, t = (float(v) for v in pair.split(":"))
+            except ValueError:
+                raise SystemExit(f"--cases: {pair!r} is not heading:period") from None
+            if t <= 0:
+                raise SystemExit(f"--cases: the period of {pair!r} must be positive")
+            out.append(make_case(f"{h:g}/{t:g}", h, t, height_m=height_m))
+    return out
+
+
+def output_stem(slug: str) -> str:
+    """Stem of the outputs in results/: beam_sea_gm for the demo ship, else with the slug."""
+    return "beam_sea_gm" if slug == "demo" else f"beam_sea_gm_{slug}"
+
+
 def main(argv: list | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--check", action="store_true", help="the closed-form checks only")
+    ap.add_argument("--check", action="store_true",
+                    help="the closed-form checks only (and the ship's beam-sea slope series)")
     ap.add_argument("--report-only", action="store_true",
-                    help="rewrite the report from results/beam_sea_gm.json")
+                    help="rewrite the report from the run's json in results/")
+    ap.add_argument("--ship", default="demo", metavar="PATH_OR_NAME",
+                    help="ship file or shipped ship's name (default demo)")
+    ap.add_argument("--loading", default="full load", help="loading (default 'full load')")
+    ap.add_argument("--wave-height", type=float, default=HEIGHT_M, metavar="M",
+                    help=f"wave height [m] (default {HEIGHT_M:g})")
+    ap.add_argument("--cases", nargs="+", metavar="HEADING:PERIOD",
+                    help="cases as heading [deg]:wave period at 0 kn [s], e.g. 90:10,60:12 "
+                         "(default the demo set and the head-sea control)")
     args = ap.parse_args(argv)
+    from polarguide.ship.model import resolve_ship_path
+
+    ship_path = resolve_ship_path(args.ship)
+    slug = ship_path.stem
+    stem = output_stem(slug)
     if args.report_only:
-        write_report(json.loads((RESULTS / "beam_sea_gm.json").read_text()),
-                     RESULTS / "beam_sea_gm.md")
+        write_report(json.loads((RESULTS / f"{stem}.json").read_text()), RESULTS / f"{stem}.md")
         return 0
+    if not args.wave_height > 0:
+        raise SystemExit("--wave-height must be positive")
+    given = parse_cases(args.cases, args.wave_height) if args.cases else None
     t0 = time.perf_counter()
     print("closed-form checks")
     checks = run_checks()
     if max(checks.values()) > CHECK_TOL:
         raise SystemExit(f"a closed-form check exceeds {CHECK_TOL:g}")
+    su = ship_setup(args.ship, args.loading)
+    if given:
+        cases = given
+    else:
+        cases = [make_case(*c, height_m=args.wave_height) for c in CASES]
+        cases.append(make_case(HEAD_CONTROL[0], HEAD_CONTROL[1], length_m=su.ship.lpp_m,
+                               encounter_s=HEAD_CONTROL[2], height_m=args.wave_height))
+    if len({c["label"] for c in cases}) != len(cases):
+        raise SystemExit("--cases: a case is given twice")
+    slope_err = slope_check(su, cases if any(abs(c["heading_deg"] - 90.0) < 1e-9
+                                             for c in cases)
+                            else [make_case("90/10", 90.0, 10.0, height_m=args.wave_height)])
+    print(f"  check beam-sea slope series (relative to a k): {slope_err:.2e}")
+    if slope_err > SLOPE_TOL:
+        raise SystemExit(f"the beam-sea slope series differs from a k sinc(k B / 2) |sin| by "
+                         f"{slope_err:.2e} (> {SLOPE_TOL:g})")
     if args.check:
         return 0
-    su = ship_setup()
-    cases = [make_case(*c) for c in CASES]
-    cases.append(make_case(HEAD_CONTROL[0], HEAD_CONTROL[1], length_m=su.ship.lpp_m,
-                           encounter_s=HEAD_CONTROL[2]))
+    quoted = ({lab: q for lab, q in QUOTED.items() if lab in {c["label"] for c in cases}}
+              if (slug, args.loading, args.wave_height) == QUOTED_FOR else {})
     rows = []
     for case in cases:
         for mode in MODES:
             rows.append(case_gm(su, case, mode))
-            print(f"  {case['label']:13s} {mode:14s} GM {_fmt(rows[-1])}", flush=True)
+            print(f"  {case['label']:13s} {mode:18s} GM {_fmt(rows[-1])}", flush=True)
     for case in cases:
         if case["label"] not in SENSITIVITY:
             continue
@@ -904,27 +1382,60 @@ def main(argv: list | None = None) -> int:
             rows.append(case_gm(su, case, mode, about="K"))
             rows.append(case_gm(su, case, mode, heave_scale=1.05))
         rows.append(case_gm(su, case, "centreline", fitted=True))
+    demo_set = slug == "demo" and not args.cases
+    if not demo_set:  # hp's sloped surface on the levels its tables hold; the motions' share
+        rows += [case_gm(su, case, "hp_slope", fitted=True) for case in cases]
+        rows += [case_gm(su, case, m, heave_scale=sc) for case in cases for sc in MOTION_SCALES
+                 for m in ("hp_slope", "fk")]
     main_rows = [r for r in rows if (r["about"], r["heave_scale"], r["fitted_levels"])
-                 == ("G", 1.0, False) and r["mode"] in ("centreline", "fk", "fk_wheeler")]
+                 == ("G", 1.0, False) and r["mode"] in MATHIEU_MODES]
+    main_rows += [{**r, "mode": FITTED} for r in rows if r["fitted_levels"]
+                  and r["mode"] == "hp_slope"]
+    main_rows += [{**r, "mode": scaled(r["mode"], r["heave_scale"])} for r in rows
+                  if not demo_set and r["heave_scale"] in MOTION_SCALES]
     te = {c["label"]: c["encounter_s"] for c in cases}
     main_rows += [{"label": lab, "mode": f"{who} (quoted)", "encounter_s": te[lab],
                    "gm_mean_m": v[0], "gm_first_m": v[1]}
-                  for lab, q in QUOTED.items() for who, v in q.items()]
+                  for lab, q in quoted.items() for who, v in q.items()]
     mrows, mpar = mathieu_check(su, main_rows)
-    checks["demo centreline against hydrostatics.hull_integrals (relative)"] = \
-        kernel_check(su, cases[3])
-    checks["demo sections under a sloped plane against the sectional kernel at the relative "
+    kcase = next((c for c in cases if c["label"] == "60/12"),
+                 next((c for c in cases if abs(math.sin(math.radians(c["heading_deg"])))
+                       < 0.99), cases[0]))
+    checks[f"{slug} centreline against hydrostatics.hull_integrals (relative)"] = \
+        kernel_check(su, kcase)
+    checks[f"{slug} sections under a sloped plane against the sectional kernel at the relative "
            "heel (relative)"] = relative_heel_check(su)
-    res = {"command": "NUMBA_NUM_THREADS=1 python validation/beam_sea_gm.py",
-           "elapsed_s": time.perf_counter() - t0, "phi_deg": PHI_DEG, "height_m": HEIGHT_M,
+    checks[f"{slug} beam-sea slope series against a k sinc(k B / 2) |sin(phase)| (relative "
+           "to a k)"] = slope_err
+    cmd = "NUMBA_NUM_THREADS=1 python validation/beam_sea_gm.py"
+    try:
+        ship_file = ship_path.resolve().relative_to(HERE.parent).as_posix()
+    except ValueError:
+        ship_file = str(ship_path)
+    if args.ship != "demo":
+        cmd += f" --ship {ship_file}"
+    if args.loading != "full load":
+        cmd += f" --loading '{args.loading}'" if " " in args.loading else \
+            f" --loading {args.loading}"
+    if args.wave_height != HEIGHT_M:
+        cmd += f" --wave-height {args.wave_height:g}"
+    if args.cases:
+        cmd += " --cases " + ",".join(f"{c['heading_deg']:g}:{c['label'].split('/')[1]}"
+                                      for c in cases)
+    res = {"command": cmd,
+           "elapsed_s": time.perf_counter() - t0, "phi_deg": PHI_DEG,
+           "height_m": args.wave_height, "ship": su.ship.name, "ship_slug": slug,
+           "ship_file": ship_file, "loading": args.loading,
            "n_phase": N_PHASE, "piece_m": PIECE_M, "kg_eff_m": su.kg_eff, "fsc_m": su.fsc,
-           "gm_calm_m": mpar["gm_m"], "volume_m3": su.volume, "checks": checks,
+           "gm_calm_m": mpar["gm_m"], "volume_m3": su.volume,
+           "breadth_m": float(np.max(su.hp.breadth_m)), "checks": checks,
            "cases": cases, "rows": rows, "mathieu": mrows, "mathieu_parameters": mpar,
-           "quoted": QUOTED, "calm_gz_slope_m_per_rad": calm_gz_slopes(su)}
+           "quoted": quoted, "calm_gz_slope_m_per_rad": calm_gz_slopes(su),
+           "steady_roll": {} if slug == "demo" else steady_roll(slug, cases)}
     RESULTS.mkdir(exist_ok=True)
-    (RESULTS / "beam_sea_gm.json").write_text(json.dumps(res, indent=1) + "\n")
-    write_report(res, RESULTS / "beam_sea_gm.md")
-    print(f"wrote {RESULTS / 'beam_sea_gm.md'} ({res['elapsed_s']:.0f} s)")
+    (RESULTS / f"{stem}.json").write_text(json.dumps(res, indent=1) + "\n")
+    write_report(res, RESULTS / f"{stem}.md")
+    print(f"wrote {RESULTS / (stem + '.md')} ({res['elapsed_s']:.0f} s)")
     return 0
 
 

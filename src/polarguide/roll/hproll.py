@@ -2,9 +2,12 @@
 
 Model (per case; SI)::
 
-    (I44 + A44) phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + m g GZ(phi, c(t)) = M_w(t)
+    (I44 + A44) phi'' + b1 phi' + b2 phi'|phi'| + b3 phi'^3 + m g GZ(phi, c(t), s(t)) = M_w(t)
 
-    GZ(phi, c) = [sum_s w_s S_xi,s - KG sin(phi) sum_s w_s A_s] / V0 - FSC sin(phi)
+    GZ0(phi, c) = [sum_s w_s S_xi,s - KG sin(phi) sum_s w_s A_s] / V0
+
+    GZ(phi, c, s) = sqrt(1 + s^2) [GZ0(phi - atan s, c) + GZ0(phi + atan s, c)] / 2
+                    - FSC sin(phi)
 
 The restoring arm is that of the hull held at its position relative to the surface, not at a
 quasi-static balance: the section areas ``A_s`` and moments ``S_xi,s`` (about the keel point, in
@@ -22,6 +25,21 @@ are taken at the local levels
   the hull (:mod:`polarguide.roll.heavepitch`): each wave component gets its own heave and pitch
   response with the BEM added mass and damping at its encounter frequency, the Smith-corrected
   Froude-Krylov force and the forward-speed term of the heave damping.
+
+* ``s(t)``: the hull's transverse wave slope (beam and oblique seas,
+  :func:`polarguide.roll.heavepitch.transverse_slope_of_shapes`): under a surface that slopes by
+  s across a section, the hydrostatic moment is exactly the flat-water one at the heel relative
+  to the surface, phi - atan(s), times sqrt(1 + s^2) (``validation/beam_sea_gm.py`` checks the
+  identity on the demo ship's sections). The tables are read at the relative heel; the part
+  odd in heel is kept (the mean of +s and -s), because the part even in heel, at first order
+  the wave's slope moment, is ``M_w``'s. One slope for the whole hull per time node: the root
+  mean square of the stations' slopes (weights: their share of the waterplane's transverse
+  inertia, w b^3), each the mean over the waterline breadth; exact in beam seas, where the
+  slope is the same at every station. Without it, the level flat across each section, the
+  GZ curve's steepening with heel under the sloped surface was missing: on the demo ship in
+  beam seas at T 10 s the mean GM in waves was 0.23 m low against the Froude-Krylov pressure
+  to the true surface, and the 2:1 band of beam and oblique seas was misplaced against xdyn
+  (``validation/results/demo/report.md``).
 
 Against the 1.5-DOF (heave and pitch balanced quasi-statically on Grim's effective wave), the
 relative immersion and trim now lag and amplify near the heave and pitch resonance, which is what
