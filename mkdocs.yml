@@ -86,6 +86,7 @@ nav:
       - validation/hp-table-bias.md
       - validation/heel-convergence.md
       - validation/beam-sea-gm.md
+      - validation/beam-sea-gm-flare100.md
       - validation/demo-report.md
       - validation/flare100-compare.md
       - validation/flare100-on-xdyn-motions.md

@@ -5,7 +5,8 @@ realisations of the maximum roll against 15 / 25 deg and any capsize. A cube wit
 probabilities is classified by :func:`polarguide.risk.zones.classify_probability` at its caution and
 danger angles (a loading's ``max_roll_deg`` where the cube records one).
 
-Run:  python scripts/compare_cube_zones.py OLD.nc NEW.nc
+Run:  python scripts/compare_cube_zones.py OLD.nc NEW.nc [--by heading_deg]
+(``--by DIM``: the changed cells per value of one of the cube's dimensions as well)
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("old")
     ap.add_argument("new")
+    ap.add_argument("--by", choices=DIMS, help="also count the changes per value of DIM")
     a = ap.parse_args(argv)
     old, new = open_cube(a.old), open_cube(a.new)
     common = {d: np.intersect1d(old[d].values, new[d].values) for d in DIMS}
@@ -61,6 +63,13 @@ def main(argv=None):
                 print(f"  {names[a_]:>12s} -> {names[b_]:<12s} {n}")
     for z in sorted(names):
         print(f"  {names[z]:>12s}: old {int((zo == z).sum())}  new {int((zn == z).sum())}")
+    if a.by:
+        axis = DIMS.index(a.by)
+        other = tuple(i for i in range(changed.ndim) if i != axis)
+        counts = changed.sum(axis=other)
+        print(f"changed by {a.by}:")
+        for value, n in zip(common[a.by], counts):
+            print(f"  {value}: {int(n)} of {changed.size // changed.shape[axis]}")
 
 
 if __name__ == "__main__":
