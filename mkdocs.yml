@@ -87,10 +87,12 @@ nav:
       - validation/heel-convergence.md
       - validation/beam-sea-gm.md
       - validation/beam-sea-gm-flare100.md
+      - validation/beam-sea-gm-kcs.md
       - validation/demo-report.md
       - validation/flare100-compare.md
       - validation/flare100-on-xdyn-motions.md
       - validation/flare100-report.md
+      - validation/kcs-report.md
       - validation/exposure-checks.md
       - validation/interpolation.md
       - validation/independent-checks.md

@@ -17,10 +17,13 @@ the kernel runs the same cases over the same time for the comparison of max roll
 compares the time per integrated case-step of the reference (wall, 2 processes) with the
 kernel's (wall, all cores, the full batch). The last line is
 ``speedup_vs_scipy=X member_speedup_vs_scipy=XM case_steps_per_s=Y serial_case_steps_per_s=Z
-member_case_steps_per_s=M serial_member_case_steps_per_s=S max_roll_diff_deg=D``
+member_case_steps_per_s=M serial_member_case_steps_per_s=S flat_member_case_steps_per_s=F
+max_roll_diff_deg=D``
 (D: largest difference of max roll over the compared cases, clipped at the capsize angle; Y and Z
 count the RK4 steps actually integrated, a capsized case stopping at its capsize; X compares the
-per-case kernel (Y) with the reference, XM the cube's path (M)). M and S: the cube's call
+per-case kernel (Y) with the reference, XM the cube's path (M); F: M's seas read with the
+level flat across the sections, without the transverse slope channel, the baseline of the
+slope's cost). M and S: the cube's call
 pattern, five GMs (1.0-3.0 m) in lockstep on each sea
 (:func:`polarguide.roll.simulate.run_irregular_hp_members`); its GM 1.5 m column must equal the
 per-case run bit for bit (checked).
@@ -98,13 +101,16 @@ def _reference_case(c, duration):
     ship, model, lm, params, rel, slope, _, _ = _SHARED["setup"]
     p = params[c]
     fsc = lm.free_surface_correction_m
-    table = model.gz_table(p.kg_eff_m - fsc, fsc).values()
+    # the series carry the transverse slope: the reference takes the tables without the FSC
+    # and subtracts it at the true heel
+    table = model.gz_table(p.kg_eff_m - fsc, 0.0).values()
     moment = p.mass_kg * G * p.gm_m * _slope_coefficient(lm, p.kg_eff_m) * slope[c]
     t0 = time.perf_counter()
     peak, capsized, _ = reference_hproll(
         table, model.first, model.step, model.heel_step_rad, inertia=p.inertia_kg_m2,
         mass=p.mass_kg, b1=p.b1, b2=p.b2, b3=p.b3, phi_0=np.radians(1.0), phi_dot_0=0.0, dt=DT,
-        duration=duration, rel=rel[c], moment=moment, capsize_angle=p.capsize_angle_rad)
+        duration=duration, rel=rel[c], moment=moment, capsize_angle=p.capsize_angle_rad,
+        fsc=fsc)
     return c, min(peak, p.capsize_angle_rad), time.perf_counter() - t0
 
 
@@ -157,6 +163,17 @@ def main():
                 model, lm, members, active, rel, slope, DURATION, DT, parallel=parallel, **kw)
             best = min(best, time.perf_counter() - t0)
         m_times[parallel] = best
+    # baseline in the same run: the same seas with the level flat across the sections (the
+    # series without their slope channel), best of 3 all cores
+    flat_rel = np.ascontiguousarray(rel[:, :, :4])
+    flat_s = np.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        f_roll, f_cap, f_tcap = run_irregular_hp_members(
+            model, lm, members, active, flat_rel, slope, DURATION, DT, parallel=True, **kw)
+        flat_s = min(flat_s, time.perf_counter() - t0)
+    f_steps = np.where(f_cap, np.ceil(np.nan_to_num(f_tcap) / DT), n_steps)
+    cs_flat = float(np.sum(np.minimum(f_steps, n_steps))) / flat_s
     g15 = GMS.index(GM)
     assert np.array_equal(m_roll[:, g15], res.max_roll), "members must equal the cases alone"
     m_steps = np.where(m_cap, np.ceil(np.nan_to_num(m_tcap) / DT), n_steps)
@@ -165,6 +182,8 @@ def main():
     print(f"members (GM {GMS} m on each sea, the cube's path): {m_done:.0f} integrated steps "
           f"({int(m_cap.sum())} capsized) in {m_times[True]:.3f} s all cores, "
           f"{m_times[False]:.3f} s one thread; GM {GM} m equals the cases alone bit for bit")
+    print(f"the same without the transverse slope (level flat across the sections): "
+          f"{flat_s:.3f} s all cores, {cs_flat:.3g} member case-steps/s")
     sub = np.sort(np.random.default_rng(a.seed).permutation(a.cases)[:a.ref_cases])
     t_wall = time.perf_counter()
     # spawn: the numba threading layer of this process must not be forked
@@ -188,6 +207,7 @@ def main():
           f"member_speedup_vs_scipy={ref_per_step * cs_m:.3g} case_steps_per_s={cs:.3g} "
           f"serial_case_steps_per_s={cs_serial:.3g} member_case_steps_per_s={cs_m:.3g} "
           f"serial_member_case_steps_per_s={cs_m_serial:.3g} "
+          f"flat_member_case_steps_per_s={cs_flat:.3g} "
           f"max_roll_diff_deg={np.degrees(diff):.4f}")
 
 

@@ -291,23 +291,39 @@ def irregular(su: Setup, stl, scan_case):
                                           np.degrees(np.asarray(hp["roll_rad"])))}
 
 
+#: A case whose xdyn run turned further from its heading than this is not the case asked (the
+#: heading was lost): left out of the verdicts and listed. [deg]
+HEADING_LOST_DEG = 10.0
+#: xdyn's steady roll from which its run is taken as a capsize: no amplitude to compare, the
+#: goal is then that hp rolls in the band too. [deg]
+CAPSIZE_DEG = 90.0
+
+
 def verdicts(rows, headings):
     out = []
     for mu in headings:
-        sel = sorted((r for r in rows if r["heading_deg"] == mu), key=lambda r: r["Te_s"])
-        if not sel:
+        every = sorted((r for r in rows if r["heading_deg"] == mu), key=lambda r: r["Te_s"])
+        if not every:
             continue
+        lost = [r["Te_s"] for r in every
+                if r.get("xdyn_heading_error_deg", 0.0) > HEADING_LOST_DEG]
+        sel = [r for r in every if r["Te_s"] not in lost]
         te = [r["Te_s"] for r in sel]
         ex = X.band_edges(te, [r["xdyn_steady_deg"] for r in sel])
         eh = X.band_edges(te, [r["hp_steady_deg"] for r in sel])
         edge_ok = len(ex) == len(eh) and all(abs(a - b) <= EDGE_TOL_S for a, b in zip(ex, eh))
-        inside = [r for r in sel if r["xdyn_steady_deg"] >= X.BAND_DEG]
+        inside = [r for r in sel if X.BAND_DEG <= r["xdyn_steady_deg"] < CAPSIZE_DEG]
         ratios = [r["hp_steady_deg"] / r["xdyn_steady_deg"] - 1 for r in inside]
-        amp_ok = all(abs(q) <= AMP_TOL for q in ratios)
+        capsizes = [r for r in sel if r["xdyn_steady_deg"] >= CAPSIZE_DEG]
+        amp_ok = (all(abs(q) <= AMP_TOL for q in ratios)
+                  and all(r["hp_steady_deg"] >= X.BAND_DEG for r in capsizes))
         spurious = [r["Te_s"] for r in sel if r["xdyn_steady_deg"] < X.BAND_DEG
                     <= r["hp_steady_deg"]]
         out.append({"heading_deg": mu, "xdyn_edges_s": ex, "hp_edges_s": eh,
                     "edges_ok": edge_ok, "amplitude_ratios": ratios, "amplitudes_ok": amp_ok,
+                    "xdyn_capsize_hp_steady_deg": [[r["Te_s"], r["hp_steady_deg"]]
+                                                   for r in capsizes],
+                    "heading_lost_Te_s": lost,
                     "spurious_Te_s": spurious, "no_spurious_ok": not spurious})
     return out
 
@@ -350,8 +366,15 @@ def report(su, rows, verd, irr, info):
              "amplitudes within 25 % (hp/xdyn - 1) | no spurious roll |",
              "|---|---|---|---|---|---|"]
     for v in verd:
-        amps = ", ".join(f"{q:+.0%}" for q in v["amplitude_ratios"]) or "no case in the band"
-        lines.append(f"| {v['heading_deg']:g} | {v['xdyn_edges_s']} | {v['hp_edges_s']} | "
+        amps = [f"{q:+.0%}" for q in v["amplitude_ratios"]]
+        amps += [f"xdyn capsizes at Te {te:g} s, hp {roll:.1f} deg"
+                 for te, roll in v.get("xdyn_capsize_hp_steady_deg", [])]
+        amps = ", ".join(amps) or "no case in the band"
+        lost = v.get("heading_lost_Te_s", [])
+        where = f"{v['heading_deg']:g}" + (
+            f" (Te {', '.join(f'{te:g}' for te in lost)} s left out: xdyn lost the heading)"
+            if lost else "")
+        lines.append(f"| {where} | {v['xdyn_edges_s']} | {v['hp_edges_s']} | "
                      f"{ok(v['edges_ok'])} | {ok(v['amplitudes_ok'])} ({amps}) | "
                      f"{ok(v['no_spurious_ok'])}"
                      + (f" (hp in the band at Te {v['spurious_Te_s']} s)"
