@@ -1033,21 +1033,17 @@ def findings(res: dict) -> list:
          + ", in oblique and head seas by under 0.03 m. hp's comparison runs with xdyn give hp "
          "the solid KG (`validate_ship.py`), so this is not in the gap; and the band's "
          "position follows the mean, which does not move.", "",
-         "## What src/ would need", "",
-         "1. The sectional sums of the hp tables and of the 3-DOF strips take, per station, the "
-         "transverse slope s_s of the incident surface at the centreline besides its level: by "
-         "the identity above, the existing sectional table (heel x level) serves unchanged at "
-         "the relative heel phi - atan(s_s) and level lev_s cos(atan(s_s)) (the level taken "
-         "where the keel point is, i.e. depending on the heel axis), times sqrt(1 + s_s^2). "
-         "For a component (k, mu, a) s_s = -a k sin(mu) sin(k cos(mu) xi_s - we t) on the "
-         "centreline; linear in the wave, so a series like c0..c3 "
-         "(`heavepitch.relative_series`). In the 3-DOF strips this is a change of two "
-         "arguments per station. That captures the mean rise (the band position).",
-         "2. For hp's precomputed tables the slope along the hull needs shapes like the level's: "
-         "in beam seas one uniform slope is exact (one more axis, or a shift of the heel "
-         "lookup by the slope angle); in oblique seas one weighted-mean slope keeps about 60 % "
-         "of the mean rise (above), so a slope fitted by two shapes (mean and trim-like) is the "
-         "smallest candidate; to be measured against xdyn's held-roll runs before adoption.",
+         "## What the package takes, and what it leaves out", "",
+         "1. The hp tables are read at the heel relative to one plane for the whole hull "
+         "(`hp_slope` above): by the identity above, the existing sectional sums serve "
+         "unchanged at the relative heel phi - atan(s), times sqrt(1 + s^2); s is the root "
+         "mean square of the stations' breadth-averaged slopes, weighted by w b^3 "
+         "(`heavepitch.transverse_slope_of_shapes`), synthesised from four shape series like "
+         "c0..c3. The level is not scaled by cos(atan(s)) (a change of at most 1.3 % of the "
+         "level at the steepest slopes here). The 3-DOF strips keep the flat level.",
+         "2. One slope for the hull is exact in beam seas; in oblique seas it keeps most of the "
+         "mean rise (compare `hp_slope` with `surface` and `fk` above) but not the shape of "
+         "the slope along the hull.",
          "3. The curvature across the section (second Taylor term, -a (k sin mu)^2 cos(.) / 2) "
          "matters for the first harmonic in oblique seas; it would need its own table "
          "dimension (it is not a heel shift).",
