@@ -126,7 +126,7 @@ def test_interrupted_build_resumes_to_the_same_cube(tmp_path):
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline and not list(parts.glob("*.npz")):
-        time.sleep(0.05)
+        time.sleep(0.01)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     done = len(list(parts.glob("*.npz")))
