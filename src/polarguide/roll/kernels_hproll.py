@@ -6,6 +6,12 @@ The validated entry point is :func:`polarguide.roll.hproll.simulate_hproll`. Per
 
     GZ = M(phi, c) - KG sin(phi) V(phi, c) - FSC sin(phi)
 
+or, where the series carry the hull's transverse wave slope s as a fifth channel, the arm's odd
+part in heel under that slope (:mod:`polarguide.roll.hproll`)::
+
+    GZ = sqrt(1 + s^2) [GZ0(phi - atan s) + GZ0(phi + atan s)] / 2 - FSC sin(phi),
+    GZ0 = M - KG sin(phi) V
+
 ``M = sum w S_xi / V0`` and ``V = sum w A / V0`` are tables of one loading on uniform axes: the
 four relative-position coefficients c = (c0, c1, c2, c3) (:mod:`polarguide.roll.heavepitch`) and heel
 ``|phi|`` (odd in phi), float32, laid out ``mv[j0, j1, j2, j3, i, (M, V)]`` so that the two heel
@@ -202,7 +208,8 @@ def _gz(mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, b, phi, kg, fsc,
 def _acc(phi, p, common, node):
     """Roll acceleration of a member; ``common``: the tables, the sea's time-node simplices and
     heel-node values (see :func:`_gz`) and the member's m g, damping and 1 / inertia; ``node =
-    (time node, moment)`` of the stage."""
+    (time node, moment, relative heel atan(s), sqrt(1 + s^2))`` of the stage (s: the hull's
+    transverse wave slope; 0 and 1 where there is none)."""
     (mv, curv, n_heel, inv_heel_step, sin_heel, idx, wgt, q, kg, fsc, node_m, node_v, stamp,
      serial, weight, b1, b2, b3, inv_i) = common
     b, m, a, f = node
