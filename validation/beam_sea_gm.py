@@ -924,15 +924,18 @@ def findings(res: dict) -> list:
     q = res["quoted"]
     d_x = {lab: q[lab]["xdyn"][0] - q[lab]["hp"][0] for lab in q}
     kb2 = math.pi * res["breadth_m"] / g("90/10", "fk")["length_m"]  # k B / 2 at 90/10
+    def rises(mode, labelled=False, labels=("90/10", "90/12", "60/12", "120/12")):
+        """The mean GM's rise of ``mode`` over the centreline level, per case, as text."""
+        return ", ".join(f"{mean(lab, mode) - mean(lab, 'centreline'):+.3f} m"
+                         + (f" ({lab})" if labelled else "") for lab in labels)
+
     L = ["## Findings", "",
          "**H-a (the level on the centreline only): confirmed for the mean GM in waves, the "
          "quantity that places the 2:1 band.** Letting the surface vary across the section "
          "raises the mean GM by "
-         + ", ".join(f"{mean(lab, 'fk') - mean(lab, 'centreline'):+.3f} m ({lab})"
-                     for lab in ("90/10", "90/12", "60/12", "120/12"))
+         + rises("fk", labelled=True)
          + " with xdyn's pressure (`fk`), and by "
-         + ", ".join(f"{mean(lab, 'surface') - mean(lab, 'centreline'):+.3f} m"
-                     for lab in ("90/10", "90/12", "60/12", "120/12"))
+         + rises("surface")
          + " with the hydrostatic pressure to the true surface (`surface`); the depth decay "
          "alone (`fk_centreline`) moves it by "
          + ", ".join(f"{mean(lab, 'fk_centreline') - mean(lab, 'centreline'):+.3f} m"
@@ -992,11 +995,7 @@ def findings(res: dict) -> list:
          "**The hp model's surface (`hp_slope`, one slope s(t) for the whole hull from "
          "`heavepitch.regular_transverse_slope`)** raises the mean GM over the centreline "
          "level by "
-         + ", ".join(f"{mean(lab, 'hp_slope') - mean(lab, 'centreline'):+.3f} m ({lab})"
-                     for lab in ("90/10", "90/12", "60/12", "120/12"))
-         + ", against "
-         + ", ".join(f"{mean(lab, 'fk') - mean(lab, 'centreline'):+.3f} m"
-                     for lab in ("90/10", "90/12", "60/12", "120/12"))
+         + rises("hp_slope", labelled=True) + ", against " + rises("fk")
          + " with `fk`; its first harmonic is "
          + ", ".join(f"{first(lab, 'hp_slope'):.3f} m ({lab}; fk {first(lab, 'fk'):.3f})"
                      for lab in ("90/10", "60/12", "120/12"))
